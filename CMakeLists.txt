@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(corridor VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CORRIDOR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CORRIDOR_BUILD_VIEWER "Build the GLFW/ImGui viewer and OSMesa screenshots" ON)
+option(CORRIDOR_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+option(CORRIDOR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CORRIDOR_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+# Warnings and floating-point policy live in one INTERFACE target every project target links.
+# -ffp-contract=off: exact mode must reproduce basic casting bit for bit, so the compiler may not
+# fuse multiply-adds differently in the two inlined copies of the sample loop.
+add_library(corridor_warnings INTERFACE)
+target_compile_options(corridor_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion -ffp-contract=off)
+if(CORRIDOR_NATIVE)
+  target_compile_options(corridor_warnings INTERFACE -march=native)
+endif()
+if(CORRIDOR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(glm REQUIRED)
+find_package(TBB REQUIRED COMPONENTS tbb)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+add_subdirectory(renderer)
+add_subdirectory(io)
+if(CORRIDOR_BUILD_VIEWER)
+  add_subdirectory(shaders)
+  add_subdirectory(ui)
+endif()
+add_subdirectory(app)
+
+if(CORRIDOR_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,187 @@
+// corridor bench: flies along a path rendering every frame with each method; medians and ratios
+// against basic casting measured in the same run.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.h"
+#include "app/frame_report.h"
+#include "app/scene.h"
+#include "renderer/image_metrics.h"
+#include "renderer/renderer.h"
+
+namespace corridor::app {
+namespace {
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  double pos = p * double(v.size() - 1);
+  size_t i = size_t(pos);
+  double f = pos - double(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+double median(const std::vector<double>& v) { return percentile(v, 0.5); }
+
+}  // namespace
+
+void addBenchCommand(CLI::App& app) {
+  struct Options {
+    SceneOptions scene;
+    ViewOptions view;
+    int frames = 60, threads = 0;
+    double advanceMm = 2.0;
+    std::string jsonPath;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("bench", "Fly along a path and compare basic, exact, preview and oracle casting");
+  addSceneOptions(*cmd, o->scene);
+  addViewOptions(*cmd, o->view);
+  cmd->add_option("--frames", o->frames, "Frames to render (each with every method)")->check(CLI::Range(1, 100000));
+  cmd->add_option("--advance", o->advanceMm, "mm the camera moves per frame with --camera/--look");
+  cmd->add_option("--threads", o->threads, "Worker threads (0 = all)");
+  cmd->add_option("--json", o->jsonPath, "Write the results as JSON");
+  cmd->callback([o] {
+    Scene scene = loadScene(o->scene);
+    Renderer renderer;
+    renderer.setVolume(scene.volume);
+    renderer.setTransferFunction(scene.tf);
+    RenderSettings settings = settingsFromOptions(o->view);
+    settings.threads = o->threads;
+    double classifyMs = renderer.prepare(o->threads);
+
+    // Camera per frame: along the path, or straight ahead from --camera/--look.
+    std::vector<Camera> cameras;
+    bool fromOptions = o->view.camera.size() == 3 && o->view.look.size() == 3;
+    if (!fromOptions && scene.path.size() < 2) throw std::runtime_error("bench needs --path or --camera/--look");
+    glm::dvec3 up = o->view.up.size() == 3 ? glm::dvec3(o->view.up[0], o->view.up[1], o->view.up[2]) : glm::dvec3(0, 0, 1);
+    Camera start = cameraFromOptions(o->view, scene);
+    for (int f = 0; f < o->frames; ++f) {
+      if (fromOptions) {
+        Camera c = start;
+        c.position += glm::normalize(c.forward) * (o->advanceMm * f);
+        cameras.push_back(c);
+      } else {
+        // Stop ~12 mm before the end so the view still looks down the lumen.
+        size_t last = scene.path.size() > 8 ? scene.path.size() - 7 : scene.path.size() - 1;
+        size_t i = o->frames > 1 ? size_t(std::llround(double(f) * double(last) / double(o->frames - 1))) : 0;
+        cameras.push_back(cameraOnPath(scene.path, i, up, o->view));
+      }
+    }
+
+    struct Series {
+      std::vector<double> ms, psnr, rmse, differing, spacePct, samplesPerRay, footprint, cells, depthErr;
+      int maxAbs = 0;
+    };
+    Series basic, exact, preview, oracle;
+    std::vector<double> enlargement;
+    Image basicImage, image;
+    FrameStats stats;
+    // Warm-up frame, not measured.
+    {
+      RenderSettings s = settings;
+      s.mode = RenderMode::Basic;
+      renderer.render(cameras.front(), s, basicImage, stats);
+    }
+    for (size_t f = 0; f < cameras.size(); ++f) {
+      RenderSettings s = settings;
+      s.mode = RenderMode::Basic;
+      renderer.render(cameras[f], s, basicImage, stats);
+      basic.ms.push_back(stats.ms);
+      basic.samplesPerRay.push_back(stats.samplesPerRay());
+      enlargement.push_back(stats.enlargementFactor);
+      auto measure = [&](RenderMode mode, Series& series) {
+        s.mode = mode;
+        renderer.render(cameras[f], s, image, stats, &basicImage);
+        ImageError e = compareImages(image, basicImage);
+        series.ms.push_back(stats.ms);
+        series.psnr.push_back(std::isfinite(e.psnrDb) ? e.psnrDb : 99.0);
+        series.rmse.push_back(e.rmse);
+        series.differing.push_back(e.pixelsDifferingPct);
+        series.maxAbs = std::max(series.maxAbs, e.maxAbsError);
+        series.spacePct.push_back(100.0 * stats.spaceTraversalShare());
+        series.samplesPerRay.push_back(stats.samplesPerRay());
+        series.footprint.push_back(stats.meanFootprintPx());
+        series.cells.push_back(double(stats.cellsProjected));
+        series.depthErr.push_back(e.depthMeanAbsMm);
+      };
+      measure(RenderMode::Exact, exact);
+      measure(RenderMode::Preview, preview);
+      measure(RenderMode::Oracle, oracle);
+    }
+
+    nlohmann::json j;
+    j["scene"] = scene.name;
+    j["frames"] = o->frames;
+    j["width"] = settings.width;
+    j["height"] = settings.height;
+    j["projection"] = o->view.parallelWidthMm > 0 ? "parallel" : "perspective";
+    if (o->view.parallelWidthMm > 0) j["view_width_mm"] = o->view.parallelWidthMm; else j["fov_deg"] = o->view.fovDeg;
+    j["step_mm"] = renderer.effectiveStepMm(settings);
+    j["threads"] = o->threads > 0 ? o->threads : int(std::thread::hardware_concurrency());
+#ifdef NDEBUG
+    j["build"] = "Release";
+#else
+    j["build"] = "Debug";
+#endif
+    j["classify_ms"] = classifyMs;
+    j["enlargement_factor"] = median(enlargement);
+    j["basic"] = {{"median_ms", median(basic.ms)}, {"p90_ms", percentile(basic.ms, 0.9)},
+                  {"samples_per_ray", median(basic.samplesPerRay)}};
+    j["exact"] = {{"median_ms", median(exact.ms)}, {"p90_ms", percentile(exact.ms, 0.9)},
+                  {"max_abs_error", exact.maxAbs}, {"samples_per_ray", median(exact.samplesPerRay)}};
+    j["preview"] = {{"median_ms", median(preview.ms)},
+                    {"p90_ms", percentile(preview.ms, 0.9)},
+                    {"psnr_db", median(preview.psnr)},
+                    {"psnr_db_min", *std::min_element(preview.psnr.begin(), preview.psnr.end())},
+                    {"rmse", median(preview.rmse)},
+                    {"max_abs_error", preview.maxAbs},
+                    {"pixels_differing_pct", median(preview.differing)},
+                    {"depth_error_mm", median(preview.depthErr)},
+                    {"rays_traversing_space_pct", median(preview.spacePct)},
+                    {"cells_projected", median(preview.cells)},
+                    {"mean_footprint_px", median(preview.footprint)},
+                    {"samples_per_ray", median(preview.samplesPerRay)}};
+    j["oracle"] = {{"median_ms", median(oracle.ms)}, {"max_abs_error", oracle.maxAbs},
+                   {"samples_per_ray", median(oracle.samplesPerRay)}};
+    j["speedup"] = median(basic.ms) / median(preview.ms);
+    j["exact_speedup"] = median(basic.ms) / median(exact.ms);
+    j["preview_over_oracle"] = median(preview.ms) / median(oracle.ms);
+
+    std::cout << std::fixed << std::setprecision(2);
+    std::cout << "bench: " << scene.name << ", " << o->frames << " frames " << settings.width << "x" << settings.height
+              << " " << j["projection"].get<std::string>() << ", step " << j["step_mm"].get<double>()
+              << " mm, enlargement " << j["enlargement_factor"].get<double>() << ", " << j["threads"].get<int>()
+              << " threads, " << j["build"].get<std::string>() << "\n";
+    std::cout << "method    median ms   p90 ms  vs basic  samples/ray  PSNR dB  differing%  max err\n";
+    auto row = [&](const char* name, const Series& s, bool errors) {
+      std::cout << std::setw(8) << std::left << name << std::right << std::setw(11) << median(s.ms) << std::setw(9)
+                << percentile(s.ms, 0.9) << std::setw(9) << median(basic.ms) / median(s.ms) << "x"
+                << std::setw(12) << median(s.samplesPerRay);
+      if (errors)
+        std::cout << std::setw(9) << median(s.psnr) << std::setw(12) << median(s.differing) << std::setw(9) << s.maxAbs;
+      std::cout << "\n";
+    };
+    row("basic", basic, false);
+    row("exact", exact, true);
+    row("preview", preview, true);
+    row("oracle", oracle, true);
+    std::cout << "preview: " << median(preview.spacePct) << "% of rays traversed space (paper: 17.72%), "
+              << median(preview.cells) << " cells projected, " << median(preview.footprint)
+              << " px per footprint; preview/oracle time " << j["preview_over_oracle"].get<double>() << "\n";
+    if (!o->jsonPath.empty()) {
+      std::ofstream f(o->jsonPath);
+      f << j.dump(2) << "\n";
+      if (!f) throw std::runtime_error(o->jsonPath + ": cannot write");
+    }
+  });
+}
+
+}  // namespace corridor::app

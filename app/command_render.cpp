@@ -1,0 +1,62 @@
+// corridor render (VOLUME | --phantom colon) --camera .. --look .. --mode basic|exact|preview -o out.png
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "app/commands.h"
+#include "app/frame_report.h"
+#include "app/scene.h"
+#include "io/png_image.h"
+#include "renderer/renderer.h"
+
+namespace corridor::app {
+
+void addRenderCommand(CLI::App& app) {
+  struct Options {
+    SceneOptions scene;
+    ViewOptions view;
+    std::string mode = "preview", output, statsPath;
+    int threads = 0;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("render", "Render one frame to a PNG");
+  addSceneOptions(*cmd, o->scene);
+  addViewOptions(*cmd, o->view);
+  cmd->add_option("--mode", o->mode, "basic | exact | preview | oracle")
+      ->check(CLI::IsMember({"basic", "exact", "preview", "oracle"}));
+  cmd->add_option("-o,--output", o->output, "Output PNG")->required();
+  cmd->add_option("--stats", o->statsPath, "Write the frame statistics as JSON");
+  cmd->add_option("--threads", o->threads, "Worker threads (0 = all)");
+  cmd->callback([o] {
+    Scene scene = loadScene(o->scene);
+    Renderer renderer;
+    renderer.setVolume(scene.volume);
+    renderer.setTransferFunction(scene.tf);
+    Camera camera = cameraFromOptions(o->view, scene);
+    RenderSettings settings = settingsFromOptions(o->view);
+    settings.threads = o->threads;
+    parseRenderMode(o->mode, settings.mode);
+    Image image, reference;
+    FrameStats stats;
+    if (settings.mode == RenderMode::Oracle) {
+      RenderSettings basic = settings;
+      basic.mode = RenderMode::Basic;
+      renderer.render(camera, basic, reference, stats);
+      renderer.render(camera, settings, image, stats, &reference);
+    } else {
+      renderer.render(camera, settings, image, stats);
+    }
+    writePng(o->output, image);
+    std::cout << o->mode << " " << settings.width << "x" << settings.height << ": " << stats.ms << " ms, "
+              << stats.samplesPerRay() << " samples/ray, " << 100.0 * stats.spaceTraversalShare()
+              << "% rays traversed space, " << stats.cellsProjected << " cells projected, enlargement "
+              << stats.enlargementFactor << " -> " << o->output << "\n";
+    if (!o->statsPath.empty()) {
+      std::ofstream f(o->statsPath);
+      f << statsToJson(stats).dump(2) << "\n";
+      if (!f) throw std::runtime_error(o->statsPath + ": cannot write statistics");
+    }
+  });
+}
+
+}  // namespace corridor::app

@@ -1,0 +1,11 @@
+#pragma once
+// Each subcommand registers itself on the top-level CLI; its callback does the work.
+#include <CLI/CLI.hpp>
+
+namespace corridor::app {
+
+void addRenderCommand(CLI::App& app);
+void addBenchCommand(CLI::App& app);
+void addPhantomCommand(CLI::App& app);
+
+}  // namespace corridor::app

@@ -1,0 +1,26 @@
+#include "app/frame_report.h"
+
+namespace corridor::app {
+
+nlohmann::json statsToJson(const FrameStats& s) {
+  return {{"ms", s.ms},
+          {"classify_ms", s.classifyMs},
+          {"rays_cast", s.raysCast},
+          {"rays_hit_volume", s.raysHitVolume},
+          {"rays_traversing_space", s.raysTraversedSpace},
+          {"rays_traversing_space_pct", 100.0 * s.spaceTraversalShare()},
+          {"cells_projected", s.cellsProjected},
+          {"footprint_pixels", s.footprintPixels},
+          {"mean_footprint_px", s.meanFootprintPx()},
+          {"footprint_templates", s.footprintTemplates},
+          {"samples", s.samples},
+          {"samples_per_ray", s.samplesPerRay()},
+          {"shaded_samples", s.shadedSamples},
+          {"cell_checks", s.cellChecks},
+          {"block_leaps", s.blockLeaps},
+          {"enlargement_factor", s.enlargementFactor},
+          {"stages",
+           {{"classification", s.ranClassification}, {"gradients", s.ranGradients}, {"corridor", s.ranCorridor}}}};
+}
+
+}  // namespace corridor::app

@@ -1,0 +1,54 @@
+#pragma once
+// What every subcommand that renders needs: the volume (a file or the built-in phantom), its path,
+// the transfer function, and the camera options shared by render, bench and view.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <glm/vec3.hpp>
+
+#include "renderer/camera.h"
+#include "renderer/render_settings.h"
+#include "renderer/transfer_function.h"
+#include "renderer/volume.h"
+
+namespace corridor::app {
+
+struct SceneOptions {
+  std::string volumePath;
+  std::string phantom;  // "colon"
+  std::string phantomDims = "250x150x200";
+  uint64_t seed = 1;
+  std::string tfPath;
+  std::string pathFile;
+};
+
+struct Scene {
+  std::shared_ptr<const Volume> volume;
+  std::vector<glm::dvec3> path;  // centerline, may be empty for files without --path
+  TransferFunction tf;
+  std::string name;
+};
+
+struct ViewOptions {
+  std::vector<double> camera, look, up;
+  double fovDeg = 90.0;
+  double parallelWidthMm = 0.0;  // > 0 selects parallel projection
+  std::string size = "256x256";
+  double stepMm = 0.0;
+  std::string shade = "on";
+};
+
+void addSceneOptions(CLI::App& cmd, SceneOptions& options, bool volumeRequired = false);
+void addViewOptions(CLI::App& cmd, ViewOptions& options);
+Scene loadScene(const SceneOptions& options);
+// Parses "WxH" or "WxHxD"; throws std::runtime_error on malformed or out-of-range sizes.
+std::vector<int> parseSize(const std::string& text, size_t parts, int maxEach);
+// Camera at path point i, looking ahead along the path; `up` is carried from frame to frame.
+Camera cameraOnPath(const std::vector<glm::dvec3>& path, size_t i, glm::dvec3& up, const ViewOptions& view);
+Camera cameraFromOptions(const ViewOptions& view, const Scene& scene);
+RenderSettings settingsFromOptions(const ViewOptions& view);
+
+}  // namespace corridor::app

@@ -1,0 +1,58 @@
+#include "io/path_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace corridor {
+
+std::vector<glm::dvec3> parsePath(const std::string& text) {
+  std::vector<glm::dvec3> points;
+  std::istringstream in(text);
+  std::string line;
+  int lineNo = 0;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    if (auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    std::istringstream fields(line);
+    std::string probe;
+    if (!(fields >> probe)) continue;
+    std::istringstream whole(line);
+    glm::dvec3 p;
+    std::string extra;
+    if (!(whole >> p.x >> p.y >> p.z))
+      throw std::runtime_error("line " + std::to_string(lineNo) + ": expected 'x y z' in mm");
+    if (whole >> extra)
+      throw std::runtime_error("line " + std::to_string(lineNo) + ": unexpected text '" + extra + "'");
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw std::runtime_error("line " + std::to_string(lineNo) + ": coordinate is not finite");
+    points.push_back(p);
+    if (points.size() > 10'000'000) throw std::runtime_error("more than 10 million waypoints");
+  }
+  if (points.empty()) throw std::runtime_error("no waypoints");
+  return points;
+}
+
+std::vector<glm::dvec3> loadPath(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw std::runtime_error(path + ": cannot open path file");
+  std::ostringstream buffer;
+  buffer << file.rdbuf();
+  try {
+    return parsePath(buffer.str());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
+void savePath(const std::string& path, const std::vector<glm::dvec3>& points) {
+  std::ofstream file(path);
+  if (!file) throw std::runtime_error(path + ": cannot write path file");
+  file << "# waypoints x y z in world mm\n" << std::setprecision(9);
+  for (const glm::dvec3& p : points) file << p.x << ' ' << p.y << ' ' << p.z << '\n';
+  if (!file) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace corridor

@@ -1,0 +1,200 @@
+#include "io/phantom_colon.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <glm/geometric.hpp>
+#include <glm/common.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace corridor {
+namespace {
+
+constexpr double kExtentMm[3] = {250.0, 150.0, 200.0};
+constexpr double kAirHu = -1000, kWallHu = 40, kFatHu = -100, kMuscleHu = 50, kBoneHu = 650;
+constexpr double kWallMm = 3.0;
+
+// Rectum -> sigmoid -> descending -> transverse -> ascending -> caecum, in mm of the 250x150x200 box.
+const glm::dvec3 kPathControl[] = {
+    {125, 88, 24},  {127, 84, 48},  {155, 70, 62},  {132, 48, 78},  {100, 62, 92},  {138, 86, 104},
+    {192, 84, 104}, {208, 84, 134}, {200, 76, 166}, {165, 48, 172}, {125, 40, 158}, {85, 48, 172},
+    {50, 76, 166},  {42, 84, 134},  {48, 80, 96},   {58, 76, 62}};
+
+glm::dvec3 catmullRom(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& p2, const glm::dvec3& p3,
+                      double t) {
+  double t2 = t * t, t3 = t2 * t;
+  return 0.5 * ((2.0 * p1) + (-p0 + p2) * t + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2 +
+                (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t3);
+}
+
+// Dense spline through the control points, resampled at `spacing` mm of arc length.
+std::vector<glm::dvec3> resampledPath(double spacing) {
+  const int n = int(std::size(kPathControl));
+  std::vector<glm::dvec3> dense;
+  for (int i = 0; i + 1 < n; ++i) {
+    const glm::dvec3& p0 = kPathControl[std::max(i - 1, 0)];
+    const glm::dvec3& p3 = kPathControl[std::min(i + 2, n - 1)];
+    for (int s = 0; s < 200; ++s) dense.push_back(catmullRom(p0, kPathControl[i], kPathControl[i + 1], p3, s / 200.0));
+  }
+  dense.push_back(kPathControl[n - 1]);
+  std::vector<glm::dvec3> out{dense.front()};
+  double carried = 0;
+  for (size_t i = 1; i < dense.size(); ++i) {
+    glm::dvec3 a = dense[i - 1], b = dense[i];
+    double len = glm::length(b - a);
+    while (carried + len >= spacing) {
+      double f = (spacing - carried) / len;
+      a = a + f * (b - a);
+      len = glm::length(b - a);
+      carried = 0;
+      out.push_back(a);
+    }
+    carried += len;
+  }
+  return out;
+}
+
+uint64_t splitmix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+double gaussian(uint64_t seed, uint64_t index) {
+  uint64_t a = splitmix(seed * 0x100000001b3ull ^ index), b = splitmix(a);
+  double u1 = (double(a >> 11) + 0.5) / 9007199254740992.0, u2 = double(b >> 11) / 9007199254740992.0;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+double smoothstep(double e0, double e1, double x) {
+  double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
+}  // namespace
+
+ColonPhantom makeColonPhantom(const ColonPhantomOptions& opt) {
+  const glm::ivec3 d = opt.dims;
+  if (d.x < 8 || d.y < 8 || d.z < 8 || d.x > 2048 || d.y > 2048 || d.z > 2048)
+    throw std::invalid_argument("phantom dims must each lie in 8..2048");
+  ColonPhantom ph;
+  Volume& vol = ph.volume;
+  vol.dims = d;
+  vol.spacing = glm::dvec3(kExtentMm[0] / d.x, kExtentMm[1] / d.y, kExtentMm[2] / d.z);
+  vol.origin = glm::dvec3(0.0);
+  vol.hu.assign(vol.voxelCount(), int16_t(kAirHu));
+
+  // Centerline at 1 mm with a rotation-minimising frame for the fold and polyp angles.
+  const std::vector<glm::dvec3> path = resampledPath(1.0);
+  const size_t np = path.size();
+  std::vector<glm::dvec3> tangent(np), normal(np), binormal(np);
+  std::vector<double> radius(np), arc(np, 0.0);
+  for (size_t i = 0; i < np; ++i) {
+    glm::dvec3 a = path[i > 0 ? i - 1 : 0], b = path[std::min(i + 1, np - 1)];
+    tangent[i] = glm::normalize(b - a);
+    if (i > 0) arc[i] = arc[i - 1] + glm::length(path[i] - path[i - 1]);
+  }
+  normal[0] = glm::normalize(glm::cross(tangent[0], glm::dvec3(1, 0, 0)));
+  for (size_t i = 0; i < np; ++i) {
+    if (i > 0) normal[i] = glm::normalize(normal[i - 1] - glm::dot(normal[i - 1], tangent[i]) * tangent[i]);
+    binormal[i] = glm::cross(tangent[i], normal[i]);
+    // Lumen 27..36 mm wide, narrower in the rectum-sigmoid and widest in the caecum.
+    double s = arc[i] / arc.back();
+    radius[i] = 13.5 + 2.5 * (0.5 + 0.5 * std::sin(2.0 * M_PI * 3.0 * s + 1.0)) + 2.0 * s;
+  }
+  const double totalArc = arc.back();
+
+  // Polyps of 5-10 mm on the wall, away from folds (half way between two of them).
+  const double polypAt[] = {0.18, 0.37, 0.55, 0.72, 0.9};
+  const double polypDiam[] = {6, 8, 10, 5, 7};
+  const double polypAngle[] = {0.3, 2.2, 4.1, 1.2, 5.3};
+  constexpr double kFoldPeriod = 22.0;
+  for (int p = 0; p < 5; ++p) {
+    double want = polypAt[p] * totalArc;
+    want = (std::floor(want / kFoldPeriod) + 0.5) * kFoldPeriod;  // centred between folds
+    size_t i = size_t(std::lower_bound(arc.begin(), arc.end(), want) - arc.begin());
+    i = std::min(i, np - 1);
+    glm::dvec3 dir = std::cos(polypAngle[p]) * normal[i] + std::sin(polypAngle[p]) * binormal[i];
+    ph.polyps.push_back({path[i] + (radius[i] - 0.3 * polypDiam[p]) * dir, polypDiam[p]});
+  }
+
+  // Nearest centerline point per voxel within reach of the wall: splat each point's neighbourhood,
+  // each task owning whole z-slices so the result does not depend on scheduling.
+  const double reach = 30.0;
+  std::vector<float> bestDist(vol.voxelCount(), std::numeric_limits<float>::infinity());
+  std::vector<int32_t> bestIndex(vol.voxelCount(), -1);
+  auto toVoxel = [&](const glm::dvec3& w) { return (w - vol.origin) / vol.spacing; };
+  tbb::parallel_for(tbb::blocked_range<int>(0, d.z, 4), [&](const tbb::blocked_range<int>& r) {
+    for (size_t i = 0; i < np; ++i) {
+      glm::dvec3 lo = glm::floor(toVoxel(path[i] - reach)), hi = glm::ceil(toVoxel(path[i] + reach));
+      int z0 = std::max(int(lo.z), r.begin()), z1 = std::min(int(hi.z), r.end() - 1);
+      int y0 = std::max(int(lo.y), 0), y1 = std::min(int(hi.y), d.y - 1);
+      int x0 = std::max(int(lo.x), 0), x1 = std::min(int(hi.x), d.x - 1);
+      for (int z = z0; z <= z1; ++z)
+        for (int y = y0; y <= y1; ++y)
+          for (int x = x0; x <= x1; ++x) {
+            glm::dvec3 w = vol.worldOf(glm::dvec3(x, y, z));
+            float dist = float(glm::length(w - path[i]));
+            size_t v = vol.index(x, y, z);
+            if (dist < bestDist[v]) {
+              bestDist[v] = dist;
+              bestIndex[v] = int32_t(i);
+            }
+          }
+    }
+  });
+
+  const double pvHalf = 0.6;  // partial-volume half width, mm
+  tbb::parallel_for(tbb::blocked_range<int>(0, d.z), [&](const tbb::blocked_range<int>& r) {
+    for (int z = r.begin(); z != r.end(); ++z)
+      for (int y = 0; y < d.y; ++y)
+        for (int x = 0; x < d.x; ++x) {
+          const size_t v = vol.index(x, y, z);
+          const glm::dvec3 w = vol.worldOf(glm::dvec3(x, y, z));
+          // Body: an elliptical abdomen of fat with a muscle rim and a spine; air outside.
+          double ex = (w.x - 125.0) / 120.0, ey = (w.y - 75.0) / 72.0;
+          double body = std::sqrt(ex * ex + ey * ey);
+          double hu = kFatHu;
+          hu += (kMuscleHu - kFatHu) * smoothstep(0.88, 0.9, body);
+          double spine = std::hypot(w.x - 125.0, w.y - 130.0) - 13.0;
+          hu += (kBoneHu - hu) * (1.0 - smoothstep(-pvHalf, pvHalf, spine));
+          if (int32_t i = bestIndex[v]; i >= 0) {
+            const size_t c = size_t(i);
+            glm::dvec3 rel = w - path[c];
+            double theta = std::atan2(glm::dot(rel, binormal[c]), glm::dot(rel, normal[c]));
+            // Haustral folds: semilunar ridges every 22 mm, three sectors, staggered; none in the rectum.
+            double phase = std::fmod(arc[c], kFoldPeriod) - 0.5 * kFoldPeriod;
+            int foldNo = int(std::floor(arc[c] / kFoldPeriod));
+            double sector = std::cos(3.0 * theta + 1.7 * foldNo);
+            double fold = arc[c] < 45.0 ? 0.0
+                                        : 0.42 * radius[c] * std::exp(-phase * phase / (2.0 * 1.6 * 1.6)) *
+                                              smoothstep(-0.3, 0.5, sector);
+            double sd = bestDist[v] - (radius[c] - fold);  // < 0 inside the lumen
+            double wall = kAirHu + (kWallHu - kAirHu) * smoothstep(-pvHalf, pvHalf, sd);
+            double outer = smoothstep(kWallMm - pvHalf, kWallMm + pvHalf, sd);
+            hu = wall * (1.0 - outer) + hu * outer;
+          }
+          for (const Polyp& p : ph.polyps) {
+            double dp = glm::length(w - p.centre) - 0.5 * p.diameterMm;
+            double in = 1.0 - smoothstep(-pvHalf, pvHalf, dp);
+            if (in > 0) hu = hu + (kWallHu - hu) * in;
+          }
+          if (body > 1.0) hu = kAirHu + (hu - kAirHu) * (1.0 - smoothstep(1.0, 1.01, body));
+          hu += opt.noiseHu * gaussian(opt.seed, v);
+          vol.hu[v] = int16_t(std::lround(std::clamp(hu, -1024.0, 3071.0)));
+        }
+  });
+
+  // Published centerline: every 2 mm, trimmed to the lumen's interior.
+  for (size_t i = 0; i < np; i += 2) {
+    ph.centerline.push_back(path[i]);
+    ph.lumenRadiusMm.push_back(radius[i]);
+  }
+  return ph;
+}
+
+}  // namespace corridor

@@ -1,0 +1,40 @@
+#pragma once
+// Pinhole or parallel camera in world mm, and the image-plane mapping the renderer and the corridor
+// footprints share.
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+namespace corridor {
+
+enum class Projection { Perspective, Parallel };
+
+struct Camera {
+  glm::dvec3 position{0.0};       // world mm; for parallel, the centre of the image plane
+  glm::dvec3 forward{0, 0, 1};    // viewing direction (need not be normalised)
+  glm::dvec3 up{0, -1, 0};        // approximate up; orthogonalised against forward
+  Projection projection = Projection::Perspective;
+  double verticalFovDeg = 90.0;   // perspective only, in (0, 180)
+  double viewWidthMm = 100.0;     // parallel only: image width in world mm
+
+  static Camera lookAt(const glm::dvec3& eye, const glm::dvec3& target, const glm::dvec3& up);
+};
+
+// Orthonormal camera frame for one image size. Pixel (px, py) has its centre at (px + 0.5, py + 0.5);
+// py = 0 is the top row.
+struct CameraFrame {
+  glm::dvec3 eye, right, up, forward;  // orthonormal; up = right x forward
+  Projection projection;
+  int width = 0, height = 0;
+  double tanHalfY = 1, tanHalfX = 1;   // perspective
+  double halfWidthMm = 1, halfHeightMm = 1;  // parallel
+
+  CameraFrame(const Camera& camera, int width, int height);
+  // World ray through an image point (pixel units); direction is unit length.
+  void ray(double px, double py, glm::dvec3& origin, glm::dvec3& direction) const;
+  // Image point of a world position; returns false when it lies on or behind the eye (perspective).
+  bool project(const glm::dvec3& world, glm::dvec2& pixel) const;
+  // Size in mm of one pixel at distance t along the ray through the image centre.
+  double pixelSizeMmAt(double depthMm) const;
+};
+
+}  // namespace corridor

@@ -1,0 +1,63 @@
+#include "renderer/footprint.h"
+
+#include <algorithm>
+
+namespace corridor {
+
+ConvexOutline convexHull(const glm::dvec2* points, int n) {
+  glm::dvec2 p[8];
+  n = std::min(n, 8);
+  std::copy(points, points + n, p);
+  std::sort(p, p + n, [](const glm::dvec2& a, const glm::dvec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  auto cross = [](const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+  };
+  glm::dvec2 hull[16];
+  int k = 0;
+  for (int i = 0; i < n; ++i) {  // lower chain
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
+    hull[k++] = p[i];
+  }
+  for (int i = n - 2, lower = k + 1; i >= 0; --i) {  // upper chain
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
+    hull[k++] = p[i];
+  }
+  ConvexOutline out;
+  out.count = std::max(1, std::min(k - 1, 8));  // last point repeats the first
+  if (n == 1) out.count = 1;
+  for (int i = 0; i < out.count; ++i) out.v[i] = hull[i];
+  return out;
+}
+
+void cellCornersWorld(const glm::dvec3& origin, const glm::dvec3& spacing, const glm::ivec3& cell,
+                      glm::dvec3 corners[8]) {
+  for (int c = 0; c < 8; ++c) {
+    glm::dvec3 v(cell.x + (c & 1), cell.y + ((c >> 1) & 1), cell.z + ((c >> 2) & 1));
+    corners[c] = origin + v * spacing;
+  }
+}
+
+void FootprintTemplate::build(const CameraFrame& frame, const glm::dvec3& spacing) {
+  glm::dvec3 corners[8];
+  cellCornersWorld(glm::dvec3(0), spacing, glm::ivec3(0), corners);
+  glm::dvec2 projected[8];
+  for (int c = 0; c < 8; ++c) {
+    // Parallel projection is affine, so offsets from corner 0 are the same for every cell.
+    glm::dvec2 a, b;
+    frame.project(frame.eye + corners[c], a);
+    frame.project(frame.eye, b);
+    projected[c] = a - b;
+  }
+  outline = convexHull(projected, 8);
+  valid = true;
+}
+
+bool projectCellPerspective(const CameraFrame& frame, const glm::dvec3 corners[8], ConvexOutline& out) {
+  glm::dvec2 projected[8];
+  for (int c = 0; c < 8; ++c)
+    if (!frame.project(corners[c], projected[c])) return false;
+  out = convexHull(projected, 8);
+  return true;
+}
+
+}  // namespace corridor

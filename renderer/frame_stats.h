@@ -1,0 +1,32 @@
+#pragma once
+// Per-frame instrumentation: what it cost and which stages ran.
+#include <cstdint>
+
+namespace corridor {
+
+struct FrameStats {
+  double ms = 0;                  // wall time of render(), classification included
+  double classifyMs = 0;          // 0 when classification was not needed this frame
+  uint64_t raysCast = 0;          // pixels rendered
+  uint64_t raysHitVolume = 0;     // rays whose path intersects the volume box
+  uint64_t raysTraversedSpace = 0;  // rays that searched for their own first non-space cell
+  uint64_t cellsProjected = 0;    // corridor footprints placed
+  uint64_t footprintPixels = 0;   // distance-buffer entries filled by footprints
+  uint64_t footprintTemplates = 0;  // parallel projection: one per frame; perspective: 0
+  uint64_t samples = 0;           // trilinear samples taken (classification + compositing)
+  uint64_t shadedSamples = 0;     // samples whose gradient and lighting were computed
+  uint64_t cellChecks = 0;        // cell-code lookups
+  uint64_t blockLeaps = 0;        // empty-block jumps
+  double enlargementFactor = 0;   // voxel size / pixel size at the median first-hit depth
+  // Stages that ran this frame (the scene's settings decide).
+  bool ranClassification = false;
+  bool ranGradients = false;
+  bool ranCorridor = false;
+  bool tilesCancelled = false;    // render() returned early on request
+
+  double samplesPerRay() const { return raysCast ? double(samples) / double(raysCast) : 0; }
+  double spaceTraversalShare() const { return raysCast ? double(raysTraversedSpace) / double(raysCast) : 0; }
+  double meanFootprintPx() const { return cellsProjected ? double(footprintPixels) / double(cellsProjected) : 0; }
+};
+
+}  // namespace corridor

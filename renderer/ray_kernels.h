@@ -1,0 +1,193 @@
+#pragma once
+// Private to the renderer: the per-sample code every mode shares. Basic and the skipping modes call
+// the same locate/trilinear/composite functions on the same sample positions, which (with
+// -ffp-contract=off) is what makes exact mode bit-identical to basic casting.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace corridor::kernels {
+
+// Raw pointers and sizes for the hot loops.
+struct Grid {
+  const int16_t* hu = nullptr;
+  size_t rowStride = 0, sliceStride = 0;  // nx, nx*ny
+  size_t sx = 0, sy = 0, sz = 0;          // neighbour offsets, 0 on one-voxel axes
+  float maxX = 0, maxY = 0, maxZ = 0;     // dims - 1
+  int cnx = 1, cny = 1, cnz = 1;          // cell dims
+  int bnx = 1, bny = 1;                   // block dims (x, y)
+  const uint8_t* codes = nullptr;
+  const uint8_t* leap = nullptr;
+  const float *A = nullptr, *R = nullptr, *G = nullptr, *B = nullptr;  // LUT
+  float invTwoSpacing[3] = {0.5f, 0.5f, 0.5f};  // central differences in HU per mm
+};
+
+struct Loc {
+  int ix, iy, iz;
+  float fx, fy, fz;
+};
+
+inline Loc locate(const Grid& g, float x, float y, float z) {
+  x = std::min(std::max(x, 0.f), g.maxX);
+  y = std::min(std::max(y, 0.f), g.maxY);
+  z = std::min(std::max(z, 0.f), g.maxZ);
+  Loc l;
+  l.ix = std::min(int(x), g.cnx - 1);
+  l.iy = std::min(int(y), g.cny - 1);
+  l.iz = std::min(int(z), g.cnz - 1);
+  l.fx = x - float(l.ix);
+  l.fy = y - float(l.iy);
+  l.fz = z - float(l.iz);
+  return l;
+}
+
+inline size_t cellOf(const Grid& g, const Loc& l) {
+  return size_t(l.ix) + size_t(g.cnx) * (size_t(l.iy) + size_t(g.cny) * size_t(l.iz));
+}
+
+inline float lerp(float a, float b, float t) { return a + t * (b - a); }
+
+inline float trilinear(const Grid& g, const Loc& l) {
+  const int16_t* p = g.hu + size_t(l.ix) + g.rowStride * size_t(l.iy) + g.sliceStride * size_t(l.iz);
+  float c00 = lerp(float(p[0]), float(p[g.sx]), l.fx);
+  float c10 = lerp(float(p[g.sy]), float(p[g.sy + g.sx]), l.fx);
+  float c01 = lerp(float(p[g.sz]), float(p[g.sz + g.sx]), l.fx);
+  float c11 = lerp(float(p[g.sz + g.sy]), float(p[g.sz + g.sy + g.sx]), l.fx);
+  return lerp(lerp(c00, c10, l.fy), lerp(c01, c11, l.fy), l.fz);
+}
+
+inline float sampleAt(const Grid& g, float x, float y, float z) { return trilinear(g, locate(g, x, y, z)); }
+
+// One ray in voxel coordinates, clipped to the volume; sample k lies at entry + (k * step) * dir.
+struct Ray {
+  float ox, oy, oz;      // voxel position at sample 0
+  float dx, dy, dz;      // voxels per mm of ray
+  float step;            // mm
+  float lx, ly, lz;      // world unit vector towards the eye (headlight)
+  double tEnter;         // mm from the eye (or image plane) to sample 0
+  int64_t count;         // samples on the clipped segment
+};
+
+struct Accum {
+  float r = 0, g = 0, b = 0, a = 0;
+  double depth = std::numeric_limits<double>::infinity();
+};
+
+struct Counters {
+  uint64_t samples = 0, shaded = 0, cellChecks = 0, leaps = 0;
+};
+
+struct Shading {
+  float cutoff = 0.98f;
+  static constexpr float ka = 0.25f, kd = 0.75f, ks = 0.3f;
+};
+
+inline float pow24(float x) {
+  float x2 = x * x, x4 = x2 * x2, x8 = x4 * x4, x16 = x8 * x8;
+  return x16 * x8;
+}
+
+// Classifies, shades and composites sample k with value v at (x, y, z). Returns true when the ray
+// is opaque enough to stop.
+template <bool kShade>
+inline bool composite(const Grid& g, const Ray& ray, int64_t k, float x, float y, float z, float v,
+                      const Shading& sh, Accum& acc, Counters& c) {
+  float idx = v + 32768.f;
+  int i = int(idx);
+  float f = idx - float(i);
+  float a = lerp(g.A[i], g.A[i + 1], f);
+  if (!(a > 0.f)) return false;  // transparent: contributes exactly nothing
+  if (acc.a == 0.f) acc.depth = ray.tEnter + double(k) * double(ray.step);
+  float cr = lerp(g.R[i], g.R[i + 1], f), cg = lerp(g.G[i], g.G[i + 1], f), cb = lerp(g.B[i], g.B[i + 1], f);
+  if constexpr (kShade) {
+    float gx = (sampleAt(g, x + 1.f, y, z) - sampleAt(g, x - 1.f, y, z)) * g.invTwoSpacing[0];
+    float gy = (sampleAt(g, x, y + 1.f, z) - sampleAt(g, x, y - 1.f, z)) * g.invTwoSpacing[1];
+    float gz = (sampleAt(g, x, y, z + 1.f) - sampleAt(g, x, y, z - 1.f)) * g.invTwoSpacing[2];
+    float len2 = gx * gx + gy * gy + gz * gz;
+    float diffuse = 1.f, specular = 0.f;
+    if (len2 > 1e-12f) {
+      // Two-sided headlight: light and view share a direction, so the half vector is the view.
+      float ndl = std::fabs(gx * ray.lx + gy * ray.ly + gz * ray.lz) / std::sqrt(len2);
+      diffuse = ndl;
+      specular = pow24(ndl);
+    }
+    float lit = Shading::ka + Shading::kd * diffuse;
+    cr = std::min(1.f, cr * lit + Shading::ks * specular);
+    cg = std::min(1.f, cg * lit + Shading::ks * specular);
+    cb = std::min(1.f, cb * lit + Shading::ks * specular);
+    ++c.shaded;
+  }
+  float w = (1.f - acc.a) * a;
+  acc.r += w * cr;
+  acc.g += w * cg;
+  acc.b += w * cb;
+  acc.a += w;
+  return acc.a >= sh.cutoff;
+}
+
+// Basic ray casting: every sample from k0 on, no skipping of any kind.
+template <bool kShade>
+inline void integrateBasic(const Grid& g, const Ray& ray, int64_t k0, const Shading& sh, Accum& acc,
+                           Counters& c) {
+  for (int64_t k = k0; k < ray.count; ++k) {
+    float s = float(k) * ray.step;
+    float x = ray.ox + s * ray.dx, y = ray.oy + s * ray.dy, z = ray.oz + s * ray.dz;
+    Loc l = locate(g, x, y, z);
+    float v = trilinear(g, l);
+    ++c.samples;
+    if (composite<kShade>(g, ray, k, x, y, z, v, sh, acc, c)) break;
+  }
+}
+
+// Distance along the ray (mm) from (x, y, z) to the exit of the 8^3-cell block containing cell l.
+inline float blockExit(const Ray& ray, const Loc& l, float x, float y, float z) {
+  float t = std::numeric_limits<float>::infinity();
+  auto axis = [&t](float p, float d, int cell) {
+    if (d == 0.f) return;
+    float lo = float((cell >> 3) << 3);
+    float bound = d > 0.f ? lo + 8.f : lo;
+    t = std::min(t, (bound - p) / d);
+  };
+  axis(x, ray.dx, l.ix);
+  axis(y, ray.dy, l.iy);
+  axis(z, ray.dz, l.iz);
+  return t;
+}
+
+// Samples from k0 on, skipping those in space cells (which contribute exactly nothing) and leaping
+// over empty blocks. onFirstNonSpace(k, loc) runs once, at the first sample in a non-space cell.
+template <bool kShade, class OnFirst>
+inline void integrateSkipping(const Grid& g, const Ray& ray, int64_t k0, const Shading& sh, Accum& acc,
+                              Counters& c, OnFirst&& onFirstNonSpace) {
+  bool first = true;
+  for (int64_t k = k0; k < ray.count;) {
+    float s = float(k) * ray.step;
+    float x = ray.ox + s * ray.dx, y = ray.oy + s * ray.dy, z = ray.oz + s * ray.dz;
+    Loc l = locate(g, x, y, z);
+    ++c.cellChecks;
+    if (g.codes[cellOf(g, l)] == 0) {
+      size_t block = size_t(l.ix >> 3) + size_t(g.bnx) * (size_t(l.iy >> 3) + size_t(g.bny) * size_t(l.iz >> 3));
+      if (g.leap[block]) {
+        // Samples strictly before the block exit stay within the block plus its one-cell margin.
+        float exitMm = blockExit(ray, l, x, y, z);
+        float jump = exitMm / ray.step;
+        k += jump >= 1.f ? std::min<int64_t>(int64_t(jump), ray.count) : 1;
+        ++c.leaps;
+      } else {
+        ++k;
+      }
+      continue;
+    }
+    if (first) {
+      first = false;
+      onFirstNonSpace(k, l);
+    }
+    float v = trilinear(g, l);
+    ++c.samples;
+    if (composite<kShade>(g, ray, k, x, y, z, v, sh, acc, c)) break;
+    ++k;
+  }
+}
+
+}  // namespace corridor::kernels

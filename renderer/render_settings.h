@@ -1,0 +1,41 @@
+#pragma once
+// Everything a frame reads at its start. The UI and the command line edit this struct; the renderer
+// never keeps a pointer to it.
+#include <string>
+
+namespace corridor {
+
+enum class RenderMode {
+  Basic,    // every step sampled, no skipping: the definition of the correct image
+  Exact,    // bit-identical to Basic, skipping only samples in space cells
+  Preview,  // the acceleration corridor: footprint rays start at a projected cell, small edge error
+  Oracle,   // rays start at the true first hit (needs a Basic depth buffer): the bound on space leaping
+};
+
+// How a footprint pixel's start distance is derived from the projected cell.
+enum class CorridorStart {
+  ReuseDistance,  // the paper: the first ray's distance, reused unchanged
+  OwnEntry,       // each pixel's own ray entry into the projected cell (a slab test per pixel)
+};
+
+struct CorridorSettings {
+  CorridorStart start = CorridorStart::OwnEntry;
+  double guardMm = 0.0;  // start footprint rays this much earlier: trades speed for less edge error
+  int edgeRecheckPx = 0; // footprint pixels within this many pixels of the outline cast their own ray
+};
+
+struct RenderSettings {
+  RenderMode mode = RenderMode::Preview;
+  int width = 256, height = 256;
+  double stepMm = 0.0;            // <= 0: half the smallest voxel spacing
+  bool shading = true;            // gradients and Blinn-Phong headlight; off = emission/absorption only
+  double opacityCutoff = 0.98;    // early ray termination
+  int threads = 0;                // <= 0: all hardware threads
+  int tileSize = 64;              // image tiles scheduled across threads; preview footprints clip to tiles
+  CorridorSettings corridor;
+};
+
+const char* toString(RenderMode mode);
+bool parseRenderMode(const std::string& text, RenderMode& mode);
+
+}  // namespace corridor

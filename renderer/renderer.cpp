@@ -1,0 +1,415 @@
+#include "renderer/renderer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+#include <glm/common.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+#include "renderer/footprint.h"
+#include "renderer/ray_kernels.h"
+
+namespace corridor {
+
+using kernels::Accum;
+using kernels::Counters;
+using kernels::Grid;
+using kernels::Loc;
+using kernels::Ray;
+
+Renderer::Renderer() = default;
+Renderer::~Renderer() = default;
+
+void Renderer::setVolume(std::shared_ptr<const Volume> volume) {
+  volume_ = std::move(volume);
+  classified_ = false;
+}
+
+void Renderer::setTransferFunction(const TransferFunction& tf) {
+  tf_ = tf;
+  lutStep_ = -1;  // LUT rebuilt at next frame; classification only if the transparent set changed
+}
+
+double Renderer::effectiveStepMm(const RenderSettings& s) const {
+  if (s.stepMm > 0) return s.stepMm;
+  if (!volume_) return 0.5;
+  return 0.5 * std::min({volume_->spacing.x, volume_->spacing.y, volume_->spacing.z});
+}
+
+namespace {
+
+uint64_t transparentSetHash(const TransferLut& lut) {
+  uint64_t h = 1469598103934665603ull;
+  for (size_t i = 0; i < lut.alpha.size(); ++i) {
+    h ^= lut.alpha[i] > 0.f ? 1u : 0u;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+double elapsedMs(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Voxel-space box the rays are clipped to: [0, n-1] per axis, or a voxel-wide slab on 1-voxel axes.
+struct VoxelBox {
+  glm::dvec3 lo, hi;
+  explicit VoxelBox(const glm::ivec3& d) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = d[a] > 1 ? 0.0 : -0.5;
+      hi[a] = d[a] > 1 ? double(d[a] - 1) : 0.5;
+    }
+  }
+};
+
+// Slab test of a voxel-space ray against a box; returns false when it misses.
+bool clipToBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& lo, const glm::dvec3& hi,
+               double& t0, double& t1) {
+  t0 = 0.0;
+  t1 = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0.0) {
+      if (o[a] < lo[a] || o[a] > hi[a]) return false;
+      continue;
+    }
+    double inv = 1.0 / d[a];
+    double ta = (lo[a] - o[a]) * inv, tb = (hi[a] - o[a]) * inv;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  return t0 <= t1;
+}
+
+struct FrameContext {
+  const Volume* volume;
+  CameraFrame frame;
+  VoxelBox box;
+  Grid grid;
+  kernels::Shading shading;
+  double step;
+  RenderMode mode;
+  bool shade;
+  bool corridor;  // preview with space cells present: the distance buffer is used
+  CorridorSettings corridorSettings;
+  FootprintTemplate tmpl;  // parallel projection only
+  const Image* oracle;
+  int tileSize;
+  int tilesX, tilesY;
+
+  // Voxel-space ray through pixel (px, py) before clipping.
+  void voxelRay(int px, int py, glm::dvec3& o, glm::dvec3& d, glm::dvec3& dirWorld) const {
+    glm::dvec3 ow;
+    frame.ray(px + 0.5, py + 0.5, ow, dirWorld);
+    o = (ow - volume->origin) / volume->spacing;
+    d = dirWorld / volume->spacing;
+  }
+
+  bool setupRay(int px, int py, Ray& r) const {
+    glm::dvec3 o, d, dw;
+    voxelRay(px, py, o, d, dw);
+    double t0, t1;
+    if (!clipToBox(o, d, box.lo, box.hi, t0, t1)) return false;
+    double n = std::floor((t1 - t0) / step) + 1.0;
+    if (!(n >= 1.0)) return false;
+    glm::dvec3 e = o + t0 * d;
+    r.ox = float(e.x), r.oy = float(e.y), r.oz = float(e.z);
+    r.dx = float(d.x), r.dy = float(d.y), r.dz = float(d.z);
+    r.step = float(step);
+    r.lx = float(-dw.x), r.ly = float(-dw.y), r.lz = float(-dw.z);
+    r.tEnter = t0;
+    r.count = int64_t(std::min(n, 1e12));
+    return true;
+  }
+};
+
+// Projects the first non-space cell of pixel (px, py)'s ray and fills the still-unknown distance
+// entries under its footprint (clipped to the tile) with each pixel's start distance.
+void projectCell(const FrameContext& fc, const PixelRect& rect, const Ray& ray, const Loc& l,
+                 std::vector<float>& start, FrameStats& local) {
+  const Volume& vol = *fc.volume;
+  const glm::ivec3 cell(l.ix, l.iy, l.iz);
+  // Cell box in voxel coordinates, limited to the clip box on one-voxel axes.
+  glm::dvec3 lo = glm::max(glm::dvec3(cell), fc.box.lo), hi = glm::min(glm::dvec3(cell + 1), fc.box.hi);
+  ConvexOutline outline;
+  if (fc.frame.projection == Projection::Parallel) {
+    glm::dvec2 p0;
+    fc.frame.project(vol.worldOf(glm::dvec3(cell)), p0);
+    outline = fc.tmpl.placedAt(p0);
+  } else {
+    glm::dvec3 corners[8];
+    cellCornersWorld(vol.origin, vol.spacing, cell, corners);
+    if (!projectCellPerspective(fc.frame, corners, outline)) return;
+  }
+  ++local.cellsProjected;
+  double reuse = 0;
+  if (fc.corridorSettings.start == CorridorStart::ReuseDistance) {
+    // The first ray's own entry distance into the cell.
+    glm::dvec3 o(ray.ox, ray.oy, ray.oz), d(ray.dx, ray.dy, ray.dz);
+    double t0, t1;
+    reuse = clipToBox(o, d, lo, hi, t0, t1) ? ray.tEnter + t0 : ray.tEnter;
+  }
+  const int tw = rect.x1 - rect.x0;
+  // Parallel: exact pixel-centre coverage. Perspective: a hair wider, so rounding never drops a pixel
+  // whose ray enters the cell. Edge re-check shrinks the outline so edge pixels cast their own ray.
+  double grow = (fc.frame.projection == Projection::Perspective ? 1e-6 : 0.0) -
+                double(fc.corridorSettings.edgeRecheckPx);
+  const double guard = fc.corridorSettings.guardMm;
+  rasterizeOutline(outline, rect, grow, [&](int qx, int qy) {
+    float& entry = start[size_t(qy - rect.y0) * size_t(tw) + size_t(qx - rect.x0)];
+    if (!std::isnan(entry)) return;
+    double t;
+    if (fc.corridorSettings.start == CorridorStart::OwnEntry) {
+      glm::dvec3 o, d, dw;
+      fc.voxelRay(qx, qy, o, d, dw);
+      double t0, t1;
+      if (!clipToBox(o, d, lo, hi, t0, t1)) return;  // ray misses the cell: it casts its own
+      t = t0;
+    } else {
+      t = reuse;
+    }
+    entry = float(t - guard);
+    ++local.footprintPixels;
+  });
+}
+
+
+template <bool kShade>
+void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local) {
+  const int tx = tile % fc.tilesX, ty = tile / fc.tilesX;
+  const PixelRect rect{tx * fc.tileSize, ty * fc.tileSize, std::min(out.width, (tx + 1) * fc.tileSize),
+                       std::min(out.height, (ty + 1) * fc.tileSize)};
+  const int tw = rect.x1 - rect.x0;
+  Counters c;
+  const Grid& g = fc.grid;
+  const auto noop = [](int64_t, const Loc&) {};
+
+  // Distance buffer for this tile: NaN = unknown, -inf = pixel already rendered.
+  constexpr float kUnknown = std::numeric_limits<float>::quiet_NaN();
+  constexpr float kDone = -std::numeric_limits<float>::infinity();
+  std::vector<float> start;
+  if (fc.corridor) start.assign(size_t(tw) * size_t(rect.y1 - rect.y0), kUnknown);
+
+  for (int py = rect.y0; py < rect.y1; ++py) {
+    for (int px = rect.x0; px < rect.x1; ++px) {
+      const size_t pix = size_t(py) * size_t(out.width) + size_t(px);
+      const size_t lpix = size_t(py - rect.y0) * size_t(tw) + size_t(px - rect.x0);
+      ++local.raysCast;
+      Accum acc;
+      Ray ray;
+      bool hit = fc.setupRay(px, py, ray);
+      if (hit) {
+        ++local.raysHitVolume;
+        switch (fc.mode) {
+          case RenderMode::Basic:
+            kernels::integrateBasic<kShade>(g, ray, 0, fc.shading, acc, c);
+            break;
+          case RenderMode::Exact:
+            ++local.raysTraversedSpace;
+            kernels::integrateSkipping<kShade>(g, ray, 0, fc.shading, acc, c, noop);
+            break;
+          case RenderMode::Oracle: {
+            float d = fc.oracle->depth[pix];
+            if (std::isfinite(d)) {
+              int64_t k0 = std::llround((double(d) - ray.tEnter) / double(ray.step));
+              k0 = std::clamp<int64_t>(k0, 0, ray.count);
+              kernels::integrateSkipping<kShade>(g, ray, k0, fc.shading, acc, c, noop);
+            }
+            break;
+          }
+          case RenderMode::Preview: {
+            float known = fc.corridor ? start[lpix] : kUnknown;
+            if (std::isnan(known)) {
+              ++local.raysTraversedSpace;
+              auto project = [&](int64_t k, const Loc& l) {
+                if (!fc.corridor || k == 0) return;  // nothing skipped: neighbours gain nothing
+                projectCell(fc, rect, ray, l, start, local);
+              };
+              kernels::integrateSkipping<kShade>(g, ray, 0, fc.shading, acc, c, project);
+            } else {
+              int64_t k0 = int64_t(std::floor((double(known) - ray.tEnter) / double(ray.step)));
+              k0 = std::clamp<int64_t>(k0, 0, ray.count);
+              kernels::integrateSkipping<kShade>(g, ray, k0, fc.shading, acc, c, noop);
+            }
+            break;
+          }
+        }
+      }
+      if (fc.corridor) start[lpix] = kDone;
+      uint8_t* o = &out.rgba[pix * 4];
+      o[0] = uint8_t(std::clamp(acc.r, 0.f, 1.f) * 255.f + 0.5f);
+      o[1] = uint8_t(std::clamp(acc.g, 0.f, 1.f) * 255.f + 0.5f);
+      o[2] = uint8_t(std::clamp(acc.b, 0.f, 1.f) * 255.f + 0.5f);
+      o[3] = 255;
+      out.depth[pix] = float(acc.depth);
+    }
+  }
+  local.samples += c.samples;
+  local.shadedSamples += c.shaded;
+  local.cellChecks += c.cellChecks;
+  local.blockLeaps += c.leaps;
+}
+
+}  // namespace
+
+
+
+double Renderer::prepare(int threads) {
+  if (!volume_) return 0;
+  if (lutStep_ < 0) {
+    lut_.build(tf_, 0.5);
+    lutStep_ = 0.5;
+  }
+  uint64_t h = transparentSetHash(lut_);
+  if (classified_ && h == classifiedHash_) return 0;
+  cells_.classify(*volume_, lut_, threads);
+  classifiedHash_ = h;
+  classified_ = true;
+  return cells_.lastClassifyMs();
+}
+
+bool Renderer::render(const Camera& camera, const RenderSettings& settings, Image& out, FrameStats& stats,
+                      const Image* oracleDepth, const RenderControl& control) {
+  auto t0 = std::chrono::steady_clock::now();
+  stats = FrameStats{};
+  const int w = std::max(1, settings.width), h = std::max(1, settings.height);
+  if (out.width != w || out.height != h || out.rgba.size() != size_t(w) * size_t(h) * 4) out.resize(w, h);
+  if (!volume_) {
+    std::fill(out.rgba.begin(), out.rgba.end(), 0);
+    return true;
+  }
+  const Volume& vol = *volume_;
+  const double step = effectiveStepMm(settings);
+
+  // Frame start: LUT for this step, then classification only if the transparent set changed.
+  uint64_t tfHash = tf_.opacityHash();
+  for (const ControlPoint& p : tf_.points()) tfHash = tfHash * 31 + std::hash<double>{}(p.r + 3 * p.g + 7 * p.b);
+  if (lutStep_ != step || lutHash_ != tfHash) {
+    lut_.build(tf_, step);
+    lutStep_ = step;
+    lutHash_ = tfHash;
+  }
+  uint64_t transparent = transparentSetHash(lut_);
+  if (!classified_ || transparent != classifiedHash_) {
+    cells_.classify(vol, lut_, settings.threads);
+    classifiedHash_ = transparent;
+    classified_ = true;
+    stats.ranClassification = true;
+    stats.classifyMs = cells_.lastClassifyMs();
+  }
+
+  RenderMode mode = settings.mode;
+  if (mode == RenderMode::Oracle && (!oracleDepth || oracleDepth->width != w || oracleDepth->height != h))
+    mode = RenderMode::Exact;  // no depth to start from: the oracle degenerates to exact
+
+  FrameContext fc{&vol,
+                  CameraFrame(camera, w, h),
+                  VoxelBox(vol.dims),
+                  Grid{},
+                  kernels::Shading{float(settings.opacityCutoff)},
+                  step,
+                  mode,
+                  settings.shading,
+                  false,
+                  settings.corridor,
+                  FootprintTemplate{},
+                  oracleDepth,
+                  std::clamp(settings.tileSize, 8, 4096),
+                  0,
+                  0};
+  // The corridor only pays off when rays can cross space cells.
+  fc.corridor = mode == RenderMode::Preview && cells_.spaceCells() > 0;
+  if (fc.corridor && fc.frame.projection == Projection::Parallel) {
+    fc.tmpl.build(fc.frame, vol.spacing);
+    stats.footprintTemplates = 1;
+  }
+  Grid& g = fc.grid;
+  g.hu = vol.hu.data();
+  g.rowStride = size_t(vol.dims.x);
+  g.sliceStride = size_t(vol.dims.x) * size_t(vol.dims.y);
+  g.sx = vol.dims.x > 1 ? 1 : 0;
+  g.sy = vol.dims.y > 1 ? g.rowStride : 0;
+  g.sz = vol.dims.z > 1 ? g.sliceStride : 0;
+  g.maxX = float(vol.dims.x - 1), g.maxY = float(vol.dims.y - 1), g.maxZ = float(vol.dims.z - 1);
+  g.cnx = cells_.cellDims().x, g.cny = cells_.cellDims().y, g.cnz = cells_.cellDims().z;
+  g.bnx = cells_.blockDims().x, g.bny = cells_.blockDims().y;
+  g.codes = cells_.codes();
+  g.leap = cells_.leapable();
+  g.A = lut_.alpha.data(), g.R = lut_.red.data(), g.G = lut_.green.data(), g.B = lut_.blue.data();
+  for (int a = 0; a < 3; ++a) g.invTwoSpacing[a] = float(0.5 / vol.spacing[a]);
+
+  fc.tilesX = (w + fc.tileSize - 1) / fc.tileSize;
+  fc.tilesY = (h + fc.tileSize - 1) / fc.tileSize;
+  const int tiles = fc.tilesX * fc.tilesY;
+  std::atomic<int> done{0};
+  std::atomic<bool> cancelled{false};
+  std::mutex statsMutex;
+
+  auto runTile = [&](int tile) {
+    if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
+      cancelled = true;
+      return;
+    }
+    FrameStats local;
+    if (settings.shading)
+      renderTile<true>(fc, tile, out, local);
+    else
+      renderTile<false>(fc, tile, out, local);
+    {
+      std::lock_guard<std::mutex> lock(statsMutex);
+      stats.raysCast += local.raysCast;
+      stats.raysHitVolume += local.raysHitVolume;
+      stats.raysTraversedSpace += local.raysTraversedSpace;
+      stats.cellsProjected += local.cellsProjected;
+      stats.footprintPixels += local.footprintPixels;
+      stats.samples += local.samples;
+      stats.shadedSamples += local.shadedSamples;
+      stats.cellChecks += local.cellChecks;
+      stats.blockLeaps += local.blockLeaps;
+    }
+    int n = ++done;
+    if (control.onTile) control.onTile(n, tiles);
+  };
+  if (settings.threads == 1) {
+    for (int t = 0; t < tiles; ++t) runTile(t);
+  } else {
+    tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1),
+                        [&](const tbb::blocked_range<int>& r) {
+                          for (int t = r.begin(); t != r.end(); ++t) runTile(t);
+                        },
+                        tbb::simple_partitioner());
+    });
+  }
+
+  stats.ranGradients = stats.shadedSamples > 0;
+  stats.ranCorridor = fc.corridor;
+  stats.tilesCancelled = cancelled.load();
+
+  // Enlargement factor at the median first-hit depth.
+  std::vector<float> depths;
+  depths.reserve(out.depth.size());
+  for (float d : out.depth)
+    if (std::isfinite(d)) depths.push_back(d);
+  double voxelMm = std::cbrt(vol.spacing.x * vol.spacing.y * vol.spacing.z);
+  if (!depths.empty()) {
+    auto mid = depths.begin() + long(depths.size() / 2);
+    std::nth_element(depths.begin(), mid, depths.end());
+    double px = fc.frame.pixelSizeMmAt(std::max(1e-6, double(*mid)));
+    stats.enlargementFactor = voxelMm / px;
+  } else if (fc.frame.projection == Projection::Parallel) {
+    stats.enlargementFactor = voxelMm / fc.frame.pixelSizeMmAt(0);
+  }
+  stats.ms = elapsedMs(t0);
+  return !stats.tilesCancelled;
+}
+
+}  // namespace corridor

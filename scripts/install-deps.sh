@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package the project builds, tests and reports with. Needs root.
+set -euo pipefail
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO=sudo
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends \
+  build-essential cmake ninja-build pkg-config git \
+  libglfw3-dev libosmesa6-dev libglm-dev libimgui-dev libvtk9-dev libvtkgdcm-dev \
+  libgtest-dev libcli11-dev nlohmann-json3-dev libtbb-dev libstb-dev \
+  xvfb xauth imagemagick gnuplot-nox clang libclang-rt-14-dev >/dev/null
