@@ -1,4 +1,9 @@
-add_executable(corridor_tests placeholder_test.cpp)
-target_link_libraries(corridor_tests PRIVATE corridor_renderer corridor_io GTest::gtest_main corridor_warnings)
+# Test suites. Each area adds its own executables in its own file; labels select them in ctest.
 include(GoogleTest)
-gtest_discover_tests(corridor_tests PROPERTIES LABELS "unit")
+include(${CMAKE_CURRENT_SOURCE_DIR}/renderer_tests.cmake)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/CMakeLists.txt)
+  add_subdirectory(io)
+endif()
+if(CORRIDOR_BUILD_VIEWER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/CMakeLists.txt)
+  add_subdirectory(viewer)
+endif()

@@ -1,0 +1,3 @@
+add_executable(corridor_renderer_tests ${CMAKE_CURRENT_LIST_DIR}/placeholder_test.cpp)
+target_link_libraries(corridor_renderer_tests PRIVATE corridor_renderer corridor_io GTest::gtest_main corridor_warnings)
+gtest_discover_tests(corridor_renderer_tests PROPERTIES LABELS "renderer" DISCOVERY_TIMEOUT 60)
