@@ -19,7 +19,7 @@ void addPhantomCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("phantom", "Write a built-in synthetic volume and its centerline");
   cmd->add_option("kind", o->kind, "Phantom kind")->required()->check(CLI::IsMember({"colon"}));
   cmd->add_option("-o,--output", o->output, "Output volume (.mha)")->required();
-  cmd->add_option("--dims", o->dims, "Size WxHxD (the extent stays 250x150x200 mm)");
+  cmd->add_option("--dims", o->dims, "Size WxHxD (the extent stays 175x105x200 mm)");
   cmd->add_option("--seed", o->seed, "Noise seed");
   cmd->add_option("--path-out", o->pathOut, "Centerline file (default: OUTPUT without extension + .path.txt)");
   cmd->callback([o] {

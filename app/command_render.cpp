@@ -16,7 +16,7 @@ void addRenderCommand(CLI::App& app) {
     SceneOptions scene;
     ViewOptions view;
     std::string mode = "preview", output, statsPath;
-    int threads = 0;
+    int threads = 0, repeat = 1;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("render", "Render one frame to a PNG");
@@ -27,6 +27,8 @@ void addRenderCommand(CLI::App& app) {
   cmd->add_option("-o,--output", o->output, "Output PNG")->required();
   cmd->add_option("--stats", o->statsPath, "Write the frame statistics as JSON");
   cmd->add_option("--threads", o->threads, "Worker threads (0 = all)");
+  cmd->add_option("--repeat", o->repeat, "Render the frame this many times (for profiling); the last is reported")
+      ->check(CLI::Range(1, 100000));
   cmd->callback([o] {
     Scene scene = loadScene(o->scene);
     Renderer renderer;
@@ -44,7 +46,7 @@ void addRenderCommand(CLI::App& app) {
       renderer.render(camera, basic, reference, stats);
       renderer.render(camera, settings, image, stats, &reference);
     } else {
-      renderer.render(camera, settings, image, stats);
+      for (int r = 0; r < o->repeat; ++r) renderer.render(camera, settings, image, stats);
     }
     writePng(o->output, image);
     std::cout << o->mode << " " << settings.width << "x" << settings.height << ": " << stats.ms << " ms, "

@@ -17,7 +17,7 @@ void addSceneOptions(CLI::App& cmd, SceneOptions& o, bool volumeRequired) {
   auto* ph = cmd.add_option("--phantom", o.phantom, "Built-in volume instead of a file")->check(CLI::IsMember({"colon"}));
   vol->excludes(ph);
   if (volumeRequired) cmd.require_option(1, 0);
-  cmd.add_option("--dims", o.phantomDims, "Phantom size WxHxD (extent stays 250x150x200 mm)");
+  cmd.add_option("--dims", o.phantomDims, "Phantom size WxHxD (extent stays 175x105x200 mm)");
   cmd.add_option("--seed", o.seed, "Phantom noise seed");
   cmd.add_option("--tf", o.tfPath, "Transfer function file: lines of 'HU opacity r g b'");
   cmd.add_option("--path", o.pathFile, "Path file: lines of 'x y z' world mm (default: the phantom's centerline)");

@@ -13,15 +13,15 @@
 namespace corridor {
 namespace {
 
-constexpr double kExtentMm[3] = {250.0, 150.0, 200.0};
+// CT-colonography-like voxels at the default 250x150x200: 0.7 x 0.7 x 1.0 mm.
+constexpr double kExtentMm[3] = {175.0, 105.0, 200.0};
 constexpr double kAirHu = -1000, kWallHu = 40, kFatHu = -100, kMuscleHu = 50, kBoneHu = 650;
 constexpr double kWallMm = 3.0;
 
-// Rectum -> sigmoid -> descending -> transverse -> ascending -> caecum, in mm of the 250x150x200 box.
+// Rectum -> sigmoid -> descending -> flexure -> ascending -> caecum, in mm of the 175x105x200 box.
 const glm::dvec3 kPathControl[] = {
-    {125, 88, 24},  {127, 84, 48},  {155, 70, 62},  {132, 48, 78},  {100, 62, 92},  {138, 86, 104},
-    {192, 84, 104}, {208, 84, 134}, {200, 76, 166}, {165, 48, 172}, {125, 40, 158}, {85, 48, 172},
-    {50, 76, 166},  {42, 84, 134},  {48, 80, 96},   {58, 76, 62}};
+    {88, 55, 22},  {88, 50, 42},   {115, 38, 58}, {95, 66, 78},  {125, 55, 96}, {135, 50, 128},
+    {128, 45, 156}, {98, 40, 172}, {60, 48, 164}, {42, 58, 135}, {46, 62, 100}, {44, 55, 64}};
 
 glm::dvec3 catmullRom(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& p2, const glm::dvec3& p3,
                       double t) {
@@ -148,7 +148,7 @@ ColonPhantom makeColonPhantom(const ColonPhantomOptions& opt) {
     }
   });
 
-  const double pvHalf = 0.6;  // partial-volume half width, mm
+  const double pvHalf = 1.0;  // partial-volume half width, mm: about a CT point-spread function
   tbb::parallel_for(tbb::blocked_range<int>(0, d.z), [&](const tbb::blocked_range<int>& r) {
     for (int z = r.begin(); z != r.end(); ++z)
       for (int y = 0; y < d.y; ++y)
@@ -156,11 +156,11 @@ ColonPhantom makeColonPhantom(const ColonPhantomOptions& opt) {
           const size_t v = vol.index(x, y, z);
           const glm::dvec3 w = vol.worldOf(glm::dvec3(x, y, z));
           // Body: an elliptical abdomen of fat with a muscle rim and a spine; air outside.
-          double ex = (w.x - 125.0) / 120.0, ey = (w.y - 75.0) / 72.0;
+          double ex = (w.x - 87.5) / 86.0, ey = (w.y - 52.5) / 51.5;
           double body = std::sqrt(ex * ex + ey * ey);
           double hu = kFatHu;
           hu += (kMuscleHu - kFatHu) * smoothstep(0.88, 0.9, body);
-          double spine = std::hypot(w.x - 125.0, w.y - 130.0) - 13.0;
+          double spine = std::hypot(w.x - 87.5, w.y - 96.0) - 7.0;
           hu += (kBoneHu - hu) * (1.0 - smoothstep(-pvHalf, pvHalf, spine));
           if (int32_t i = bestIndex[v]; i >= 0) {
             const size_t c = size_t(i);

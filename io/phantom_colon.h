@@ -11,7 +11,7 @@
 namespace corridor {
 
 struct ColonPhantomOptions {
-  glm::ivec3 dims{250, 150, 200};  // the physical extent stays 250 x 150 x 200 mm; spacing = extent / dims
+  glm::ivec3 dims{250, 150, 200};  // the extent stays 175 x 105 x 200 mm; spacing = extent / dims
   uint64_t seed = 1;
   double noiseHu = 15.0;           // standard deviation of the CT-like noise
 };

@@ -90,8 +90,29 @@ inline float pow24(float x) {
 
 // Classifies, shades and composites sample k with value v at (x, y, z). Returns true when the ray
 // is opaque enough to stop.
+// Gradient by central differences one voxel either side, in HU per mm. Away from the border the
+// neighbours share the sample's interpolation weights, so only the cell index moves.
+inline void centralDifference(const Grid& g, const Loc& l, float x, float y, float z, float& gx, float& gy,
+                              float& gz) {
+  if (l.ix >= 1 && l.ix + 2 <= g.cnx && l.iy >= 1 && l.iy + 2 <= g.cny && l.iz >= 1 && l.iz + 2 <= g.cnz) {
+    Loc a = l, b = l;
+    a.ix += 1, b.ix -= 1;
+    gx = (trilinear(g, a) - trilinear(g, b)) * g.invTwoSpacing[0];
+    a = l, b = l;
+    a.iy += 1, b.iy -= 1;
+    gy = (trilinear(g, a) - trilinear(g, b)) * g.invTwoSpacing[1];
+    a = l, b = l;
+    a.iz += 1, b.iz -= 1;
+    gz = (trilinear(g, a) - trilinear(g, b)) * g.invTwoSpacing[2];
+    return;
+  }
+  gx = (sampleAt(g, x + 1.f, y, z) - sampleAt(g, x - 1.f, y, z)) * g.invTwoSpacing[0];
+  gy = (sampleAt(g, x, y + 1.f, z) - sampleAt(g, x, y - 1.f, z)) * g.invTwoSpacing[1];
+  gz = (sampleAt(g, x, y, z + 1.f) - sampleAt(g, x, y, z - 1.f)) * g.invTwoSpacing[2];
+}
+
 template <bool kShade>
-inline bool composite(const Grid& g, const Ray& ray, int64_t k, float x, float y, float z, float v,
+inline bool composite(const Grid& g, const Ray& ray, int64_t k, const Loc& l, float x, float y, float z, float v,
                       const Shading& sh, Accum& acc, Counters& c) {
   float idx = v + 32768.f;
   int i = int(idx);
@@ -101,9 +122,8 @@ inline bool composite(const Grid& g, const Ray& ray, int64_t k, float x, float y
   if (acc.a == 0.f) acc.depth = ray.tEnter + double(k) * double(ray.step);
   float cr = lerp(g.R[i], g.R[i + 1], f), cg = lerp(g.G[i], g.G[i + 1], f), cb = lerp(g.B[i], g.B[i + 1], f);
   if constexpr (kShade) {
-    float gx = (sampleAt(g, x + 1.f, y, z) - sampleAt(g, x - 1.f, y, z)) * g.invTwoSpacing[0];
-    float gy = (sampleAt(g, x, y + 1.f, z) - sampleAt(g, x, y - 1.f, z)) * g.invTwoSpacing[1];
-    float gz = (sampleAt(g, x, y, z + 1.f) - sampleAt(g, x, y, z - 1.f)) * g.invTwoSpacing[2];
+    float gx, gy, gz;
+    centralDifference(g, l, x, y, z, gx, gy, gz);
     float len2 = gx * gx + gy * gy + gz * gz;
     float diffuse = 1.f, specular = 0.f;
     if (len2 > 1e-12f) {
@@ -136,8 +156,27 @@ inline void integrateBasic(const Grid& g, const Ray& ray, int64_t k0, const Shad
     Loc l = locate(g, x, y, z);
     float v = trilinear(g, l);
     ++c.samples;
-    if (composite<kShade>(g, ray, k, x, y, z, v, sh, acc, c)) break;
+    if (composite<kShade>(g, ray, k, l, x, y, z, v, sh, acc, c)) break;
   }
+}
+
+// Ray-local distance (mm from sample 0) at which the ray enters the voxel-space box [lo, hi]; false
+// when it misses. Used to start a footprint pixel at its own entry into the projected cell.
+inline bool entryInto(const Ray& ray, const float lo[3], const float hi[3], float& tEntry) {
+  float t0 = -std::numeric_limits<float>::infinity(), t1 = std::numeric_limits<float>::infinity();
+  const float o[3] = {ray.ox, ray.oy, ray.oz}, d[3] = {ray.dx, ray.dy, ray.dz};
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0.f) {
+      if (o[a] < lo[a] || o[a] > hi[a]) return false;
+      continue;
+    }
+    float ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  tEntry = t0;
+  return t0 <= t1 && t1 >= 0.f;
 }
 
 // Distance along the ray (mm) from (x, y, z) to the exit of the 8^3-cell block containing cell l.
@@ -185,7 +224,7 @@ inline void integrateSkipping(const Grid& g, const Ray& ray, int64_t k0, const S
     }
     float v = trilinear(g, l);
     ++c.samples;
-    if (composite<kShade>(g, ray, k, x, y, z, v, sh, acc, c)) break;
+    if (composite<kShade>(g, ray, k, l, x, y, z, v, sh, acc, c)) break;
     ++k;
   }
 }

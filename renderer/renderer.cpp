@@ -130,14 +130,29 @@ struct FrameContext {
   }
 };
 
+// Voxel-space box of a cell, limited to the clip box on one-voxel axes.
+void cellBox(const FrameContext& fc, const glm::ivec3& cell, float lo[3], float hi[3]) {
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = float(std::max(double(cell[a]), fc.box.lo[a]));
+    hi[a] = float(std::min(double(cell[a] + 1), fc.box.hi[a]));
+  }
+}
+
+// One distance-buffer entry. The footprint records which cell a pixel's ray is expected to reach
+// first; the pixel's own entry distance into that cell is found when it is rendered, from its
+// already set-up ray, so filling a footprint costs one store per pixel.
+struct DistanceEntry {
+  static constexpr int32_t kUnknown = -1, kDone = -2, kReuse = -3;
+  int32_t cell = kUnknown;  // >= 0: packed cell index (own-entry rule); kReuse: use startMm
+  float startMm = 0;        // reuse rule: the first ray's distance, minus the guard
+};
+
 // Projects the first non-space cell of pixel (px, py)'s ray and fills the still-unknown distance
 // entries under its footprint (clipped to the tile) with each pixel's start distance.
 void projectCell(const FrameContext& fc, const PixelRect& rect, const Ray& ray, const Loc& l,
-                 std::vector<float>& start, FrameStats& local) {
+                 std::vector<DistanceEntry>& entries, FrameStats& local) {
   const Volume& vol = *fc.volume;
   const glm::ivec3 cell(l.ix, l.iy, l.iz);
-  // Cell box in voxel coordinates, limited to the clip box on one-voxel axes.
-  glm::dvec3 lo = glm::max(glm::dvec3(cell), fc.box.lo), hi = glm::min(glm::dvec3(cell + 1), fc.box.hi);
   ConvexOutline outline;
   if (fc.frame.projection == Projection::Parallel) {
     glm::dvec2 p0;
@@ -149,37 +164,30 @@ void projectCell(const FrameContext& fc, const PixelRect& rect, const Ray& ray, 
     if (!projectCellPerspective(fc.frame, corners, outline)) return;
   }
   ++local.cellsProjected;
-  double reuse = 0;
+  DistanceEntry fill;
   if (fc.corridorSettings.start == CorridorStart::ReuseDistance) {
-    // The first ray's own entry distance into the cell.
-    glm::dvec3 o(ray.ox, ray.oy, ray.oz), d(ray.dx, ray.dy, ray.dz);
-    double t0, t1;
-    reuse = clipToBox(o, d, lo, hi, t0, t1) ? ray.tEnter + t0 : ray.tEnter;
+    // The first ray's own entry distance into the cell, reused unchanged by the whole footprint.
+    float lo[3], hi[3];
+    cellBox(fc, cell, lo, hi);
+    float t = 0;
+    if (!kernels::entryInto(ray, lo, hi, t)) t = 0;
+    fill.cell = DistanceEntry::kReuse;
+    fill.startMm = float(ray.tEnter + double(std::max(t, 0.f)) - fc.corridorSettings.guardMm);
+  } else {
+    fill.cell = int32_t(fc.grid.cnx) * (int32_t(fc.grid.cny) * cell.z + cell.y) + cell.x;
   }
   const int tw = rect.x1 - rect.x0;
   // Parallel: exact pixel-centre coverage. Perspective: a hair wider, so rounding never drops a pixel
   // whose ray enters the cell. Edge re-check shrinks the outline so edge pixels cast their own ray.
   double grow = (fc.frame.projection == Projection::Perspective ? 1e-6 : 0.0) -
                 double(fc.corridorSettings.edgeRecheckPx);
-  const double guard = fc.corridorSettings.guardMm;
   rasterizeOutline(outline, rect, grow, [&](int qx, int qy) {
-    float& entry = start[size_t(qy - rect.y0) * size_t(tw) + size_t(qx - rect.x0)];
-    if (!std::isnan(entry)) return;
-    double t;
-    if (fc.corridorSettings.start == CorridorStart::OwnEntry) {
-      glm::dvec3 o, d, dw;
-      fc.voxelRay(qx, qy, o, d, dw);
-      double t0, t1;
-      if (!clipToBox(o, d, lo, hi, t0, t1)) return;  // ray misses the cell: it casts its own
-      t = t0;
-    } else {
-      t = reuse;
-    }
-    entry = float(t - guard);
+    DistanceEntry& e = entries[size_t(qy - rect.y0) * size_t(tw) + size_t(qx - rect.x0)];
+    if (e.cell != DistanceEntry::kUnknown) return;
+    e = fill;
     ++local.footprintPixels;
   });
 }
-
 
 template <bool kShade>
 void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local) {
@@ -191,11 +199,9 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
   const Grid& g = fc.grid;
   const auto noop = [](int64_t, const Loc&) {};
 
-  // Distance buffer for this tile: NaN = unknown, -inf = pixel already rendered.
-  constexpr float kUnknown = std::numeric_limits<float>::quiet_NaN();
-  constexpr float kDone = -std::numeric_limits<float>::infinity();
-  std::vector<float> start;
-  if (fc.corridor) start.assign(size_t(tw) * size_t(rect.y1 - rect.y0), kUnknown);
+  std::vector<DistanceEntry> entries;
+  if (fc.corridor) entries.assign(size_t(tw) * size_t(rect.y1 - rect.y0), DistanceEntry{});
+  const int32_t cellsPerSlice = int32_t(g.cnx) * int32_t(g.cny);
 
   for (int py = rect.y0; py < rect.y1; ++py) {
     for (int px = rect.x0; px < rect.x1; ++px) {
@@ -225,16 +231,29 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             break;
           }
           case RenderMode::Preview: {
-            float known = fc.corridor ? start[lpix] : kUnknown;
-            if (std::isnan(known)) {
+            DistanceEntry known = fc.corridor ? entries[lpix] : DistanceEntry{};
+            bool search = known.cell == DistanceEntry::kUnknown;  // cast to its own first non-space cell
+            int64_t k0 = 0;
+            if (known.cell == DistanceEntry::kReuse) {
+              k0 = int64_t(std::floor((double(known.startMm) - ray.tEnter) / double(ray.step)));
+            } else if (known.cell >= 0) {
+              glm::ivec3 cell(known.cell % g.cnx, (known.cell / g.cnx) % g.cny, known.cell / cellsPerSlice);
+              float lo[3], hi[3], t = 0;
+              cellBox(fc, cell, lo, hi);
+              if (kernels::entryInto(ray, lo, hi, t))
+                k0 = int64_t(std::floor((double(t) - fc.corridorSettings.guardMm) / double(ray.step)));
+              else
+                search = true;  // the outline was a hair wide for this ray: it finds its own start
+            }
+            if (search) {
               ++local.raysTraversedSpace;
               auto project = [&](int64_t k, const Loc& l) {
                 if (!fc.corridor || k == 0) return;  // nothing skipped: neighbours gain nothing
-                projectCell(fc, rect, ray, l, start, local);
+                projectCell(fc, rect, ray, l, entries, local);
               };
               kernels::integrateSkipping<kShade>(g, ray, 0, fc.shading, acc, c, project);
             } else {
-              int64_t k0 = int64_t(std::floor((double(known) - ray.tEnter) / double(ray.step)));
+              // A footprint start before the volume entry (guard, reuse) clamps to sample 0.
               k0 = std::clamp<int64_t>(k0, 0, ray.count);
               kernels::integrateSkipping<kShade>(g, ray, k0, fc.shading, acc, c, noop);
             }
@@ -242,7 +261,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
           }
         }
       }
-      if (fc.corridor) start[lpix] = kDone;
+      if (fc.corridor) entries[lpix].cell = DistanceEntry::kDone;
       uint8_t* o = &out.rgba[pix * 4];
       o[0] = uint8_t(std::clamp(acc.r, 0.f, 1.f) * 255.f + 0.5f);
       o[1] = uint8_t(std::clamp(acc.g, 0.f, 1.f) * 255.f + 0.5f);

@@ -79,19 +79,21 @@ std::string TransferFunction::serialize() const {
 }
 
 TransferFunction TransferFunction::colonoscopyPreset() {
-  // Air (-1000 HU) is clear; the mucosa boundary (half way between air and soft tissue) turns opaque
-  // over ~200 HU, so the wall appears at the partial-volume midpoint.
+  // Air (-1000 HU) is clear; opacity ramps up across the air/mucosa partial-volume band so that a few
+  // samples share the surface (a ramp that saturates within one step shows wood-grain rings).
   return TransferFunction({{-1024, 0.0, 0.0, 0.0, 0.0},
-                           {-650, 0.0, 0.80, 0.45, 0.38},
-                           {-450, 0.9, 0.90, 0.58, 0.50},
+                           {-800, 0.0, 0.78, 0.42, 0.36},
+                           {-500, 0.45, 0.86, 0.52, 0.45},
+                           {-200, 0.85, 0.92, 0.62, 0.54},
                            {100, 1.0, 0.95, 0.72, 0.62},
                            {400, 1.0, 1.00, 0.95, 0.88}});
 }
 
 TransferFunction TransferFunction::bronchoscopyPreset() {
   return TransferFunction({{-1024, 0.0, 0.0, 0.0, 0.0},
-                           {-750, 0.0, 0.85, 0.55, 0.50},
-                           {-550, 0.9, 0.92, 0.65, 0.60},
+                           {-850, 0.0, 0.85, 0.55, 0.50},
+                           {-600, 0.45, 0.90, 0.62, 0.57},
+                           {-300, 0.85, 0.92, 0.68, 0.62},
                            {100, 1.0, 0.95, 0.80, 0.75},
                            {400, 1.0, 1.00, 0.97, 0.92}});
 }
