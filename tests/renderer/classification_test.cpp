@@ -1,0 +1,98 @@
+// Cell classification must be conservative: a cell marked space can never hold a sample with
+// non-zero opacity, whatever the volume and transfer function.
+#include <gtest/gtest.h>
+
+#include "renderer/cell_grid.h"
+#include "test_scenes.h"
+
+namespace corridor::test {
+namespace {
+
+TEST(Classification, ConservativeOnRandomVolumesAndTransferFunctions) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  size_t spaceSeen = 0, nonSpaceSeen = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    auto vol = makeVolume({9, 8, 7}, {1, 1, 1}, 0);
+    std::uniform_int_distribution<int> value(-1100, 400);
+    for (auto& v : vol->hu) v = int16_t(value(rng));
+    // Opacity zero except on one or two random HU windows, some only 1 HU wide.
+    std::vector<ControlPoint> pts{{-2000, 0, 0, 0, 0}};
+    double at = -1000 + 1200 * u(rng);
+    double width = trial % 3 == 0 ? 1.0 : 5 + 200 * u(rng);
+    pts.push_back({at, 0, 1, 1, 1});
+    pts.push_back({at + width * 0.5, 0.2 + 0.8 * u(rng), 1, 1, 1});
+    pts.push_back({at + width, 0, 1, 1, 1});
+    pts.push_back({3000, 0, 0, 0, 0});
+    TransferFunction tf(pts);
+    TransferLut lut;
+    lut.build(tf, 0.5);
+    CellGrid cells;
+    cells.classify(*vol, lut, 1);
+    for (int k = 0; k < 6; ++k)
+      for (int j = 0; j < 7; ++j)
+        for (int i = 0; i < 8; ++i) {
+          int lo = 40000, hi = -40000;
+          for (int c = 0; c < 8; ++c) {
+            int v = vol->at(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+          }
+          bool anyOpaque = false;
+          // Every value an interpolated sample can take lies in [lo, hi].
+          for (double v = lo; v <= hi && !anyOpaque; v += 0.25) anyOpaque = tf.opacityAt(v) > 0;
+          if (cells.isSpace(i, j, k)) {
+            ++spaceSeen;
+            EXPECT_FALSE(anyOpaque) << "cell " << i << "," << j << "," << k << " marked space but range [" << lo
+                                    << "," << hi << "] has opacity";
+          } else {
+            ++nonSpaceSeen;
+          }
+        }
+  }
+  EXPECT_GT(spaceSeen, 100u);
+  EXPECT_GT(nonSpaceSeen, 100u);
+}
+
+TEST(Classification, ReclassifiesOnlyWhenTheOpacityPartChanges) {
+  auto vol = makeRandomBlobs(3, {20, 20, 20}, {1, 1, 1});
+  Renderer r;
+  r.setVolume(vol);
+  TransferFunction tf = TransferFunction::colonoscopyPreset();
+  r.setTransferFunction(tf);
+  Camera c = perspectiveLookAt({10, -30, 10}, {10, 10, 10});
+  FrameStats s;
+  renderWith(r, c, RenderMode::Preview, 16, 16, true, 0, &s);
+  EXPECT_TRUE(s.ranClassification);
+  renderWith(r, c, RenderMode::Preview, 16, 16, true, 0, &s);
+  EXPECT_FALSE(s.ranClassification) << "nothing changed";
+  std::vector<ControlPoint> recoloured = tf.points();
+  for (auto& p : recoloured) p.g = 0.1;
+  r.setTransferFunction(TransferFunction(recoloured));
+  renderWith(r, c, RenderMode::Preview, 16, 16, true, 0, &s);
+  EXPECT_FALSE(s.ranClassification) << "only colours changed";
+  r.setTransferFunction(tf.shifted(150));
+  renderWith(r, c, RenderMode::Preview, 16, 16, true, 0, &s);
+  EXPECT_TRUE(s.ranClassification) << "the opacity ramp moved";
+}
+
+TEST(Classification, BlocksAreLeapableOnlyWithAnEmptyMargin) {
+  auto vol = makeVolume({40, 40, 40}, {1, 1, 1}, -1000);
+  // One opaque voxel at x = 25 makes cells x = 24, 25 non-space (block 3). Block 2 (cells 16..23) is all
+  // space itself but its one-cell margin reaches cell 24, so rays may not leap across it.
+  vol->hu[vol->index(25, 20, 20)] = 100;
+  TransferLut lut;
+  lut.build(TransferFunction::colonoscopyPreset(), 0.5);
+  CellGrid cells;
+  cells.classify(*vol, lut, 2);
+  EXPECT_EQ(cells.cellCount() - cells.spaceCells(), 8u);
+  EXPECT_TRUE(cells.isSpace(23, 20, 20));
+  EXPECT_FALSE(cells.isSpace(24, 20, 20));
+  EXPECT_FALSE(cells.blockLeapable(3, 2, 2));
+  EXPECT_FALSE(cells.blockLeapable(2, 2, 2)) << "margin cell 24 is non-space";
+  EXPECT_TRUE(cells.blockLeapable(1, 2, 2));
+  EXPECT_TRUE(cells.blockLeapable(0, 0, 0));
+}
+
+}  // namespace
+}  // namespace corridor::test

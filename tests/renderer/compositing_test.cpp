@@ -1,0 +1,140 @@
+// Basic casting against closed forms, and the scene where the corridor cannot err.
+#include <gtest/gtest.h>
+
+#include "renderer/image_metrics.h"
+#include "test_scenes.h"
+
+namespace corridor::test {
+namespace {
+
+// A uniform slab of thickness L mm seen straight on: transmittance must follow Beer-Lambert,
+// exp(-mu L) with mu = -ln(1 - opacity per mm), for any step.
+TEST(Compositing, UniformSlabFollowsBeerLambert) {
+  const double opacityPerMm = 0.08;
+  const double mu = -std::log(1.0 - opacityPerMm);
+  for (int thicknessVoxels : {3, 10, 25}) {
+    for (double step : {0.05, 0.25, 1.0}) {
+      auto vol = makeVolume({8, 8, thicknessVoxels + 1}, {1, 1, 1}, 0);
+      Renderer r;
+      r.setVolume(vol);
+      r.setTransferFunction(TransferFunction({{-100, opacityPerMm, 1, 1, 1}, {100, opacityPerMm, 1, 1, 1}}));
+      RenderSettings s;
+      s.mode = RenderMode::Basic;
+      s.width = s.height = 4;
+      s.shading = false;
+      s.stepMm = step;
+      s.opacityCutoff = 1.01;  // no early termination: the whole slab counts
+      Camera c = parallelLookAt({3.5, 3.5, -5}, {3.5, 3.5, 10}, 2.0);
+      Image img;
+      FrameStats st;
+      r.render(c, s, img, st);
+      // Samples sit at k * step over [0, L]; the integrated length is their count times the step.
+      double L = double(thicknessVoxels);
+      double n = std::floor(L / step + 1e-9) + 1;
+      double expectedAlpha = 1.0 - std::exp(-mu * n * step);
+      double got = img.rgba[0] / 255.0;  // white emission over black: value = accumulated alpha
+      EXPECT_NEAR(got, expectedAlpha, 1.0 / 255.0 + 1e-3) << "L=" << L << " step=" << step;
+      // And the step-independent limit exp(-mu L) within one step's worth of absorption.
+      EXPECT_NEAR(got, 1.0 - std::exp(-mu * L), mu * step + 2.0 / 255.0) << "L=" << L << " step=" << step;
+    }
+  }
+}
+
+TEST(Compositing, OpacityCorrectionConvergesAsTheStepShrinks) {
+  auto vol = makeVolume({6, 6, 12}, {1, 1, 1}, 0);
+  Renderer r;
+  r.setVolume(vol);
+  r.setTransferFunction(TransferFunction({{-100, 0.3, 1, 1, 1}, {100, 0.3, 1, 1, 1}}));
+  Camera c = parallelLookAt({2.5, 2.5, -5}, {2.5, 2.5, 10}, 2.0);
+  double previous = -1;
+  for (double step : {2.0, 1.0, 0.5, 0.1, 0.01, 0.001}) {
+    RenderSettings s;
+    s.mode = RenderMode::Basic;
+    s.width = s.height = 2;
+    s.shading = false;
+    s.stepMm = step;
+    s.opacityCutoff = 1.01;
+    Image img;
+    FrameStats st;
+    r.render(c, s, img, st);
+    double v = img.rgba[0] / 255.0;
+    EXPECT_TRUE(std::isfinite(v));
+    EXPECT_GE(v, 0.0);
+    EXPECT_LE(v, 1.0);
+    if (previous >= 0) EXPECT_NEAR(v, previous, 0.1) << "step " << step;
+    previous = v;
+  }
+}
+
+// A flat opaque wall facing a parallel camera: every ray of a footprint really does reach the
+// projected cell first, so preview must equal basic exactly, under either start rule.
+TEST(Corridor, FlatWallFacingParallelCameraIsExact) {
+  auto vol = makeVolume({40, 40, 40}, {1, 1, 1}, -1000);
+  for (int z = 25; z < 40; ++z)
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < 40; ++x) vol->hu[vol->index(x, y, z)] = 40;
+  Renderer r;
+  r.setVolume(vol);
+  r.setTransferFunction(TransferFunction::colonoscopyPreset());
+  Camera c = parallelLookAt({19.5, 19.5, -10}, {19.5, 19.5, 30}, 30.0);
+  Image basic = renderWith(r, c, RenderMode::Basic, 96, 96);
+  for (CorridorStart rule : {CorridorStart::OwnEntry, CorridorStart::ReuseDistance}) {
+    RenderSettings s;
+    s.mode = RenderMode::Preview;
+    s.width = s.height = 96;
+    s.corridor.start = rule;
+    Image preview;
+    FrameStats st;
+    r.render(c, s, preview, st);
+    EXPECT_EQ(preview.rgba, basic.rgba);
+    EXPECT_GT(st.cellsProjected, 0u);
+    EXPECT_LT(st.spaceTraversalShare(), 0.2) << "footprints should cover most pixels";
+    EXPECT_EQ(st.footprintTemplates, 1u) << "parallel projection builds one template per view";
+  }
+}
+
+TEST(Stages, OnlyWhatTheSceneNeedsRuns) {
+  auto vol = makeRandomBlobs(4, {30, 30, 30}, {1, 1, 1});
+  Renderer r;
+  r.setVolume(vol);
+  r.setTransferFunction(TransferFunction::colonoscopyPreset());
+  Camera persp = perspectiveLookAt({15, -20, 15}, {15, 15, 15});
+  FrameStats s;
+  renderWith(r, persp, RenderMode::Preview, 48, 48, false, 0, &s);
+  EXPECT_FALSE(s.ranGradients) << "shading off: no gradients";
+  EXPECT_EQ(s.shadedSamples, 0u);
+  EXPECT_EQ(s.footprintTemplates, 0u) << "perspective: outlines per cell, no template";
+  EXPECT_TRUE(s.ranCorridor);
+  renderWith(r, persp, RenderMode::Preview, 48, 48, true, 0, &s);
+  EXPECT_TRUE(s.ranGradients);
+  renderWith(r, persp, RenderMode::Exact, 48, 48, true, 0, &s);
+  EXPECT_FALSE(s.ranCorridor);
+  EXPECT_EQ(s.cellsProjected, 0u);
+
+  // All-opaque volume: no space cells anywhere, so no corridor machinery at all.
+  auto solid = makeVolume({10, 10, 10}, {1, 1, 1}, 100);
+  r.setVolume(solid);
+  renderWith(r, perspectiveLookAt({5, -10, 5}, {5, 5, 5}), RenderMode::Preview, 32, 32, true, 0, &s);
+  EXPECT_FALSE(s.ranCorridor);
+  EXPECT_EQ(s.cellsProjected, 0u);
+}
+
+TEST(TransferFunctionFile, ParsesCommentsAndRejectsMalformedLines) {
+  TransferFunction tf = TransferFunction::parse("# colon\n-1000 0 0 0 0\n\n  -400 0.5 1 0.5 0.4  # wall\n");
+  ASSERT_EQ(tf.points().size(), 2u);
+  EXPECT_DOUBLE_EQ(tf.opacityAt(-700), 0.25);
+  EXPECT_EQ(TransferFunction::parse(tf.serialize()).points().size(), 2u);
+  for (const char* bad : {"-1000 0 0 0\n", "-1000 0 0 0 0 7\n", "x 0 0 0 0\n", "0 1.5 0 0 0\n", "0 nan 0 0 0\n",
+                          "", "# nothing\n", "1e9 0 0 0 0\n"}) {
+    EXPECT_THROW(TransferFunction::parse(bad), std::runtime_error) << "input: " << bad;
+  }
+  try {
+    TransferFunction::parse("0 0 0 0 0\n0 0 0 0\n");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace corridor::test
