@@ -7,5 +7,6 @@ namespace corridor::app {
 void addRenderCommand(CLI::App& app);
 void addBenchCommand(CLI::App& app);
 void addPhantomCommand(CLI::App& app);
+void addFlythroughCommand(CLI::App& app);
 
 }  // namespace corridor::app
