@@ -1,8 +1,24 @@
-# Volume, path, transfer-function and image files; the synthetic colon. VTK stays inside this library.
+# Volume, path, transfer-function and image files; the synthetic colon; the lumen centerline.
+# VTK and GDCM stay inside this library.
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOImage IOXML)
+find_package(ZLIB REQUIRED)
+# GDCM's own CMake config on Debian references tool binaries that are not installed and warns
+# at length; the headers and the core libraries are all that is needed.
+find_path(GDCM_INCLUDE_DIR gdcmImageReader.h PATH_SUFFIXES gdcm-3.0 REQUIRED)
+foreach(lib gdcmMSFF gdcmDSED gdcmCommon)
+  find_library(${lib}_LIBRARY ${lib} REQUIRED)
+  list(APPEND GDCM_CORE_LIBRARIES ${${lib}_LIBRARY})
+endforeach()
 
-add_library(corridor_io STATIC phantom_colon.cpp path_file.cpp png_image.cpp volume_io.cpp)
+# The header parsers have no dependencies beyond glm so the fuzz targets can build them alone.
+add_library(corridor_volume_header STATIC volume_header.cpp)
+target_include_directories(corridor_volume_header PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(corridor_volume_header PUBLIC glm::glm PRIVATE corridor_warnings)
+
+add_library(corridor_io STATIC phantom_colon.cpp path_file.cpp png_image.cpp volume_io.cpp dicom_series.cpp
+  axis_aligned_grid.cpp lumen_centerline.cpp)
 target_include_directories(corridor_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(corridor_io PUBLIC corridor_renderer
-  PRIVATE ${VTK_LIBRARIES} TBB::tbb PkgConfig::STB corridor_warnings)
+target_link_libraries(corridor_io PUBLIC corridor_renderer corridor_volume_header
+  PRIVATE ${VTK_LIBRARIES} ${GDCM_CORE_LIBRARIES} ZLIB::ZLIB TBB::tbb PkgConfig::STB corridor_warnings)
+target_include_directories(corridor_io SYSTEM PRIVATE ${GDCM_INCLUDE_DIR})
 vtk_module_autoinit(TARGETS corridor_io MODULES ${VTK_LIBRARIES})
