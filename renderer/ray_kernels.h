@@ -20,7 +20,7 @@ struct Grid {
   const uint8_t* codes = nullptr;
   const uint8_t* leap = nullptr;
   const float *A = nullptr, *R = nullptr, *G = nullptr, *B = nullptr;  // LUT
-  float invTwoSpacing[3] = {0.5f, 0.5f, 0.5f};  // central differences in HU per mm
+  const int8_t* gradient = nullptr;        // GradientVolume directions, 3 per voxel; shading only
 };
 
 struct Loc {
@@ -88,31 +88,27 @@ inline float pow24(float x) {
   return x16 * x8;
 }
 
-// Classifies, shades and composites sample k with value v at (x, y, z). Returns true when the ray
+// Classifies, shades and composites sample k with value v in cell l. Returns true when the ray
 // is opaque enough to stop.
-// Gradient by central differences one voxel either side, in HU per mm. Away from the border the
-// neighbours share the sample's interpolation weights, so only the cell index moves.
-inline void centralDifference(const Grid& g, const Loc& l, float x, float y, float z, float& gx, float& gy,
-                              float& gz) {
-  if (l.ix >= 1 && l.ix + 2 <= g.cnx && l.iy >= 1 && l.iy + 2 <= g.cny && l.iz >= 1 && l.iz + 2 <= g.cnz) {
-    Loc a = l, b = l;
-    a.ix += 1, b.ix -= 1;
-    gx = (trilinear(g, a) - trilinear(g, b)) * g.invTwoSpacing[0];
-    a = l, b = l;
-    a.iy += 1, b.iy -= 1;
-    gy = (trilinear(g, a) - trilinear(g, b)) * g.invTwoSpacing[1];
-    a = l, b = l;
-    a.iz += 1, b.iz -= 1;
-    gz = (trilinear(g, a) - trilinear(g, b)) * g.invTwoSpacing[2];
-    return;
+// Shading normal at a sample: the voxels' central-difference directions, interpolated with the
+// sample's own trilinear weights (unnormalised; composite normalises).
+inline void interpolatedGradient(const Grid& g, const Loc& l, float& gx, float& gy, float& gz) {
+  const size_t base = size_t(l.ix) + g.rowStride * size_t(l.iy) + g.sliceStride * size_t(l.iz);
+  const int8_t* p = g.gradient + base * 3;
+  const size_t sx = g.sx * 3, sy = g.sy * 3, sz = g.sz * 3;
+  float out[3];
+  for (int a = 0; a < 3; ++a) {
+    float c00 = lerp(float(p[a]), float(p[sx + a]), l.fx);
+    float c10 = lerp(float(p[sy + a]), float(p[sy + sx + a]), l.fx);
+    float c01 = lerp(float(p[sz + a]), float(p[sz + sx + a]), l.fx);
+    float c11 = lerp(float(p[sz + sy + a]), float(p[sz + sy + sx + a]), l.fx);
+    out[a] = lerp(lerp(c00, c10, l.fy), lerp(c01, c11, l.fy), l.fz);
   }
-  gx = (sampleAt(g, x + 1.f, y, z) - sampleAt(g, x - 1.f, y, z)) * g.invTwoSpacing[0];
-  gy = (sampleAt(g, x, y + 1.f, z) - sampleAt(g, x, y - 1.f, z)) * g.invTwoSpacing[1];
-  gz = (sampleAt(g, x, y, z + 1.f) - sampleAt(g, x, y, z - 1.f)) * g.invTwoSpacing[2];
+  gx = out[0], gy = out[1], gz = out[2];
 }
 
 template <bool kShade>
-inline bool composite(const Grid& g, const Ray& ray, int64_t k, const Loc& l, float x, float y, float z, float v,
+inline bool composite(const Grid& g, const Ray& ray, int64_t k, const Loc& l, float v,
                       const Shading& sh, Accum& acc, Counters& c) {
   float idx = v + 32768.f;
   int i = int(idx);
@@ -123,10 +119,10 @@ inline bool composite(const Grid& g, const Ray& ray, int64_t k, const Loc& l, fl
   float cr = lerp(g.R[i], g.R[i + 1], f), cg = lerp(g.G[i], g.G[i + 1], f), cb = lerp(g.B[i], g.B[i + 1], f);
   if constexpr (kShade) {
     float gx, gy, gz;
-    centralDifference(g, l, x, y, z, gx, gy, gz);
+    interpolatedGradient(g, l, gx, gy, gz);
     float len2 = gx * gx + gy * gy + gz * gz;
     float diffuse = 1.f, specular = 0.f;
-    if (len2 > 1e-12f) {
+    if (len2 > 1.f) {
       // Two-sided headlight: light and view share a direction, so the half vector is the view.
       float ndl = std::fabs(gx * ray.lx + gy * ray.ly + gz * ray.lz) / std::sqrt(len2);
       diffuse = ndl;
@@ -156,7 +152,7 @@ inline void integrateBasic(const Grid& g, const Ray& ray, int64_t k0, const Shad
     Loc l = locate(g, x, y, z);
     float v = trilinear(g, l);
     ++c.samples;
-    if (composite<kShade>(g, ray, k, l, x, y, z, v, sh, acc, c)) break;
+    if (composite<kShade>(g, ray, k, l, v, sh, acc, c)) break;
   }
 }
 
@@ -224,7 +220,7 @@ inline void integrateSkipping(const Grid& g, const Ray& ray, int64_t k0, const S
     }
     float v = trilinear(g, l);
     ++c.samples;
-    if (composite<kShade>(g, ray, k, l, x, y, z, v, sh, acc, c)) break;
+    if (composite<kShade>(g, ray, k, l, v, sh, acc, c)) break;
     ++k;
   }
 }

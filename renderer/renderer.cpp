@@ -30,6 +30,7 @@ Renderer::~Renderer() = default;
 void Renderer::setVolume(std::shared_ptr<const Volume> volume) {
   volume_ = std::move(volume);
   classified_ = false;
+  gradients_ = GradientVolume{};
 }
 
 void Renderer::setTransferFunction(const TransferFunction& tf) {
@@ -362,7 +363,14 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   g.codes = cells_.codes();
   g.leap = cells_.leapable();
   g.A = lut_.alpha.data(), g.R = lut_.red.data(), g.G = lut_.green.data(), g.B = lut_.blue.data();
-  for (int a = 0; a < 3; ++a) g.invTwoSpacing[a] = float(0.5 / vol.spacing[a]);
+  if (settings.shading) {
+    if (gradients_.empty()) {
+      gradients_.build(vol, settings.threads);
+      stats.ranGradientBuild = true;
+      stats.gradientBuildMs = gradients_.lastBuildMs();
+    }
+    g.gradient = gradients_.data();
+  }
 
   fc.tilesX = (w + fc.tileSize - 1) / fc.tileSize;
   fc.tilesY = (h + fc.tileSize - 1) / fc.tileSize;

@@ -7,6 +7,7 @@
 #include "renderer/camera.h"
 #include "renderer/cell_grid.h"
 #include "renderer/frame_stats.h"
+#include "renderer/gradient_volume.h"
 #include "renderer/image.h"
 #include "renderer/render_settings.h"
 #include "renderer/transfer_function.h"
@@ -47,6 +48,7 @@ class Renderer {
   std::shared_ptr<const Volume> volume_;
   TransferFunction tf_;
   CellGrid cells_;
+  GradientVolume gradients_;  // built on the first shaded frame of a volume
   TransferLut lut_;
   uint64_t classifiedHash_ = 0;
   bool classified_ = false;

@@ -61,7 +61,9 @@ TEST(Compositing, OpacityCorrectionConvergesAsTheStepShrinks) {
     EXPECT_TRUE(std::isfinite(v));
     EXPECT_GE(v, 0.0);
     EXPECT_LE(v, 1.0);
-    if (previous >= 0) EXPECT_NEAR(v, previous, 0.1) << "step " << step;
+    if (previous >= 0) {
+      EXPECT_NEAR(v, previous, 0.1) << "step " << step;
+    }
     previous = v;
   }
 }
