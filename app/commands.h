@@ -7,6 +7,7 @@ namespace corridor::app {
 void addRenderCommand(CLI::App& app);
 void addBenchCommand(CLI::App& app);
 void addPhantomCommand(CLI::App& app);
+void addCenterlineCommand(CLI::App& app);
 void addFlythroughCommand(CLI::App& app);
 
 }  // namespace corridor::app

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   corridor::app::addRenderCommand(app);
   corridor::app::addBenchCommand(app);
   corridor::app::addPhantomCommand(app);
+  corridor::app::addCenterlineCommand(app);
   corridor::app::addFlythroughCommand(app);
   try {
     app.parse(argc, argv);
