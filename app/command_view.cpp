@@ -1,0 +1,135 @@
+// corridor view [VOLUME]: the interactive viewer (GLFW window). corridor screenshot: the same window
+// frame drawn offscreen through OSMesa, with no display, for tests and documentation.
+#include <iostream>
+#include <memory>
+
+#include "app/commands.h"
+#include "app/scene.h"
+#include "ui/viewer_app.h"
+#include "ui/viewer_run.h"
+
+namespace corridor::app {
+
+namespace {
+
+struct ViewerCommandOptions {
+  SceneOptions scene;
+  ViewOptions view;
+  std::string window = "1024x768";
+  double renderScale = 0.5;
+  std::string mode = "auto";
+  int delayMs = 150;
+  std::string scriptPath;
+  double seconds = 0;
+  std::string grabPath;
+  bool report = false;
+  bool autopilot = false;
+  bool noPanel = false;
+  bool imageOnly = false;
+  bool freezeTimings = false;
+  int threads = 0;
+};
+
+void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
+  addSceneOptions(cmd, o.scene);
+  addViewOptions(cmd, o.view);
+  cmd.add_option("--window", o.window, "Window size WxH in pixels");
+  cmd.add_option("--render-scale", o.renderScale,
+                 "Render size as a fraction of the window (--size overrides)")
+      ->check(CLI::Range(0.05, 2.0));
+  cmd.add_option("--mode", o.mode, "auto | preview | exact | basic")
+      ->check(CLI::IsMember({"auto", "preview", "exact", "basic"}));
+  cmd.add_option("--delay-ms", o.delayMs, "Auto mode: stillness before the exact frame")
+      ->check(CLI::Range(0, 10000));
+  cmd.add_option("--script", o.scriptPath, "Replay key/mouse events from this file (see docs/viewer.md)");
+  cmd.add_option("--seconds", o.seconds,
+                 headless ? "Virtual seconds to run (default: the script's length)"
+                          : "Close the window after this many seconds")
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--grab", o.grabPath, "Write the last window frame to this PNG");
+  cmd.add_flag("--autopilot", o.autopilot, "Start with the autopilot playing");
+  cmd.add_flag("--no-panel", o.noPanel, "Hide the ImGui panel (Tab toggles it)");
+  cmd.add_option("--threads", o.threads, "Render threads (0 = all)");
+  if (headless) {
+    cmd.add_flag("--image-only", o.imageOnly, "Write the rendered image instead of the composed window");
+    cmd.add_flag("--freeze-timings", o.freezeTimings, "Panel shows no wall-clock numbers (stable baselines)");
+  } else {
+    cmd.add_flag("--report", o.report, "Print UI frame rates and stop-to-exact latency at exit");
+  }
+}
+
+ui::ViewMode parseViewMode(const std::string& text) {
+  if (text == "preview") return ui::ViewMode::Preview;
+  if (text == "exact") return ui::ViewMode::Exact;
+  if (text == "basic") return ui::ViewMode::Basic;
+  return ui::ViewMode::Auto;
+}
+
+struct PreparedViewer {
+  std::unique_ptr<ui::ViewerApp> app;
+  ui::RunOptions run;
+};
+
+PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headless) {
+  PreparedViewer p;
+  auto window = parseSize(o.window, 2, 8192);
+  p.run.windowWidth = window[0];
+  p.run.windowHeight = window[1];
+  if (!o.scriptPath.empty()) p.run.script = ui::loadEventScript(o.scriptPath);
+  p.run.seconds = o.seconds;
+  p.run.grabPath = o.grabPath;
+  p.run.grabWithPanel = !o.imageOnly;
+  Scene scene = loadScene(o.scene);
+  ui::ViewerScene vs;
+  vs.startCamera = cameraFromOptions(o.view, scene);
+  vs.volume = scene.volume;
+  vs.path = scene.path;
+  vs.tf = scene.tf;
+  vs.name = scene.name;
+  ui::ViewerConfig config;
+  config.mode = parseViewMode(o.mode);
+  config.autoDelayS = o.delayMs / 1000.0;
+  config.renderScale = o.renderScale;
+  config.render = settingsFromOptions(o.view);
+  config.render.threads = o.threads;
+  if (cmd.count("--size")) {
+    config.renderWidth = config.render.width;
+    config.renderHeight = config.render.height;
+  }
+  config.showPanel = !o.noPanel;
+  config.synchronous = headless;
+  config.freezeTimings = o.freezeTimings;
+  config.autopilotPlaying = o.autopilot;
+  p.app = std::make_unique<ui::ViewerApp>(std::move(vs), config);
+  return p;
+}
+
+}  // namespace
+
+void addViewCommand(CLI::App& app) {
+  auto o = std::make_shared<ViewerCommandOptions>();
+  CLI::App* cmd = app.add_subcommand("view", "Fly through a volume (default: the built-in synthetic colon)");
+  addViewerOptions(*cmd, *o, false);
+  cmd->callback([o, cmd] {
+    PreparedViewer p = prepare(*o, *cmd, false);
+    ui::runWindow(*p.app, p.run);
+    if (o->report) std::cout << p.app->report().summary();
+  });
+}
+
+void addScreenshotCommand(CLI::App& app) {
+  auto o = std::make_shared<ViewerCommandOptions>();
+  o->window = "640x480";
+  CLI::App* cmd = app.add_subcommand(
+      "screenshot", "Draw the viewer's window frame offscreen (OSMesa, no display) to a PNG");
+  addViewerOptions(*cmd, *o, true);
+  cmd->get_option("--grab")->required();
+  cmd->callback([o, cmd] {
+    PreparedViewer p = prepare(*o, *cmd, true);
+    ui::runOffscreen(*p.app, p.run);
+    std::cout << "screenshot " << p.run.windowWidth << "x" << p.run.windowHeight << " -> " << o->grabPath
+              << "\n";
+  });
+}
+
+}  // namespace corridor::app

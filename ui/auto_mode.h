@@ -1,0 +1,26 @@
+#pragma once
+// The viewer's render-mode choice and Auto mode's timing: preview while the camera moves, exact once
+// it has been still for a delay. Time comes from the caller (seconds on any clock), so tests inject it.
+#include "renderer/render_settings.h"
+
+namespace corridor::ui {
+
+enum class ViewMode { Auto, Preview, Exact, Basic };
+const char* toString(ViewMode mode);
+
+class AutoModeSwitch {
+ public:
+  double delayS = 0.150;  // stillness before Auto asks for an exact frame
+
+  // The camera (or anything that changes the image) changed at nowS.
+  void noteChange(double nowS) { lastChangeS_ = nowS; }
+  // The renderer mode to request at nowS.
+  RenderMode modeFor(ViewMode mode, double nowS) const;
+  bool stillEnough(double nowS) const { return nowS - lastChangeS_ >= delayS; }
+  double lastChangeS() const { return lastChangeS_; }
+
+ private:
+  double lastChangeS_ = -1e30;
+};
+
+}  // namespace corridor::ui

@@ -1,0 +1,121 @@
+#include "ui/frame_presenter.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "imgui_impl_opengl3.h"
+#include "shaders/embedded_shaders.h"
+
+namespace corridor::ui {
+
+ViewportRect fitKeepingAspect(int imageW, int imageH, int framebufferW, int framebufferH) {
+  ViewportRect r;
+  if (imageW <= 0 || imageH <= 0 || framebufferW <= 0 || framebufferH <= 0) return r;
+  double scale = std::min(double(framebufferW) / imageW, double(framebufferH) / imageH);
+  r.width = std::max(1, int(imageW * scale + 0.5));
+  r.height = std::max(1, int(imageH * scale + 0.5));
+  r.x = (framebufferW - r.width) / 2;
+  r.y = (framebufferH - r.height) / 2;
+  return r;
+}
+
+namespace {
+
+GLuint compile(GLenum type, const char* source, const char* name) {
+  GLuint shader = glCreateShader(type);
+  glShaderSource(shader, 1, &source, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[1024] = {};
+    glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string(name) + " does not compile: " + log);
+  }
+  return shader;
+}
+
+}  // namespace
+
+FramePresenter::FramePresenter(GlProcLookup lookup) {
+  std::string error;
+  if (!loadGlFunctions(lookup, error)) throw std::runtime_error(error);
+  GLuint vs = compile(GL_VERTEX_SHADER, shaders::kBlitVert, "shaders/blit.vert");
+  GLuint fs = compile(GL_FRAGMENT_SHADER, shaders::kBlitFrag, "shaders/blit.frag");
+  program_ = glCreateProgram();
+  glAttachShader(program_, vs);
+  glAttachShader(program_, fs);
+  glLinkProgram(program_);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(program_, GL_LINK_STATUS, &ok);
+  if (!ok) throw std::runtime_error("blit shaders do not link");
+  samplerLocation_ = glGetUniformLocation(program_, "frame");
+  glGenVertexArrays(1, &vertexArray_);
+  glGenTextures(1, &texture_);
+  glBindTexture(GL_TEXTURE_2D, texture_);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw std::runtime_error("ImGui OpenGL3 backend failed");
+  // Builds the font atlas now: ImGui::NewFrame (in ViewerApp::frame) requires it to exist.
+  ImGui_ImplOpenGL3_NewFrame();
+}
+
+FramePresenter::~FramePresenter() {
+  ImGui_ImplOpenGL3_Shutdown();
+  glDeleteTextures(1, &texture_);
+  glDeleteVertexArrays(1, &vertexArray_);
+  glDeleteProgram(program_);
+}
+
+void FramePresenter::draw(const Image* image, uint64_t imageSerial, int framebufferW, int framebufferH,
+                          bool withPanel) {
+  glViewport(0, 0, framebufferW, framebufferH);
+  glClearColor(0.05f, 0.05f, 0.06f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  if (image && image->width > 0 && image->height > 0) {
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, texture_);
+    if (imageSerial != uploadedSerial_) {
+      // Row 0 of the image (its top) becomes texture row v = 0; blit.vert flips v accordingly.
+      glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+      glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image->width, image->height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                   image->rgba.data());
+      uploadedSerial_ = imageSerial;
+    }
+    ViewportRect r = fitKeepingAspect(image->width, image->height, framebufferW, framebufferH);
+    glViewport(r.x, r.y, r.width, r.height);
+    glDisable(GL_BLEND);
+    glDisable(GL_SCISSOR_TEST);
+    glUseProgram(program_);
+    glUniform1i(samplerLocation_, 0);
+    glBindVertexArray(vertexArray_);
+    glExtra.drawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+    glViewport(0, 0, framebufferW, framebufferH);
+  }
+  if (withPanel) {
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  }
+}
+
+void FramePresenter::readPixels(int width, int height, std::vector<uint8_t>& rgba) const {
+  std::vector<uint8_t> bottomUp(size_t(width) * size_t(height) * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glExtra.finish();
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottomUp.data());
+  rgba.resize(bottomUp.size());
+  size_t row = size_t(width) * 4;
+  for (int y = 0; y < height; ++y)
+    std::copy_n(bottomUp.data() + size_t(height - 1 - y) * row, row, rgba.data() + size_t(y) * row);
+  for (size_t i = 3; i < rgba.size(); i += 4) rgba[i] = 255;
+}
+
+}  // namespace corridor::ui

@@ -1,0 +1,59 @@
+#include "ui/lumen_guard.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+
+namespace corridor::ui {
+
+LumenGuard::LumenGuard(std::shared_ptr<const Volume> volume, std::shared_ptr<const CellGrid> cells,
+                       double clearanceMm)
+    : volume_(std::move(volume)), cells_(std::move(cells)), clearanceMm_(clearanceMm) {}
+
+bool LumenGuard::cellIsSpace(const glm::dvec3& world) const {
+  glm::dvec3 v = volume_->voxelOf(world);
+  glm::ivec3 dims = cells_->cellDims();
+  for (int a = 0; a < 3; ++a)
+    if (!(v[a] >= 0.0) || v[a] > double(dims[a])) return false;
+  int i = std::min(int(v.x), dims.x - 1), j = std::min(int(v.y), dims.y - 1),
+      k = std::min(int(v.z), dims.z - 1);
+  return cells_->isSpace(i, j, k);
+}
+
+bool LumenGuard::isFree(const glm::dvec3& world) const {
+  if (!active()) return true;
+  if (!cellIsSpace(world)) return false;
+  for (int a = 0; a < 3; ++a)
+    for (double sign : {-1.0, 1.0}) {
+      glm::dvec3 p = world;
+      p[a] += sign * clearanceMm_;
+      if (!cellIsSpace(p)) return false;
+    }
+  return true;
+}
+
+bool LumenGuard::pathFree(const glm::dvec3& from, const glm::dvec3& to) const {
+  // Sub-steps of half a voxel so a fast frame cannot tunnel through a thin fold.
+  double spacing = std::min({volume_->spacing.x, volume_->spacing.y, volume_->spacing.z});
+  int steps = std::max(1, int(std::ceil(glm::length(to - from) / (0.5 * spacing))));
+  for (int s = 1; s <= steps; ++s)
+    if (!isFree(from + (to - from) * (double(s) / steps))) return false;
+  return true;
+}
+
+glm::dvec3 LumenGuard::move(const glm::dvec3& from, const glm::dvec3& to) const {
+  if (!active() || !isFree(from) || pathFree(from, to)) return to;
+  glm::dvec3 p = from;
+  // Slide: keep the components of the move that stay free, largest first so the main direction wins.
+  glm::dvec3 d = to - from;
+  int order[3] = {0, 1, 2};
+  std::sort(order, order + 3, [&](int a, int b) { return std::abs(d[a]) > std::abs(d[b]); });
+  for (int a : order) {
+    glm::dvec3 q = p;
+    q[a] = to[a];
+    if (pathFree(p, q)) p = q;
+  }
+  return p;
+}
+
+}  // namespace corridor::ui

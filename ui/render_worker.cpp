@@ -1,0 +1,131 @@
+#include "ui/render_worker.h"
+
+#include "renderer/renderer.h"
+
+namespace corridor::ui {
+
+namespace {
+
+bool sameCamera(const Camera& a, const Camera& b) {
+  return a.position == b.position && a.forward == b.forward && a.up == b.up && a.projection == b.projection &&
+         a.verticalFovDeg == b.verticalFovDeg && a.viewWidthMm == b.viewWidthMm;
+}
+
+bool sameSettings(const RenderSettings& a, const RenderSettings& b) {
+  return a.mode == b.mode && a.width == b.width && a.height == b.height && a.stepMm == b.stepMm &&
+         a.shading == b.shading && a.opacityCutoff == b.opacityCutoff && a.threads == b.threads &&
+         a.tileSize == b.tileSize && a.corridor.start == b.corridor.start &&
+         a.corridor.guardMm == b.corridor.guardMm && a.corridor.edgeRecheckPx == b.corridor.edgeRecheckPx;
+}
+
+}  // namespace
+
+bool FrameRequest::sameImageAs(const FrameRequest& other) const {
+  return sameCamera(camera, other.camera) && sameSettings(settings, other.settings) &&
+         tf.serialize() == other.tf.serialize();
+}
+
+struct RenderWorker::RendererBox {
+  Renderer renderer;
+};
+
+RenderWorker::RenderWorker(std::shared_ptr<const Volume> volume, const TransferFunction& tf)
+    : volume_(std::move(volume)), box_(std::make_unique<RendererBox>()) {
+  box_->renderer.setVolume(volume_);
+  box_->renderer.setTransferFunction(tf);
+  box_->renderer.prepare();
+  cells_ = std::make_shared<CellGrid>(box_->renderer.cells());
+  thread_ = std::thread([this] { run(); });
+}
+
+RenderWorker::~RenderWorker() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+    cancel_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void RenderWorker::submit(const FrameRequest& request) {
+  std::lock_guard lock(mutex_);
+  if (pending_ && pending_->sameImageAs(request)) return;
+  if (!pending_ && inProgress_ && inProgress_->sameImageAs(request)) return;
+  if (!pending_ && !inProgress_ && latest_.image && latest_.request.sameImageAs(request)) return;
+  if (inProgress_ && !inProgress_->sameImageAs(request)) cancel_ = true;
+  pending_ = request;
+  wake_.notify_all();
+}
+
+FinishedFrame RenderWorker::latest() const {
+  std::lock_guard lock(mutex_);
+  return latest_;
+}
+
+WorkerProgress RenderWorker::progress() const {
+  std::lock_guard lock(mutex_);
+  WorkerProgress p;
+  p.busy = inProgress_.has_value();
+  if (inProgress_) p.mode = inProgress_->settings.mode;
+  p.tilesDone = tilesDone_;
+  p.tilesTotal = tilesTotal_;
+  return p;
+}
+
+void RenderWorker::waitIdle() {
+  std::unique_lock lock(mutex_);
+  idle_.wait(lock, [this] { return !pending_ && !inProgress_; });
+}
+
+std::shared_ptr<const CellGrid> RenderWorker::cells() const {
+  std::lock_guard lock(mutex_);
+  return cells_;
+}
+
+void RenderWorker::run() {
+  Renderer& renderer = box_->renderer;
+  uint64_t classifiedFor = renderer.transferFunction().opacityHash();
+  std::unique_lock lock(mutex_);
+  while (true) {
+    wake_.wait(lock, [this] { return stop_ || pending_.has_value(); });
+    if (stop_) return;
+    FrameRequest request = std::move(*pending_);
+    pending_.reset();
+    inProgress_ = request;
+    cancel_ = false;
+    tilesDone_ = 0;
+    tilesTotal_ = 0;
+    lock.unlock();
+
+    renderer.setTransferFunction(request.tf);
+    auto image = std::make_shared<Image>();
+    FrameStats stats;
+    RenderControl control;
+    control.cancel = &cancel_;
+    control.onTile = [this](int done, int total) {
+      tilesDone_ = done;
+      tilesTotal_ = total;
+    };
+    bool complete = renderer.render(request.camera, request.settings, *image, stats, nullptr, control);
+    std::shared_ptr<const CellGrid> newCells;
+    uint64_t hash = request.tf.opacityHash();
+    if (hash != classifiedFor) {
+      classifiedFor = hash;
+      newCells = std::make_shared<CellGrid>(renderer.cells());
+    }
+
+    lock.lock();
+    if (newCells) cells_ = newCells;
+    if (complete) {
+      latest_.image = std::move(image);
+      latest_.stats = stats;
+      latest_.request = std::move(request);
+      ++latest_.serial;
+    }
+    inProgress_.reset();
+    if (!pending_) idle_.notify_all();
+  }
+}
+
+}  // namespace corridor::ui

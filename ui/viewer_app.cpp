@@ -1,0 +1,418 @@
+#include "ui/viewer_app.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <glm/geometric.hpp>
+#include <numeric>
+#include <set>
+#include <sstream>
+
+namespace corridor::ui {
+
+namespace {
+
+double mean(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, size_t(q * double(v.size() - 1) + 0.5))];
+}
+
+bool isButtonOrKey(const InputEvent& e) {
+  return e.type == EventType::MouseDown || e.type == EventType::MouseUp || e.type == EventType::KeyDown ||
+         e.type == EventType::KeyUp;
+}
+
+const char* kModeNames[] = {"Auto", "Preview", "Exact", "Basic"};
+const char* kTfNames[] = {"Scene", "Colonoscopy preset", "Bronchoscopy preset"};
+
+}  // namespace
+
+std::string ViewerReport::summary() const {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(1);
+  auto fps = [](const std::vector<double>& frames) {
+    double m = mean(frames);
+    return m > 0 ? 1.0 / m : 0.0;
+  };
+  out << "UI fps while flying (preview): " << fps(flyingFrameS) << " (" << flyingFrameS.size()
+      << " frames, slowest " << 1000.0 * percentile(flyingFrameS, 1.0) << " ms)\n";
+  out << "UI fps while an exact frame renders: " << fps(exactBusyFrameS) << " (" << exactBusyFrameS.size()
+      << " frames, slowest " << 1000.0 * percentile(exactBusyFrameS, 1.0) << " ms)\n";
+  out << "preview render: " << mean(previewRenderMs) << " ms mean over " << previewRenderMs.size()
+      << " frames\n";
+  out << "exact render: " << mean(exactRenderMs) << " ms mean over " << exactRenderMs.size() << " frames\n";
+  out << "camera stopped -> complete exact frame on screen: " << 1000.0 * mean(stopToExactS) << " ms mean, "
+      << 1000.0 * percentile(stopToExactS, 1.0) << " ms max over " << stopToExactS.size() << " stops\n";
+  return out.str();
+}
+
+ViewerApp::ViewerApp(ViewerScene scene, ViewerConfig config)
+    : scene_(std::move(scene)), config_(std::move(config)), autopilot_(CenterlinePath(scene_.path)) {
+  worker_ = std::make_unique<RenderWorker>(scene_.volume, scene_.tf);
+  camera_.setPose(scene_.startCamera.position, scene_.startCamera.forward, scene_.startCamera.up);
+  lens_ = scene_.startCamera;
+  autoSwitch_.delayS = config_.autoDelayS;
+  autopilot_.setArcLength(autopilot_.path().nearestArcLength(camera_.pose().position));
+  autopilot_.setPlaying(config_.autopilotPlaying);
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // no imgui.ini: every run (and every screenshot) starts from the same layout
+  ImGui::StyleColorsDark();
+  // Pre-1.87 input API: KeysDown[] is indexed by our (GLFW) key codes.
+  io.KeyMap[ImGuiKey_Tab] = keys::Tab;
+  io.KeyMap[ImGuiKey_LeftArrow] = keys::Left;
+  io.KeyMap[ImGuiKey_RightArrow] = keys::Right;
+  io.KeyMap[ImGuiKey_UpArrow] = keys::Up;
+  io.KeyMap[ImGuiKey_DownArrow] = keys::Down;
+  io.KeyMap[ImGuiKey_PageUp] = keys::PageUp;
+  io.KeyMap[ImGuiKey_PageDown] = keys::PageDown;
+  io.KeyMap[ImGuiKey_Home] = keys::Home;
+  io.KeyMap[ImGuiKey_End] = keys::End;
+  io.KeyMap[ImGuiKey_Insert] = keys::Insert;
+  io.KeyMap[ImGuiKey_Delete] = keys::Delete;
+  io.KeyMap[ImGuiKey_Backspace] = keys::Backspace;
+  io.KeyMap[ImGuiKey_Space] = keys::Space;
+  io.KeyMap[ImGuiKey_Enter] = keys::Enter;
+  io.KeyMap[ImGuiKey_Escape] = keys::Escape;
+}
+
+ViewerApp::~ViewerApp() {
+  ImGui::DestroyContext();
+}
+
+bool ViewerApp::takeScreenshotRequest(bool& withPanel) {
+  if (!screenshotRequested_) return false;
+  screenshotRequested_ = false;
+  withPanel = screenshotWithPanel_;
+  return true;
+}
+
+std::string ViewerApp::nextScreenshotPath() {
+  return config_.screenshotPrefix + "-" + std::to_string(++screenshotCount_) + ".png";
+}
+
+TransferFunction ViewerApp::currentTf() const {
+  TransferFunction base = tfChoice_ == 1   ? TransferFunction::colonoscopyPreset()
+                          : tfChoice_ == 2 ? TransferFunction::bronchoscopyPreset()
+                                           : scene_.tf;
+  return tfShiftHu_ != 0 ? base.shifted(tfShiftHu_) : base;
+}
+
+FrameRequest ViewerApp::currentRequest(double nowS, int windowW, int windowH) const {
+  FrameRequest r;
+  r.camera = camera_.toCamera(lens_);
+  r.settings = config_.render;
+  if (config_.renderWidth > 0 && config_.renderHeight > 0) {
+    r.settings.width = config_.renderWidth;
+    r.settings.height = config_.renderHeight;
+  } else {
+    r.settings.width = std::max(16, int(std::lround(windowW * config_.renderScale)));
+    r.settings.height = std::max(16, int(std::lround(windowH * config_.renderScale)));
+  }
+  r.settings.mode = autoSwitch_.modeFor(config_.mode, nowS);
+  r.tf = currentTf();
+  return r;
+}
+
+bool ViewerApp::settled(double nowS) const {
+  if (!shown_.image) return false;
+  FrameRequest now = currentRequest(nowS, windowW_, windowH_);
+  if (config_.mode == ViewMode::Auto && now.settings.mode != RenderMode::Exact) return false;
+  return shown_.request.sameImageAs(now);
+}
+
+void ViewerApp::handleViewerKey(int key) {
+  if (key == keys::Space) {
+    if (!autopilot_.playing()) autopilot_.resumeFrom(camera_.pose().position);
+    autopilot_.togglePlaying();
+  } else if (key == keys::Home) {
+    goHome();
+  } else if (key == 'B') {
+    autopilot_.setDirection(-autopilot_.direction());
+  } else if (key == keys::Tab) {
+    config_.showPanel = !config_.showPanel;
+  }
+}
+
+void ViewerApp::goHome() {
+  jumpToArc(0.0);
+}
+
+void ViewerApp::jumpToArc(double s) {
+  if (autopilot_.path().empty()) {
+    camera_.setPose(scene_.startCamera.position, scene_.startCamera.forward, scene_.startCamera.up);
+    return;
+  }
+  autopilot_.setArcLength(s);
+  camera_.setPose(autopilot_.poseAt(autopilot_.arcLength(), autopilot_.direction(), camera_.pose().up));
+}
+
+void ViewerApp::handleEvent(const InputEvent& e) {
+  ImGuiIO& io = ImGui::GetIO();
+  switch (e.type) {
+    case EventType::MouseMove:
+      io.MousePos = ImVec2(float(e.x), float(e.y));
+      navigator_.mouseMove(e.x, e.y);
+      break;
+    case EventType::MouseDown:
+      if (e.button >= 0 && e.button < 5) io.MouseDown[e.button] = true;
+      if (!io.WantCaptureMouse) navigator_.mouseDown(e.button, io.MousePos.x, io.MousePos.y);
+      break;
+    case EventType::MouseUp:
+      if (e.button >= 0 && e.button < 5) io.MouseDown[e.button] = false;
+      navigator_.mouseUp(e.button);  // always, so a drag never sticks
+      break;
+    case EventType::Scroll:
+      io.MouseWheel += float(e.scroll);
+      if (!io.WantCaptureMouse) navigator_.scroll(e.scroll);
+      break;
+    case EventType::KeyDown:
+      if (e.key >= 0 && e.key < keys::Count) io.KeysDown[e.key] = true;
+      if (!io.WantCaptureKeyboard) {
+        navigator_.keyDown(e.key);
+        handleViewerKey(e.key);
+      }
+      break;
+    case EventType::KeyUp:
+      if (e.key >= 0 && e.key < keys::Count) io.KeysDown[e.key] = false;
+      navigator_.keyUp(e.key);
+      break;
+    case EventType::Character:
+      io.AddInputCharacter(e.codepoint);
+      break;
+  }
+  io.KeyShift = io.KeysDown[keys::LeftShift] || io.KeysDown[keys::RightShift];
+  io.KeyCtrl = io.KeysDown[keys::LeftControl] || io.KeysDown[keys::RightControl];
+  io.KeyAlt = io.KeysDown[keys::LeftAlt] || io.KeysDown[keys::RightAlt];
+}
+
+void ViewerApp::applyInput() {
+  // ImGui 1.86 polls button state once per frame: a press and release in one frame would be lost, so
+  // the second change of a button or key waits for the next frame.
+  std::set<std::pair<int, int>> changed;
+  while (!queued_.empty()) {
+    const InputEvent& e = queued_.front();
+    if (isButtonOrKey(e)) {
+      bool mouse = e.type == EventType::MouseDown || e.type == EventType::MouseUp;
+      auto id = std::make_pair(mouse ? 0 : 1, mouse ? e.button : e.key);
+      if (changed.count(id)) break;
+      changed.insert(id);
+    } else if (e.type == EventType::MouseMove && !changed.empty()) {
+      break;
+    }
+    handleEvent(e);
+    queued_.pop_front();
+  }
+}
+
+void ViewerApp::frame(double nowS, int windowW, int windowH) {
+  double dt = lastNowS_ < 0 ? 0.0 : std::max(0.0, nowS - lastNowS_);
+  lastNowS_ = nowS;
+  windowW_ = windowW;
+  windowH_ = windowH;
+  ImGuiIO& io = ImGui::GetIO();
+  io.DisplaySize = ImVec2(float(windowW), float(windowH));
+  io.DeltaTime = dt > 0 ? float(dt) : 1.0f / 60.0f;
+  applyInput();
+  ImGui::NewFrame();
+
+  if (auto cells = worker_->cells(); cells != guardCells_) {
+    guardCells_ = cells;
+    double spacing = std::min({scene_.volume->spacing.x, scene_.volume->spacing.y, scene_.volume->spacing.z});
+    guard_ = LumenGuard(scene_.volume, cells, spacing);
+  }
+  bool steering = navigator_.steering();
+  navigator_.update(dt, camera_, guard_);
+  if (autopilot_.playing() && !steering) {
+    // The user let go of the controls: the autopilot carries on from where they left the camera.
+    if (steeredLastFrame_) autopilot_.resumeFrom(camera_.pose().position);
+    camera_.setPose(autopilot_.update(dt, camera_.pose()));
+  }
+  steeredLastFrame_ = steering;
+
+  if (config_.showPanel) drawPanel(nowS);
+  drawModeOverlay(windowW, windowH);
+  ImGui::Render();
+
+  FrameRequest look = currentRequest(nowS, windowW, windowH);
+  look.settings.mode = RenderMode::Preview;
+  movedThisFrame_ = !lastLook_ || !lastLook_->sameImageAs(look);
+  if (movedThisFrame_) {
+    autoSwitch_.noteChange(nowS);
+    if (lastLook_) awaitingExactAfterStop_ = config_.mode == ViewMode::Auto;
+    lastLook_ = look;
+  }
+  FrameRequest request = currentRequest(nowS, windowW, windowH);
+  WorkerProgress before = worker_->progress();
+  worker_->submit(request);
+  if (config_.synchronous) worker_->waitIdle();
+
+  if (lastNowS_ > 0 && dt > 0) {
+    if (movedThisFrame_) report_.flyingFrameS.push_back(dt);
+    if (before.busy && before.mode == RenderMode::Exact) report_.exactBusyFrameS.push_back(dt);
+    fpsAccumS_ += dt;
+    ++fpsFrames_;
+    if (fpsAccumS_ >= 0.5) {
+      fps_ = fpsFrames_ / fpsAccumS_;
+      fpsAccumS_ = 0;
+      fpsFrames_ = 0;
+    }
+  }
+
+  FinishedFrame latest = worker_->latest();
+  if (latest.serial != shown_.serial) {
+    shown_ = std::move(latest);
+    double ms = shown_.stats.ms;
+    if (shown_.request.settings.mode == RenderMode::Exact) {
+      lastExactMs_ = ms;
+      report_.exactRenderMs.push_back(ms);
+    } else if (shown_.request.settings.mode == RenderMode::Preview) {
+      lastPreviewMs_ = ms;
+      report_.previewRenderMs.push_back(ms);
+    }
+    frameMsHistory_.push_back(float(ms));
+    if (frameMsHistory_.size() > 120) frameMsHistory_.pop_front();
+    if (awaitingExactAfterStop_ && shown_.request.settings.mode == RenderMode::Exact &&
+        shown_.request.sameImageAs(request)) {
+      report_.stopToExactS.push_back(nowS - autoSwitch_.lastChangeS());
+      awaitingExactAfterStop_ = false;
+    }
+  }
+}
+
+void ViewerApp::drawModeOverlay(int windowW, int windowH) {
+  (void)windowW;
+  std::string text = "no frame yet";
+  WorkerProgress p = worker_->progress();
+  if (shown_.image) {
+    text = toString(shown_.request.settings.mode);
+    if (shown_.request.settings.mode == RenderMode::Exact ||
+        shown_.request.settings.mode == RenderMode::Basic)
+      text += " - complete";
+    if (p.busy && p.mode != RenderMode::Preview && p.tilesTotal > 0)
+      text += "  (" + std::string(toString(p.mode)) + " rendering " +
+              std::to_string(100 * p.tilesDone / p.tilesTotal) + "%)";
+  }
+  ImDrawList* draw = ImGui::GetForegroundDrawList();
+  ImVec2 size = ImGui::CalcTextSize(text.c_str());
+  ImVec2 at(float(windowW) - size.x - 8.0f, float(windowH) - size.y - 6.0f);
+  draw->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + size.x + 4, at.y + size.y + 2),
+                      IM_COL32(0, 0, 0, 170));
+  draw->AddText(at, IM_COL32(255, 255, 120, 255), text.c_str());
+}
+
+void ViewerApp::drawPanel(double nowS) {
+  (void)nowS;
+  float width = std::min(270.0f, float(windowW_) * 0.6f);
+  ImGui::SetNextWindowPos(ImVec2(0, 0), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(width, float(windowH_)), ImGuiCond_Always);
+  ImGui::SetNextWindowBgAlpha(0.75f);
+  ImGui::Begin("Corridor", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  ImGui::PushItemWidth(width * 0.5f);
+
+  const FrameStats& st = shown_.stats;
+  RenderMode onScreen = shown_.request.settings.mode;
+  WorkerProgress progress = worker_->progress();
+  ImGui::TextColored(ImVec4(1, 1, 0.5f, 1), "On screen: %s", shown_.image ? toString(onScreen) : "-");
+  int mode = int(config_.mode);
+  if (ImGui::Combo("Mode", &mode, kModeNames, 4)) config_.mode = ViewMode(mode);
+  if (config_.mode == ViewMode::Auto) {
+    int delayMs = int(std::lround(autoSwitch_.delayS * 1000));
+    if (ImGui::SliderInt("Exact after ms", &delayMs, 0, 1000)) autoSwitch_.delayS = delayMs / 1000.0;
+  }
+  if (progress.busy && progress.mode != RenderMode::Preview && progress.tilesTotal > 0) {
+    char label[64];
+    std::snprintf(label, sizeof label, "%s %d/%d tiles", toString(progress.mode), progress.tilesDone,
+                  progress.tilesTotal);
+    ImGui::ProgressBar(float(progress.tilesDone) / float(progress.tilesTotal), ImVec2(-1, 0), label);
+  } else if (shown_.image && onScreen != RenderMode::Preview) {
+    ImGui::Text("%s frame complete", toString(onScreen));
+  } else {
+    ImGui::Text("Preview (corridor)");
+  }
+
+  ImGui::Separator();
+  if (config_.freezeTimings) {
+    ImGui::Text("Preview -- ms  Exact -- ms");
+    ImGui::Text("UI -- fps");
+  } else {
+    ImGui::Text("Preview %.1f ms  Exact %.1f ms", lastPreviewMs_, lastExactMs_);
+    ImGui::Text("UI %.0f fps", fps_);
+  }
+  ImGui::Text("Rays through space %.1f%%", 100.0 * st.spaceTraversalShare());
+  ImGui::Text("Cells projected %llu", static_cast<unsigned long long>(st.cellsProjected));
+  ImGui::Text("Enlargement %.2f", st.enlargementFactor);
+  std::vector<float> history(frameMsHistory_.begin(), frameMsHistory_.end());
+  if (config_.freezeTimings || history.empty()) history.assign(1, 0.0f);
+  ImGui::PlotLines("##frame ms", history.data(), int(history.size()), 0, "render ms", 0.0f, FLT_MAX,
+                   ImVec2(-1, 36));
+
+  if (ImGui::CollapsingHeader("Rendering", ImGuiTreeNodeFlags_DefaultOpen)) {
+    ImGui::Combo("Transfer fn", &tfChoice_, kTfNames, 3);
+    ImGui::SliderFloat("Ramp shift HU", &tfShiftHu_, -300.0f, 300.0f, "%.0f");
+    ImGui::Checkbox("Shading", &config_.render.shading);
+    int parallel = lens_.projection == Projection::Parallel ? 1 : 0;
+    ImGui::RadioButton("Perspective", &parallel, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("Parallel", &parallel, 1);
+    lens_.projection = parallel ? Projection::Parallel : Projection::Perspective;
+    if (parallel) {
+      float w = float(lens_.viewWidthMm);
+      if (ImGui::SliderFloat("View width mm", &w, 5.0f, 250.0f, "%.0f")) lens_.viewWidthMm = w;
+    } else {
+      float fov = float(lens_.verticalFovDeg);
+      if (ImGui::SliderFloat("Field of view", &fov, 20.0f, 140.0f, "%.0f deg")) lens_.verticalFovDeg = fov;
+    }
+    float scale = float(config_.renderScale);
+    if (ImGui::SliderFloat("Render scale", &scale, 0.1f, 1.0f, "%.2f")) {
+      config_.renderScale = scale;
+      config_.renderWidth = config_.renderHeight = 0;
+    }
+    if (shown_.image) ImGui::Text("Render %dx%d", shown_.image->width, shown_.image->height);
+    float step = float(config_.render.stepMm);
+    if (ImGui::SliderFloat("Step mm", &step, 0.0f, 2.0f, step <= 0 ? "auto" : "%.2f"))
+      config_.render.stepMm = step;
+  }
+  if (ImGui::CollapsingHeader("Autopilot", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (ImGui::Button(autopilot_.playing() ? "Pause" : "Play")) handleViewerKey(keys::Space);
+    ImGui::SameLine();
+    if (ImGui::Button("Home")) goHome();
+    int direction = autopilot_.direction();
+    ImGui::SameLine();
+    ImGui::RadioButton("Fwd", &direction, 1);
+    ImGui::SameLine();
+    ImGui::RadioButton("Back", &direction, -1);
+    autopilot_.setDirection(direction);
+    float speed = float(autopilot_.settings.speedMmPerS);
+    if (ImGui::SliderFloat("Pilot mm/s", &speed, 1.0f, 100.0f, "%.0f"))
+      autopilot_.settings.speedMmPerS = speed;
+    float s = float(autopilot_.arcLength());
+    if (ImGui::SliderFloat("Path mm", &s, 0.0f, float(autopilot_.path().length()), "%.0f")) jumpToArc(s);
+  }
+  if (ImGui::CollapsingHeader("Flight", ImGuiTreeNodeFlags_DefaultOpen)) {
+    float fly = float(navigator_.settings.speedMmPerS);
+    if (ImGui::SliderFloat("Fly mm/s", &fly, 1.0f, 200.0f, "%.0f")) navigator_.settings.speedMmPerS = fly;
+    ImGui::TextWrapped(
+        "Drag: look  W/S A/D R/F: fly  Q/E: roll  Shift: fast  Wheel: speed  Space: autopilot"
+        "  B: reverse  Home: start  Tab: panel");
+  }
+  ImGui::Checkbox("With panel", &screenshotWithPanel_);
+  ImGui::SameLine();
+  if (ImGui::Button("Screenshot")) screenshotRequested_ = true;
+  if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
+  ImGui::PopItemWidth();
+  ImGui::End();
+}
+
+}  // namespace corridor::ui

@@ -1,0 +1,133 @@
+#pragma once
+// The viewer without a window: input handling, navigation and autopilot, Auto-mode timing, the ImGui
+// panel, and the requests it hands the render worker. The GLFW window and the OSMesa screenshots both
+// drive this one class and then draw what it says (frame_presenter), so they cannot drift apart.
+// Time is passed in (seconds), so headless runs and tests are deterministic.
+#include <deque>
+#include <glm/vec3.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "renderer/camera.h"
+#include "renderer/render_settings.h"
+#include "renderer/transfer_function.h"
+#include "renderer/volume.h"
+#include "ui/auto_mode.h"
+#include "ui/autopilot.h"
+#include "ui/fly_camera.h"
+#include "ui/input_events.h"
+#include "ui/lumen_guard.h"
+#include "ui/navigator.h"
+#include "ui/render_worker.h"
+
+namespace corridor::ui {
+
+struct ViewerScene {
+  std::shared_ptr<const Volume> volume;
+  std::vector<glm::dvec3> path;  // centerline, world mm; may be empty
+  TransferFunction tf;           // the scene's own (file or preset)
+  std::string name;
+  Camera startCamera;  // pose and lens to open with
+};
+
+struct ViewerConfig {
+  ViewMode mode = ViewMode::Auto;
+  double autoDelayS = 0.150;
+  double renderScale = 0.5;               // render size = window size * scale ...
+  int renderWidth = 0, renderHeight = 0;  // ... unless both are > 0
+  RenderSettings render;                  // step, shading, threads; mode and size are set per frame
+  bool showPanel = true;
+  bool synchronous = false;    // wait for each requested frame (headless: deterministic images)
+  bool freezeTimings = false;  // panel shows no wall-clock numbers (stable screenshot baselines)
+  bool autopilotPlaying = false;
+  std::string screenshotPrefix = "corridor-screenshot";
+};
+
+// UI frame-rate and latency numbers gathered during a run (view --report).
+struct ViewerReport {
+  std::vector<double> flyingFrameS;     // UI frame durations while the camera moved
+  std::vector<double> exactBusyFrameS;  // UI frame durations while an exact frame was being cast
+  std::vector<double> stopToExactS;     // camera stopped -> complete exact frame of that view on screen
+  std::vector<double> exactRenderMs, previewRenderMs;
+  std::string summary() const;
+};
+
+class ViewerApp {
+ public:
+  ViewerApp(ViewerScene scene, ViewerConfig config);
+  ~ViewerApp();
+  ViewerApp(const ViewerApp&) = delete;
+  ViewerApp& operator=(const ViewerApp&) = delete;
+
+  // Queued and applied at the start of the next frame(); a button or key that changes twice is split
+  // across frames so ImGui (which polls state) sees every click.
+  void pushEvent(const InputEvent& event) { queued_.push_back(event); }
+  // One UI frame at nowS: applies input, flies, builds the panel (ImGui::NewFrame .. ImGui::Render)
+  // and submits the frame request. windowW/H are the framebuffer size in pixels.
+  void frame(double nowS, int windowW, int windowH);
+
+  // The finished render to show (image null before the first one).
+  const FinishedFrame& shown() const { return shown_; }
+  // ImGui draw data of the last frame() (null with the panel hidden).
+  bool panelVisible() const { return config_.showPanel; }
+  // Screenshot button: true once per click; withPanel says whether to grab the composed window.
+  bool takeScreenshotRequest(bool& withPanel);
+  std::string nextScreenshotPath();
+  void setStatus(const std::string& text) { status_ = text; }
+
+  // For tests and the command line.
+  const Pose& pose() const { return camera_.pose(); }
+  ViewMode mode() const { return config_.mode; }
+  const Autopilot& autopilot() const { return autopilot_; }
+  const Navigator& navigator() const { return navigator_; }
+  const ViewerReport& report() const { return report_; }
+  RenderWorker& worker() { return *worker_; }
+  FrameRequest currentRequest(double nowS, int windowW, int windowH) const;
+  // The image on screen is the final one for the current view: it matches the request at nowS and,
+  // in Auto mode, is the exact frame.
+  bool settled(double nowS) const;
+
+ private:
+  void applyInput();
+  void handleEvent(const InputEvent& e);
+  void handleViewerKey(int key);
+  void drawPanel(double nowS);
+  void drawModeOverlay(int windowW, int windowH);
+  void goHome();
+  void jumpToArc(double s);
+  TransferFunction currentTf() const;
+
+  ViewerScene scene_;
+  ViewerConfig config_;
+  std::unique_ptr<RenderWorker> worker_;
+  FlyCamera camera_;
+  Camera lens_;
+  Navigator navigator_;
+  Autopilot autopilot_;
+  AutoModeSwitch autoSwitch_;
+  LumenGuard guard_;
+  std::shared_ptr<const CellGrid> guardCells_;
+  std::deque<InputEvent> queued_;
+  FinishedFrame shown_;
+  std::optional<FrameRequest> lastLook_;  // last request with its mode ignored: detects changes for Auto
+  ViewerReport report_;
+
+  int tfChoice_ = 0;  // 0 scene, 1 colonoscopy, 2 bronchoscopy
+  float tfShiftHu_ = 0;
+  double lastNowS_ = -1;
+  bool steeredLastFrame_ = false;
+  bool movedThisFrame_ = false;
+  bool awaitingExactAfterStop_ = false;
+  bool screenshotRequested_ = false, screenshotWithPanel_ = true;
+  int screenshotCount_ = 0;
+  std::string status_;
+  std::deque<float> frameMsHistory_;
+  double fpsAccumS_ = 0, fps_ = 0;
+  int fpsFrames_ = 0;
+  double lastPreviewMs_ = 0, lastExactMs_ = 0;
+  int windowW_ = 0, windowH_ = 0;
+};
+
+}  // namespace corridor::ui

@@ -1,0 +1,108 @@
+#include "ui/viewer_run.h"
+
+#include <chrono>
+#include <iostream>
+#include <thread>
+
+#include "ui/frame_presenter.h"
+#include "ui/offscreen_session.h"
+#include "ui/window_session.h"
+
+namespace corridor::ui {
+
+namespace {
+
+void handleScreenshotButton(ViewerApp& app, FramePresenter& presenter, int w, int h) {
+  bool withPanel = true;
+  if (!app.takeScreenshotRequest(withPanel)) return;
+  std::string path = app.nextScreenshotPath();
+  try {
+    if (withPanel) {
+      std::vector<uint8_t> rgba;
+      presenter.readPixels(w, h, rgba);
+      writePng(path, w, h, rgba.data());
+    } else if (app.shown().image) {
+      writePng(path, *app.shown().image);
+    }
+    app.setStatus("Saved " + path);
+  } catch (const std::exception& e) {
+    app.setStatus(e.what());
+  }
+}
+
+}  // namespace
+
+Rgba8Image runOffscreen(ViewerApp& app, const RunOptions& options) {
+  int w = options.windowWidth, h = options.windowHeight;
+  OffscreenContext context(w, h);
+  FramePresenter presenter(OffscreenContext::procLookup());
+  double end =
+      options.seconds > 0 ? options.seconds : (options.script.empty() ? 0.0 : options.script.back().timeS);
+  size_t next = 0;
+  double dt = 1.0 / options.offscreenFps;
+  auto drawFrame = [&](double t) {
+    while (next < options.script.size() && options.script[next].timeS <= t + 1e-9)
+      app.pushEvent(options.script[next++].event);
+    app.frame(t, w, h);
+    presenter.draw(app.shown().image.get(), app.shown().serial, w, h, app.panelVisible());
+    handleScreenshotButton(app, presenter, w, h);
+  };
+  int frame = 0;
+  double t = 0;
+  for (; t <= end + 1e-9; t = ++frame * dt) drawFrame(t);
+  // Settling: Auto mode needs its stillness delay, and the panel shows the stats of the frame
+  // before, so draw until the final image is on screen, then once more (at most 3 virtual seconds).
+  if (options.settle) {
+    for (double limit = t + 3.0; t < limit && !app.settled(t); t = ++frame * dt) drawFrame(t);
+    drawFrame(t);
+  }
+  Rgba8Image out;
+  out.width = w;
+  out.height = h;
+  if (options.grabWithPanel || !app.shown().image) {
+    presenter.readPixels(w, h, out.rgba);
+  } else {
+    out.width = app.shown().image->width;
+    out.height = app.shown().image->height;
+    out.rgba = app.shown().image->rgba;
+  }
+  if (!options.grabPath.empty()) writePng(options.grabPath, out.width, out.height, out.rgba.data());
+  return out;
+}
+
+void runWindow(ViewerApp& app, const RunOptions& options) {
+  GlfwWindow window(options.windowWidth, options.windowHeight, "Corridor",
+                    [&](const InputEvent& e) { app.pushEvent(e); });
+  FramePresenter presenter(GlfwWindow::procLookup());
+  size_t next = 0;
+  double start = window.timeS();
+  auto period = std::chrono::duration<double>(1.0 / options.maxUiFps);
+  auto frameStart = std::chrono::steady_clock::now();
+  while (!window.shouldClose()) {
+    window.pollEvents();
+    double t = window.timeS() - start;
+    while (next < options.script.size() && options.script[next].timeS <= t)
+      app.pushEvent(options.script[next++].event);
+    int w = 0, h = 0;
+    window.framebufferSize(w, h);
+    if (w <= 0 || h <= 0) {  // minimised
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      continue;
+    }
+    app.frame(t, w, h);
+    presenter.draw(app.shown().image.get(), app.shown().serial, w, h, app.panelVisible());
+    handleScreenshotButton(app, presenter, w, h);
+    bool last = options.seconds > 0 && t >= options.seconds;
+    if (last && !options.grabPath.empty()) {
+      std::vector<uint8_t> rgba;
+      presenter.readPixels(w, h, rgba);
+      writePng(options.grabPath, w, h, rgba.data());
+    }
+    window.swapBuffers();
+    if (last) break;
+    std::this_thread::sleep_until(frameStart + period);
+    frameStart = std::chrono::steady_clock::now();
+  }
+}
+
+}  // namespace corridor::ui
