@@ -7,3 +7,9 @@ target_link_libraries(corridor_app_core PUBLIC corridor_renderer corridor_io CLI
 
 add_executable(corridor main.cpp)
 target_link_libraries(corridor PRIVATE corridor_app_core corridor_warnings)
+
+if(CORRIDOR_BUILD_VIEWER)
+  target_sources(corridor PRIVATE command_view.cpp)
+  target_link_libraries(corridor PRIVATE corridor_ui)
+  target_compile_definitions(corridor PRIVATE CORRIDOR_HAS_VIEWER)
+endif()

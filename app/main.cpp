@@ -13,6 +13,10 @@ int main(int argc, char** argv) {
   corridor::app::addBenchCommand(app);
   corridor::app::addPhantomCommand(app);
   corridor::app::addCenterlineCommand(app);
+#ifdef CORRIDOR_HAS_VIEWER
+  corridor::app::addViewCommand(app);
+  corridor::app::addScreenshotCommand(app);
+#endif
   corridor::app::addFlythroughCommand(app);
   try {
     app.parse(argc, argv);
