@@ -16,11 +16,17 @@ nlohmann::json statsToJson(const FrameStats& s) {
           {"samples", s.samples},
           {"samples_per_ray", s.samplesPerRay()},
           {"shaded_samples", s.shadedSamples},
+          {"colour_lookups", s.colourLookups},
+          {"gradient_build_ms", s.gradientBuildMs},
           {"cell_checks", s.cellChecks},
           {"block_leaps", s.blockLeaps},
           {"enlargement_factor", s.enlargementFactor},
           {"stages",
-           {{"classification", s.ranClassification}, {"gradients", s.ranGradients}, {"corridor", s.ranCorridor}}}};
+           {{"classification", s.ranClassification},
+            {"gradient_build", s.ranGradientBuild},
+            {"gradients", s.ranGradients},
+            {"corridor", s.ranCorridor},
+            {"footprint_template", s.footprintTemplates > 0}}}};
 }
 
 }  // namespace corridor::app

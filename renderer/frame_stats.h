@@ -16,6 +16,7 @@ struct FrameStats {
   uint64_t footprintTemplates = 0;  // parallel projection: one per frame; perspective: 0
   uint64_t samples = 0;           // trilinear samples taken (classification + compositing)
   uint64_t shadedSamples = 0;     // samples whose gradient and lighting were computed
+  uint64_t colourLookups = 0;     // samples with non-zero opacity composited (none behind the cutoff)
   uint64_t cellChecks = 0;        // cell-code lookups
   uint64_t blockLeaps = 0;        // empty-block jumps
   double enlargementFactor = 0;   // voxel size / pixel size at the median first-hit depth

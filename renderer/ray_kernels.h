@@ -75,7 +75,7 @@ struct Accum {
 };
 
 struct Counters {
-  uint64_t samples = 0, shaded = 0, cellChecks = 0, leaps = 0;
+  uint64_t samples = 0, shaded = 0, composited = 0, cellChecks = 0, leaps = 0;
 };
 
 struct Shading {
@@ -116,6 +116,7 @@ inline bool composite(const Grid& g, const Ray& ray, int64_t k, const Loc& l, fl
   float a = lerp(g.A[i], g.A[i + 1], f);
   if (!(a > 0.f)) return false;  // transparent: contributes exactly nothing
   if (acc.a == 0.f) acc.depth = ray.tEnter + double(k) * double(ray.step);
+  ++c.composited;  // colour looked up: only for visible samples in front of the termination point
   float cr = lerp(g.R[i], g.R[i + 1], f), cg = lerp(g.G[i], g.G[i + 1], f), cb = lerp(g.B[i], g.B[i + 1], f);
   if constexpr (kShade) {
     float gx, gy, gz;

@@ -273,6 +273,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
   }
   local.samples += c.samples;
   local.shadedSamples += c.shaded;
+  local.colourLookups += c.composited;
   local.cellChecks += c.cellChecks;
   local.blockLeaps += c.leaps;
 }
@@ -398,6 +399,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
       stats.footprintPixels += local.footprintPixels;
       stats.samples += local.samples;
       stats.shadedSamples += local.shadedSamples;
+      stats.colourLookups += local.colourLookups;
       stats.cellChecks += local.cellChecks;
       stats.blockLeaps += local.blockLeaps;
     }

@@ -113,12 +113,20 @@ TEST(Stages, OnlyWhatTheSceneNeedsRuns) {
   EXPECT_FALSE(s.ranCorridor);
   EXPECT_EQ(s.cellsProjected, 0u);
 
-  // All-opaque volume: no space cells anywhere, so no corridor machinery at all.
-  auto solid = makeVolume({10, 10, 10}, {1, 1, 1}, 100);
+  EXPECT_FALSE(s.ranGradientBuild) << "the gradient volume is built once per volume";
+
+  // All-opaque volume: no space cells anywhere, so no corridor machinery at all; and rays stop at
+  // the opaque first hit, so no colour is looked up for the 60 mm of tissue behind it.
+  auto solid = makeVolume({10, 10, 60}, {1, 1, 1}, 100);
   r.setVolume(solid);
-  renderWith(r, perspectiveLookAt({5, -10, 5}, {5, 5, 5}), RenderMode::Preview, 32, 32, true, 0, &s);
+  renderWith(r, perspectiveLookAt({5, 5, -10}, {5, 5, 5}, 30), RenderMode::Preview, 32, 32, true, 0, &s);
   EXPECT_FALSE(s.ranCorridor);
   EXPECT_EQ(s.cellsProjected, 0u);
+  EXPECT_TRUE(s.ranGradientBuild) << "new volume, shading on";
+  EXPECT_LE(s.colourLookups, 3 * s.raysHitVolume) << "opacity 1 per mm at a 0.5 mm step stops within 3 samples";
+  renderWith(r, perspectiveLookAt({5, 5, -10}, {5, 5, 5}, 30), RenderMode::Preview, 32, 32, false, 0, &s);
+  EXPECT_FALSE(s.ranGradientBuild);
+  EXPECT_FALSE(s.ranGradients);
 }
 
 TEST(TransferFunctionFile, ParsesCommentsAndRejectsMalformedLines) {
