@@ -13,25 +13,12 @@
 
 #include "app/commands.h"
 #include "app/frame_report.h"
+#include "app/method_comparison.h"
 #include "app/scene.h"
 #include "renderer/image_metrics.h"
 #include "renderer/renderer.h"
 
 namespace corridor::app {
-namespace {
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  double pos = p * double(v.size() - 1);
-  size_t i = size_t(pos);
-  double f = pos - double(i);
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
-double median(const std::vector<double>& v) { return percentile(v, 0.5); }
-
-}  // namespace
-
 void addBenchCommand(CLI::App& app) {
   struct Options {
     SceneOptions scene;
@@ -79,42 +66,35 @@ void addBenchCommand(CLI::App& app) {
     struct Series {
       std::vector<double> ms, psnr, rmse, differing, spacePct, samplesPerRay, footprint, cells, depthErr;
       int maxAbs = 0;
+      void add(const MethodResult& r) {
+        ms.push_back(r.ms);
+        psnr.push_back(std::isfinite(r.error.psnrDb) ? r.error.psnrDb : 99.0);
+        rmse.push_back(r.error.rmse);
+        differing.push_back(r.error.pixelsDifferingPct);
+        maxAbs = std::max(maxAbs, r.error.maxAbsError);
+        spacePct.push_back(100.0 * r.stats.spaceTraversalShare());
+        samplesPerRay.push_back(r.stats.samplesPerRay());
+        footprint.push_back(r.stats.meanFootprintPx());
+        cells.push_back(double(r.stats.cellsProjected));
+        depthErr.push_back(r.error.depthMeanAbsMm);
+      }
     };
     Series basic, exact, preview, oracle;
     std::vector<double> enlargement;
-    Image basicImage, image;
-    FrameStats stats;
-    // Warm-up frame, not measured.
-    {
-      RenderSettings s = settings;
-      s.mode = RenderMode::Basic;
-      renderer.render(cameras.front(), s, basicImage, stats);
+    std::vector<Method> methods;
+    for (RenderMode mode : {RenderMode::Exact, RenderMode::Preview, RenderMode::Oracle}) {
+      Method m{toString(mode), settings};
+      m.settings.mode = mode;
+      methods.push_back(m);
     }
-    for (size_t f = 0; f < cameras.size(); ++f) {
-      RenderSettings s = settings;
-      s.mode = RenderMode::Basic;
-      renderer.render(cameras[f], s, basicImage, stats);
-      basic.ms.push_back(stats.ms);
-      basic.samplesPerRay.push_back(stats.samplesPerRay());
-      enlargement.push_back(stats.enlargementFactor);
-      auto measure = [&](RenderMode mode, Series& series) {
-        s.mode = mode;
-        renderer.render(cameras[f], s, image, stats, &basicImage);
-        ImageError e = compareImages(image, basicImage);
-        series.ms.push_back(stats.ms);
-        series.psnr.push_back(std::isfinite(e.psnrDb) ? e.psnrDb : 99.0);
-        series.rmse.push_back(e.rmse);
-        series.differing.push_back(e.pixelsDifferingPct);
-        series.maxAbs = std::max(series.maxAbs, e.maxAbsError);
-        series.spacePct.push_back(100.0 * stats.spaceTraversalShare());
-        series.samplesPerRay.push_back(stats.samplesPerRay());
-        series.footprint.push_back(stats.meanFootprintPx());
-        series.cells.push_back(double(stats.cellsProjected));
-        series.depthErr.push_back(e.depthMeanAbsMm);
-      };
-      measure(RenderMode::Exact, exact);
-      measure(RenderMode::Preview, preview);
-      measure(RenderMode::Oracle, oracle);
+    compareMethods(renderer, cameras.front(), settings, methods);  // warm-up, not measured
+    for (const Camera& camera : cameras) {
+      ViewComparison v = compareMethods(renderer, camera, settings, methods);
+      basic.add(v.basic);
+      enlargement.push_back(v.basic.stats.enlargementFactor);
+      exact.add(v.methods[0]);
+      preview.add(v.methods[1]);
+      oracle.add(v.methods[2]);
     }
 
     nlohmann::json j;
@@ -126,6 +106,7 @@ void addBenchCommand(CLI::App& app) {
     if (o->view.parallelWidthMm > 0) j["view_width_mm"] = o->view.parallelWidthMm; else j["fov_deg"] = o->view.fovDeg;
     j["step_mm"] = renderer.effectiveStepMm(settings);
     j["threads"] = o->threads > 0 ? o->threads : int(std::thread::hardware_concurrency());
+    j["machine"] = machineDescription(o->threads);
 #ifdef NDEBUG
     j["build"] = "Release";
 #else
