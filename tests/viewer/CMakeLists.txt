@@ -1,0 +1,29 @@
+# Viewer tests: navigation/autopilot/Auto-mode units (no GL), OSMesa screenshots against baselines
+# (no display needed), and one real GLFW window under xvfb-run.
+if(NOT TARGET corridor_test_support)
+  # Shared by every suite that compares images with baselines (see tests/support/baseline_compare.h).
+  add_library(corridor_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/../support/baseline_compare.cpp)
+  target_include_directories(corridor_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../support)
+  target_link_libraries(corridor_test_support PUBLIC corridor_renderer corridor_io PRIVATE corridor_warnings)
+endif()
+
+add_executable(corridor_viewer_unit_tests navigation_test.cpp autopilot_test.cpp auto_mode_test.cpp
+  event_script_test.cpp)
+target_link_libraries(corridor_viewer_unit_tests PRIVATE corridor_ui_core corridor_io GTest::gtest_main
+  corridor_warnings)
+gtest_discover_tests(corridor_viewer_unit_tests PROPERTIES LABELS "viewer;unit" DISCOVERY_TIMEOUT 60)
+
+add_executable(corridor_viewer_screenshot_tests screenshot_test.cpp)
+target_link_libraries(corridor_viewer_screenshot_tests PRIVATE corridor_ui corridor_test_support
+  GTest::gtest_main corridor_warnings)
+target_compile_definitions(corridor_viewer_screenshot_tests PRIVATE
+  CORRIDOR_VIEWER_BASELINES="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
+gtest_discover_tests(corridor_viewer_screenshot_tests PROPERTIES LABELS "viewer;screenshot" DISCOVERY_TIMEOUT 60
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+add_executable(corridor_viewer_window_tests window_test.cpp)
+target_link_libraries(corridor_viewer_window_tests PRIVATE corridor_io GTest::gtest_main corridor_warnings)
+target_compile_definitions(corridor_viewer_window_tests PRIVATE CORRIDOR_EXE="$<TARGET_FILE:corridor>")
+add_dependencies(corridor_viewer_window_tests corridor)
+gtest_discover_tests(corridor_viewer_window_tests PROPERTIES LABELS "viewer;window" DISCOVERY_TIMEOUT 60
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,0 +1,36 @@
+// Auto mode's timing on an injected clock: preview while changes keep coming, exact once still.
+#include <gtest/gtest.h>
+
+#include "ui/auto_mode.h"
+
+namespace corridor::ui {
+namespace {
+
+TEST(AutoMode, PreviewWhileMovingExactAfterTheDelay) {
+  AutoModeSwitch s;
+  EXPECT_DOUBLE_EQ(s.delayS, 0.150);  // the default
+  double t = 10.0;
+  for (int frame = 0; frame < 30; ++frame, t += 1.0 / 60) {
+    s.noteChange(t);
+    EXPECT_EQ(s.modeFor(ViewMode::Auto, t), RenderMode::Preview);
+  }
+  double stopped = t - 1.0 / 60;
+  EXPECT_EQ(s.modeFor(ViewMode::Auto, stopped + 0.149), RenderMode::Preview);
+  EXPECT_EQ(s.modeFor(ViewMode::Auto, stopped + 0.150), RenderMode::Exact);
+  s.noteChange(stopped + 0.5);  // moving again
+  EXPECT_EQ(s.modeFor(ViewMode::Auto, stopped + 0.5), RenderMode::Preview);
+}
+
+TEST(AutoMode, DelayIsAdjustableAndFixedModesIgnoreMotion) {
+  AutoModeSwitch s;
+  s.delayS = 0.5;
+  s.noteChange(1.0);
+  EXPECT_EQ(s.modeFor(ViewMode::Auto, 1.4), RenderMode::Preview);
+  EXPECT_EQ(s.modeFor(ViewMode::Auto, 1.5), RenderMode::Exact);
+  EXPECT_EQ(s.modeFor(ViewMode::Preview, 9.0), RenderMode::Preview);
+  EXPECT_EQ(s.modeFor(ViewMode::Exact, 1.0), RenderMode::Exact);
+  EXPECT_EQ(s.modeFor(ViewMode::Basic, 1.0), RenderMode::Basic);
+}
+
+}  // namespace
+}  // namespace corridor::ui
