@@ -11,5 +11,6 @@ void addCenterlineCommand(CLI::App& app);
 void addViewCommand(CLI::App& app);
 void addScreenshotCommand(CLI::App& app);
 void addFlythroughCommand(CLI::App& app);
+void addReportCommand(CLI::App& app);
 
 }  // namespace corridor::app

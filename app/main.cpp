@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   corridor::app::addScreenshotCommand(app);
 #endif
   corridor::app::addFlythroughCommand(app);
+  corridor::app::addReportCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,7 +8,10 @@ ConvexOutline convexHull(const glm::dvec2* points, int n) {
   glm::dvec2 p[8];
   n = std::min(n, 8);
   std::copy(points, points + n, p);
-  std::sort(p, p + n, [](const glm::dvec2& a, const glm::dvec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  // Insertion sort: at most 8 points.
+  for (int i = 1; i < n; ++i)
+    for (int j = i; j > 0 && (p[j].x < p[j - 1].x || (p[j].x == p[j - 1].x && p[j].y < p[j - 1].y)); --j)
+      std::swap(p[j], p[j - 1]);
   auto cross = [](const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
     return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
   };

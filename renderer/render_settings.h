@@ -20,7 +20,10 @@ enum class CorridorStart {
 
 struct CorridorSettings {
   CorridorStart start = CorridorStart::OwnEntry;
-  double guardMm = 0.0;  // start footprint rays this much earlier: trades speed for less edge error
+  // Start footprint rays this many voxel sizes (cube root of the voxel volume) before their start:
+  // the bypassed boundary cells of the paper's Figure 4 lie just in front of the projected cell, so
+  // a one-voxel guard removes most of the preview error for a few extra cell checks (corridor report).
+  double guardVoxels = 1.0;
   int edgeRecheckPx = 0; // footprint pixels within this many pixels of the outline cast their own ray
 };
 

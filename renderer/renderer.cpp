@@ -100,6 +100,7 @@ struct FrameContext {
   bool shade;
   bool corridor;  // preview with space cells present: the distance buffer is used
   CorridorSettings corridorSettings;
+  double guardMm;  // corridorSettings.guardVoxels in mm for this volume
   FootprintTemplate tmpl;  // parallel projection only
   const Image* oracle;
   int tileSize;
@@ -173,7 +174,7 @@ void projectCell(const FrameContext& fc, const PixelRect& rect, const Ray& ray, 
     float t = 0;
     if (!kernels::entryInto(ray, lo, hi, t)) t = 0;
     fill.cell = DistanceEntry::kReuse;
-    fill.startMm = float(ray.tEnter + double(std::max(t, 0.f)) - fc.corridorSettings.guardMm);
+    fill.startMm = float(ray.tEnter + double(std::max(t, 0.f)) - fc.guardMm);
   } else {
     fill.cell = int32_t(fc.grid.cnx) * (int32_t(fc.grid.cny) * cell.z + cell.y) + cell.x;
   }
@@ -242,7 +243,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
               float lo[3], hi[3], t = 0;
               cellBox(fc, cell, lo, hi);
               if (kernels::entryInto(ray, lo, hi, t))
-                k0 = int64_t(std::floor((double(t) - fc.corridorSettings.guardMm) / double(ray.step)));
+                k0 = int64_t(std::floor((double(t) - fc.guardMm) / double(ray.step)));
               else
                 search = true;  // the outline was a hair wide for this ray: it finds its own start
             }
@@ -340,6 +341,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   settings.shading,
                   false,
                   settings.corridor,
+                  settings.corridor.guardVoxels * std::cbrt(vol.spacing.x * vol.spacing.y * vol.spacing.z),
                   FootprintTemplate{},
                   oracleDepth,
                   std::clamp(settings.tileSize, 8, 4096),

@@ -1,6 +1,7 @@
 # Test suites. Each area adds its own executables in its own file; labels select them in ctest.
 include(GoogleTest)
 include(${CMAKE_CURRENT_SOURCE_DIR}/renderer_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.cmake)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/CMakeLists.txt)
   add_subdirectory(io)
 endif()

@@ -15,7 +15,7 @@ bool sameSettings(const RenderSettings& a, const RenderSettings& b) {
   return a.mode == b.mode && a.width == b.width && a.height == b.height && a.stepMm == b.stepMm &&
          a.shading == b.shading && a.opacityCutoff == b.opacityCutoff && a.threads == b.threads &&
          a.tileSize == b.tileSize && a.corridor.start == b.corridor.start &&
-         a.corridor.guardMm == b.corridor.guardMm && a.corridor.edgeRecheckPx == b.corridor.edgeRecheckPx;
+         a.corridor.guardVoxels == b.corridor.guardVoxels && a.corridor.edgeRecheckPx == b.corridor.edgeRecheckPx;
 }
 
 }  // namespace
@@ -53,7 +53,10 @@ void RenderWorker::submit(const FrameRequest& request) {
   if (pending_ && pending_->sameImageAs(request)) return;
   if (!pending_ && inProgress_ && inProgress_->sameImageAs(request)) return;
   if (!pending_ && !inProgress_ && latest_.image && latest_.request.sameImageAs(request)) return;
-  if (inProgress_ && !inProgress_->sameImageAs(request)) cancel_ = true;
+  // A preview in progress finishes (it is quick and keeps images coming while flying); a slow exact
+  // or basic frame of a view that is no longer wanted is cancelled.
+  if (inProgress_ && !inProgress_->sameImageAs(request) && inProgress_->settings.mode != RenderMode::Preview)
+    cancel_ = true;
   pending_ = request;
   wake_.notify_all();
 }

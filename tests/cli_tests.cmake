@@ -1,0 +1,23 @@
+# End-to-end runs of the corridor command line on small inputs (label "cli").
+set(CORRIDOR_EXE $<TARGET_FILE:corridor>)
+set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli)
+file(MAKE_DIRECTORY ${CLI_OUT})
+add_test(NAME cli.phantom COMMAND ${CORRIDOR_EXE} phantom colon --dims 64x40x52 -o ${CLI_OUT}/small.mha)
+set_tests_properties(cli.phantom PROPERTIES LABELS "cli" FIXTURES_SETUP small_phantom
+  PASS_REGULAR_EXPRESSION "wrote .*small.mha \\(64x40x52.*small.path.txt")
+add_test(NAME cli.render_file COMMAND ${CORRIDOR_EXE} render ${CLI_OUT}/small.mha --path ${CLI_OUT}/small.path.txt
+  --size 64x48 --mode exact -o ${CLI_OUT}/render.png --stats ${CLI_OUT}/render.json)
+set_tests_properties(cli.render_file PROPERTIES LABELS "cli" FIXTURES_REQUIRED small_phantom
+  PASS_REGULAR_EXPRESSION "exact 64x48: .* ms")
+add_test(NAME cli.bench COMMAND ${CORRIDOR_EXE} bench --phantom colon --dims 64x40x52 --frames 3 --size 64x64
+  --json ${CLI_OUT}/bench.json)
+set_tests_properties(cli.bench PROPERTIES LABELS "cli"
+  PASS_REGULAR_EXPRESSION "exact .* 0\n.*preview.*oracle")
+add_test(NAME cli.report_quick COMMAND ${CORRIDOR_EXE} report --phantom colon --dims 64x40x52 --quick
+  -o ${CLI_OUT}/report)
+set_tests_properties(cli.report_quick PROPERTIES LABELS "cli;report" PASS_REGULAR_EXPRESSION "report written to")
+add_test(NAME cli.bad_size COMMAND ${CORRIDOR_EXE} render --phantom colon --dims 64x40x52 --size 0x10 -o ${CLI_OUT}/x.png)
+set_tests_properties(cli.bad_size PROPERTIES LABELS "cli" WILL_FAIL TRUE)
+add_test(NAME cli.bad_tf COMMAND ${CORRIDOR_EXE} render --phantom colon --dims 64x40x52 --tf ${CLI_OUT}/missing_tf.txt
+  -o ${CLI_OUT}/x.png)
+set_tests_properties(cli.bad_tf PROPERTIES LABELS "cli" WILL_FAIL TRUE)
