@@ -53,10 +53,12 @@ void RenderWorker::submit(const FrameRequest& request) {
   if (pending_ && pending_->sameImageAs(request)) return;
   if (!pending_ && inProgress_ && inProgress_->sameImageAs(request)) return;
   if (!pending_ && !inProgress_ && latest_.image && latest_.request.sameImageAs(request)) return;
-  // A preview in progress finishes (it is quick and keeps images coming while flying); a slow exact
-  // or basic frame of a view that is no longer wanted is cancelled.
-  if (inProgress_ && !inProgress_->sameImageAs(request) && inProgress_->settings.mode != RenderMode::Preview)
-    cancel_ = true;
+  // A preview in progress is finished when another preview follows (so flying keeps showing images);
+  // anything else no longer wanted is cancelled: an exact frame after a move, or the preview in the
+  // way of the exact frame once the camera stops.
+  bool previewAfterPreview = inProgress_ && inProgress_->settings.mode == RenderMode::Preview &&
+                             request.settings.mode == RenderMode::Preview;
+  if (inProgress_ && !inProgress_->sameImageAs(request) && !previewAfterPreview) cancel_ = true;
   pending_ = request;
   wake_.notify_all();
 }

@@ -1,7 +1,9 @@
 #pragma once
 // The render thread: owns a corridor::Renderer and renders the latest requested frame while the UI
 // thread keeps drawing. A new request that differs from the frame in progress cancels it
-// (RenderControl::cancel), so a camera move never waits for an exact frame. The UI only hands over
+// (RenderControl::cancel), so a camera move never waits for an exact frame, except that a preview
+// followed by another preview finishes (otherwise continuous flight would never show a frame).
+// Only the newest pending request is kept. The UI only hands over
 // parameter structs and reads back finished images; it never touches the renderer.
 #include <atomic>
 #include <condition_variable>
@@ -50,7 +52,7 @@ class RenderWorker {
   RenderWorker(const RenderWorker&) = delete;
   RenderWorker& operator=(const RenderWorker&) = delete;
 
-  // Replaces any pending request; cancels the frame in progress unless it already renders this image.
+  // Replaces any pending request; cancels the frame in progress as described above.
   // Requests equal to the last finished or in-progress frame are ignored.
   void submit(const FrameRequest& request);
   // Newest finished frame (cancelled frames are never published).
