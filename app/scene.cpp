@@ -1,19 +1,24 @@
 #include "app/scene.h"
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <stdexcept>
 
 #include <glm/geometric.hpp>
+#include <unistd.h>
 
 #include "io/path_file.h"
 #include "io/phantom_colon.h"
+#include "io/dicom_series.h"
 #include "io/volume_io.h"
 
 namespace corridor::app {
 
 void addSceneOptions(CLI::App& cmd, SceneOptions& o, bool volumeRequired) {
-  auto* vol = cmd.add_option("volume", o.volumePath, "Volume file (.mha .mhd .vti .nrrd .nii .nii.gz)");
+  auto* vol = cmd.add_option("volume", o.volumePath,
+                             "DICOM series directory or volume file (.mha .mhd .vti .nrrd .nhdr .nii .nii.gz .dcm)");
   auto* ph = cmd.add_option("--phantom", o.phantom, "Built-in volume instead of a file")->check(CLI::IsMember({"colon"}));
   vol->excludes(ph);
   if (volumeRequired) cmd.require_option(1, 0);
@@ -21,6 +26,10 @@ void addSceneOptions(CLI::App& cmd, SceneOptions& o, bool volumeRequired) {
   cmd.add_option("--seed", o.seed, "Phantom noise seed");
   cmd.add_option("--tf", o.tfPath, "Transfer function file: lines of 'HU opacity r g b'");
   cmd.add_option("--path", o.pathFile, "Path file: lines of 'x y z' world mm (default: the phantom's centerline)");
+  cmd.add_option("--series", o.seriesUid, "DICOM SeriesInstanceUID to load (default: the series with most slices)");
+  cmd.add_flag("--list-series", o.listSeries, "List the DICOM series in the volume directory and exit");
+  cmd.add_option("--preset", o.preset, "Built-in transfer function when no --tf: colon (default) or bronchus")
+      ->check(CLI::IsMember({"colon", "bronchus"}));
 }
 
 void addViewOptions(CLI::App& cmd, ViewOptions& v) {
@@ -61,6 +70,15 @@ std::vector<int> parseSize(const std::string& text, size_t parts, int maxEach) {
   return out;
 }
 
+void printDicomSeries(const std::string& directory, std::ostream& out) {
+  const std::vector<DicomSeriesInfo> series = listDicomSeries(directory);
+  out << series.size() << " DICOM series in " << directory << " (largest first; choose with --series UID):\n";
+  for (const DicomSeriesInfo& d : series)
+    out << "  " << d.uid << "  " << d.files.size() << " slices " << d.columns << "x" << d.rows << " "
+        << (d.modality.empty() ? "?" : d.modality) << (d.description.empty() ? "" : "  \"" + d.description + "\"")
+        << "\n";
+}
+
 Scene loadScene(const SceneOptions& o) {
   Scene s;
   if (!o.phantom.empty() || o.volumePath.empty()) {
@@ -73,13 +91,32 @@ Scene loadScene(const SceneOptions& o) {
     s.volume = std::make_shared<Volume>(std::move(ph.volume));
     s.name = "phantom colon " + o.phantomDims;
   } else {
+    if (o.listSeries) {
+      printDicomSeries(o.volumePath, std::cout);
+      throw CLI::Success();
+    }
     LoadReport report;
-    s.volume = std::make_shared<Volume>(loadVolume(o.volumePath, &report));
+    LoadOptions load;
+    load.seriesUid = o.seriesUid;
+    const bool terminal = o.showProgress && isatty(fileno(stderr));
+    if (terminal)
+      load.progress = [path = o.volumePath](double f) {
+        std::cerr << "\rloading " << path << ": " << int(f * 100) << "%" << std::flush;
+      };
+    auto start = std::chrono::steady_clock::now();
+    s.volume = std::make_shared<Volume>(loadVolume(o.volumePath, &report, load));
+    if (terminal) std::cerr << "\r\033[K";
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (const std::string& note : report.notes) std::cerr << "corridor: note: " << o.volumePath << ": " << note << "\n";
+    if (seconds > 1.0 || report.format == "DICOM series")
+      std::cerr << "corridor: loaded " << o.volumePath << " (" << report.format << ", " << s.volume->dims.x << "x"
+                << s.volume->dims.y << "x" << s.volume->dims.z << ", " << s.volume->spacing.x << "x"
+                << s.volume->spacing.y << "x" << s.volume->spacing.z << " mm) in " << seconds << " s\n";
     s.name = o.volumePath;
   }
   if (!o.pathFile.empty()) s.path = loadPath(o.pathFile);
-  s.tf = o.tfPath.empty() ? TransferFunction::colonoscopyPreset() : TransferFunction::load(o.tfPath);
+  if (!o.tfPath.empty()) s.tf = TransferFunction::load(o.tfPath);
+  else s.tf = o.preset == "bronchus" ? TransferFunction::bronchoscopyPreset() : TransferFunction::colonoscopyPreset();
   return s;
 }
 

@@ -3,6 +3,7 @@
 // the transfer function, and the camera options shared by render, bench and view.
 #include <memory>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,10 @@ struct SceneOptions {
   uint64_t seed = 1;
   std::string tfPath;
   std::string pathFile;
+  std::string seriesUid;       // DICOM directory: series to load (default: the largest)
+  bool listSeries = false;     // print the directory's DICOM series and stop
+  std::string preset;          // "colon" | "bronchus": built-in transfer function when no --tf
+  bool showProgress = true;    // loading progress on stderr when it is a terminal
 };
 
 struct Scene {
@@ -43,7 +48,10 @@ struct ViewOptions {
 
 void addSceneOptions(CLI::App& cmd, SceneOptions& options, bool volumeRequired = false);
 void addViewOptions(CLI::App& cmd, ViewOptions& options);
+// Loads the volume (progress on stderr when it is a terminal; notes from the loader on stderr).
+// With listSeries set, prints the DICOM series and throws CLI::Success.
 Scene loadScene(const SceneOptions& options);
+void printDicomSeries(const std::string& directory, std::ostream& out);
 // Parses "WxH" or "WxHxD"; throws std::runtime_error on malformed or out-of-range sizes.
 std::vector<int> parseSize(const std::string& text, size_t parts, int maxEach);
 // Camera at path point i, looking ahead along the path; `up` is carried from frame to frame.

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -14,6 +16,7 @@
 #include <gdcmPixelFormat.h>
 #include <gdcmScanner.h>
 #include <gdcmTag.h>
+#include <gdcmTrace.h>
 #include <glm/geometric.hpp>
 
 #include "io/axis_aligned_grid.h"
@@ -53,6 +56,11 @@ struct Scan {
 };
 
 void scanDirectory(const std::string& directory, Scan& scan) {
+  // Problems are reported as exceptions naming the file; GDCM's own stderr chatter would only
+  // repeat them in a longer form.
+  gdcm::Trace::WarningOff();
+  gdcm::Trace::ErrorOff();
+  gdcm::Trace::DebugOff();
   std::error_code ec;
   if (!std::filesystem::is_directory(directory, ec)) throw std::runtime_error(directory + ": not a directory");
   std::vector<std::string> files;
@@ -91,6 +99,20 @@ void scanDirectory(const std::string& directory, Scan& scan) {
                    [](const DicomSeriesInfo& a, const DicomSeriesInfo& b) { return a.files.size() > b.files.size(); });
 }
 
+// Bytes of uncompressed pixel data actually present after the (7FE0,0010) element header, found
+// by its little-endian tag bytes (implicit or explicit VR); -1 when the tag is not found.
+int64_t uncompressedPixelBytesInFile(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string tag("\xE0\x7F\x10\x00", 4);
+  size_t at = bytes.find(tag, std::min<size_t>(bytes.size(), 132));
+  if (at == std::string::npos || at + 8 > bytes.size()) return -1;
+  const bool explicitVr = bytes.compare(at + 4, 2, "OW") == 0 || bytes.compare(at + 4, 2, "OB") == 0;
+  const size_t valueStart = at + (explicitVr ? 12 : 8);
+  if (valueStart > bytes.size()) return 0;
+  return int64_t(bytes.size() - valueStart);
+}
+
 // Stored values of one decoded slice -> HU, rows*columns samples appended as double.
 void appendHu(const std::string& file, const gdcm::Image& image, int rows, int columns, std::vector<float>& out) {
   const gdcm::PixelFormat& pf = image.GetPixelFormat();
@@ -101,8 +123,17 @@ void appendHu(const std::string& file, const gdcm::Image& image, int rows, int c
     throw std::runtime_error(file + ": multi-frame DICOM files are not supported (one slice per file)");
   if (int(image.GetDimension(0)) != columns || int(image.GetDimension(1)) != rows)
     throw std::runtime_error(file + ": slice size differs from the rest of the series");
-  std::vector<char> buffer(image.GetBufferLength());
   const size_t n = size_t(rows) * size_t(columns);
+  // GDCM zero-fills a short uncompressed PixelData and only warns; a truncated slice must be
+  // refused, so the file has to hold the element header and every pixel after where it starts.
+  if (!image.GetTransferSyntax().IsEncapsulated()) {
+    const size_t need = n * size_t(pf.GetPixelSize());
+    const int64_t available = uncompressedPixelBytesInFile(file);
+    if (available >= 0 && size_t(available) < need)
+      throw std::runtime_error(file + ": truncated pixel data (" + std::to_string(available) + " of " +
+                               std::to_string(need) + " bytes)");
+  }
+  std::vector<char> buffer(image.GetBufferLength());
   if (!image.GetBuffer(buffer.data())) throw std::runtime_error(file + ": cannot decode pixel data");
   const double slope = image.GetSlope() != 0 ? image.GetSlope() : 1.0, intercept = image.GetIntercept();
   auto convert = [&](auto sample) {

@@ -226,25 +226,35 @@ size_t farthest(const std::vector<float>& cost) {
   return best;
 }
 
+// Points along the polyline each exactly `step` (straight-line distance) from the one before;
+// the end point is appended when the remainder is at least half a step, else replaces the last.
 std::vector<glm::dvec3> resample(const std::vector<glm::dvec3>& in, double step) {
   std::vector<glm::dvec3> out{in.front()};
-  double carried = 0;
-  for (size_t i = 1; i < in.size(); ++i) {
-    glm::dvec3 a = in[i - 1];
-    const glm::dvec3 b = in[i];
-    double len = glm::length(b - a);
-    while (carried + len >= step && len > 0) {
-      a += (step - carried) / len * (b - a);
-      len = glm::length(b - a);
-      carried = 0;
-      out.push_back(a);
+  size_t seg = 0;  // current segment in[seg] -> in[seg + 1]
+  double t0 = 0;   // parameter on it where the search resumes
+  while (seg + 1 < in.size()) {
+    const glm::dvec3 p = out.back(), a = in[seg], ab = in[seg + 1] - a;
+    // Smallest t >= t0 on this segment with |a + t ab - p| = step.
+    const double A = glm::dot(ab, ab), B = 2 * glm::dot(a - p, ab), C = glm::dot(a - p, a - p) - step * step;
+    double t = -1;
+    if (A > 0) {
+      const double disc = B * B - 4 * A * C;
+      if (disc >= 0) {
+        const double root = (-B + std::sqrt(disc)) / (2 * A);  // the far crossing: moving away from p
+        if (root >= t0 && root <= 1) t = root;
+      }
     }
-    carried += len;
+    if (t < 0) {
+      ++seg;
+      t0 = 0;
+      continue;
+    }
+    out.push_back(a + t * ab);
+    t0 = t;
   }
-  if (glm::length(out.back() - in.back()) > 1e-6 * step) {
-    if (glm::length(out.back() - in.back()) < 0.5 * step && out.size() > 1) out.back() = in.back();
-    else out.push_back(in.back());
-  }
+  const double rest = glm::length(in.back() - out.back());
+  if (rest >= 0.5 * step || out.size() == 1) out.push_back(in.back());
+  else out.back() = in.back();
   return out;
 }
 

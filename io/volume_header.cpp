@@ -240,6 +240,11 @@ VolumeHeader parseNrrdHeader(std::string_view text) {
   if (encoding == "gzip" || encoding == "gz") h.compressed = true;
   else if (encoding != "raw") fail("unsupported NRRD encoding '" + encoding + "' (raw or gzip)");
 
+  if (fields.count("endian")) {
+    std::string endian = lower(fields["endian"]);
+    if (endian != "little" && endian != "big") fail("NRRD endian must be little or big");
+    h.bigEndian = endian == "big";
+  }
   if (fields.count("space directions")) {
     // "(x,y,z) (x,y,z) (x,y,z)"; a "none" entry marks a non-spatial axis, refused above as 4-D.
     std::string sd = fields["space directions"];

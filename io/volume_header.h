@@ -30,6 +30,7 @@ struct VolumeHeader {
   int64_t dataOffset = -1;   // byte offset of the payload in dataFile; -1: payload ends the file
   std::string dataFile;      // empty: the payload follows the header in the same file
   int64_t compressedBytes = -1;  // MetaImage CompressedDataSize, -1 when absent
+  bool bigEndian = false;    // NRRD 'endian: big' (the only format whose payload io/ decodes itself)
   double rescaleSlope = 1.0, rescaleIntercept = 0.0;  // HU = stored * slope + intercept (NIfTI scl_*)
 
   int64_t voxelCount() const { return dims[0] * dims[1] * dims[2]; }

@@ -18,13 +18,14 @@
 #include <vtkMetaImageWriter.h>
 #include <vtkNIFTIImageReader.h>
 #include <vtkNew.h>
-#include <vtkNrrdReader.h>
 #include <vtkPointData.h>
 #include <vtkShortArray.h>
 #include <vtkSmartPointer.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkType.h>
 #include <vtkXMLImageDataReader.h>
+#include <fcntl.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include "io/axis_aligned_grid.h"
@@ -155,6 +156,13 @@ void convertSamples(const T* in, size_t n, double slope, double intercept, std::
   }
 }
 
+void addConversionNotes(LoadReport* report, size_t low, size_t high, size_t nonFinite) {
+  if (!report) return;
+  if (low) report->notes.push_back(std::to_string(low) + " voxels below -32768 HU clipped to -32768");
+  if (high) report->notes.push_back(std::to_string(high) + " voxels above 32767 HU clipped to 32767");
+  if (nonFinite) report->notes.push_back(std::to_string(nonFinite) + " NaN/infinite voxels set to -1024 HU (air)");
+}
+
 // Scalars of a VTK image in VTK's index order -> HU int16, with notes on what was changed.
 std::vector<int16_t> huSamples(vtkImageData* image, const std::string& path, double slope, double intercept,
                                LoadReport* report) {
@@ -187,11 +195,7 @@ std::vector<int16_t> huSamples(vtkImageData* image, const std::string& path, dou
     default:
       throw std::runtime_error(path + ": unsupported scalar type " + std::string(scalars->GetDataTypeAsString()));
   }
-  if (report) {
-    if (low) report->notes.push_back(std::to_string(low) + " voxels below -32768 HU clipped to -32768");
-    if (high) report->notes.push_back(std::to_string(high) + " voxels above 32767 HU clipped to 32767");
-    if (nonFinite) report->notes.push_back(std::to_string(nonFinite) + " NaN/infinite voxels set to -1024 HU (air)");
-  }
+  addConversionNotes(report, low, high, nonFinite);
   return out;
 }
 
@@ -204,6 +208,68 @@ Volume finish(std::vector<int16_t> samples, const glm::ivec3& dims, const glm::d
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
+}
+
+std::vector<int16_t> nrrdSamples(const std::string& path, const VolumeHeader& h, LoadReport* report) {
+  const std::string dataPath =
+      h.dataFile.empty() ? path : (fs::path(path).parent_path() / fs::path(h.dataFile)).string();
+  const size_t bytes = size_t(h.payloadBytes());
+  std::string payload(bytes, '\0');
+  if (h.compressed) {
+    int fd = ::open(dataPath.c_str(), O_RDONLY);
+    if (fd < 0) throw std::runtime_error(path + ": cannot open data file " + dataPath);
+    if (h.dataOffset > 0 && ::lseek(fd, off_t(h.dataOffset), SEEK_SET) < 0) {
+      ::close(fd);
+      throw std::runtime_error(path + ": data offset lies beyond the end of the file");
+    }
+    gzFile gz = gzdopen(fd, "rb");
+    if (!gz) {
+      ::close(fd);
+      throw std::runtime_error(path + ": cannot read gzip data");
+    }
+    size_t got = 0;
+    while (got < bytes) {
+      const unsigned chunk = unsigned(std::min<size_t>(bytes - got, size_t(1) << 30));
+      int n = gzread(gz, payload.data() + got, chunk);
+      if (n <= 0) break;
+      got += size_t(n);
+    }
+    gzclose(gz);
+    if (got < bytes)
+      throw std::runtime_error(path + ": truncated gzip data (" + std::to_string(got) + " of " + std::to_string(bytes) +
+                               " bytes)");
+  } else {
+    std::ifstream in(dataPath, std::ios::binary);
+    const int64_t size = fileSize(dataPath);
+    in.seekg(h.dataOffset < 0 ? std::streamoff(size - int64_t(bytes)) : std::streamoff(h.dataOffset));
+    in.read(payload.data(), std::streamsize(bytes));
+    if (size_t(in.gcount()) != bytes) throw std::runtime_error(path + ": truncated voxel data");
+  }
+  if (h.bigEndian && h.bytesPerSample > 1)
+    for (size_t i = 0; i < bytes; i += size_t(h.bytesPerSample))
+      std::reverse(payload.begin() + std::ptrdiff_t(i), payload.begin() + std::ptrdiff_t(i) + h.bytesPerSample);
+  const size_t n = size_t(h.voxelCount());
+  std::vector<int16_t> out(n);
+  size_t low = 0, high = 0, nonFinite = 0;
+  const char* data = payload.data();
+  auto convert = [&](auto sample) {
+    using T = decltype(sample);
+    std::vector<T> typed(n);
+    std::memcpy(typed.data(), data, n * sizeof(T));
+    convertSamples(typed.data(), n, 1.0, 0.0, out, low, high, nonFinite);
+  };
+  const std::string& t = h.scalarType;
+  if (t == "int8") convert(int8_t{});
+  else if (t == "uint8") convert(uint8_t{});
+  else if (t == "int16") convert(int16_t{});
+  else if (t == "uint16") convert(uint16_t{});
+  else if (t == "int32") convert(int32_t{});
+  else if (t == "uint32") convert(uint32_t{});
+  else if (t == "float32") convert(float{});
+  else if (t == "float64") convert(double{});
+  else throw std::runtime_error(path + ": unsupported NRRD type " + t);
+  addConversionNotes(report, low, high, nonFinite);
+  return out;
 }
 
 bool looksLikeDicomFile(const std::string& path) {
@@ -257,9 +323,14 @@ Volume loadVolume(const std::string& path, LoadReport* report, const LoadOptions
       report->format = "NRRD";
       header = parseNrrdHeader(readPrefix(path, 65536));
       checkPayload(path, header, header.compressed);
-      auto r = vtkSmartPointer<vtkNrrdReader>::New();
-      r->SetFileName(path.c_str());
-      reader = r;
+      // VTK 9.1's vtkNrrdReader drops the last sample along every axis (sizes 4 3 2 come out
+      // 3x2x1), so NRRD payloads (raw or gzip) are decoded here.
+      const glm::ivec3 d(int(header.dims[0]), int(header.dims[1]), int(header.dims[2]));
+      std::vector<int16_t> samples = nrrdSamples(path, header, report);
+      if (progress) progress(0.9);
+      Volume vol = finish(std::move(samples), d, header.axes, header.origin, path);
+      if (progress) progress(1.0);
+      return vol;
     } else if (ext == ".nii" || ext == ".nii.gz") {
       report->format = "NIfTI";
       header = parseNiftiHeader(ext == ".nii" ? readPrefix(path, 348) : gunzipPrefix(path, 348));
@@ -306,7 +377,9 @@ Volume loadVolume(const std::string& path, LoadReport* report, const LoadOptions
   if (haveHeader) {
     for (int a = 0; a < 3; ++a)
       if (vtkDims[a] != header.dims[size_t(a)])
-        throw std::runtime_error(path + ": header could not be read consistently (VTK sees other dimensions)");
+        throw std::runtime_error(path + ": header could not be read consistently (VTK sees " +
+                                 std::to_string(vtkDims[0]) + "x" + std::to_string(vtkDims[1]) + "x" +
+                                 std::to_string(vtkDims[2]) + ")" + errors.brief());
   } else {
     for (int a = 0; a < 3; ++a) {
       if (vtkDims[a] < 1) throw std::runtime_error(path + ": zero or negative dimensions in WholeExtent");

@@ -1,0 +1,29 @@
+# io tests: formats, DICOM series, bad input, the lumen centerline. Fixtures are generated in
+# temporary directories; tests that need ../shared/data skip when it is absent.
+find_path(CORRIDOR_TEST_GDCM_INCLUDE gdcmImageWriter.h PATH_SUFFIXES gdcm-3.0 REQUIRED)
+foreach(lib gdcmMSFF gdcmDSED gdcmCommon)
+  find_library(corridor_test_${lib} ${lib} REQUIRED)
+  list(APPEND CORRIDOR_TEST_GDCM ${corridor_test_${lib}})
+endforeach()
+find_package(ZLIB REQUIRED)
+
+add_executable(corridor_io_tests
+  io_test_support.cpp volume_formats_test.cpp dicom_series_test.cpp bad_input_test.cpp lumen_centerline_test.cpp)
+target_include_directories(corridor_io_tests SYSTEM PRIVATE ${CORRIDOR_TEST_GDCM_INCLUDE})
+target_compile_definitions(corridor_io_tests PRIVATE CORRIDOR_PROJECT_ROOT="${PROJECT_SOURCE_DIR}")
+target_link_libraries(corridor_io_tests PRIVATE corridor_io corridor_renderer ${CORRIDOR_TEST_GDCM} ZLIB::ZLIB
+  GTest::gtest_main corridor_warnings)
+gtest_discover_tests(corridor_io_tests PROPERTIES LABELS "io" DISCOVERY_TIMEOUT 60)
+
+# The parsers the project writes itself, without VTK or GDCM: what the sanitizer job runs first.
+add_executable(corridor_parser_tests parser_test.cpp)
+target_link_libraries(corridor_parser_tests PRIVATE corridor_volume_header corridor_io corridor_renderer
+  GTest::gtest_main corridor_warnings)
+gtest_discover_tests(corridor_parser_tests PROPERTIES LABELS "io;parser" DISCOVERY_TIMEOUT 60)
+
+# The command line: bad input gives exit status 2 and one line on stderr, never a crash.
+if(TARGET corridor)
+  add_test(NAME corridor_cli_bad_input
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh $<TARGET_FILE:corridor>)
+  set_tests_properties(corridor_cli_bad_input PROPERTIES LABELS "io;cli")
+endif()

@@ -1,0 +1,199 @@
+// MetaImage, NRRD, NIfTI and VTI: voxel order (no Y flip), geometry from the header (flips,
+// permutations, qform/sform), scalar types to HU int16 with notes, NaN sanitised.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "io/volume_io.h"
+#include "tests/io/io_test_support.h"
+#include "tests/io/nifti_fixture.h"
+
+namespace corridor {
+namespace {
+
+using testing::TempDir;
+
+// 4x3x2 samples, value = i + 10 j + 100 k: every voxel tells where it came from.
+template <typename T>
+std::vector<T> pattern() {
+  std::vector<T> v;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 4; ++i) v.push_back(T(i + 10 * j + 100 * k));
+  return v;
+}
+
+void expectPattern(const Volume& vol) {
+  ASSERT_EQ(vol.dims, glm::ivec3(4, 3, 2));
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 4; ++i) ASSERT_EQ(vol.at(i, j, k), i + 10 * j + 100 * k) << i << "," << j << "," << k;
+}
+
+std::string mhaHeader(const std::string& type, const std::string& extra = "") {
+  return "ObjectType = Image\nNDims = 3\nDimSize = 4 3 2\nElementType = " + type +
+         "\nElementSpacing = 0.5 0.7 2\nOffset = 10 20 30\n" + extra + "ElementDataFile = LOCAL\n";
+}
+
+TEST(VolumeFormats, MetaImageKeepsVoxelOrderAndGeometry) {
+  TempDir dir;
+  testing::writeBytes(dir.file("a.mha"), mhaHeader("MET_SHORT") + testing::rawBytes(pattern<int16_t>()));
+  LoadReport report;
+  Volume vol = loadVolume(dir.file("a.mha"), &report);
+  expectPattern(vol);
+  EXPECT_EQ(vol.spacing, glm::dvec3(0.5, 0.7, 2));
+  EXPECT_EQ(vol.origin, glm::dvec3(10, 20, 30));
+  EXPECT_EQ(report.format, "MetaImage");
+  EXPECT_TRUE(report.notes.empty());
+}
+
+TEST(VolumeFormats, MetaImageRoundTripThroughSave) {
+  TempDir dir;
+  Volume v;
+  v.dims = {4, 3, 2};
+  v.spacing = {0.7, 0.7, 2.0};  // anisotropic spacing survives
+  v.origin = {-1, -2, -3};
+  for (int x : pattern<int>()) v.hu.push_back(int16_t(x - 1000));
+  saveVolumeMha(dir.file("r.mha"), v);
+  Volume back = loadVolume(dir.file("r.mha"));
+  EXPECT_EQ(back.hu, v.hu);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(back.spacing[a], v.spacing[a], 1e-6);  // VTK writes float precision
+  EXPECT_EQ(back.origin, v.origin);
+}
+
+TEST(VolumeFormats, MetaImageTransformMatrixFlipsAxes) {
+  TempDir dir;
+  testing::writeBytes(dir.file("f.mha"),
+                      mhaHeader("MET_SHORT", "TransformMatrix = 1 0 0 0 -1 0 0 0 1\n") + testing::rawBytes(pattern<int16_t>()));
+  Volume vol = loadVolume(dir.file("f.mha"));
+  EXPECT_EQ(vol.at(0, 0, 0), 20);  // j reversed
+  EXPECT_EQ(vol.at(0, 2, 0), 0);
+  EXPECT_NEAR(vol.origin.y, 20 - 2 * 0.7, 1e-9);
+}
+
+TEST(VolumeFormats, ObliqueOrientationIsRefused) {
+  TempDir dir;
+  testing::writeBytes(dir.file("o.mha"), mhaHeader("MET_SHORT", "TransformMatrix = 0.866 0.5 0 -0.5 0.866 0 0 0 1\n") +
+                                             testing::rawBytes(pattern<int16_t>()));
+  try {
+    loadVolume(dir.file("o.mha"));
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("oblique"), std::string::npos) << e.what();
+  }
+}
+
+TEST(VolumeFormats, FloatIsRoundedClippedAndNaNSanitised) {
+  TempDir dir;
+  std::vector<float> v = pattern<float>();
+  v[1] = 1.4f;
+  v[2] = 40000.f;
+  v[3] = -50000.f;
+  v[4] = std::numeric_limits<float>::quiet_NaN();
+  v[5] = std::numeric_limits<float>::infinity();
+  testing::writeBytes(dir.file("f.mha"), mhaHeader("MET_FLOAT") + testing::rawBytes(v));
+  LoadReport report;
+  Volume vol = loadVolume(dir.file("f.mha"), &report);
+  EXPECT_EQ(vol.at(1, 0, 0), 1);
+  EXPECT_EQ(vol.at(2, 0, 0), 32767);
+  EXPECT_EQ(vol.at(3, 0, 0), -32768);
+  EXPECT_EQ(vol.at(0, 1, 0), -1024);
+  EXPECT_EQ(vol.at(1, 1, 0), -1024);
+  std::string all;
+  for (auto& n : report.notes) all += n + "\n";
+  EXPECT_NE(all.find("1 voxels above 32767"), std::string::npos) << all;
+  EXPECT_NE(all.find("1 voxels below -32768"), std::string::npos) << all;
+  EXPECT_NE(all.find("2 NaN/infinite"), std::string::npos) << all;
+}
+
+TEST(VolumeFormats, UnsignedAndWideTypesConvert) {
+  TempDir dir;
+  testing::writeBytes(dir.file("u8.mha"), mhaHeader("MET_UCHAR") + testing::rawBytes(pattern<uint8_t>()));
+  expectPattern(loadVolume(dir.file("u8.mha")));
+  testing::writeBytes(dir.file("i32.mha"), mhaHeader("MET_INT") + testing::rawBytes(pattern<int32_t>()));
+  expectPattern(loadVolume(dir.file("i32.mha")));
+  testing::writeBytes(dir.file("f64.mha"), mhaHeader("MET_DOUBLE") + testing::rawBytes(pattern<double>()));
+  expectPattern(loadVolume(dir.file("f64.mha")));
+}
+
+TEST(VolumeFormats, NrrdWithSpaceDirectionsAndOrigin) {
+  TempDir dir;
+  std::string header =
+      "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\nencoding: raw\nendian: little\n"
+      "space: left-posterior-superior\nspace directions: (0.5,0,0) (0,0.7,0) (0,0,-2)\nspace origin: (10,20,30)\n\n";
+  testing::writeBytes(dir.file("a.nrrd"), header + testing::rawBytes(pattern<int16_t>()));
+  Volume vol = loadVolume(dir.file("a.nrrd"));
+  EXPECT_EQ(vol.at(0, 0, 0), 100);  // k reversed by the negative z direction
+  EXPECT_EQ(vol.at(3, 2, 1), 23);
+  EXPECT_NEAR(vol.origin.z, 28.0, 1e-9);
+  EXPECT_NEAR(vol.spacing.z, 2.0, 1e-9);
+  EXPECT_NEAR(vol.spacing.y, 0.7, 1e-9);
+}
+
+TEST(VolumeFormats, NrrdGzip) {
+  TempDir dir;
+  std::string header = "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\nencoding: raw\nendian: little\n"
+                       "spacings: 1 1 1\ndata file: a.raw.gz\n\n";
+  header.replace(header.find("encoding: raw"), 13, "encoding: gzip");
+  testing::writeBytes(dir.file("a.nhdr"), header);
+  testing::writeGzip(dir.file("a.raw.gz"), testing::rawBytes(pattern<int16_t>()));
+  expectPattern(loadVolume(dir.file("a.nhdr")));
+}
+
+TEST(VolumeFormats, NiftiSformFlipAndScaling) {
+  TempDir dir;
+  testing::NiftiFixture nii;
+  nii.sformCode = 1;
+  nii.srow[0][0] = -3;  // i runs towards -x
+  nii.srow[0][3] = 100;
+  nii.srow[1][1] = 3;
+  nii.srow[2][2] = 3;
+  nii.srow[2][3] = 5;
+  nii.sclSlope = 2;
+  nii.sclInter = -10;
+  testing::writeBytes(dir.file("a.nii"), nii.header() + testing::rawBytes(pattern<int16_t>()));
+  Volume vol = loadVolume(dir.file("a.nii"));
+  EXPECT_EQ(vol.at(0, 0, 0), 3 * 2 - 10);
+  EXPECT_EQ(vol.at(3, 1, 1), (10 + 100) * 2 - 10);
+  EXPECT_NEAR(vol.origin.x, 100 - 9.0, 1e-6);
+  EXPECT_NEAR(vol.origin.z, 5.0, 1e-6);
+  EXPECT_EQ(vol.spacing, glm::dvec3(3, 3, 3));
+}
+
+TEST(VolumeFormats, NiftiQformWithNegativeQfacGz) {
+  TempDir dir;
+  testing::NiftiFixture nii;
+  nii.qformCode = 1;
+  nii.pixdim[0] = -1;  // qfac: k runs towards -z
+  nii.pixdim[1] = 0.5f;
+  nii.pixdim[2] = 0.7f;
+  nii.pixdim[3] = 2;
+  nii.qoffset[2] = 30;
+  testing::writeGzip(dir.file("q.nii.gz"), nii.header() + testing::rawBytes(pattern<int16_t>()));
+  Volume vol = loadVolume(dir.file("q.nii.gz"));
+  EXPECT_EQ(vol.at(0, 0, 0), 100);  // the file's last slice is lowest in z
+  EXPECT_EQ(vol.at(2, 1, 1), 12);
+  EXPECT_NEAR(vol.origin.z, 28.0, 1e-6);
+  EXPECT_NEAR(vol.spacing.x, 0.5, 1e-6);
+}
+
+TEST(VolumeFormats, AbdomenNiftiFromSharedData) {
+  const std::string path = testing::sharedData("abdomen-ct-3mm/abdomen_ct.nii.gz");
+  if (path.empty()) GTEST_SKIP() << "../shared/data/abdomen-ct-3mm is absent";
+  LoadReport report;
+  Volume vol = loadVolume(path, &report);
+  EXPECT_EQ(vol.dims, glm::ivec3(122, 101, 112));
+  EXPECT_NEAR(vol.spacing.x, 3.0, 1e-4);
+  EXPECT_NEAR(vol.origin.x, -177.96, 0.01);
+  EXPECT_NEAR(vol.origin.y, 11.32, 0.01);
+  EXPECT_NEAR(vol.origin.z, 94.30, 0.01);
+  auto [lo, hi] = std::minmax_element(vol.hu.begin(), vol.hu.end());
+  EXPECT_EQ(*lo, -1207);
+  EXPECT_EQ(*hi, 3382);
+  EXPECT_TRUE(report.notes.empty());
+}
+
+}  // namespace
+}  // namespace corridor
