@@ -48,3 +48,7 @@ if(CORRIDOR_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+
+if(CORRIDOR_FUZZ)
+  add_subdirectory(fuzz)
+endif()
