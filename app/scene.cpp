@@ -74,7 +74,7 @@ void printDicomSeries(const std::string& directory, std::ostream& out) {
   const std::vector<DicomSeriesInfo> series = listDicomSeries(directory);
   out << series.size() << " DICOM series in " << directory << " (largest first; choose with --series UID):\n";
   for (const DicomSeriesInfo& d : series)
-    out << "  " << d.uid << "  " << d.files.size() << " slices " << d.columns << "x" << d.rows << " "
+    out << "  " << (d.uid.empty() ? "(no SeriesInstanceUID)" : d.uid) << "  " << d.files.size() << " slices " << d.columns << "x" << d.rows << " "
         << (d.modality.empty() ? "?" : d.modality) << (d.description.empty() ? "" : "  \"" + d.description + "\"")
         << "\n";
 }
