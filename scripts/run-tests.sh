@@ -7,7 +7,13 @@ cd "$(dirname "$0")/.."
 BUILD=${CORRIDOR_BUILD_DIR:-build}
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD" -j "$(nproc)"
+start=$SECONDS
 ctest --test-dir "$BUILD" --output-on-failure -j "$(nproc)" --timeout 600
-[ -x scripts/ci-sanitize.sh ] && ./scripts/ci-sanitize.sh
-[ -x scripts/ci-fuzz.sh ] && ./scripts/ci-fuzz.sh
+echo "ctest stage: $((SECONDS - start)) s"
+start=$SECONDS
+./scripts/ci-sanitize.sh
+echo "sanitizer stage: $((SECONDS - start)) s"
+start=$SECONDS
+./scripts/ci-fuzz.sh 20
+echo "fuzzing stage: $((SECONDS - start)) s"
 echo "all test stages passed"

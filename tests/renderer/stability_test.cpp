@@ -45,7 +45,9 @@ Outcome checkCase(const std::shared_ptr<Volume>& vol, const TransferFunction& tf
   out.previewError = compareImages(preview, out.basicImage);
   // Every case except the deliberately empty ones must show something, or it tests nothing.
   bool expectEmpty = what.find("away") != std::string::npos || what.find("all space") != std::string::npos;
-  if (!expectEmpty) EXPECT_GT(out.basic.samples, 0u) << what << ": nothing visible";
+  if (!expectEmpty) {
+    EXPECT_GT(out.basic.samples, 0u) << what << ": nothing visible";
+  }
   EXPECT_GE(out.previewError.psnrDb, minPreviewPsnr) << what << ": preview error too large";
   return out;
 }
