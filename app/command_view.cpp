@@ -1,7 +1,11 @@
 // corridor view [VOLUME]: the interactive viewer (GLFW window). corridor screenshot: the same window
 // frame drawn offscreen through OSMesa, with no display, for tests and documentation.
+#include <cstdio>
 #include <iostream>
 #include <memory>
+#include <mutex>
+
+#include <unistd.h>
 
 #include "app/commands.h"
 #include "app/scene.h"
@@ -65,6 +69,31 @@ ui::ViewMode parseViewMode(const std::string& text) {
   return ui::ViewMode::Auto;
 }
 
+// Projection and field of view from the command line; the pose comes from the scan once it is in.
+Camera lensFromOptions(const ViewOptions& view) {
+  Camera lens;
+  if (view.parallelWidthMm > 0) {
+    lens.projection = Projection::Parallel;
+    lens.viewWidthMm = view.parallelWidthMm;
+  } else {
+    lens.verticalFovDeg = view.fovDeg;
+  }
+  return lens;
+}
+
+// Loading progress on stderr when it is a terminal, one percentage per change, on the loading thread.
+std::function<void(const ui::LoadProgressState&)> terminalLoadProgress() {
+  if (!isatty(fileno(stderr))) return {};
+  auto last = std::make_shared<int>(-1);
+  return [last](const ui::LoadProgressState& p) {
+    int percent = int(100 * p.fraction);
+    if (percent == *last) return;
+    *last = percent;
+    std::fprintf(stderr, "\rcorridor: loading: %-11s %3d%%%s", p.stage.c_str(), percent, percent >= 100 ? "\n" : "");
+    std::fflush(stderr);
+  };
+}
+
 struct PreparedViewer {
   std::unique_ptr<ui::ViewerApp> app;
   ui::RunOptions run;
@@ -79,14 +108,34 @@ PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headle
   p.run.seconds = o.seconds;
   p.run.grabPath = o.grabPath;
   p.run.grabWithPanel = !o.imageOnly;
-  Scene scene = loadScene(o.scene);
+  // A scan file is read on the loader thread while the window already draws; the built-in phantom
+  // (and --list-series) go through loadScene as before.
+  const bool scanFile = o.scene.phantom.empty() && !o.scene.volumePath.empty() && !o.scene.listSeries;
   ui::ViewerScene vs;
-  vs.startCamera = cameraFromOptions(o.view, scene);
-  vs.volume = scene.volume;
-  vs.path = scene.path;
-  vs.tf = scene.tf;
-  vs.name = scene.name;
+  ui::SceneLoadRequest load;
+  load.lens = lensFromOptions(o.view);
+  if (scanFile) {
+    load.volumePath = o.scene.volumePath;
+    load.seriesUid = o.scene.seriesUid;
+    load.tfPath = o.scene.tfPath;
+    load.preset = cmd.count("--preset") ? o.scene.preset : "";
+    load.pathFile = o.scene.pathFile;
+    if (o.view.camera.size() == 3 && o.view.look.size() == 3) {
+      Scene noPath;
+      load.startCamera = cameraFromOptions(o.view, noPath);
+    }
+  } else {
+    Scene scene = loadScene(o.scene);
+    vs.startCamera = cameraFromOptions(o.view, scene);
+    vs.volume = scene.volume;
+    vs.path = scene.path;
+    vs.tf = scene.tf;
+    vs.name = scene.name;
+  }
   ui::ViewerConfig config;
+  config.loadDefaults.lens = load.lens;
+  config.loadEcho = terminalLoadProgress();
+  config.loadFinished = [](const std::string& line) { std::cerr << "corridor: " << line << "\n"; };
   config.mode = parseViewMode(o.mode);
   config.autoDelayS = o.delayMs / 1000.0;
   config.renderScale = o.renderScale;
@@ -101,6 +150,7 @@ PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headle
   config.freezeTimings = o.freezeTimings;
   config.autopilotPlaying = o.autopilot;
   p.app = std::make_unique<ui::ViewerApp>(std::move(vs), config);
+  if (scanFile) p.app->startLoading(std::move(load));
   return p;
 }
 

@@ -1,5 +1,5 @@
 # The viewer. corridor_ui_core is plain C++ (navigation, autopilot, Auto-mode timing, the render
-# worker) and is tested headless; corridor_ui adds ImGui, the GL frame path, the GLFW window and the
+# worker, the scan loader thread) and is tested headless; corridor_ui adds ImGui, the GL frame path, the GLFW window and the
 # OSMesa offscreen context.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
@@ -9,9 +9,10 @@ find_package(Threads REQUIRED)
 
 add_library(corridor_ui_core STATIC
   input_events.cpp fly_camera.cpp lumen_guard.cpp autopilot.cpp auto_mode.cpp render_worker.cpp
-  navigator.cpp)
+  navigator.cpp scene_loader.cpp)
 target_include_directories(corridor_ui_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(corridor_ui_core PUBLIC corridor_renderer Threads::Threads PRIVATE corridor_warnings)
+target_link_libraries(corridor_ui_core PUBLIC corridor_renderer corridor_io Threads::Threads
+  PRIVATE corridor_warnings)
 
 # Our own build of the ImGui OpenGL3 backend: the prebuilt one in libimgui.a finds GL through GLX
 # only. This copy reads its function pointers from gl_loader (filled from glfwGetProcAddress or

@@ -21,28 +21,44 @@ bool LumenGuard::cellIsSpace(const glm::dvec3& world) const {
 }
 
 bool LumenGuard::isFree(const glm::dvec3& world) const {
+  return isFreeWithin(world, clearanceMm_);
+}
+
+bool LumenGuard::isFreeWithin(const glm::dvec3& world, double clearanceMm) const {
   if (!active()) return true;
   if (!cellIsSpace(world)) return false;
+  if (clearanceMm <= 0) return true;
   for (int a = 0; a < 3; ++a)
     for (double sign : {-1.0, 1.0}) {
       glm::dvec3 p = world;
-      p[a] += sign * clearanceMm_;
+      p[a] += sign * clearanceMm;
       if (!cellIsSpace(p)) return false;
     }
+  // The eight diagonals too: with a clearance of several voxels, a wall edge between two axes would
+  // otherwise come much closer than the clearance.
+  double d = clearanceMm / std::sqrt(3.0);
+  for (double sx : {-d, d})
+    for (double sy : {-d, d})
+      for (double sz : {-d, d})
+        if (!cellIsSpace(world + glm::dvec3(sx, sy, sz))) return false;
   return true;
 }
 
-bool LumenGuard::pathFree(const glm::dvec3& from, const glm::dvec3& to) const {
+bool LumenGuard::pathFree(const glm::dvec3& from, const glm::dvec3& to, double clearanceMm) const {
   // Sub-steps of half a voxel so a fast frame cannot tunnel through a thin fold.
   double spacing = std::min({volume_->spacing.x, volume_->spacing.y, volume_->spacing.z});
   int steps = std::max(1, int(std::ceil(glm::length(to - from) / (0.5 * spacing))));
   for (int s = 1; s <= steps; ++s)
-    if (!isFree(from + (to - from) * (double(s) / steps))) return false;
+    if (!isFreeWithin(from + (to - from) * (double(s) / steps), clearanceMm)) return false;
   return true;
 }
 
 glm::dvec3 LumenGuard::move(const glm::dvec3& from, const glm::dvec3& to) const {
-  if (!active() || !isFree(from) || pathFree(from, to)) return to;
+  if (!active() || !cellIsSpace(from)) return to;
+  // Already nearer the wall than the clearance: hold it to space cells only, so it can fly on
+  // through a narrow passage (or back out of it) but never into the wall.
+  double clearance = isFree(from) ? clearanceMm_ : 0.0;
+  if (pathFree(from, to, clearance)) return to;
   glm::dvec3 p = from;
   // Slide: keep the components of the move that stay free, largest first so the main direction wins.
   glm::dvec3 d = to - from;
@@ -51,7 +67,7 @@ glm::dvec3 LumenGuard::move(const glm::dvec3& from, const glm::dvec3& to) const 
   for (int a : order) {
     glm::dvec3 q = p;
     q[a] = to[a];
-    if (pathFree(p, q)) p = q;
+    if (pathFree(p, q, clearance)) p = q;
   }
   return p;
 }

@@ -49,6 +49,15 @@ std::string ViewerReport::summary() const {
   out << "preview render: " << mean(previewRenderMs) << " ms mean over " << previewRenderMs.size()
       << " frames\n";
   out << "exact render: " << mean(exactRenderMs) << " ms mean over " << exactRenderMs.size() << " frames\n";
+  if (!loadingFrameS.empty())
+    out << "UI fps while loading: " << fps(loadingFrameS) << " (" << loadingFrameS.size() << " frames, slowest "
+        << 1000.0 * percentile(loadingFrameS, 1.0) << " ms)\n";
+  for (size_t i = 0; i < sceneReadyAtS.size(); ++i) {
+    out << "scan loaded (read + centerline + classify) " << (i < loaderS.size() ? loaderS[i] : 0.0)
+        << " s, swapped in at " << sceneReadyAtS[i] << " s";
+    if (i < firstImageAtS.size()) out << ", first image on screen at " << firstImageAtS[i] << " s";
+    out << " (UI clock)\n";
+  }
   out << "camera stopped -> complete exact frame on screen: " << 1000.0 * mean(stopToExactS) << " ms mean, "
       << 1000.0 * percentile(stopToExactS, 1.0) << " ms max over " << stopToExactS.size() << " stops\n";
   return out.str();
@@ -56,7 +65,7 @@ std::string ViewerReport::summary() const {
 
 ViewerApp::ViewerApp(ViewerScene scene, ViewerConfig config)
     : scene_(std::move(scene)), config_(std::move(config)), autopilot_(CenterlinePath(scene_.path)) {
-  worker_ = std::make_unique<RenderWorker>(scene_.volume, scene_.tf);
+  if (scene_.volume) worker_ = std::make_unique<RenderWorker>(scene_.volume, scene_.tf);
   camera_.setPose(scene_.startCamera.position, scene_.startCamera.forward, scene_.startCamera.up);
   lens_ = scene_.startCamera;
   autoSwitch_.delayS = config_.autoDelayS;
@@ -125,7 +134,7 @@ FrameRequest ViewerApp::currentRequest(double nowS, int windowW, int windowH) co
 }
 
 bool ViewerApp::settled(double nowS) const {
-  if (!shown_.image) return false;
+  if (!shown_.image || loader_) return false;
   FrameRequest now = currentRequest(nowS, windowW_, windowH_);
   if (config_.mode == ViewMode::Auto && now.settings.mode != RenderMode::Exact) return false;
   return shown_.request.sameImageAs(now);
@@ -224,12 +233,20 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   io.DisplaySize = ImVec2(float(windowW), float(windowH));
   io.DeltaTime = dt > 0 ? float(dt) : 1.0f / 60.0f;
   applyInput();
+  bool wasLoading = loader_ != nullptr;
+  pollLoader(nowS);
   ImGui::NewFrame();
+  if (wasLoading && dt > 0) report_.loadingFrameS.push_back(dt);
 
+  if (!worker_) {  // the first scan is still loading: only the panel and the overlay
+    if (config_.showPanel) drawPanel(nowS);
+    drawModeOverlay(windowW, windowH);
+    ImGui::Render();
+    return;
+  }
   if (auto cells = worker_->cells(); cells != guardCells_) {
     guardCells_ = cells;
-    double spacing = std::min({scene_.volume->spacing.x, scene_.volume->spacing.y, scene_.volume->spacing.z});
-    guard_ = LumenGuard(scene_.volume, cells, spacing);
+    guard_ = LumenGuard(scene_.volume, cells, config_.wallClearanceMm);
   }
   bool steering = navigator_.steering();
   navigator_.update(dt, camera_, guard_);
@@ -270,8 +287,15 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   }
 
   FinishedFrame latest = worker_->latest();
-  if (latest.serial != shown_.serial) {
+  if (latest.serial != workerSerial_) {
+    workerSerial_ = latest.serial;
+    uint64_t serial = shown_.serial + 1;
     shown_ = std::move(latest);
+    shown_.serial = serial;
+    if (awaitingFirstImage_) {
+      report_.firstImageAtS.push_back(nowS);
+      awaitingFirstImage_ = false;
+    }
     double ms = shown_.stats.ms;
     if (shown_.request.settings.mode == RenderMode::Exact) {
       lastExactMs_ = ms;
@@ -290,11 +314,113 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   }
 }
 
+void ViewerApp::startLoading(SceneLoadRequest request) {
+  loader_.reset();  // cancels and joins a load in progress
+  loadError_.clear();
+  loadedSceneAutopilot_ = config_.autopilotPlaying || (request.pathFile.empty() && !request.startCamera);
+  std::snprintf(loadPathInput_, sizeof loadPathInput_, "%s", request.volumePath.c_str());
+  loader_ = std::make_unique<SceneLoader>(std::move(request), config_.loadEcho);
+}
+
+void ViewerApp::requestLoad(const std::string& path) {
+  SceneLoadRequest request = config_.loadDefaults;
+  request.volumePath = path;
+  request.lens = lens_;
+  request.lens.position = glm::dvec3(0);
+  startLoading(std::move(request));
+}
+
+LoadProgressState ViewerApp::loadProgress() const {
+  return loader_ ? loader_->progress() : LoadProgressState{};
+}
+
+void ViewerApp::pollLoader(double nowS) {
+  if (!loader_ || !loader_->finished()) return;
+  std::unique_ptr<LoadedScene> loaded = loader_->takeScene();
+  double seconds = loader_->elapsedS();
+  std::string error = loader_->error();
+  loader_.reset();
+  if (!loaded) {
+    // The current scene stays exactly as it was; only the panel says what went wrong.
+    loadError_ = error;
+    status_.clear();
+    if (config_.loadFinished) config_.loadFinished("error: " + error);
+    return;
+  }
+  report_.loaderS.push_back(seconds);
+  adoptScene(std::move(*loaded), nowS);
+}
+
+void ViewerApp::adoptScene(LoadedScene loaded, double nowS) {
+  worker_.reset();  // stops the old render thread before its volume goes
+  scene_ = std::move(loaded.scene);
+  worker_ = std::move(loaded.worker);
+  guardCells_.reset();
+  guard_ = LumenGuard();
+  AutopilotSettings pilotSettings = autopilot_.settings;
+  autopilot_ = Autopilot(CenterlinePath(scene_.path));
+  autopilot_.settings = pilotSettings;
+  camera_.setPose(scene_.startCamera.position, scene_.startCamera.forward, scene_.startCamera.up);
+  lens_ = scene_.startCamera;
+  autopilot_.setArcLength(autopilot_.path().nearestArcLength(camera_.pose().position));
+  autopilot_.setPlaying(loadedSceneAutopilot_ && !autopilot_.path().empty());
+  navigator_.releaseAll();
+  uint64_t serial = shown_.serial + 1;  // a blank frame: the old scan's image must not linger
+  shown_ = FinishedFrame{};
+  shown_.serial = serial;
+  workerSerial_ = 0;
+  lastLook_.reset();
+  awaitingExactAfterStop_ = false;
+  awaitingFirstImage_ = true;
+  tfChoice_ = 0;
+  tfShiftHu_ = 0;
+  frameMsHistory_.clear();
+  report_.sceneReadyAtS.push_back(nowS);
+  status_ = loaded.summary;
+  for (const std::string& note : loaded.notes) status_ += "\nnote: " + note;
+  if (config_.loadFinished) {
+    config_.loadFinished(scene_.name + ": " + loaded.summary + "; " + scene_.tfNote);
+    for (const std::string& note : loaded.notes) config_.loadFinished("note: " + note);
+  }
+}
+
+void ViewerApp::drawVolumeSection() {
+  if (!ImGui::CollapsingHeader("Volume", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::TextWrapped("%s", scene_.volume ? scene_.name.c_str() : "(no volume yet)");
+  if (!scene_.tfNote.empty()) ImGui::TextWrapped("%s", scene_.tfNote.c_str());
+  bool enter = ImGui::InputText("##volume path", loadPathInput_, sizeof loadPathInput_,
+                                ImGuiInputTextFlags_EnterReturnsTrue);
+  ImGui::SameLine();
+  if ((ImGui::Button("Load") || enter) && loadPathInput_[0] != '\0') requestLoad(loadPathInput_);
+  if (!loader_ && loadError_.empty()) ImGui::TextDisabled("Type a path or drop a file on the window");
+}
+
+void ViewerApp::drawLoadState() {
+  // At the top of the panel, and only while there is something to say, so the controls below keep
+  // their place otherwise.
+  if (loader_) {
+    LoadProgressState lp = loader_->progress();
+    char label[96];
+    std::snprintf(label, sizeof label, "%s %.0f%%", lp.stage.c_str(), 100.0 * lp.fraction);
+    ImGui::ProgressBar(float(lp.fraction), ImVec2(-1, 0), label);
+  } else if (!loadError_.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
+    ImGui::TextWrapped("%s", loadError_.c_str());
+    ImGui::PopStyleColor();
+  } else {
+    return;
+  }
+  ImGui::Separator();
+}
+
 void ViewerApp::drawModeOverlay(int windowW, int windowH) {
   (void)windowW;
   std::string text = "no frame yet";
-  WorkerProgress p = worker_->progress();
-  if (shown_.image) {
+  WorkerProgress p = worker_ ? worker_->progress() : WorkerProgress{};
+  if (loader_) {
+    LoadProgressState lp = loader_->progress();
+    text = "Loading " + std::to_string(int(100 * lp.fraction)) + "% (" + lp.stage + ")";
+  } else if (shown_.image) {
     text = toString(shown_.request.settings.mode);
     if (shown_.request.settings.mode == RenderMode::Exact ||
         shown_.request.settings.mode == RenderMode::Basic)
@@ -323,7 +449,8 @@ void ViewerApp::drawPanel(double nowS) {
 
   const FrameStats& st = shown_.stats;
   RenderMode onScreen = shown_.request.settings.mode;
-  WorkerProgress progress = worker_->progress();
+  WorkerProgress progress = worker_ ? worker_->progress() : WorkerProgress{};
+  drawLoadState();
   ImGui::TextColored(ImVec4(1, 1, 0.5f, 1), "On screen: %s", shown_.image ? toString(onScreen) : "-");
   int mode = int(config_.mode);
   if (ImGui::Combo("Mode", &mode, kModeNames, 4)) config_.mode = ViewMode(mode);
@@ -410,6 +537,7 @@ void ViewerApp::drawPanel(double nowS) {
   ImGui::Checkbox("With panel", &screenshotWithPanel_);
   ImGui::SameLine();
   if (ImGui::Button("Screenshot")) screenshotRequested_ = true;
+  drawVolumeSection();
   if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
   ImGui::PopItemWidth();
   ImGui::End();

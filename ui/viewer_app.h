@@ -4,6 +4,7 @@
 // drive this one class and then draw what it says (frame_presenter), so they cannot drift apart.
 // Time is passed in (seconds), so headless runs and tests are deterministic.
 #include <deque>
+#include <functional>
 #include <glm/vec3.hpp>
 #include <memory>
 #include <optional>
@@ -21,16 +22,10 @@
 #include "ui/lumen_guard.h"
 #include "ui/navigator.h"
 #include "ui/render_worker.h"
+#include "ui/scene_loader.h"
+#include "ui/viewer_scene.h"
 
 namespace corridor::ui {
-
-struct ViewerScene {
-  std::shared_ptr<const Volume> volume;
-  std::vector<glm::dvec3> path;  // centerline, world mm; may be empty
-  TransferFunction tf;           // the scene's own (file or preset)
-  std::string name;
-  Camera startCamera;  // pose and lens to open with
-};
 
 struct ViewerConfig {
   ViewMode mode = ViewMode::Auto;
@@ -43,6 +38,12 @@ struct ViewerConfig {
   bool freezeTimings = false;  // panel shows no wall-clock numbers (stable screenshot baselines)
   bool autopilotPlaying = false;
   std::string screenshotPrefix = "corridor-screenshot";
+  double wallClearanceMm = LumenGuard::kDefaultClearanceMm;  // lumen guard, world mm
+  // Loads started from the panel or by dropping a file: this request with the new path (lens,
+  // clearance; preset and path file left to the automatic choice unless set here).
+  SceneLoadRequest loadDefaults;
+  std::function<void(const LoadProgressState&)> loadEcho;  // e.g. terminal progress; loading thread
+  std::function<void(const std::string& line)> loadFinished;  // summary or error line; UI thread
 };
 
 // UI frame-rate and latency numbers gathered during a run (view --report).
@@ -51,6 +52,10 @@ struct ViewerReport {
   std::vector<double> exactBusyFrameS;  // UI frame durations while an exact frame was being cast
   std::vector<double> stopToExactS;     // camera stopped -> complete exact frame of that view on screen
   std::vector<double> exactRenderMs, previewRenderMs;
+  std::vector<double> loadingFrameS;  // UI frame durations while a scan was loading
+  // On the UI clock of frame(nowS): when each loaded scene was swapped in, and when its first image
+  // reached the screen; with the loader's own time for reading, centerline and classification.
+  std::vector<double> sceneReadyAtS, firstImageAtS, loaderS;
   std::string summary() const;
 };
 
@@ -76,6 +81,17 @@ class ViewerApp {
   bool takeScreenshotRequest(bool& withPanel);
   std::string nextScreenshotPath();
   void setStatus(const std::string& text) { status_ = text; }
+  const std::string& status() const { return status_; }
+
+  // Opens another scan off the UI thread (progress in the panel and the overlay). The current scene
+  // stays on screen and flyable until the new one is ready; when loading fails, its one-line error
+  // goes to the panel and the current scene stays. A load already running is cancelled first.
+  void startLoading(SceneLoadRequest request);
+  void requestLoad(const std::string& path);  // config.loadDefaults with this path
+  bool loading() const { return loader_ != nullptr; }
+  LoadProgressState loadProgress() const;
+  const std::string& lastLoadError() const { return loadError_; }
+  const ViewerScene& scene() const { return scene_; }
 
   // For tests and the command line.
   const Pose& pose() const { return camera_.pose(); }
@@ -91,6 +107,10 @@ class ViewerApp {
 
  private:
   void applyInput();
+  void pollLoader(double nowS);
+  void adoptScene(LoadedScene loaded, double nowS);
+  void drawVolumeSection();
+  void drawLoadState();
   void handleEvent(const InputEvent& e);
   void handleViewerKey(int key);
   void drawPanel(double nowS);
@@ -101,7 +121,11 @@ class ViewerApp {
 
   ViewerScene scene_;
   ViewerConfig config_;
-  std::unique_ptr<RenderWorker> worker_;
+  std::unique_ptr<RenderWorker> worker_;  // null until the first scene is loaded
+  std::unique_ptr<SceneLoader> loader_;   // the load in progress, if any
+  bool loadedSceneAutopilot_ = false;     // the scene being loaded flies its centerline at once
+  std::string loadError_;
+  char loadPathInput_[1024] = {};
   FlyCamera camera_;
   Camera lens_;
   Navigator navigator_;
@@ -110,7 +134,9 @@ class ViewerApp {
   LumenGuard guard_;
   std::shared_ptr<const CellGrid> guardCells_;
   std::deque<InputEvent> queued_;
-  FinishedFrame shown_;
+  FinishedFrame shown_;  // its serial counts frames shown (across render workers), for the presenter
+  uint64_t workerSerial_ = 0;
+  bool awaitingFirstImage_ = false;
   std::optional<FrameRequest> lastLook_;  // last request with its mode ignored: detects changes for Auto
   ViewerReport report_;
 

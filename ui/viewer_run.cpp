@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <iostream>
+#include <stdexcept>
 #include <thread>
 
 #include "ui/frame_presenter.h"
@@ -47,6 +48,13 @@ Rgba8Image runOffscreen(ViewerApp& app, const RunOptions& options) {
     presenter.draw(app.shown().image.get(), app.shown().serial, w, h, app.panelVisible());
     handleScreenshotButton(app, presenter, w, h);
   };
+  // A scan loading on its thread: draw (at virtual time 0, real time passing) until it is in, so
+  // the loading path is exercised and the scripted run starts on the loaded scene.
+  while (app.loading()) {
+    drawFrame(0.0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!app.scene().volume) throw std::runtime_error(app.lastLoadError().empty() ? "no volume to show" : app.lastLoadError());
   int frame = 0;
   double t = 0;
   for (; t <= end + 1e-9; t = ++frame * dt) drawFrame(t);
@@ -74,6 +82,7 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
   GlfwWindow window(options.windowWidth, options.windowHeight, "Corridor",
                     [&](const InputEvent& e) { app.pushEvent(e); });
   FramePresenter presenter(GlfwWindow::procLookup());
+  window.onFileDrop([&](const std::string& path) { app.requestLoad(path); });
   size_t next = 0;
   double start = window.timeS();
   auto period = std::chrono::duration<double>(1.0 / options.maxUiFps);

@@ -72,6 +72,10 @@ GlfwWindow::GlfwWindow(int width, int height, const std::string& title,
     e.scroll = dy;
     owner(w)->sink_(e);
   });
+  glfwSetDropCallback(window_, [](GLFWwindow* w, int count, const char** paths) {
+    GlfwWindow* self = owner(w);
+    if (count > 0 && paths[0] && self->dropHandler_) self->dropHandler_(paths[0]);
+  });
 }
 
 GlfwWindow::~GlfwWindow() {

@@ -25,10 +25,13 @@ class GlfwWindow {
   void swapBuffers();
   void framebufferSize(int& width, int& height) const;
   double timeS() const;  // glfwGetTime
+  // Called (on the UI thread, from pollEvents) with the first path of files dropped on the window.
+  void onFileDrop(std::function<void(const std::string&)> handler) { dropHandler_ = std::move(handler); }
 
  private:
   GLFWwindow* window_ = nullptr;
   std::function<void(const InputEvent&)> sink_;
+  std::function<void(const std::string&)> dropHandler_;
 };
 
 }  // namespace corridor::ui
