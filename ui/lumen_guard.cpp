@@ -67,7 +67,18 @@ glm::dvec3 LumenGuard::move(const glm::dvec3& from, const glm::dvec3& to) const 
   for (int a : order) {
     glm::dvec3 q = p;
     q[a] = to[a];
-    if (pathFree(p, q, clearance)) p = q;
+    if (pathFree(p, q, clearance)) {
+      p = q;
+      continue;
+    }
+    // Up to the wall, not short of it: the farthest free share of this component (a long frame
+    // would otherwise stop the camera wherever it was).
+    double lo = 0, hi = 1;
+    for (int i = 0; i < 16; ++i) {
+      double mid = 0.5 * (lo + hi);
+      (pathFree(p, p + (q - p) * mid, clearance) ? lo : hi) = mid;
+    }
+    p += (q - p) * lo;
   }
   return p;
 }

@@ -368,7 +368,7 @@ void ViewerApp::adoptScene(LoadedScene loaded, double nowS) {
   uint64_t serial = shown_.serial + 1;  // a blank frame: the old scan's image must not linger
   shown_ = FinishedFrame{};
   shown_.serial = serial;
-  workerSerial_ = 0;
+  workerSerial_ = worker_->latest().serial;  // the loader's warm-up frame is not for the screen
   lastLook_.reset();
   awaitingExactAfterStop_ = false;
   awaitingFirstImage_ = true;

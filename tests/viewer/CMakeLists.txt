@@ -27,3 +27,12 @@ target_compile_definitions(corridor_viewer_window_tests PRIVATE CORRIDOR_EXE="$<
 add_dependencies(corridor_viewer_window_tests corridor)
 gtest_discover_tests(corridor_viewer_window_tests PROPERTIES LABELS "viewer;window" DISCOVERY_TIMEOUT 60
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Opening scans: loader thread, bad files, preset rule, guard clearance, the chest CT end to end
+# (skips when ../shared/data is absent).
+add_executable(corridor_viewer_scan_tests scan_loading_test.cpp)
+target_link_libraries(corridor_viewer_scan_tests PRIVATE corridor_ui GTest::gtest_main corridor_warnings)
+target_compile_definitions(corridor_viewer_scan_tests PRIVATE
+  CORRIDOR_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+gtest_discover_tests(corridor_viewer_scan_tests PROPERTIES LABELS "viewer;scan" DISCOVERY_TIMEOUT 60
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

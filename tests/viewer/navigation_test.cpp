@@ -143,7 +143,8 @@ TEST(LumenGuard, AnObliqueMoveSlidesAlongTheWall) {
   glm::dvec3 from(20, 18, 12);
   glm::dvec3 reached = guard.move(from, glm::dvec3(26, 30, 12));  // mostly into the +y wall
   EXPECT_DOUBLE_EQ(reached.x, 26.0);                               // slid along x
-  EXPECT_EQ(reached.y, 18.0);
+  EXPECT_GE(reached.y, 18.0);                                      // up to the wall (y = 22 mm) ...
+  EXPECT_LE(reached.y, 22.0 - 1.0);                                // ... less the clearance
   EXPECT_TRUE(guard.isFree(reached));
 }
 

@@ -1,0 +1,260 @@
+// Opening scans in the viewer: the loader thread, the bad-file path that must keep the current
+// scene, the airway preset rule, the lumen guard's clearance in world mm, and the chest CT end to
+// end (loaded, centerline in air, a frame rendered through OSMesa). Tests on ../shared/data skip
+// with a message when it is absent.
+#include <gtest/gtest.h>
+#include <imgui.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <thread>
+
+#include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
+
+#include "io/phantom_colon.h"
+#include "renderer/renderer.h"
+#include "ui/lumen_guard.h"
+#include "ui/scene_loader.h"
+#include "ui/viewer_app.h"
+#include "ui/viewer_run.h"
+
+namespace corridor::ui {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kChestCt = std::string(CORRIDOR_SHARED_DATA) + "/chest-ct-dicom";
+
+fs::path tempDir() {
+  fs::path dir = fs::temp_directory_path() / ("corridor_scan_loading_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+ViewerScene smallColon() {
+  ColonPhantomOptions o;
+  o.dims = {125, 75, 100};
+  ColonPhantom ph = makeColonPhantom(o);
+  ViewerScene s;
+  s.path = ph.centerline;
+  s.volume = std::make_shared<Volume>(std::move(ph.volume));
+  s.tf = TransferFunction::colonoscopyPreset();
+  s.name = "test colon";
+  Autopilot pilot{CenterlinePath(s.path)};
+  Pose start = pilot.poseAt(0, 1, glm::dvec3(0, 0, 1));
+  s.startCamera = Camera::lookAt(start.position, start.position + start.forward, start.up);
+  return s;
+}
+
+ViewerConfig headlessConfig() {
+  ViewerConfig c;
+  c.synchronous = true;
+  c.freezeTimings = true;
+  c.renderWidth = c.renderHeight = 48;
+  return c;
+}
+
+// ViewerApp::frame without a GL backend: ImGui only needs its font atlas built.
+void buildFonts() {
+  unsigned char* pixels = nullptr;
+  int w = 0, h = 0;
+  ImGui::GetIO().Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
+}
+
+// Draws UI frames on the real clock until the load ends; returns the slowest frame in seconds.
+double frameUntilLoaded(ViewerApp& app, double timeoutS = 60) {
+  auto start = std::chrono::steady_clock::now();
+  double slowest = 0, t = 0;
+  while (app.loading() && t < timeoutS) {
+    auto before = std::chrono::steady_clock::now();
+    app.frame(t, 160, 120);
+    double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - before).count();
+    // The frame that swaps the scan in renders it synchronously here (headless); it is not a
+    // loading frame.
+    if (app.loading()) slowest = std::max(slowest, took);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  app.frame(t, 160, 120);
+  return slowest;
+}
+
+void expectBadFileKeepsTheScene(const std::string& badPath, const std::string& expectedWords) {
+  ViewerApp app(smallColon(), headlessConfig());
+  buildFonts();
+  app.frame(0.0, 160, 120);
+  ASSERT_TRUE(app.shown().image);
+  const Volume* before = app.scene().volume.get();
+  Pose poseBefore = app.pose();
+
+  app.requestLoad(badPath);
+  EXPECT_TRUE(app.loading());
+  frameUntilLoaded(app);
+  EXPECT_FALSE(app.loading());
+  const std::string& error = app.lastLoadError();
+  EXPECT_NE(error.find(badPath), std::string::npos) << error;
+  EXPECT_NE(error.find(expectedWords), std::string::npos) << error;
+  EXPECT_EQ(error.find('\n'), std::string::npos) << "one line: " << error;
+  EXPECT_EQ(app.scene().volume.get(), before);  // the current scan stays loaded...
+  EXPECT_EQ(app.pose().position, poseBefore.position);
+  app.frame(10.0, 160, 120);
+  EXPECT_TRUE(app.shown().image);  // ...and keeps rendering
+}
+
+TEST(ViewerLoad, AMissingFileShowsItsErrorAndKeepsTheCurrentScan) {
+  expectBadFileKeepsTheScene((tempDir() / "no-such-scan.mha").string(), "no such file");
+}
+
+TEST(ViewerLoad, ATruncatedFileShowsItsErrorAndKeepsTheCurrentScan) {
+  fs::path file = tempDir() / "truncated.mha";
+  {
+    std::ofstream out(file, std::ios::binary);
+    out << "ObjectType = Image\nNDims = 3\nDimSize = 32 32 32\nElementType = MET_SHORT\n"
+           "ElementSpacing = 1 1 1\nElementDataFile = LOCAL\n";
+    out << std::string(1000, '\0');  // 65536 bytes promised
+  }
+  expectBadFileKeepsTheScene(file.string(), "truncated");
+}
+
+TEST(ViewerLoad, ATruncatedDicomSliceShowsItsErrorAndKeepsTheCurrentScan) {
+  if (!fs::exists(kChestCt)) GTEST_SKIP() << "shared data absent: " << kChestCt << " (skipping the DICOM case)";
+  fs::path dir = tempDir() / "truncated-dicom";
+  fs::create_directories(dir);
+  fs::path slice = kChestCt + "/00-slice000.dcm";
+  fs::path cut = dir / "slice.dcm";
+  fs::copy_file(slice, cut, fs::copy_options::overwrite_existing);
+  fs::resize_file(cut, fs::file_size(slice) / 2);
+  ViewerApp app(smallColon(), headlessConfig());
+  buildFonts();
+  app.frame(0.0, 160, 120);
+  const Volume* before = app.scene().volume.get();
+  app.requestLoad(dir.string());
+  frameUntilLoaded(app);
+  EXPECT_FALSE(app.lastLoadError().empty());
+  EXPECT_EQ(app.lastLoadError().find('\n'), std::string::npos) << app.lastLoadError();
+  EXPECT_EQ(app.scene().volume.get(), before);
+}
+
+// A synthetic tube along z: closed inside the volume (a colon) or open at the top (an airway).
+TEST(ViewerLoad, PresetRuleCallsALumenLeavingTheTopOfTheScanAnAirway) {
+  Volume v;
+  v.dims = {20, 20, 50};
+  v.spacing = glm::dvec3(1.0, 1.0, 2.0);
+  v.origin = glm::dvec3(0, 0, -40);
+  v.hu.assign(v.voxelCount(), 40);
+  std::string why;
+  std::vector<glm::dvec3> airway{{10, 10, 57}, {10, 10, 0}};  // top face at z = -40 + 49 * 2 = 58
+  EXPECT_EQ(choosePreset(v, airway, &why), "bronchus");
+  EXPECT_NE(why.find("airway"), std::string::npos);
+  std::vector<glm::dvec3> closed{{10, 10, 40}, {10, 10, -20}};
+  EXPECT_EQ(choosePreset(v, closed, &why), "colon");
+  EXPECT_EQ(choosePreset(v, {}, &why), "colon");
+}
+
+// A 40x20x20 mm box of air with tissue walls, at 0.5 mm voxels: the clearance is in mm, not voxels.
+struct FineAirBox {
+  std::shared_ptr<Volume> volume = std::make_shared<Volume>();
+  std::shared_ptr<const CellGrid> cells;
+  FineAirBox() {
+    volume->dims = {88, 48, 48};
+    volume->spacing = glm::dvec3(0.5);
+    volume->hu.assign(volume->voxelCount(), 40);
+    for (int z = 4; z < 44; ++z)
+      for (int y = 4; y < 44; ++y)
+        for (int x = 4; x < 84; ++x) volume->hu[volume->index(x, y, z)] = -1000;
+    Renderer r;
+    r.setVolume(volume);
+    r.setTransferFunction(TransferFunction::colonoscopyPreset());
+    r.prepare();
+    cells = std::make_shared<CellGrid>(r.cells());
+  }
+};
+
+TEST(ViewerLoad, TheLumenGuardKeepsTheDefaultClearanceInMillimetres) {
+  FineAirBox box;
+  LumenGuard guard(box.volume, box.cells);
+  EXPECT_DOUBLE_EQ(guard.clearanceMm(), 2.5);
+  glm::dvec3 from(20, 12, 12);
+  ASSERT_TRUE(guard.isFree(from));
+  glm::dvec3 reached = guard.move(from, glm::dvec3(60, 12, 12));  // the wall starts at x = 42 mm
+  EXPECT_LE(reached.x, 42.0 - 2.0);
+  EXPECT_GE(reached.x, 42.0 - 4.0);
+  EXPECT_TRUE(guard.isFree(reached));
+}
+
+TEST(ViewerLoad, ACameraNearerTheWallThanTheClearanceStillCannotEnterIt) {
+  FineAirBox box;
+  LumenGuard guard(box.volume, box.cells);
+  glm::dvec3 from(41.0, 12, 12);  // 1 mm from the wall: inside space, but not free
+  ASSERT_FALSE(guard.isFree(from));
+  EXPECT_LT(guard.move(from, glm::dvec3(60, 12, 12)).x, 42.0);
+  EXPECT_EQ(guard.move(from, glm::dvec3(30, 12, 12)), glm::dvec3(30, 12, 12));  // back out is fine
+}
+
+TEST(ViewerLoad, ChestCtOpensFliesInAirAndRenders) {
+  if (!fs::exists(kChestCt)) GTEST_SKIP() << "shared data absent: " << kChestCt;
+  ViewerConfig config = headlessConfig();
+  config.showPanel = true;
+  ViewerApp app(ViewerScene{}, config);
+  SceneLoadRequest request;
+  request.volumePath = kChestCt;
+  app.startLoading(request);
+  buildFonts();
+  double slowestFrameS = frameUntilLoaded(app);
+  ASSERT_TRUE(app.lastLoadError().empty()) << app.lastLoadError();
+  ASSERT_TRUE(app.scene().volume);
+  // The UI kept drawing while the scan loaded: no frame waited for the loader.
+  EXPECT_LT(slowestFrameS, 0.25) << "a UI frame blocked during loading";
+  std::printf("%s\nslowest UI frame while loading: %.1f ms\n", app.status().c_str(), 1000 * slowestFrameS);
+
+  const Volume& v = *app.scene().volume;
+  const std::vector<glm::dvec3>& path = app.scene().path;
+  ASSERT_GE(path.size(), 100u);
+  EXPECT_NE(app.scene().tfNote.find("bronchoscopy"), std::string::npos) << app.scene().tfNote;
+  // In air: the mean over the 3x3x3 voxels around each point below -900 HU (single voxels of the
+  // trachea reach -885 HU with noise), and the point's own voxel in the lumen (below -800 HU).
+  for (const glm::dvec3& p : path) {
+    glm::dvec3 voxel = v.voxelOf(p);
+    glm::ivec3 c(std::lround(voxel.x), std::lround(voxel.y), std::lround(voxel.z));
+    ASSERT_TRUE(glm::all(glm::greaterThanEqual(c, glm::ivec3(1))) && glm::all(glm::lessThan(c, v.dims - 1)));
+    double sum = 0;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          sum += v.at(c.x + dx, c.y + dy, c.z + dz);
+        }
+    ASSERT_LT(sum / 27.0, -900.0) << "path point " << p.x << "," << p.y << "," << p.z << " not in air";
+    ASSERT_LT(v.at(c.x, c.y, c.z), -800) << "path point " << p.x << "," << p.y << "," << p.z << " outside the lumen";
+  }
+  // Down the trachea (head to foot: z falls by more than 80 mm) with the autopilot flying.
+  EXPECT_GT(path.front().z - path.back().z, 80.0);
+  EXPECT_TRUE(app.autopilot().playing());
+
+  RunOptions run;
+  run.windowWidth = 160;
+  run.windowHeight = 120;
+  run.seconds = 2.0;  // two virtual seconds of autopilot
+  run.settle = false;
+  run.grabWithPanel = false;
+  Rgba8Image image = runOffscreen(app, run);
+  ASSERT_EQ(image.width, 48);
+  double sum = 0, sumSq = 0;
+  size_t n = size_t(image.width) * size_t(image.height);
+  for (size_t p = 0; p < n; ++p) {
+    double luminance = 0.3 * image.rgba[4 * p] + 0.59 * image.rgba[4 * p + 1] + 0.11 * image.rgba[4 * p + 2];
+    sum += luminance;
+    sumSq += luminance * luminance;
+  }
+  double mean = sum / double(n), sd = std::sqrt(std::max(0.0, sumSq / double(n) - mean * mean));
+  EXPECT_GT(mean, 40.0) << "the frame is dark: no airway wall in view";
+  EXPECT_GT(sd, 3.0) << "the frame is flat";
+  EXPECT_LT(glm::distance(app.pose().position, path.front()), 60.0);
+  EXPECT_GT(app.autopilot().arcLength(), 20.0);  // it flew
+}
+
+}  // namespace
+}  // namespace corridor::ui
