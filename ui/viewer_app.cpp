@@ -237,6 +237,15 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   pollLoader(nowS);
   ImGui::NewFrame();
   if (wasLoading && dt > 0) report_.loadingFrameS.push_back(dt);
+  if (dt > 0) {  // UI frame rate, counted while loading too
+    fpsAccumS_ += dt;
+    ++fpsFrames_;
+    if (fpsAccumS_ >= 0.5) {
+      fps_ = fpsFrames_ / fpsAccumS_;
+      fpsAccumS_ = 0;
+      fpsFrames_ = 0;
+    }
+  }
 
   if (!worker_) {  // the first scan is still loading: only the panel and the overlay
     if (config_.showPanel) drawPanel(nowS);
@@ -277,13 +286,6 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   if (lastNowS_ > 0 && dt > 0) {
     if (movedThisFrame_) report_.flyingFrameS.push_back(dt);
     if (before.busy && before.mode == RenderMode::Exact) report_.exactBusyFrameS.push_back(dt);
-    fpsAccumS_ += dt;
-    ++fpsFrames_;
-    if (fpsAccumS_ >= 0.5) {
-      fps_ = fpsFrames_ / fpsAccumS_;
-      fpsAccumS_ = 0;
-      fpsFrames_ = 0;
-    }
   }
 
   FinishedFrame latest = worker_->latest();
