@@ -135,7 +135,12 @@ PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headle
   ui::ViewerConfig config;
   config.loadDefaults.lens = load.lens;
   config.loadEcho = terminalLoadProgress();
-  config.loadFinished = [](const std::string& line) { std::cerr << "corridor: " << line << "\n"; };
+  // Headless, a failed first load ends the command with the same line as its error, so it is not
+  // printed twice.
+  config.loadFinished = [headless](const std::string& line) {
+    if (headless && line.rfind("error: ", 0) == 0) return;
+    std::cerr << "corridor: " << line << "\n";
+  };
   config.mode = parseViewMode(o.mode);
   config.autoDelayS = o.delayMs / 1000.0;
   config.renderScale = o.renderScale;
