@@ -15,9 +15,10 @@ void CellGrid::classify(const Volume& volume, const TransferLut& lut, int thread
   auto t0 = std::chrono::steady_clock::now();
   const glm::ivec3 d = volume.dims;
   cellDims_ = glm::max(d - 1, glm::ivec3(1));
-  blockDims_ = (cellDims_ + (kBlock - 1)) >> kBlockShift;
+  const int brick = 1 << kBrickShift;
+  brickDims_ = (cellDims_ + (brick - 1)) >> kBrickShift;
   codes_.assign(size_t(cellDims_.x) * size_t(cellDims_.y) * size_t(cellDims_.z), 0);
-  leapable_.assign(size_t(blockDims_.x) * size_t(blockDims_.y) * size_t(blockDims_.z), 0);
+  brickDistance_.assign(size_t(brickDims_.x) * size_t(brickDims_.y) * size_t(brickDims_.z), 0);
   // Neighbour offsets; a one-voxel axis has a flat cell whose "upper" voxel is the same one.
   const size_t sx = d.x > 1 ? 1 : 0;
   const size_t sy = d.y > 1 ? size_t(d.x) : 0;
@@ -52,28 +53,48 @@ void CellGrid::classify(const Volume& volume, const TransferLut& lut, int thread
       }
       spaceTotal += space;
     });
-    // Leapable blocks: all cells in the block plus a one-cell margin are space.
-    tbb::parallel_for(tbb::blocked_range<int>(0, blockDims_.z), [&](const tbb::blocked_range<int>& r) {
+    // Occupied bricks (a non-space cell inside or within one cell): distance 0, else "far".
+    tbb::parallel_for(tbb::blocked_range<int>(0, brickDims_.z), [&](const tbb::blocked_range<int>& r) {
       for (int bk = r.begin(); bk != r.end(); ++bk)
-        for (int bj = 0; bj < blockDims_.y; ++bj)
-          for (int bi = 0; bi < blockDims_.x; ++bi) {
-            glm::ivec3 lo = glm::max(glm::ivec3(bi, bj, bk) * kBlock - 1, glm::ivec3(0));
-            glm::ivec3 hi = glm::min(glm::ivec3(bi + 1, bj + 1, bk + 1) * kBlock + 1, cellDims_);
-            bool empty = true;
-            for (int k = lo.z; k < hi.z && empty; ++k)
-              for (int j = lo.y; j < hi.y && empty; ++j) {
+        for (int bj = 0; bj < brickDims_.y; ++bj)
+          for (int bi = 0; bi < brickDims_.x; ++bi) {
+            glm::ivec3 lo = glm::max(glm::ivec3(bi, bj, bk) * brick - 1, glm::ivec3(0));
+            glm::ivec3 hi = glm::min(glm::ivec3(bi + 1, bj + 1, bk + 1) * brick + 1, cellDims_);
+            bool occupied = false;
+            for (int k = lo.z; k < hi.z && !occupied; ++k)
+              for (int j = lo.y; j < hi.y && !occupied; ++j) {
                 const uint8_t* row = codes_.data() + cellIndex(0, j, k);
-                for (int i = lo.x; i < hi.x; ++i)
-                  if (row[i]) {
-                    empty = false;
-                    break;
-                  }
+                for (int i = lo.x; i < hi.x; ++i) occupied |= row[i] != 0;
               }
-            leapable_[size_t(bi) + size_t(blockDims_.x) * (size_t(bj) + size_t(blockDims_.y) * size_t(bk))] =
-                empty ? 1 : 0;
+            brickDistance_[brickIndex(bi, bj, bk)] = occupied ? 0 : 255;
           }
     });
   });
+  // Chebyshev distance by two chamfer passes with unit weights over the 26-neighbourhood, which is
+  // exact for that metric. The brick grid is 1/64 of the cells, so this serial pass stays cheap.
+  const glm::ivec3 bd = brickDims_;
+  auto relax = [&](int dz0, int dz1, int step) {
+    for (int k = step > 0 ? 0 : bd.z - 1; k >= 0 && k < bd.z; k += step)
+      for (int j = step > 0 ? 0 : bd.y - 1; j >= 0 && j < bd.y; j += step)
+        for (int i = step > 0 ? 0 : bd.x - 1; i >= 0 && i < bd.x; i += step) {
+          uint8_t& dist = brickDistance_[brickIndex(i, j, k)];
+          if (dist == 0) continue;
+          int best = dist;
+          // Neighbours already visited in this pass's raster order.
+          for (int dz = dz0; dz <= dz1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+              for (int dx = -1; dx <= 1; ++dx) {
+                int order = (dz * 3 + dy) * 3 + dx;  // negative = earlier in the forward raster
+                if (order * step >= 0) continue;
+                int ni = i + dx, nj = j + dy, nk = k + dz;
+                if (ni < 0 || nj < 0 || nk < 0 || ni >= bd.x || nj >= bd.y || nk >= bd.z) continue;
+                best = std::min(best, brickDistance_[brickIndex(ni, nj, nk)] + 1);
+              }
+          dist = uint8_t(std::min(best, 255));
+        }
+  };
+  relax(-1, 0, 1);   // forward: neighbours with smaller (z, y, x)
+  relax(0, 1, -1);   // backward: neighbours with larger (z, y, x)
   spaceCells_ = spaceTotal.load();
   lastMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }

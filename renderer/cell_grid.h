@@ -13,37 +13,41 @@ namespace corridor {
 
 class CellGrid {
  public:
-  static constexpr int kBlockShift = 3;  // blocks of 8x8x8 cells for leaping across empty regions
-  static constexpr int kBlock = 1 << kBlockShift;
+  // Bricks of 4x4x4 cells carry a leaping distance (see brickDistance).
+  static constexpr int kBrickShift = 2;
 
   // Conservative: a cell is space only when the LUT is transparent over [min-1, max+1] of its eight
   // voxels, so no sample interpolated inside it can have non-zero opacity. Runs on all threads.
   void classify(const Volume& volume, const TransferLut& lut, int threads);
 
   glm::ivec3 cellDims() const { return cellDims_; }
-  glm::ivec3 blockDims() const { return blockDims_; }
   bool isSpace(int i, int j, int k) const { return codes_[cellIndex(i, j, k)] == 0; }
   const uint8_t* codes() const { return codes_.data(); }
-  // A block is "leapable" when all its cells and a one-cell margin around it are space: a ray segment
-  // inside the block box then passes only space cells even after rounding.
-  bool blockLeapable(int bi, int bj, int bk) const {
-    return leapable_[size_t(bi) + size_t(blockDims_.x) * (size_t(bj) + size_t(blockDims_.y) * size_t(bk))] != 0;
-  }
-  const uint8_t* leapable() const { return leapable_.data(); }
   size_t cellIndex(int i, int j, int k) const {
     return size_t(i) + size_t(cellDims_.x) * (size_t(j) + size_t(cellDims_.y) * size_t(k));
+  }
+
+  // A brick is occupied when a non-space cell lies in it or within one cell of it. brickDistance is
+  // the Chebyshev distance in bricks to the nearest occupied brick (0 = occupied, capped at 255):
+  // with distance d >= 1, every cell within 4(d-1)+1 cells of the brick's box is space, so a ray may
+  // leap to the exit of the box grown by d-1 bricks, even after rounding.
+  glm::ivec3 brickDims() const { return brickDims_; }
+  uint8_t brickDistance(int bi, int bj, int bk) const { return brickDistance_[brickIndex(bi, bj, bk)]; }
+  const uint8_t* brickDistances() const { return brickDistance_.data(); }
+  size_t brickIndex(int bi, int bj, int bk) const {
+    return size_t(bi) + size_t(brickDims_.x) * (size_t(bj) + size_t(brickDims_.y) * size_t(bk));
   }
 
   size_t spaceCells() const { return spaceCells_; }
   size_t cellCount() const { return codes_.size(); }
   double lastClassifyMs() const { return lastMs_; }
-  size_t memoryBytes() const { return codes_.capacity() + leapable_.capacity(); }
+  size_t memoryBytes() const { return codes_.capacity() + brickDistance_.capacity(); }
 
  private:
   glm::ivec3 cellDims_{0};   // max(dims - 1, 1) per axis: a 1-voxel axis still has one (flat) cell
-  glm::ivec3 blockDims_{0};
-  std::vector<uint8_t> codes_;     // 0 = space, 1 = non-space
-  std::vector<uint8_t> leapable_;  // per block, see blockLeapable
+  glm::ivec3 brickDims_{0};
+  std::vector<uint8_t> codes_;          // 0 = space, 1 = non-space
+  std::vector<uint8_t> brickDistance_;  // see brickDistance
   size_t spaceCells_ = 0;
   double lastMs_ = 0;
 };

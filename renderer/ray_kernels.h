@@ -16,9 +16,9 @@ struct Grid {
   size_t sx = 0, sy = 0, sz = 0;          // neighbour offsets, 0 on one-voxel axes
   float maxX = 0, maxY = 0, maxZ = 0;     // dims - 1
   int cnx = 1, cny = 1, cnz = 1;          // cell dims
-  int bnx = 1, bny = 1;                   // block dims (x, y)
+  int bnx = 1, bny = 1;                   // brick dims (x, y)
   const uint8_t* codes = nullptr;
-  const uint8_t* leap = nullptr;
+  const uint8_t* brickDistance = nullptr;  // CellGrid::brickDistance
   const float *A = nullptr, *R = nullptr, *G = nullptr, *B = nullptr;  // LUT
   const int8_t* gradient = nullptr;        // GradientVolume directions, 3 per voxel; shading only
 };
@@ -176,13 +176,14 @@ inline bool entryInto(const Ray& ray, const float lo[3], const float hi[3], floa
   return t0 <= t1 && t1 >= 0.f;
 }
 
-// Distance along the ray (mm) from (x, y, z) to the exit of the 8^3-cell block containing cell l.
-inline float blockExit(const Ray& ray, const Loc& l, float x, float y, float z) {
+// Distance along the ray (mm) from (x, y, z) to the exit of cell l's 4^3 brick grown by `grow` bricks
+// on every side.
+inline float leapExit(const Ray& ray, const Loc& l, float x, float y, float z, int grow) {
   float t = std::numeric_limits<float>::infinity();
-  auto axis = [&t](float p, float d, int cell) {
+  auto axis = [&t, grow](float p, float d, int cell) {
     if (d == 0.f) return;
-    float lo = float((cell >> 3) << 3);
-    float bound = d > 0.f ? lo + 8.f : lo;
+    int brick = cell >> 2;
+    float bound = d > 0.f ? float((brick + grow + 1) << 2) : float((brick - grow) * 4);
     t = std::min(t, (bound - p) / d);
   };
   axis(x, ray.dx, l.ix);
@@ -203,12 +204,16 @@ inline void integrateSkipping(const Grid& g, const Ray& ray, int64_t k0, const S
     Loc l = locate(g, x, y, z);
     ++c.cellChecks;
     if (g.codes[cellOf(g, l)] == 0) {
-      size_t block = size_t(l.ix >> 3) + size_t(g.bnx) * (size_t(l.iy >> 3) + size_t(g.bny) * size_t(l.iz >> 3));
-      if (g.leap[block]) {
-        // Samples strictly before the block exit stay within the block plus its one-cell margin.
-        float exitMm = blockExit(ray, l, x, y, z);
-        float jump = exitMm / ray.step;
-        k += jump >= 1.f ? std::min<int64_t>(int64_t(jump), ray.count) : 1;
+      uint8_t far = g.brickDistance[size_t(l.ix >> 2) +
+                                    size_t(g.bnx) * (size_t(l.iy >> 2) + size_t(g.bny) * size_t(l.iz >> 2))];
+      float jump = 0.f;
+      if (far) {
+        // Samples strictly before the exit of the brick grown by far-1 bricks stay within space cells
+        // (with the one-cell margin for rounding); the sample landed on is checked as usual.
+        jump = leapExit(ray, l, x, y, z, far - 1) / ray.step;
+      }
+      if (jump >= 1.f) {
+        k += std::min<int64_t>(int64_t(jump), ray.count);
         ++c.leaps;
       } else {
         ++k;

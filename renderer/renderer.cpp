@@ -362,9 +362,9 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   g.sz = vol.dims.z > 1 ? g.sliceStride : 0;
   g.maxX = float(vol.dims.x - 1), g.maxY = float(vol.dims.y - 1), g.maxZ = float(vol.dims.z - 1);
   g.cnx = cells_.cellDims().x, g.cny = cells_.cellDims().y, g.cnz = cells_.cellDims().z;
-  g.bnx = cells_.blockDims().x, g.bny = cells_.blockDims().y;
+  g.bnx = cells_.brickDims().x, g.bny = cells_.brickDims().y;
   g.codes = cells_.codes();
-  g.leap = cells_.leapable();
+  g.brickDistance = cells_.brickDistances();
   g.A = lut_.alpha.data(), g.R = lut_.red.data(), g.G = lut_.green.data(), g.B = lut_.blue.data();
   if (settings.shading) {
     if (gradients_.empty()) {

@@ -76,10 +76,11 @@ TEST(Classification, ReclassifiesOnlyWhenTheOpacityPartChanges) {
   EXPECT_TRUE(s.ranClassification) << "the opacity ramp moved";
 }
 
-TEST(Classification, BlocksAreLeapableOnlyWithAnEmptyMargin) {
+TEST(Classification, BrickDistancesKeepAOneCellMargin) {
   auto vol = makeVolume({40, 40, 40}, {1, 1, 1}, -1000);
-  // One opaque voxel at x = 25 makes cells x = 24, 25 non-space (block 3). Block 2 (cells 16..23) is all
-  // space itself but its one-cell margin reaches cell 24, so rays may not leap across it.
+  // One opaque voxel at (25, 20, 20) makes cells x 24..25, y and z 19..20 non-space. With the
+  // one-cell margin, bricks (of 4 cells) x 5..6 and y, z 4..5 are occupied: brick x 5 (cells 20..23)
+  // holds no non-space cell itself, but cell 24 is within one cell of it.
   vol->hu[vol->index(25, 20, 20)] = 100;
   TransferLut lut;
   lut.build(TransferFunction::colonoscopyPreset(), 0.5);
@@ -88,10 +89,12 @@ TEST(Classification, BlocksAreLeapableOnlyWithAnEmptyMargin) {
   EXPECT_EQ(cells.cellCount() - cells.spaceCells(), 8u);
   EXPECT_TRUE(cells.isSpace(23, 20, 20));
   EXPECT_FALSE(cells.isSpace(24, 20, 20));
-  EXPECT_FALSE(cells.blockLeapable(3, 2, 2));
-  EXPECT_FALSE(cells.blockLeapable(2, 2, 2)) << "margin cell 24 is non-space";
-  EXPECT_TRUE(cells.blockLeapable(1, 2, 2));
-  EXPECT_TRUE(cells.blockLeapable(0, 0, 0));
+  EXPECT_EQ(cells.brickDistance(6, 5, 5), 0);
+  EXPECT_EQ(cells.brickDistance(5, 5, 5), 0) << "margin cell 24 is non-space";
+  EXPECT_EQ(cells.brickDistance(4, 5, 5), 1);
+  EXPECT_EQ(cells.brickDistance(0, 0, 0), 5);  // Chebyshev distance to brick (5, 4, 4)
+  EXPECT_EQ(cells.brickDistance(9, 9, 9), 4);  // to (6, 5, 5)
+  EXPECT_EQ(cells.brickDistance(9, 0, 9), 4);  // to (6, 4, 5)
 }
 
 }  // namespace
