@@ -249,6 +249,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             }
             if (search) {
               ++local.raysTraversedSpace;
+              if (fc.corridor) entries[lpix].cell = DistanceEntry::kDone;  // not a footprint pixel itself
               auto project = [&](int64_t k, const Loc& l) {
                 if (!fc.corridor || k == 0) return;  // nothing skipped: neighbours gain nothing
                 projectCell(fc, rect, ray, l, entries, local);
@@ -283,18 +284,26 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
 
 
 
-double Renderer::prepare(int threads) {
+double Renderer::prepare(int threads, bool shading) {
   if (!volume_) return 0;
+  double ms = 0;
   if (lutStep_ < 0) {
     lut_.build(tf_, 0.5);
     lutStep_ = 0.5;
+    lutHash_ = 0;  // the frame rebuilds it for its own step; the transparent set is what matters here
   }
   uint64_t h = transparentSetHash(lut_);
-  if (classified_ && h == classifiedHash_) return 0;
-  cells_.classify(*volume_, lut_, threads);
-  classifiedHash_ = h;
-  classified_ = true;
-  return cells_.lastClassifyMs();
+  if (!classified_ || h != classifiedHash_) {
+    cells_.classify(*volume_, lut_, threads);
+    classifiedHash_ = h;
+    classified_ = true;
+    ms += cells_.lastClassifyMs();
+  }
+  if (shading && gradients_.empty()) {
+    gradients_.build(*volume_, threads);
+    ms += gradients_.lastBuildMs();
+  }
+  return ms;
 }
 
 bool Renderer::render(const Camera& camera, const RenderSettings& settings, Image& out, FrameStats& stats,

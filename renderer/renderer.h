@@ -32,8 +32,9 @@ class Renderer {
   void setTransferFunction(const TransferFunction& tf);
   const Volume* volume() const { return volume_.get(); }
   const TransferFunction& transferFunction() const { return tf_; }
-  // Classify now (normally done lazily at frame start). Returns the classification time in ms.
-  double prepare(int threads = 0);
+  // Classify now, and build the shading gradients if `shading` (normally both happen lazily at the
+  // first frame that needs them), so a viewer can do it off the UI thread. Returns the time in ms.
+  double prepare(int threads = 0, bool shading = false);
   const CellGrid& cells() const { return cells_; }
 
   // Renders one frame. Oracle mode needs oracleDepth: the depth buffer of a Basic render of the same
