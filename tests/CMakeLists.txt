@@ -1,5 +1,9 @@
 # Test suites. Each area adds its own executables in its own file; labels select them in ctest.
 include(GoogleTest)
+# The one baseline-image comparison every suite uses (tests/support/baseline_compare.h).
+add_library(corridor_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/baseline_compare.cpp)
+target_include_directories(corridor_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(corridor_test_support PUBLIC corridor_renderer corridor_io PRIVATE corridor_warnings)
 include(${CMAKE_CURRENT_SOURCE_DIR}/renderer_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.cmake)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/CMakeLists.txt)

@@ -4,7 +4,12 @@ add_executable(corridor_renderer_tests
   ${CMAKE_CURRENT_LIST_DIR}/renderer/classification_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/footprint_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/compositing_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/renderer/stability_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/renderer/stability_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/renderer/render_baseline_test.cpp)
 target_include_directories(corridor_renderer_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/renderer)
-target_link_libraries(corridor_renderer_tests PRIVATE corridor_renderer corridor_io GTest::gtest_main corridor_warnings)
-gtest_discover_tests(corridor_renderer_tests PROPERTIES LABELS "renderer" DISCOVERY_TIMEOUT 60)
+target_link_libraries(corridor_renderer_tests PRIVATE corridor_renderer corridor_io corridor_test_support
+  GTest::gtest_main corridor_warnings)
+target_compile_definitions(corridor_renderer_tests PRIVATE
+  CORRIDOR_RENDER_BASELINES="${CMAKE_CURRENT_LIST_DIR}/renderer/baselines")
+gtest_discover_tests(corridor_renderer_tests PROPERTIES LABELS "renderer" DISCOVERY_TIMEOUT 60
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,11 +1,6 @@
 # Viewer tests: navigation/autopilot/Auto-mode units (no GL), OSMesa screenshots against baselines
 # (no display needed), and one real GLFW window under xvfb-run.
-if(NOT TARGET corridor_test_support)
-  # Shared by every suite that compares images with baselines (see tests/support/baseline_compare.h).
-  add_library(corridor_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/../support/baseline_compare.cpp)
-  target_include_directories(corridor_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../support)
-  target_link_libraries(corridor_test_support PUBLIC corridor_renderer corridor_io PRIVATE corridor_warnings)
-endif()
+# corridor_test_support (the baseline comparison) is defined in tests/CMakeLists.txt.
 
 add_executable(corridor_viewer_unit_tests navigation_test.cpp autopilot_test.cpp auto_mode_test.cpp
   event_script_test.cpp)
