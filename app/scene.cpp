@@ -44,6 +44,8 @@ void addViewOptions(CLI::App& cmd, ViewOptions& v) {
   cmd.add_option("--step", v.stepMm, "Ray step in mm (default: half the smallest voxel spacing)")
       ->check(CLI::NonNegativeNumber);
   cmd.add_option("--shade", v.shade, "Gradient shading on|off")->check(CLI::IsMember({"on", "off"}));
+  cmd.add_option("--tile", v.tileSize, "Image tile size in pixels (threads take tiles; footprints clip to them)")
+      ->check(CLI::Range(8, 4096));
 }
 
 std::vector<int> parseSize(const std::string& text, size_t parts, int maxEach) {
@@ -169,6 +171,7 @@ RenderSettings settingsFromOptions(const ViewOptions& v) {
   s.height = wh[1];
   s.stepMm = v.stepMm;
   s.shading = v.shade == "on";
+  s.tileSize = v.tileSize;
   return s;
 }
 

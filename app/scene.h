@@ -44,6 +44,7 @@ struct ViewOptions {
   std::string size = "256x256";
   double stepMm = 0.0;
   std::string shade = "on";
+  int tileSize = 64;
 };
 
 void addSceneOptions(CLI::App& cmd, SceneOptions& options, bool volumeRequired = false);
