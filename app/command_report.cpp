@@ -114,7 +114,7 @@ void addReportCommand(CLI::App& app) {
     const std::vector<Variant> variants = corridorVariants();
 
     // --- Enlargement sweep, both projections ---
-    std::string gp = "set terminal pngcairo noenhanced size 900,600 font 'sans,11'\nset key outside right\nset grid\n";
+    std::string gp = "set terminal pngcairo noenhanced size 900,600 font 'sans,11'\nset colorsequence podo\nset key outside right\nset grid\n";
     for (const std::string projection : {"perspective", "parallel"}) {
       std::ofstream csv(dir / ("tradeoff_" + projection + ".csv"));
       csv << "enlargement_target,enlargement,size,method,median_ms,psnr_db,pixels_differing_pct,depth_error_mm,"
