@@ -3,7 +3,7 @@ add_library(corridor_app_core STATIC scene.cpp frame_report.cpp command_render.c
   command_phantom.cpp command_flythrough.cpp command_centerline.cpp method_comparison.cpp
   command_report.cpp)
 target_include_directories(corridor_app_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(corridor_app_core PUBLIC corridor_renderer corridor_io CLI11::CLI11
+target_link_libraries(corridor_app_core PUBLIC corridor_renderer corridor_io corridor_vtk_reference CLI11::CLI11
   nlohmann_json::nlohmann_json PRIVATE corridor_warnings)
 
 add_executable(corridor main.cpp)

@@ -15,6 +15,7 @@
 #include "app/frame_report.h"
 #include "app/method_comparison.h"
 #include "app/scene.h"
+#include "io/vtk_reference_caster.h"
 #include "renderer/image_metrics.h"
 #include "renderer/renderer.h"
 
@@ -26,6 +27,7 @@ void addBenchCommand(CLI::App& app) {
     int frames = 60, threads = 0;
     double advanceMm = 2.0;
     std::string jsonPath;
+    bool vtk = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("bench", "Fly along a path and compare basic, exact, preview and oracle casting");
@@ -35,6 +37,7 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_option("--advance", o->advanceMm, "mm the camera moves per frame with --camera/--look");
   cmd->add_option("--threads", o->threads, "Worker threads (0 = all)");
   cmd->add_option("--json", o->jsonPath, "Write the results as JSON");
+  cmd->add_flag("--vtk", o->vtk, "Also time VTK's CPU ray caster on the same views (needs X: xvfb-run -a)");
   cmd->callback([o] {
     Scene scene = loadScene(o->scene);
     Renderer renderer;
@@ -136,6 +139,16 @@ void addBenchCommand(CLI::App& app) {
     j["exact_speedup"] = median(basic.ms) / median(exact.ms);
     j["preview_over_oracle"] = median(preview.ms) / median(oracle.ms);
 
+    if (o->vtk) {
+      VtkCasterTiming vtk = timeVtkFixedPointCaster(*scene.volume, scene.tf, cameras, settings.width, settings.height,
+                                                    renderer.effectiveStepMm(settings), settings.shading);
+      if (vtk.available) {
+        j["vtk_fixed_point"] = {{"median_ms", median(vtk.msPerFrame)}, {"p90_ms", percentile(vtk.msPerFrame, 0.9)}};
+        j["exact_vs_vtk"] = median(vtk.msPerFrame) / median(exact.ms);
+      } else {
+        j["vtk_fixed_point"] = {{"unavailable", vtk.note}};
+      }
+    }
     std::cout << std::fixed << std::setprecision(2);
     std::cout << "bench: " << scene.name << ", " << o->frames << " frames " << settings.width << "x" << settings.height
               << " " << j["projection"].get<std::string>() << ", step " << j["step_mm"].get<double>()
@@ -157,6 +170,11 @@ void addBenchCommand(CLI::App& app) {
     std::cout << "preview: " << median(preview.spacePct) << "% of rays traversed space (paper: 17.72%), "
               << median(preview.cells) << " cells projected, " << median(preview.footprint)
               << " px per footprint; preview/oracle time " << j["preview_over_oracle"].get<double>() << "\n";
+    if (j.contains("exact_vs_vtk"))
+      std::cout << "VTK vtkFixedPointVolumeRayCastMapper: " << j["vtk_fixed_point"]["median_ms"].get<double>()
+                << " ms median; exact is " << j["exact_vs_vtk"].get<double>() << "x as fast\n";
+    else if (o->vtk)
+      std::cout << "VTK caster: " << j["vtk_fixed_point"]["unavailable"].get<std::string>() << "\n";
     if (!o->jsonPath.empty()) {
       std::ofstream f(o->jsonPath);
       f << j.dump(2) << "\n";

@@ -22,3 +22,11 @@ target_link_libraries(corridor_io PUBLIC corridor_renderer corridor_volume_heade
   PRIVATE ${VTK_LIBRARIES} ${GDCM_CORE_LIBRARIES} ZLIB::ZLIB TBB::tbb PkgConfig::STB corridor_warnings)
 target_include_directories(corridor_io SYSTEM PRIVATE ${GDCM_INCLUDE_DIR})
 vtk_module_autoinit(TARGETS corridor_io MODULES ${VTK_LIBRARIES})
+
+# VTK's CPU ray caster, timed by `corridor bench --vtk` for scale. Kept apart so the loaders do not
+# link VTK's rendering modules.
+find_package(VTK 9.1 REQUIRED COMPONENTS RenderingCore RenderingVolume RenderingOpenGL2 RenderingVolumeOpenGL2)
+add_library(corridor_vtk_reference STATIC vtk_reference_caster.cpp)
+target_include_directories(corridor_vtk_reference PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(corridor_vtk_reference PUBLIC corridor_renderer PRIVATE ${VTK_LIBRARIES} corridor_warnings)
+vtk_module_autoinit(TARGETS corridor_vtk_reference MODULES ${VTK_LIBRARIES})
