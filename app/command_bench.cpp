@@ -110,11 +110,7 @@ void addBenchCommand(CLI::App& app) {
     j["step_mm"] = renderer.effectiveStepMm(settings);
     j["threads"] = o->threads > 0 ? o->threads : int(std::thread::hardware_concurrency());
     j["machine"] = machineDescription(o->threads);
-#ifdef NDEBUG
-    j["build"] = "Release";
-#else
-    j["build"] = "Debug";
-#endif
+    j["build"] = buildType();
     j["classify_ms"] = classifyMs;
     j["enlargement_factor"] = median(enlargement);
     j["basic"] = {{"median_ms", median(basic.ms)}, {"p90_ms", percentile(basic.ms, 0.9)},

@@ -104,11 +104,7 @@ void addReportCommand(CLI::App& app) {
     nlohmann::json results;
     results["scene"] = scene.name;
     results["machine"] = machineDescription(o->threads);
-#ifdef NDEBUG
-    results["build"] = "Release";
-#else
-    results["build"] = "Debug";
-#endif
+    results["build"] = buildType();
     results["views"] = o->views;
     results["voxel_mm"] = voxelMm;
     const std::vector<Variant> variants = corridorVariants();

@@ -72,12 +72,7 @@ ui::ViewMode parseViewMode(const std::string& text) {
 // Projection and field of view from the command line; the pose comes from the scan once it is in.
 Camera lensFromOptions(const ViewOptions& view) {
   Camera lens;
-  if (view.parallelWidthMm > 0) {
-    lens.projection = Projection::Parallel;
-    lens.viewWidthMm = view.parallelWidthMm;
-  } else {
-    lens.verticalFovDeg = view.fovDeg;
-  }
+  applyLens(view, lens);
   return lens;
 }
 

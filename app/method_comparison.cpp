@@ -47,3 +47,15 @@ std::string machineDescription(int threads) {
 }
 
 }  // namespace corridor::app
+
+namespace corridor::app {
+
+const char* buildType() {
+#ifdef NDEBUG
+  return "Release";
+#else
+  return "Debug";
+#endif
+}
+
+}  // namespace corridor::app

@@ -33,5 +33,7 @@ inline double median(const std::vector<double>& values) { return percentile(valu
 
 // "Intel(R) Xeon(R) ..., 2 threads" from /proc/cpuinfo and the thread count used.
 std::string machineDescription(int threads);
+// "Release" or "Debug": benchmarks report which build produced them.
+const char* buildType();
 
 }  // namespace corridor::app

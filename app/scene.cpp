@@ -137,12 +137,7 @@ Camera cameraOnPath(const std::vector<glm::dvec3>& path, size_t i, glm::dvec3& u
   if (glm::length(u) < 1e-6) u = std::abs(fwd.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
   up = glm::normalize(u);
   Camera c = Camera::lookAt(path[i], path[i] + fwd, up);
-  if (view.parallelWidthMm > 0) {
-    c.projection = Projection::Parallel;
-    c.viewWidthMm = view.parallelWidthMm;
-  } else {
-    c.verticalFovDeg = view.fovDeg;
-  }
+  applyLens(view, c);
   return c;
 }
 
@@ -155,13 +150,18 @@ Camera cameraFromOptions(const ViewOptions& v, const Scene& scene) {
   glm::dvec3 eye(v.camera[0], v.camera[1], v.camera[2]), look(v.look[0], v.look[1], v.look[2]);
   if (glm::length(look - eye) == 0) throw std::runtime_error("--camera and --look must differ");
   Camera c = Camera::lookAt(eye, look, up);
-  if (v.parallelWidthMm > 0) {
-    c.projection = Projection::Parallel;
-    c.viewWidthMm = v.parallelWidthMm;
-  } else {
-    c.verticalFovDeg = v.fovDeg;
-  }
+  applyLens(v, c);
   return c;
+}
+
+void applyLens(const ViewOptions& view, Camera& c) {
+  if (view.parallelWidthMm > 0) {
+    c.projection = Projection::Parallel;
+    c.viewWidthMm = view.parallelWidthMm;
+  } else {
+    c.projection = Projection::Perspective;
+    c.verticalFovDeg = view.fovDeg;
+  }
 }
 
 RenderSettings settingsFromOptions(const ViewOptions& v) {

@@ -58,6 +58,8 @@ std::vector<int> parseSize(const std::string& text, size_t parts, int maxEach);
 // Camera at path point i, looking ahead along the path; `up` is carried from frame to frame.
 Camera cameraOnPath(const std::vector<glm::dvec3>& path, size_t i, glm::dvec3& up, const ViewOptions& view);
 Camera cameraFromOptions(const ViewOptions& view, const Scene& scene);
+// Sets the projection and its field of view (or parallel width) from the options; the pose is untouched.
+void applyLens(const ViewOptions& view, Camera& camera);
 RenderSettings settingsFromOptions(const ViewOptions& view);
 
 }  // namespace corridor::app

@@ -1,5 +1,7 @@
 #include "io/volume_io.h"
 
+#include "io/vtk_volume_image.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -437,14 +439,7 @@ Volume loadVolume(const std::string& path, LoadReport* report, const LoadOptions
 
 void saveVolumeMha(const std::string& path, const Volume& volume) {
   volume.validate();
-  vtkNew<vtkImageData> image;
-  image->SetDimensions(volume.dims.x, volume.dims.y, volume.dims.z);
-  image->SetSpacing(volume.spacing.x, volume.spacing.y, volume.spacing.z);
-  image->SetOrigin(volume.origin.x, volume.origin.y, volume.origin.z);
-  vtkNew<vtkShortArray> scalars;
-  scalars->SetNumberOfTuples(vtkIdType(volume.voxelCount()));
-  std::memcpy(scalars->GetPointer(0), volume.hu.data(), volume.voxelCount() * sizeof(int16_t));
-  image->GetPointData()->SetScalars(scalars);
+  vtkSmartPointer<vtkImageData> image = toVtkImage(volume);
   vtkNew<vtkMetaImageWriter> writer;
   writer->SetFileName(path.c_str());
   writer->SetCompression(true);

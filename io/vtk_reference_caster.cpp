@@ -1,5 +1,7 @@
 #include "io/vtk_reference_caster.h"
 
+#include "io/vtk_volume_image.h"
+
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -29,14 +31,7 @@ VtkCasterTiming timeVtkFixedPointCaster(const Volume& vol, const TransferFunctio
     return out;
   }
   if (cameras.empty()) return out;
-  vtkNew<vtkImageData> image;
-  image->SetDimensions(vol.dims.x, vol.dims.y, vol.dims.z);
-  image->SetSpacing(vol.spacing.x, vol.spacing.y, vol.spacing.z);
-  image->SetOrigin(vol.origin.x, vol.origin.y, vol.origin.z);
-  vtkNew<vtkShortArray> scalars;
-  scalars->SetNumberOfTuples(vtkIdType(vol.voxelCount()));
-  std::memcpy(scalars->GetPointer(0), vol.hu.data(), vol.voxelCount() * sizeof(int16_t));
-  image->GetPointData()->SetScalars(scalars);
+  vtkSmartPointer<vtkImageData> image = toVtkImage(vol);
 
   vtkNew<vtkPiecewiseFunction> opacity;
   vtkNew<vtkColorTransferFunction> colour;

@@ -15,6 +15,7 @@
 #include <glm/geometric.hpp>
 #include <glm/vector_relational.hpp>
 
+#include "small_colon_scene.h"
 #include "io/phantom_colon.h"
 #include "renderer/renderer.h"
 #include "ui/lumen_guard.h"
@@ -35,20 +36,7 @@ fs::path tempDir() {
   return dir;
 }
 
-ViewerScene smallColon() {
-  ColonPhantomOptions o;
-  o.dims = {125, 75, 100};
-  ColonPhantom ph = makeColonPhantom(o);
-  ViewerScene s;
-  s.path = ph.centerline;
-  s.volume = std::make_shared<Volume>(std::move(ph.volume));
-  s.tf = TransferFunction::colonoscopyPreset();
-  s.name = "test colon";
-  Autopilot pilot{CenterlinePath(s.path)};
-  Pose start = pilot.poseAt(0, 1, glm::dvec3(0, 0, 1));
-  s.startCamera = Camera::lookAt(start.position, start.position + start.forward, start.up);
-  return s;
-}
+ViewerScene smallColon() { return makeSmallColonScene(); }
 
 ViewerConfig headlessConfig() {
   ViewerConfig c;

@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "small_colon_scene.h"
 #include "baseline_compare.h"
 #include "io/phantom_colon.h"
 #include "ui/viewer_app.h"
@@ -16,20 +17,7 @@ namespace corridor::ui {
 namespace {
 
 const ViewerScene& colonScene() {
-  static const ViewerScene scene = [] {
-    ColonPhantomOptions o;
-    o.dims = {125, 75, 100};  // 2 mm voxels: small and fast, same anatomy as the default phantom
-    ColonPhantom ph = makeColonPhantom(o);
-    ViewerScene s;
-    s.path = ph.centerline;
-    s.volume = std::make_shared<Volume>(std::move(ph.volume));
-    s.tf = TransferFunction::colonoscopyPreset();
-    s.name = "test colon";
-    Autopilot pilot{CenterlinePath(s.path)};
-    Pose start = pilot.poseAt(0, 1, glm::dvec3(0, 0, 1));
-    s.startCamera = Camera::lookAt(start.position, start.position + start.forward, start.up);
-    return s;
-  }();
+  static const ViewerScene scene = makeSmallColonScene();
   return scene;
 }
 
