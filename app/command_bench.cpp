@@ -39,11 +39,11 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_option("--json", o->jsonPath, "Write the results as JSON");
   cmd->add_flag("--vtk", o->vtk, "Also time VTK's CPU ray caster on the same views (needs X: xvfb-run -a)");
   cmd->callback([o] {
+    RenderSettings settings = settingsFromOptions(o->view);  // refuse absurd sizes before loading
     Scene scene = loadScene(o->scene);
     Renderer renderer;
     renderer.setVolume(scene.volume);
     renderer.setTransferFunction(scene.tf);
-    RenderSettings settings = settingsFromOptions(o->view);
     settings.threads = o->threads;
     double classifyMs = renderer.prepare(o->threads);
 

@@ -30,12 +30,12 @@ void addRenderCommand(CLI::App& app) {
   cmd->add_option("--repeat", o->repeat, "Render the frame this many times (for profiling); the last is reported")
       ->check(CLI::Range(1, 100000));
   cmd->callback([o] {
+    RenderSettings settings = settingsFromOptions(o->view);  // refuse absurd sizes before loading
     Scene scene = loadScene(o->scene);
     Renderer renderer;
     renderer.setVolume(scene.volume);
     renderer.setTransferFunction(scene.tf);
     Camera camera = cameraFromOptions(o->view, scene);
-    RenderSettings settings = settingsFromOptions(o->view);
     settings.threads = o->threads;
     parseRenderMode(o->mode, settings.mode);
     Image image, reference;

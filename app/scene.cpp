@@ -84,7 +84,7 @@ void printDicomSeries(const std::string& directory, std::ostream& out) {
 Scene loadScene(const SceneOptions& o) {
   Scene s;
   if (!o.phantom.empty() || o.volumePath.empty()) {
-    auto d = parseSize(o.phantomDims, 3, 2048);
+    auto d = parseSize(o.phantomDims, 3, 1024);
     ColonPhantomOptions po;
     po.dims = glm::ivec3(d[0], d[1], d[2]);
     po.seed = o.seed;
@@ -147,6 +147,9 @@ Camera cameraFromOptions(const ViewOptions& v, const Scene& scene) {
     if (scene.path.size() < 2) throw std::runtime_error("--camera and --look are needed (no path to start on)");
     return cameraOnPath(scene.path, 0, up, v);
   }
+  for (const std::vector<double>* vec : {&v.camera, &v.look, &v.up})
+    for (double c : *vec)
+      if (!std::isfinite(c)) throw std::runtime_error("--camera, --look and --up need finite numbers");
   glm::dvec3 eye(v.camera[0], v.camera[1], v.camera[2]), look(v.look[0], v.look[1], v.look[2]);
   if (glm::length(look - eye) == 0) throw std::runtime_error("--camera and --look must differ");
   Camera c = Camera::lookAt(eye, look, up);
@@ -166,7 +169,9 @@ void applyLens(const ViewOptions& view, Camera& c) {
 
 RenderSettings settingsFromOptions(const ViewOptions& v) {
   RenderSettings s;
-  auto wh = parseSize(v.size, 2, 16384);
+  auto wh = parseSize(v.size, 2, 8192);
+  if (double(wh[0]) * wh[1] > 32.0 * 1024 * 1024)
+    throw std::runtime_error("size '" + v.size + "': more than 32 megapixels");
   s.width = wh[0];
   s.height = wh[1];
   s.stepMm = v.stepMm;

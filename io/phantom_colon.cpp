@@ -79,8 +79,10 @@ double smoothstep(double e0, double e1, double x) {
 
 ColonPhantom makeColonPhantom(const ColonPhantomOptions& opt) {
   const glm::ivec3 d = opt.dims;
-  if (d.x < 8 || d.y < 8 || d.z < 8 || d.x > 2048 || d.y > 2048 || d.z > 2048)
-    throw std::invalid_argument("phantom dims must each lie in 8..2048");
+  // The generator holds 10 bytes per voxel while it works: 1024^3 would need 10 GiB, so cap the total.
+  if (d.x < 8 || d.y < 8 || d.z < 8 || d.x > 1024 || d.y > 1024 || d.z > 1024 ||
+      double(d.x) * d.y * d.z > double(1u << 28))
+    throw std::invalid_argument("phantom dims must each lie in 8..1024, at most 2^28 voxels in all");
   ColonPhantom ph;
   Volume& vol = ph.volume;
   vol.dims = d;

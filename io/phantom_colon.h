@@ -28,7 +28,8 @@ struct ColonPhantom {
   std::vector<Polyp> polyps;
 };
 
-// Deterministic for a given seed and dims, whatever the thread count.
+// Deterministic for a given seed and dims, whatever the thread count. Throws std::invalid_argument
+// for dims outside 8..1024 per axis or over 2^28 voxels.
 ColonPhantom makeColonPhantom(const ColonPhantomOptions& options = {});
 
 }  // namespace corridor

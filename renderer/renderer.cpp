@@ -39,9 +39,12 @@ void Renderer::setTransferFunction(const TransferFunction& tf) {
 }
 
 double Renderer::effectiveStepMm(const RenderSettings& s) const {
-  if (s.stepMm > 0) return s.stepMm;
-  if (!volume_) return 0.5;
-  return 0.5 * std::min({volume_->spacing.x, volume_->spacing.y, volume_->spacing.z});
+  const double smallest =
+      volume_ ? std::min({volume_->spacing.x, volume_->spacing.y, volume_->spacing.z}) : 1.0;
+  if (!(s.stepMm > 0) || !std::isfinite(s.stepMm)) return 0.5 * smallest;
+  // A step far below the voxel size adds nothing but time: a thousandth of a voxel bounds the samples
+  // per ray (and the frame time) whatever is asked.
+  return std::max(s.stepMm, 1e-3 * smallest);
 }
 
 namespace {

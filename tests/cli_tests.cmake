@@ -21,3 +21,14 @@ set_tests_properties(cli.bad_size PROPERTIES LABELS "cli" WILL_FAIL TRUE)
 add_test(NAME cli.bad_tf COMMAND ${CORRIDOR_EXE} render --phantom colon --dims 64x40x52 --tf ${CLI_OUT}/missing_tf.txt
   -o ${CLI_OUT}/x.png)
 set_tests_properties(cli.bad_tf PROPERTIES LABELS "cli" WILL_FAIL TRUE)
+# Absurd requests are refused with one line and status 2 instead of allocating gigabytes or hanging.
+foreach(bad "--size;20000x20000" "--size;8000x8000" "--camera;nan,0,0;--look;1,1,1" "--dims;4096x4096x4096")
+  string(MAKE_C_IDENTIFIER "${bad}" bad_name)
+  add_test(NAME cli.refuses_${bad_name} COMMAND ${CORRIDOR_EXE} render --phantom colon ${bad} -o ${CLI_OUT}/x.png)
+  set_tests_properties(cli.refuses_${bad_name} PROPERTIES LABELS "cli" TIMEOUT 30
+    PASS_REGULAR_EXPRESSION "corridor: error: ")
+endforeach()
+# A vanishing step is clamped to a thousandth of a voxel, so the frame still finishes quickly.
+add_test(NAME cli.tiny_step_is_bounded COMMAND ${CORRIDOR_EXE} render --phantom colon --dims 64x40x52 --size 16x16
+  --step 1e-12 --mode basic -o ${CLI_OUT}/tiny_step.png)
+set_tests_properties(cli.tiny_step_is_bounded PROPERTIES LABELS "cli" TIMEOUT 60 PASS_REGULAR_EXPRESSION "basic 16x16")
