@@ -46,6 +46,8 @@ void addViewOptions(CLI::App& cmd, ViewOptions& v) {
   cmd.add_option("--shade", v.shade, "Gradient shading on|off")->check(CLI::IsMember({"on", "off"}));
   cmd.add_option("--tile", v.tileSize, "Image tile size in pixels (threads take tiles; footprints clip to them)")
       ->check(CLI::Range(8, 4096));
+  cmd.add_option("--cutoff", v.opacityCutoff, "Early ray termination: stop once accumulated opacity reaches this")
+      ->check(CLI::Range(0.01, 1.0));
 }
 
 std::vector<int> parseSize(const std::string& text, size_t parts, int maxEach) {
@@ -177,6 +179,7 @@ RenderSettings settingsFromOptions(const ViewOptions& v) {
   s.stepMm = v.stepMm;
   s.shading = v.shade == "on";
   s.tileSize = v.tileSize;
+  s.opacityCutoff = v.opacityCutoff;
   return s;
 }
 

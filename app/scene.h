@@ -45,6 +45,7 @@ struct ViewOptions {
   double stepMm = 0.0;
   std::string shade = "on";
   int tileSize = 64;
+  double opacityCutoff = 0.98;
 };
 
 void addSceneOptions(CLI::App& cmd, SceneOptions& options, bool volumeRequired = false);
