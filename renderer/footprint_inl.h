@@ -13,6 +13,14 @@ void rasterizeOutline(const ConvexOutline& o, const PixelRect& clip, double grow
     ymin = std::min(ymin, o.v[i].y);
     ymax = std::max(ymax, o.v[i].y);
   }
+  // The winding sign makes the half-plane test work for either vertex order.
+  double area2 = 0;
+  for (int i = 0; i < o.count; ++i) {
+    const glm::dvec2& a = o.v[i];
+    const glm::dvec2& b = o.v[(i + 1) % o.count];
+    area2 += a.x * b.y - b.x * a.y;
+  }
+  const double orient = area2 >= 0 ? 1.0 : -1.0;
   ymin -= grow;
   ymax += grow;
   // Rows whose centre y = py + 0.5 lies in [ymin, ymax].
@@ -25,28 +33,17 @@ void rasterizeOutline(const ConvexOutline& o, const PixelRect& clip, double grow
       xl = o.v[0].x - grow;
       xr = o.v[0].x + grow;
     } else {
-      // Intersect the half-planes of all edges with the scanline (outline is CCW in a y-down image,
-      // so the inside is where cross(edge, p - a) >= 0 ... computed sign-agnostically below).
-      double area2 = 0;
-      for (int i = 0; i < o.count; ++i) {
-        const glm::dvec2& a = o.v[i];
-        const glm::dvec2& b = o.v[(i + 1) % o.count];
-        area2 += a.x * b.y - b.x * a.y;
-      }
-      double orient = area2 >= 0 ? 1.0 : -1.0;
+      // Intersect the scanline with each edge's inner half-plane.
       for (int i = 0; i < o.count && xl <= xr; ++i) {
         const glm::dvec2& a = o.v[i];
         const glm::dvec2& b = o.v[(i + 1) % o.count];
-        // inside: orient * cross(b - a, p - a) >= -grow * |b - a|
+        // Inside: orient * cross(b - a, p - a) >= -grow * |b - a|, which on this row is linear in x.
         double ex = b.x - a.x, ey = b.y - a.y;
         double len = std::sqrt(ex * ex + ey * ey);
         if (len == 0) continue;
-        // cross = ex * (y - a.y) - ey * (x - a.x) = cy - ey * x
         double cy = ex * (yc - a.y) + ey * a.x;
-        double s = orient;
-        // s * (cy - ey * x) >= -grow * len  ->  -s * ey * x >= -grow * len - s * cy
-        double coef = -s * ey;
-        double rhs = -grow * len - s * cy;
+        double coef = -orient * ey;
+        double rhs = -grow * len - orient * cy;
         if (coef > 0) {
           xl = std::max(xl, rhs / coef);
         } else if (coef < 0) {
