@@ -285,8 +285,6 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
 
 }  // namespace
 
-
-
 double Renderer::prepare(int threads, bool shading) {
   if (!volume_) return 0;
   double ms = 0;
