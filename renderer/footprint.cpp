@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <glm/geometric.hpp>
+
 namespace corridor {
 
 ConvexOutline convexHull(const glm::dvec2* points, int n) {
@@ -55,10 +57,33 @@ void FootprintTemplate::build(const CameraFrame& frame, const glm::dvec3& spacin
   valid = true;
 }
 
-bool projectCellPerspective(const CameraFrame& frame, const glm::dvec3 corners[8], ConvexOutline& out) {
+CellProjector::CellProjector(const CameraFrame& frame, const glm::dvec3& gridOrigin, const glm::dvec3& spacing) {
+  auto cameraCoords = [&](const glm::dvec3& d) {
+    return glm::dvec3(glm::dot(d, frame.right), glm::dot(d, frame.up), glm::dot(d, frame.forward));
+  };
+  origin_ = cameraCoords(gridOrigin - frame.eye);
+  step_[0] = cameraCoords(glm::dvec3(spacing.x, 0, 0));
+  step_[1] = cameraCoords(glm::dvec3(0, spacing.y, 0));
+  step_[2] = cameraCoords(glm::dvec3(0, 0, spacing.z));
+  // Same mapping as CameraFrame::project: px = (x / (z tanX) + 1) W / 2, py = (1 - y / (z tanY)) H / 2.
+  sx_ = 0.5 * frame.width / frame.tanHalfX;
+  sy_ = -0.5 * frame.height / frame.tanHalfY;
+  cx_ = 0.5 * frame.width;
+  cy_ = 0.5 * frame.height;
+}
+
+bool CellProjector::project(const glm::ivec3& cell, ConvexOutline& out) const {
+  const glm::dvec3 base = origin_ + double(cell.x) * step_[0] + double(cell.y) * step_[1] + double(cell.z) * step_[2];
   glm::dvec2 projected[8];
-  for (int c = 0; c < 8; ++c)
-    if (!frame.project(corners[c], projected[c])) return false;
+  for (int c = 0; c < 8; ++c) {
+    glm::dvec3 p = base;
+    if (c & 1) p += step_[0];
+    if (c & 2) p += step_[1];
+    if (c & 4) p += step_[2];
+    if (p.z <= 1e-9) return false;
+    double inv = 1.0 / p.z;
+    projected[c] = glm::dvec2(cx_ + sx_ * p.x * inv, cy_ + sy_ * p.y * inv);
+  }
   out = convexHull(projected, 8);
   return true;
 }

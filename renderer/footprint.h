@@ -44,9 +44,19 @@ struct FootprintTemplate {
   }
 };
 
-// Perspective: projects all 8 corners and returns their hull; false if any corner is at or behind the
-// eye (the cell then has no finite footprint).
-bool projectCellPerspective(const CameraFrame& frame, const glm::dvec3 corners[8], ConvexOutline& out);
+// Perspective: projects a cell's 8 corners and returns their hull. Corner camera coordinates are the
+// grid origin's plus whole multiples of the three voxel steps, so a cell costs 8 divisions, not 8 full
+// projections. project() returns false if a corner is at or behind the eye (no finite footprint).
+class CellProjector {
+ public:
+  CellProjector(const CameraFrame& frame, const glm::dvec3& gridOrigin, const glm::dvec3& spacing);
+  bool project(const glm::ivec3& cell, ConvexOutline& out) const;
+
+ private:
+  glm::dvec3 origin_;    // camera coordinates (right, up, forward) of voxel (0,0,0), mm
+  glm::dvec3 step_[3];   // camera coordinates of one voxel step along x, y, z
+  double sx_, sy_, cx_, cy_;  // pixel = (c + s * x / z) per axis
+};
 
 }  // namespace corridor
 

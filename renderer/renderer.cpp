@@ -105,6 +105,7 @@ struct FrameContext {
   CorridorSettings corridorSettings;
   double guardMm;  // corridorSettings.guardVoxels in mm for this volume
   FootprintTemplate tmpl;  // parallel projection only
+  CellProjector projector;  // perspective
   const Image* oracle;
   int tileSize;
   int tilesX, tilesY;
@@ -164,9 +165,7 @@ void projectCell(const FrameContext& fc, const PixelRect& rect, const Ray& ray, 
     fc.frame.project(vol.worldOf(glm::dvec3(cell)), p0);
     outline = fc.tmpl.placedAt(p0);
   } else {
-    glm::dvec3 corners[8];
-    cellCornersWorld(vol.origin, vol.spacing, cell, corners);
-    if (!projectCellPerspective(fc.frame, corners, outline)) return;
+    if (!fc.projector.project(cell, outline)) return;
   }
   ++local.cellsProjected;
   DistanceEntry fill;
@@ -353,6 +352,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   settings.corridor,
                   settings.corridor.guardVoxels * std::cbrt(vol.spacing.x * vol.spacing.y * vol.spacing.z),
                   FootprintTemplate{},
+                  CellProjector(CameraFrame(camera, w, h), vol.origin, vol.spacing),
                   oracleDepth,
                   std::clamp(settings.tileSize, 8, 4096),
                   0,

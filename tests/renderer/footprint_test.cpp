@@ -77,18 +77,16 @@ TEST(Footprint, PerspectiveOutlineContainsEveryPixelWhoseRayEntersTheCell) {
   int hits = 0;
   for (int trial = 0; trial < 300; ++trial) {
     glm::dvec3 spacing(sp(rng), sp(rng), sp(rng));
-    glm::ivec3 cell(0, 0, 0);
-    glm::dvec3 centre = 0.5 * spacing;
+    glm::ivec3 cell(trial % 3, (trial / 3) % 2, 0);  // cells away from the grid origin too
+    glm::dvec3 centre = (glm::dvec3(cell) + 0.5) * spacing;
     // Eye 1.5 to 30 cell sizes away, looking roughly at the cell.
     glm::dvec3 dir = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)) + glm::dvec3(1e-3));
     double dist = (1.5 + 28.5 * (0.5 + 0.5 * u(rng))) * glm::length(spacing);
     glm::dvec3 eye = centre + dir * dist;
     Camera cam = perspectiveLookAt(eye, centre + glm::dvec3(u(rng), u(rng), u(rng)) * 0.5, 20 + 120 * (0.5 + 0.5 * u(rng)));
     CameraFrame frame(cam, 80, 60);
-    glm::dvec3 corners[8];
-    cellCornersWorld(glm::dvec3(0), spacing, cell, corners);
     ConvexOutline outline;
-    if (!projectCellPerspective(frame, corners, outline)) continue;
+    if (!CellProjector(frame, glm::dvec3(0), spacing).project(cell, outline)) continue;
     PixelSet covered;
     rasterizeOutline(outline, PixelRect{0, 0, 80, 60}, 1e-6, [&](int x, int y) { covered.insert({x, y}); });
     for (int y = 0; y < 60; ++y)
@@ -98,7 +96,7 @@ TEST(Footprint, PerspectiveOutlineContainsEveryPixelWhoseRayEntersTheCell) {
         // Slab test in world space against the cell box.
         double t0 = 0, t1 = 1e300;
         for (int a = 0; a < 3; ++a) {
-          double lo = 0, hi = spacing[a];
+          double lo = cell[a] * spacing[a], hi = (cell[a] + 1) * spacing[a];
           if (d[a] == 0) {
             if (o[a] < lo || o[a] > hi) t0 = 2e300;
             continue;
