@@ -19,7 +19,7 @@ nlohmann::json statsToJson(const FrameStats& s) {
           {"colour_lookups", s.colourLookups},
           {"gradient_build_ms", s.gradientBuildMs},
           {"cell_checks", s.cellChecks},
-          {"block_leaps", s.blockLeaps},
+          {"brick_leaps", s.brickLeaps},
           {"enlargement_factor", s.enlargementFactor},
           {"stages",
            {{"classification", s.ranClassification},

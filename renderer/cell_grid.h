@@ -41,7 +41,6 @@ class CellGrid {
   size_t spaceCells() const { return spaceCells_; }
   size_t cellCount() const { return codes_.size(); }
   double lastClassifyMs() const { return lastMs_; }
-  size_t memoryBytes() const { return codes_.capacity() + brickDistance_.capacity(); }
 
  private:
   glm::ivec3 cellDims_{0};   // max(dims - 1, 1) per axis: a 1-voxel axis still has one (flat) cell

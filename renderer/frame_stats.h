@@ -18,7 +18,7 @@ struct FrameStats {
   uint64_t shadedSamples = 0;     // samples whose gradient and lighting were computed
   uint64_t colourLookups = 0;     // samples with non-zero opacity composited (none behind the cutoff)
   uint64_t cellChecks = 0;        // cell-code lookups
-  uint64_t blockLeaps = 0;        // empty-block jumps
+  uint64_t brickLeaps = 0;        // jumps across empty bricks
   double enlargementFactor = 0;   // voxel size / pixel size at the median first-hit depth
   // Stages that ran this frame (the scene's settings decide).
   bool ranClassification = false;
@@ -26,6 +26,20 @@ struct FrameStats {
   bool ranGradients = false;
   bool ranCorridor = false;
   bool tilesCancelled = false;    // render() returned early on request
+
+  // Adds another part's counters (rays, cells, samples): how tiles combine into a frame.
+  void addCounters(const FrameStats& o) {
+    raysCast += o.raysCast;
+    raysHitVolume += o.raysHitVolume;
+    raysTraversedSpace += o.raysTraversedSpace;
+    cellsProjected += o.cellsProjected;
+    footprintPixels += o.footprintPixels;
+    samples += o.samples;
+    shadedSamples += o.shadedSamples;
+    colourLookups += o.colourLookups;
+    cellChecks += o.cellChecks;
+    brickLeaps += o.brickLeaps;
+  }
 
   double samplesPerRay() const { return raysCast ? double(samples) / double(raysCast) : 0; }
   double spaceTraversalShare() const { return raysCast ? double(raysTraversedSpace) / double(raysCast) : 0; }

@@ -14,7 +14,6 @@ class GradientVolume {
   bool empty() const { return dirs_.empty(); }
   const int8_t* data() const { return dirs_.data(); }  // x, y, z per voxel, volume order
   double lastBuildMs() const { return lastMs_; }
-  size_t memoryBytes() const { return dirs_.capacity(); }
 
  private:
   std::vector<int8_t> dirs_;

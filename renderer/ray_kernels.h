@@ -57,8 +57,6 @@ inline float trilinear(const Grid& g, const Loc& l) {
   return lerp(lerp(c00, c10, l.fy), lerp(c01, c11, l.fy), l.fz);
 }
 
-inline float sampleAt(const Grid& g, float x, float y, float z) { return trilinear(g, locate(g, x, y, z)); }
-
 // One ray in voxel coordinates, clipped to the volume; sample k lies at entry + (k * step) * dir.
 struct Ray {
   float ox, oy, oz;      // voxel position at sample 0
@@ -88,8 +86,6 @@ inline float pow24(float x) {
   return x16 * x8;
 }
 
-// Classifies, shades and composites sample k with value v in cell l. Returns true when the ray
-// is opaque enough to stop.
 // Shading normal at a sample: the voxels' central-difference directions, interpolated with the
 // sample's own trilinear weights (unnormalised; composite normalises).
 inline void interpolatedGradient(const Grid& g, const Loc& l, float& gx, float& gy, float& gz) {
@@ -107,6 +103,8 @@ inline void interpolatedGradient(const Grid& g, const Loc& l, float& gx, float& 
   gx = out[0], gy = out[1], gz = out[2];
 }
 
+// Classifies, shades and composites sample k with value v in cell l. Returns true when the ray
+// is opaque enough to stop.
 template <bool kShade>
 inline bool composite(const Grid& g, const Ray& ray, int64_t k, const Loc& l, float v,
                       const Shading& sh, Accum& acc, Counters& c) {
@@ -183,7 +181,7 @@ inline float leapExit(const Ray& ray, const Loc& l, float x, float y, float z, i
   auto axis = [&t, grow](float p, float d, int cell) {
     if (d == 0.f) return;
     int brick = cell >> 2;
-    float bound = d > 0.f ? float((brick + grow + 1) << 2) : float((brick - grow) * 4);
+    float bound = float((d > 0.f ? brick + grow + 1 : brick - grow) * 4);
     t = std::min(t, (bound - p) / d);
   };
   axis(x, ray.dx, l.ix);
@@ -193,7 +191,7 @@ inline float leapExit(const Ray& ray, const Loc& l, float x, float y, float z, i
 }
 
 // Samples from k0 on, skipping those in space cells (which contribute exactly nothing) and leaping
-// over empty blocks. onFirstNonSpace(k, loc) runs once, at the first sample in a non-space cell.
+// across empty bricks. onFirstNonSpace(k, loc) runs once, at the first sample in a non-space cell.
 template <bool kShade, class OnFirst>
 inline void integrateSkipping(const Grid& g, const Ray& ray, int64_t k0, const Shading& sh, Accum& acc,
                               Counters& c, OnFirst&& onFirstNonSpace) {

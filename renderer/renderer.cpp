@@ -100,7 +100,6 @@ struct FrameContext {
   kernels::Shading shading;
   double step;
   RenderMode mode;
-  bool shade;
   bool corridor;  // preview with space cells present: the distance buffer is used
   CorridorSettings corridorSettings;
   double guardMm;  // corridorSettings.guardVoxels in mm for this volume
@@ -148,9 +147,10 @@ void cellBox(const FrameContext& fc, const glm::ivec3& cell, float lo[3], float 
 // first; the pixel's own entry distance into that cell is found when it is rendered, from its
 // already set-up ray, so filling a footprint costs one store per pixel.
 struct DistanceEntry {
-  static constexpr int32_t kUnknown = -1, kDone = -2, kReuse = -3;
-  int32_t cell = kUnknown;  // >= 0: packed cell index (own-entry rule); kReuse: use startMm
-  float startMm = 0;        // reuse rule: the first ray's distance, minus the guard
+  enum Kind : int8_t { kUnknown, kDone, kOwnEntry, kReuse };
+  Kind kind = kUnknown;
+  int16_t cx = 0, cy = 0, cz = 0;  // kOwnEntry: the projected cell (CellGrid dims stay below 2^15)
+  float startMm = 0;               // kReuse: the first ray's distance, minus the guard
 };
 
 // Projects the first non-space cell of pixel (px, py)'s ray and fills the still-unknown distance
@@ -175,10 +175,11 @@ void projectCell(const FrameContext& fc, const PixelRect& rect, const Ray& ray, 
     cellBox(fc, cell, lo, hi);
     float t = 0;
     if (!kernels::entryInto(ray, lo, hi, t)) t = 0;
-    fill.cell = DistanceEntry::kReuse;
+    fill.kind = DistanceEntry::kReuse;
     fill.startMm = float(ray.tEnter + double(std::max(t, 0.f)) - fc.guardMm);
   } else {
-    fill.cell = int32_t(fc.grid.cnx) * (int32_t(fc.grid.cny) * cell.z + cell.y) + cell.x;
+    fill.kind = DistanceEntry::kOwnEntry;
+    fill.cx = int16_t(cell.x), fill.cy = int16_t(cell.y), fill.cz = int16_t(cell.z);
   }
   const int tw = rect.x1 - rect.x0;
   // Parallel: exact pixel-centre coverage. Perspective: a hair wider, so rounding never drops a pixel
@@ -187,7 +188,7 @@ void projectCell(const FrameContext& fc, const PixelRect& rect, const Ray& ray, 
                 double(fc.corridorSettings.edgeRecheckPx);
   rasterizeOutline(outline, rect, grow, [&](int qx, int qy) {
     DistanceEntry& e = entries[size_t(qy - rect.y0) * size_t(tw) + size_t(qx - rect.x0)];
-    if (e.cell != DistanceEntry::kUnknown) return;
+    if (e.kind != DistanceEntry::kUnknown) return;
     e = fill;
     ++local.footprintPixels;
   });
@@ -205,7 +206,6 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
 
   std::vector<DistanceEntry> entries;
   if (fc.corridor) entries.assign(size_t(tw) * size_t(rect.y1 - rect.y0), DistanceEntry{});
-  const int32_t cellsPerSlice = int32_t(g.cnx) * int32_t(g.cny);
 
   for (int py = rect.y0; py < rect.y1; ++py) {
     for (int px = rect.x0; px < rect.x1; ++px) {
@@ -235,15 +235,18 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             break;
           }
           case RenderMode::Preview: {
-            DistanceEntry known = fc.corridor ? entries[lpix] : DistanceEntry{};
-            bool search = known.cell == DistanceEntry::kUnknown;  // cast to its own first non-space cell
+            DistanceEntry known;
+            if (fc.corridor) {
+              known = entries[lpix];
+              entries[lpix].kind = DistanceEntry::kDone;  // rendered now: footprints skip it
+            }
+            bool search = known.kind == DistanceEntry::kUnknown;  // cast to its own first non-space cell
             int64_t k0 = 0;
-            if (known.cell == DistanceEntry::kReuse) {
+            if (known.kind == DistanceEntry::kReuse) {
               k0 = int64_t(std::floor((double(known.startMm) - ray.tEnter) / double(ray.step)));
-            } else if (known.cell >= 0) {
-              glm::ivec3 cell(known.cell % g.cnx, (known.cell / g.cnx) % g.cny, known.cell / cellsPerSlice);
+            } else if (known.kind == DistanceEntry::kOwnEntry) {
               float lo[3], hi[3], t = 0;
-              cellBox(fc, cell, lo, hi);
+              cellBox(fc, glm::ivec3(known.cx, known.cy, known.cz), lo, hi);
               if (kernels::entryInto(ray, lo, hi, t))
                 k0 = int64_t(std::floor((double(t) - fc.guardMm) / double(ray.step)));
               else
@@ -251,7 +254,6 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             }
             if (search) {
               ++local.raysTraversedSpace;
-              if (fc.corridor) entries[lpix].cell = DistanceEntry::kDone;  // not a footprint pixel itself
               auto project = [&](int64_t k, const Loc& l) {
                 if (!fc.corridor || k == 0) return;  // nothing skipped: neighbours gain nothing
                 projectCell(fc, rect, ray, l, entries, local);
@@ -265,8 +267,9 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             break;
           }
         }
+      } else if (fc.corridor) {
+        entries[lpix].kind = DistanceEntry::kDone;
       }
-      if (fc.corridor) entries[lpix].cell = DistanceEntry::kDone;
       uint8_t* o = &out.rgba[pix * 4];
       o[0] = uint8_t(std::clamp(acc.r, 0.f, 1.f) * 255.f + 0.5f);
       o[1] = uint8_t(std::clamp(acc.g, 0.f, 1.f) * 255.f + 0.5f);
@@ -279,30 +282,39 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
   local.shadedSamples += c.shaded;
   local.colourLookups += c.composited;
   local.cellChecks += c.cellChecks;
-  local.blockLeaps += c.leaps;
+  local.brickLeaps += c.leaps;
 }
 
 }  // namespace
 
+bool Renderer::ensureLut(double stepMm) {
+  if (lutStep_ == stepMm) return false;
+  lut_.build(tf_, stepMm);
+  lutStep_ = stepMm;
+  lutTransparentHash_ = transparentSetHash(lut_);
+  return true;
+}
+
+bool Renderer::ensureClassified(int threads) {
+  if (classified_ && lutTransparentHash_ == classifiedHash_) return false;
+  cells_.classify(*volume_, lut_, threads);
+  classifiedHash_ = lutTransparentHash_;
+  classified_ = true;
+  return true;
+}
+
+bool Renderer::ensureGradients(int threads) {
+  if (!gradients_.empty()) return false;
+  gradients_.build(*volume_, threads);
+  return true;
+}
+
 double Renderer::prepare(int threads, bool shading) {
   if (!volume_) return 0;
-  double ms = 0;
-  if (lutStep_ < 0) {
-    lut_.build(tf_, 0.5);
-    lutStep_ = 0.5;
-    lutHash_ = 0;  // the frame rebuilds it for its own step; the transparent set is what matters here
-  }
-  uint64_t h = transparentSetHash(lut_);
-  if (!classified_ || h != classifiedHash_) {
-    cells_.classify(*volume_, lut_, threads);
-    classifiedHash_ = h;
-    classified_ = true;
-    ms += cells_.lastClassifyMs();
-  }
-  if (shading && gradients_.empty()) {
-    gradients_.build(*volume_, threads);
-    ms += gradients_.lastBuildMs();
-  }
+  // The transparent set, hence the classification, does not depend on the step.
+  ensureLut(effectiveStepMm(RenderSettings{}));
+  double ms = ensureClassified(threads) ? cells_.lastClassifyMs() : 0.0;
+  if (shading && ensureGradients(threads)) ms += gradients_.lastBuildMs();
   return ms;
 }
 
@@ -319,46 +331,41 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   const Volume& vol = *volume_;
   const double step = effectiveStepMm(settings);
 
-  // Frame start: LUT for this step, then classification only if the transparent set changed.
-  uint64_t tfHash = tf_.opacityHash();
-  for (const ControlPoint& p : tf_.points()) tfHash = tfHash * 31 + std::hash<double>{}(p.r + 3 * p.g + 7 * p.b);
-  if (lutStep_ != step || lutHash_ != tfHash) {
-    lut_.build(tf_, step);
-    lutStep_ = step;
-    lutHash_ = tfHash;
-  }
-  uint64_t transparent = transparentSetHash(lut_);
-  if (!classified_ || transparent != classifiedHash_) {
-    cells_.classify(vol, lut_, settings.threads);
-    classifiedHash_ = transparent;
-    classified_ = true;
+  // Frame start: LUT for this step and transfer function, cells only if the transparent set changed,
+  // gradients only once per volume and only when shading.
+  ensureLut(step);
+  if (ensureClassified(settings.threads)) {
     stats.ranClassification = true;
     stats.classifyMs = cells_.lastClassifyMs();
+  }
+  if (settings.shading && ensureGradients(settings.threads)) {
+    stats.ranGradientBuild = true;
+    stats.gradientBuildMs = gradients_.lastBuildMs();
   }
 
   RenderMode mode = settings.mode;
   if (mode == RenderMode::Oracle && (!oracleDepth || oracleDepth->width != w || oracleDepth->height != h))
     mode = RenderMode::Exact;  // no depth to start from: the oracle degenerates to exact
 
-  FrameContext fc{&vol,
-                  CameraFrame(camera, w, h),
-                  VoxelBox(vol.dims),
-                  Grid{},
-                  kernels::Shading{float(settings.opacityCutoff)},
-                  step,
-                  mode,
-                  settings.shading,
-                  false,
-                  settings.corridor,
-                  settings.corridor.guardVoxels * std::cbrt(vol.spacing.x * vol.spacing.y * vol.spacing.z),
-                  FootprintTemplate{},
-                  CellProjector(CameraFrame(camera, w, h), vol.origin, vol.spacing),
-                  oracleDepth,
-                  std::clamp(settings.tileSize, 8, 4096),
-                  0,
-                  0};
-  // The corridor only pays off when rays can cross space cells.
-  fc.corridor = mode == RenderMode::Preview && cells_.spaceCells() > 0;
+  CameraFrame frame(camera, w, h);
+  const int tileSize = std::clamp(settings.tileSize, 8, 4096);
+  FrameContext fc{.volume = &vol,
+                  .frame = frame,
+                  .box = VoxelBox(vol.dims),
+                  .grid = {},
+                  .shading = kernels::Shading{float(settings.opacityCutoff)},
+                  .step = step,
+                  .mode = mode,
+                  // The corridor only pays off when rays can cross space cells.
+                  .corridor = mode == RenderMode::Preview && cells_.spaceCells() > 0,
+                  .corridorSettings = settings.corridor,
+                  .guardMm = settings.corridor.guardVoxels * std::cbrt(vol.spacing.x * vol.spacing.y * vol.spacing.z),
+                  .tmpl = {},
+                  .projector = CellProjector(frame, vol.origin, vol.spacing),
+                  .oracle = oracleDepth,
+                  .tileSize = tileSize,
+                  .tilesX = (w + tileSize - 1) / tileSize,
+                  .tilesY = (h + tileSize - 1) / tileSize};
   if (fc.corridor && fc.frame.projection == Projection::Parallel) {
     fc.tmpl.build(fc.frame, vol.spacing);
     stats.footprintTemplates = 1;
@@ -376,17 +383,8 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   g.codes = cells_.codes();
   g.brickDistance = cells_.brickDistances();
   g.A = lut_.alpha.data(), g.R = lut_.red.data(), g.G = lut_.green.data(), g.B = lut_.blue.data();
-  if (settings.shading) {
-    if (gradients_.empty()) {
-      gradients_.build(vol, settings.threads);
-      stats.ranGradientBuild = true;
-      stats.gradientBuildMs = gradients_.lastBuildMs();
-    }
-    g.gradient = gradients_.data();
-  }
+  if (settings.shading) g.gradient = gradients_.data();
 
-  fc.tilesX = (w + fc.tileSize - 1) / fc.tileSize;
-  fc.tilesY = (h + fc.tileSize - 1) / fc.tileSize;
   const int tiles = fc.tilesX * fc.tilesY;
   std::atomic<int> done{0};
   std::atomic<bool> cancelled{false};
@@ -404,16 +402,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
       renderTile<false>(fc, tile, out, local);
     {
       std::lock_guard<std::mutex> lock(statsMutex);
-      stats.raysCast += local.raysCast;
-      stats.raysHitVolume += local.raysHitVolume;
-      stats.raysTraversedSpace += local.raysTraversedSpace;
-      stats.cellsProjected += local.cellsProjected;
-      stats.footprintPixels += local.footprintPixels;
-      stats.samples += local.samples;
-      stats.shadedSamples += local.shadedSamples;
-      stats.colourLookups += local.colourLookups;
-      stats.cellChecks += local.cellChecks;
-      stats.blockLeaps += local.blockLeaps;
+      stats.addCounters(local);
     }
     int n = ++done;
     if (control.onTile) control.onTile(n, tiles);

@@ -46,15 +46,20 @@ class Renderer {
   double effectiveStepMm(const RenderSettings& settings) const;
 
  private:
+  // Each stage runs only when its inputs changed; each returns true if it ran.
+  bool ensureLut(double stepMm);
+  bool ensureClassified(int threads);
+  bool ensureGradients(int threads);
+
   std::shared_ptr<const Volume> volume_;
   TransferFunction tf_;
   CellGrid cells_;
   GradientVolume gradients_;  // built on the first shaded frame of a volume
   TransferLut lut_;
-  uint64_t classifiedHash_ = 0;
+  double lutStep_ = -1;              // < 0: the LUT is stale (new transfer function)
+  uint64_t lutTransparentHash_ = 0;  // transparent set of the current LUT
+  uint64_t classifiedHash_ = 0;      // transparent set the cells were classified for
   bool classified_ = false;
-  double lutStep_ = -1;
-  uint64_t lutHash_ = 0;
 };
 
 }  // namespace corridor

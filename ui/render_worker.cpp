@@ -33,7 +33,7 @@ RenderWorker::RenderWorker(std::shared_ptr<const Volume> volume, const TransferF
     : volume_(std::move(volume)), box_(std::make_unique<RendererBox>()) {
   box_->renderer.setVolume(volume_);
   box_->renderer.setTransferFunction(tf);
-  box_->renderer.prepare();
+  box_->renderer.prepare(0, /*shading=*/true);  // classification and gradients off the UI path
   cells_ = std::make_shared<CellGrid>(box_->renderer.cells());
   thread_ = std::thread([this] { run(); });
 }

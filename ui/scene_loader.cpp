@@ -138,19 +138,9 @@ LoadedScene loadViewerScene(const SceneLoadRequest& request,
 
   start = Clock::now();
   report("classifying", kCenterlineEnd);
-  out.worker = std::make_unique<RenderWorker>(volume, scene.tf);
-  // One tiny shaded frame here builds the per-volume gradients (about 1 s on the chest CT) on this
+  // The worker classifies and builds the per-volume gradients (about 1 s on the chest CT) here, on this
   // thread, not in the way of the first frame the user sees.
-  {
-    FrameRequest warmUp;
-    warmUp.camera = cameraAtVolumeCentre(*volume, request.lens);
-    warmUp.settings.width = warmUp.settings.height = 8;
-    warmUp.settings.shading = true;
-    warmUp.settings.mode = RenderMode::Preview;
-    warmUp.tf = scene.tf;
-    out.worker->submit(warmUp);
-    out.worker->waitIdle();
-  }
+  out.worker = std::make_unique<RenderWorker>(volume, scene.tf);
   out.classifyS = secondsSince(start);
 
   if (scene.path.size() >= 2)
