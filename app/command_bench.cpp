@@ -49,21 +49,15 @@ void addBenchCommand(CLI::App& app) {
 
     // Camera per frame: along the path, or straight ahead from --camera/--look.
     std::vector<Camera> cameras;
-    bool fromOptions = o->view.camera.size() == 3 && o->view.look.size() == 3;
-    if (!fromOptions && scene.path.size() < 2) throw std::runtime_error("bench needs --path or --camera/--look");
-    glm::dvec3 up = o->view.up.size() == 3 ? glm::dvec3(o->view.up[0], o->view.up[1], o->view.up[2]) : glm::dvec3(0, 0, 1);
-    Camera start = cameraFromOptions(o->view, scene);
-    for (int f = 0; f < o->frames; ++f) {
-      if (fromOptions) {
-        Camera c = start;
-        c.position += glm::normalize(c.forward) * (o->advanceMm * f);
-        cameras.push_back(c);
-      } else {
-        // Stop ~12 mm before the end so the view still looks down the lumen.
-        size_t last = scene.path.size() > 8 ? scene.path.size() - 7 : scene.path.size() - 1;
-        size_t i = o->frames > 1 ? size_t(std::llround(double(f) * double(last) / double(o->frames - 1))) : 0;
-        cameras.push_back(cameraOnPath(scene.path, i, up, o->view));
+    if (o->view.camera.size() == 3 && o->view.look.size() == 3) {
+      Camera start = cameraFromOptions(o->view, scene);
+      for (int f = 0; f < o->frames; ++f) {
+        cameras.push_back(start);
+        cameras.back().position += glm::normalize(start.forward) * (o->advanceMm * f);
       }
+    } else {
+      cameras = camerasAlongPath(scene.path, o->frames, o->view);
+      if (cameras.empty()) throw std::runtime_error("bench needs --path or --camera/--look");
     }
 
     struct Series {

@@ -35,13 +35,11 @@ void addFlythroughCommand(CLI::App& app) {
     renderer.setTransferFunction(scene.tf);
     RenderSettings settings = settingsFromOptions(o->view);
     parseRenderMode(o->mode, settings.mode);
-    glm::dvec3 up = o->view.up.size() == 3 ? glm::dvec3(o->view.up[0], o->view.up[1], o->view.up[2]) : glm::dvec3(0, 0, 1);
     Image image;
     FrameStats stats;
-    size_t last = scene.path.size() > 8 ? scene.path.size() - 7 : scene.path.size() - 1;
+    const std::vector<Camera> cameras = camerasAlongPath(scene.path, o->frames, o->view);
     for (int f = 0; f < o->frames; ++f) {
-      size_t i = o->frames > 1 ? size_t(double(f) * double(last) / double(o->frames - 1) + 0.5) : 0;
-      renderer.render(cameraOnPath(scene.path, i, up, o->view), settings, image, stats);
+      renderer.render(cameras[size_t(f)], settings, image, stats);
       std::ostringstream name;
       name << o->outDir << "/frame_" << std::setw(4) << std::setfill('0') << f << ".png";
       writePng(name.str(), image);

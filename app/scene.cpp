@@ -143,6 +143,18 @@ Camera cameraOnPath(const std::vector<glm::dvec3>& path, size_t i, glm::dvec3& u
   return c;
 }
 
+std::vector<Camera> camerasAlongPath(const std::vector<glm::dvec3>& path, int frames, const ViewOptions& view) {
+  std::vector<Camera> cameras;
+  if (path.size() < 2) return cameras;
+  glm::dvec3 up = view.up.size() == 3 ? glm::dvec3(view.up[0], view.up[1], view.up[2]) : glm::dvec3(0, 0, 1);
+  const size_t last = path.size() > 8 ? path.size() - 7 : path.size() - 1;
+  for (int f = 0; f < frames; ++f) {
+    size_t i = frames > 1 ? size_t(std::llround(double(f) * double(last) / double(frames - 1))) : 0;
+    cameras.push_back(cameraOnPath(path, i, up, view));
+  }
+  return cameras;
+}
+
 Camera cameraFromOptions(const ViewOptions& v, const Scene& scene) {
   glm::dvec3 up = v.up.size() == 3 ? glm::dvec3(v.up[0], v.up[1], v.up[2]) : glm::dvec3(0, 0, 1);
   if (v.camera.size() != 3 || v.look.size() != 3) {

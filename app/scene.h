@@ -59,6 +59,9 @@ std::vector<int> parseSize(const std::string& text, size_t parts, int maxEach);
 // Camera at path point i, looking ahead along the path; `up` is carried from frame to frame.
 Camera cameraOnPath(const std::vector<glm::dvec3>& path, size_t i, glm::dvec3& up, const ViewOptions& view);
 Camera cameraFromOptions(const ViewOptions& view, const Scene& scene);
+// `frames` cameras spread evenly along the path, stopping about 12 mm before its end so the last view
+// still looks down the lumen; the up vector is carried from frame to frame (from --up, else +z).
+std::vector<Camera> camerasAlongPath(const std::vector<glm::dvec3>& path, int frames, const ViewOptions& view);
 // Sets the projection and its field of view (or parallel width) from the options; the pose is untouched.
 void applyLens(const ViewOptions& view, Camera& camera);
 RenderSettings settingsFromOptions(const ViewOptions& view);
