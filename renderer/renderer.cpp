@@ -34,6 +34,7 @@ void Renderer::setVolume(std::shared_ptr<const Volume> volume) {
 }
 
 void Renderer::setTransferFunction(const TransferFunction& tf) {
+  if (tf == tf_ && lutStep_ >= 0) return;  // callers (the viewer) pass the current function every frame
   tf_ = tf;
   lutStep_ = -1;  // LUT rebuilt at next frame; classification only if the transparent set changed
 }

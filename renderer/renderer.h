@@ -28,7 +28,8 @@ class Renderer {
   ~Renderer();
   // The volume is shared, never copied; classification reruns on the next frame.
   void setVolume(std::shared_ptr<const Volume> volume);
-  // Takes effect at the next frame; cells are re-classified only if the opacity part changed.
+  // Takes effect at the next frame; setting the same function again costs nothing, and cells are
+  // re-classified only if the opacity part changed.
   void setTransferFunction(const TransferFunction& tf);
   const Volume* volume() const { return volume_.get(); }
   const TransferFunction& transferFunction() const { return tf_; }

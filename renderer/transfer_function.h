@@ -12,6 +12,7 @@ struct ControlPoint {
   double hu = 0;
   double opacity = 0;  // per millimetre of ray (see TransferLut), in [0, 1]
   double r = 0, g = 0, b = 0;  // [0, 1]
+  bool operator==(const ControlPoint&) const = default;
 };
 
 // Control points sorted by HU; below the first and above the last the end values hold.
@@ -35,6 +36,7 @@ class TransferFunction {
   TransferFunction shifted(double shiftHu) const;
 
   const std::vector<ControlPoint>& points() const { return points_; }
+  bool operator==(const TransferFunction& other) const { return points_ == other.points_; }
   double opacityAt(double hu) const;
   std::array<double, 3> colourAt(double hu) const;
   // Hash of the opacity part only: classification must be rebuilt exactly when this changes.

@@ -22,7 +22,7 @@ bool sameSettings(const RenderSettings& a, const RenderSettings& b) {
 
 bool FrameRequest::sameImageAs(const FrameRequest& other) const {
   return sameCamera(camera, other.camera) && sameSettings(settings, other.settings) &&
-         tf.serialize() == other.tf.serialize();
+         tf == other.tf;
 }
 
 struct RenderWorker::RendererBox {

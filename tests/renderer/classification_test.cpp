@@ -66,6 +66,9 @@ TEST(Classification, ReclassifiesOnlyWhenTheOpacityPartChanges) {
   EXPECT_TRUE(s.ranClassification);
   renderWith(r, c, RenderMode::Preview, 16, 16, true, 0, &s);
   EXPECT_FALSE(s.ranClassification) << "nothing changed";
+  r.setTransferFunction(tf);  // the viewer hands over the same function every frame
+  renderWith(r, c, RenderMode::Preview, 16, 16, true, 0, &s);
+  EXPECT_FALSE(s.ranClassification) << "same function set again";
   std::vector<ControlPoint> recoloured = tf.points();
   for (auto& p : recoloured) p.g = 0.1;
   r.setTransferFunction(TransferFunction(recoloured));
