@@ -9,6 +9,8 @@ function(corridor_fuzz_target name)
   target_link_libraries(${name} PRIVATE glm::glm)
 endfunction()
 # The parser sources are compiled straight into each target so that only they are instrumented.
-corridor_fuzz_target(fuzz_transfer_function fuzz_transfer_function.cpp ${PROJECT_SOURCE_DIR}/renderer/transfer_function.cpp)
-corridor_fuzz_target(fuzz_path_file fuzz_path_file.cpp ${PROJECT_SOURCE_DIR}/io/path_file.cpp)
+corridor_fuzz_target(fuzz_transfer_function fuzz_transfer_function.cpp ${PROJECT_SOURCE_DIR}/renderer/transfer_function.cpp
+  ${PROJECT_SOURCE_DIR}/renderer/text_file.cpp)
+corridor_fuzz_target(fuzz_path_file fuzz_path_file.cpp ${PROJECT_SOURCE_DIR}/io/path_file.cpp
+  ${PROJECT_SOURCE_DIR}/renderer/text_file.cpp)
 corridor_fuzz_target(fuzz_volume_header fuzz_volume_header.cpp ${PROJECT_SOURCE_DIR}/io/volume_header.cpp)

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "renderer/text_file.h"
+
 namespace corridor {
 
 std::vector<glm::dvec3> parsePath(const std::string& text) {
@@ -36,15 +38,7 @@ std::vector<glm::dvec3> parsePath(const std::string& text) {
 }
 
 std::vector<glm::dvec3> loadPath(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw std::runtime_error(path + ": cannot open path file");
-  std::ostringstream buffer;
-  buffer << file.rdbuf();
-  try {
-    return parsePath(buffer.str());
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  return parseTextFile(path, "path file", [](const std::string& text) { return parsePath(text); });
 }
 
 void savePath(const std::string& path, const std::vector<glm::dvec3>& points) {

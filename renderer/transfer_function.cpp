@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "renderer/text_file.h"
 
 namespace corridor {
 
@@ -55,19 +56,7 @@ TransferFunction TransferFunction::parse(const std::string& text) {
 }
 
 TransferFunction TransferFunction::load(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw std::runtime_error(path + ": cannot open transfer function file");
-  std::string text;
-  char buffer[4096];
-  while (file.read(buffer, sizeof buffer) || file.gcount() > 0) {
-    text.append(buffer, size_t(file.gcount()));
-    if (text.size() > (16u << 20)) throw std::runtime_error(path + ": transfer function file over 16 MiB");
-  }
-  try {
-    return parse(text);
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  return parseTextFile(path, "transfer function file", [](const std::string& text) { return parse(text); });
 }
 
 std::string TransferFunction::serialize() const {

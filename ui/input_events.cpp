@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cctype>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
+
+#include "renderer/text_file.h"
 
 namespace corridor::ui {
 
@@ -106,15 +107,7 @@ std::vector<ScriptedEvent> parseEventScript(const std::string& text) {
 }
 
 std::vector<ScriptedEvent> loadEventScript(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot open event script");
-  std::stringstream text;
-  text << f.rdbuf();
-  try {
-    return parseEventScript(text.str());
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
+  return parseTextFile(path, "event script", [](const std::string& text) { return parseEventScript(text); });
 }
 
 }  // namespace corridor::ui
