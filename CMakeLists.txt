@@ -11,6 +11,9 @@ endif()
 option(CORRIDOR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CORRIDOR_BUILD_VIEWER "Build the GLFW/ImGui viewer and OSMesa screenshots" ON)
 option(CORRIDOR_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+# x86-64-v2 (SSE4.2, every x86 PC since 2009) gives the ray kernels one-instruction byte widening and
+# rounding; Debian's own baseline is v1, so this is an option.
+option(CORRIDOR_X86_64_V2 "Compile for x86-64-v2 on x86-64 hosts" ON)
 option(CORRIDOR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CORRIDOR_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 
@@ -22,6 +25,8 @@ target_compile_options(corridor_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsh
   -Wno-sign-conversion -ffp-contract=off)
 if(CORRIDOR_NATIVE)
   target_compile_options(corridor_warnings INTERFACE -march=native)
+elseif(CORRIDOR_X86_64_V2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_compile_options(corridor_warnings INTERFACE -march=x86-64-v2)
 endif()
 if(CORRIDOR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

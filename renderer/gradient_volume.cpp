@@ -13,7 +13,8 @@ namespace corridor {
 void GradientVolume::build(const Volume& vol, int threads) {
   auto t0 = std::chrono::steady_clock::now();
   const glm::ivec3 d = vol.dims;
-  dirs_.assign(vol.voxelCount() * 3, 0);
+  // One pad byte: the ray kernels load each voxel's x, y, z as 4 bytes.
+  dirs_.assign(vol.voxelCount() * 3 + 1, 0);
   const float invSpan[3] = {float(1.0 / vol.spacing.x), float(1.0 / vol.spacing.y), float(1.0 / vol.spacing.z)};
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute([&] {

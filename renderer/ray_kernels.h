@@ -5,7 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#if defined(__SSE4_1__)
+#include <smmintrin.h>
+#elif defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace corridor::kernels {
 
@@ -19,9 +25,41 @@ struct Grid {
   int bnx = 1, bny = 1;                   // brick dims (x, y)
   const uint8_t* codes = nullptr;
   const uint8_t* brickDistance = nullptr;  // CellGrid::brickDistance
-  const float *A = nullptr, *R = nullptr, *G = nullptr, *B = nullptr;  // LUT
-  const int8_t* gradient = nullptr;        // GradientVolume directions, 3 per voxel; shading only
+  const float* lut = nullptr;              // TransferLut::entries: alpha, red, green, blue per value
+  const int8_t* gradient = nullptr;        // GradientVolume directions, 3 per voxel (+1 pad); shading only
 };
+
+// Four floats in one register (GCC/Clang vector extension). Every operation below acts lane by lane
+// with the same IEEE operations as the scalar code it replaced, so images do not change with it.
+using F4 = float __attribute__((vector_size(16)));
+using I8x4 = int8_t __attribute__((vector_size(4)));
+
+inline F4 load4(const float* p) {
+  F4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+inline F4 lerp4(F4 a, F4 b, float t) { return a + t * (b - a); }
+
+// Four int8 at p as floats. The generic conversion compiles to a scalar loop; SSE4.1 widens in one
+// instruction, SSE2 by unpacking and an arithmetic shift.
+inline F4 bytesToFloats(const int8_t* p) {
+  int32_t word;
+  std::memcpy(&word, p, sizeof word);
+#if defined(__SSE4_1__)
+  return F4(_mm_cvtepi32_ps(_mm_cvtepi8_epi32(_mm_cvtsi32_si128(word))));
+#elif defined(__SSE2__)
+  __m128i b = _mm_cvtsi32_si128(word);
+  b = _mm_unpacklo_epi8(b, b);
+  b = _mm_srai_epi32(_mm_unpacklo_epi16(b, b), 24);
+  return F4(_mm_cvtepi32_ps(b));
+#else
+  I8x4 b;
+  std::memcpy(&b, &word, sizeof b);
+  return __builtin_convertvector(b, F4);
+#endif
+}
 
 struct Loc {
   int ix, iy, iz;
@@ -68,7 +106,7 @@ struct Ray {
 };
 
 struct Accum {
-  float r = 0, g = 0, b = 0, a = 0;
+  F4 rgba{0.f, 0.f, 0.f, 0.f};  // lane 0 is alpha: alpha, red, green, blue like the LUT
   double depth = std::numeric_limits<double>::infinity();
 };
 
@@ -87,20 +125,18 @@ inline float pow24(float x) {
 }
 
 // Shading normal at a sample: the voxels' central-difference directions, interpolated with the
-// sample's own trilinear weights (unnormalised; composite normalises).
-inline void interpolatedGradient(const Grid& g, const Loc& l, float& gx, float& gy, float& gz) {
+// sample's own trilinear weights (unnormalised; composite normalises). Each corner is one 4-byte
+// load of x, y, z and the next voxel's x (lane 3, ignored); the allocation carries a pad byte.
+inline F4 interpolatedGradient(const Grid& g, const Loc& l) {
   const size_t base = size_t(l.ix) + g.rowStride * size_t(l.iy) + g.sliceStride * size_t(l.iz);
   const int8_t* p = g.gradient + base * 3;
   const size_t sx = g.sx * 3, sy = g.sy * 3, sz = g.sz * 3;
-  float out[3];
-  for (int a = 0; a < 3; ++a) {
-    float c00 = lerp(float(p[a]), float(p[sx + a]), l.fx);
-    float c10 = lerp(float(p[sy + a]), float(p[sy + sx + a]), l.fx);
-    float c01 = lerp(float(p[sz + a]), float(p[sz + sx + a]), l.fx);
-    float c11 = lerp(float(p[sz + sy + a]), float(p[sz + sy + sx + a]), l.fx);
-    out[a] = lerp(lerp(c00, c10, l.fy), lerp(c01, c11, l.fy), l.fz);
-  }
-  gx = out[0], gy = out[1], gz = out[2];
+  auto corner = [p](size_t offset) { return bytesToFloats(p + offset); };
+  F4 c00 = lerp4(corner(0), corner(sx), l.fx);
+  F4 c10 = lerp4(corner(sy), corner(sy + sx), l.fx);
+  F4 c01 = lerp4(corner(sz), corner(sz + sx), l.fx);
+  F4 c11 = lerp4(corner(sz + sy), corner(sz + sy + sx), l.fx);
+  return lerp4(lerp4(c00, c10, l.fy), lerp4(c01, c11, l.fy), l.fz);
 }
 
 // Classifies, shades and composites sample k with value v in cell l. Returns true when the ray
@@ -111,14 +147,15 @@ inline bool composite(const Grid& g, const Ray& ray, int64_t k, const Loc& l, fl
   float idx = v + 32768.f;
   int i = int(idx);
   float f = idx - float(i);
-  float a = lerp(g.A[i], g.A[i + 1], f);
+  const float* e = g.lut + size_t(i) * 4;
+  F4 sample = lerp4(load4(e), load4(e + 4), f);  // alpha, red, green, blue
+  float a = sample[0];
   if (!(a > 0.f)) return false;  // transparent: contributes exactly nothing
-  if (acc.a == 0.f) acc.depth = ray.tEnter + double(k) * double(ray.step);
-  ++c.composited;  // colour looked up: only for visible samples in front of the termination point
-  float cr = lerp(g.R[i], g.R[i + 1], f), cg = lerp(g.G[i], g.G[i + 1], f), cb = lerp(g.B[i], g.B[i + 1], f);
+  if (acc.rgba[0] == 0.f) acc.depth = ray.tEnter + double(k) * double(ray.step);
+  ++c.composited;  // colour used: only for visible samples in front of the termination point
   if constexpr (kShade) {
-    float gx, gy, gz;
-    interpolatedGradient(g, l, gx, gy, gz);
+    F4 n = interpolatedGradient(g, l);
+    float gx = n[0], gy = n[1], gz = n[2];
     float len2 = gx * gx + gy * gy + gz * gz;
     float diffuse = 1.f, specular = 0.f;
     if (len2 > 1.f) {
@@ -128,17 +165,15 @@ inline bool composite(const Grid& g, const Ray& ray, int64_t k, const Loc& l, fl
       specular = pow24(ndl);
     }
     float lit = Shading::ka + Shading::kd * diffuse;
-    cr = std::min(1.f, cr * lit + Shading::ks * specular);
-    cg = std::min(1.f, cg * lit + Shading::ks * specular);
-    cb = std::min(1.f, cb * lit + Shading::ks * specular);
+    F4 shaded = sample * lit + Shading::ks * specular;
+    sample = shaded < 1.f ? shaded : F4{1.f, 1.f, 1.f, 1.f};  // std::min(1, x), NaN -> 1 included
     ++c.shaded;
   }
-  float w = (1.f - acc.a) * a;
-  acc.r += w * cr;
-  acc.g += w * cg;
-  acc.b += w * cb;
-  acc.a += w;
-  return acc.a >= sh.cutoff;
+  // Lane 0 weighs 1 so alpha accumulates with the colours in one multiply-add.
+  sample[0] = 1.f;
+  float w = (1.f - acc.rgba[0]) * a;
+  acc.rgba += w * sample;
+  return acc.rgba[0] >= sh.cutoff;
 }
 
 // Basic ray casting: every sample from k0 on, no skipping of any kind.

@@ -272,9 +272,9 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
         entries[lpix].kind = DistanceEntry::kDone;
       }
       uint8_t* o = &out.rgba[pix * 4];
-      o[0] = uint8_t(std::clamp(acc.r, 0.f, 1.f) * 255.f + 0.5f);
-      o[1] = uint8_t(std::clamp(acc.g, 0.f, 1.f) * 255.f + 0.5f);
-      o[2] = uint8_t(std::clamp(acc.b, 0.f, 1.f) * 255.f + 0.5f);
+      o[0] = uint8_t(std::clamp(acc.rgba[1], 0.f, 1.f) * 255.f + 0.5f);
+      o[1] = uint8_t(std::clamp(acc.rgba[2], 0.f, 1.f) * 255.f + 0.5f);
+      o[2] = uint8_t(std::clamp(acc.rgba[3], 0.f, 1.f) * 255.f + 0.5f);
       o[3] = 255;
       out.depth[pix] = float(acc.depth);
     }
@@ -383,7 +383,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   g.bnx = cells_.brickDims().x, g.bny = cells_.brickDims().y;
   g.codes = cells_.codes();
   g.brickDistance = cells_.brickDistances();
-  g.A = lut_.alpha.data(), g.R = lut_.red.data(), g.G = lut_.green.data(), g.B = lut_.blue.data();
+  g.lut = &lut_.entries.data()->alpha;
   if (settings.shading) g.gradient = gradients_.data();
 
   const int tiles = fc.tilesX * fc.tilesY;

@@ -139,9 +139,7 @@ uint64_t TransferFunction::opacityHash() const {
 
 void TransferLut::build(const TransferFunction& tf, double stepMm) {
   alpha.assign(kSize, 0.f);
-  red.assign(kSize, 0.f);
-  green.assign(kSize, 0.f);
-  blue.assign(kSize, 0.f);
+  entries.assign(kSize, Entry{});
   nonZeroPrefix.assign(kSize + 1, 0);
   for (int i = 0; i < kSize; ++i) {
     double hu = double(std::min(i - kOffset, 32767));
@@ -150,9 +148,7 @@ void TransferLut::build(const TransferFunction& tf, double stepMm) {
     double a = op >= 1.0 ? 1.0 : -std::expm1(stepMm * std::log1p(-op));
     auto c = tf.colourAt(hu);
     alpha[i] = float(std::clamp(a, 0.0, 1.0));
-    red[i] = float(c[0]);
-    green[i] = float(c[1]);
-    blue[i] = float(c[2]);
+    entries[i] = Entry{alpha[i], float(c[0]), float(c[1]), float(c[2])};
     nonZeroPrefix[i + 1] = nonZeroPrefix[i] + (alpha[i] > 0.f ? 1u : 0u);
   }
 }

@@ -51,8 +51,12 @@ class TransferFunction {
 struct TransferLut {
   static constexpr int kOffset = 32768;
   static constexpr int kSize = 65536 + 1;  // one extra so interpolation at 32767 reads in range
-  std::vector<float> alpha;                // step-corrected opacity
-  std::vector<float> red, green, blue;
+  // One 16-byte entry per value so a sample's opacity and colour come from one cache line.
+  struct alignas(16) Entry {
+    float alpha, red, green, blue;  // alpha step-corrected
+  };
+  std::vector<float> alpha;                // step-corrected opacity, the same values as entries[i].alpha
+  std::vector<Entry> entries;
   std::vector<uint32_t> nonZeroPrefix;     // nonZeroPrefix[i] = count of alpha[j] > 0 for j < i
 
   void build(const TransferFunction& tf, double stepMm);
