@@ -99,6 +99,7 @@ inline float trilinear(const Grid& g, const Loc& l) {
 struct Ray {
   float ox, oy, oz;      // voxel position at sample 0
   float dx, dy, dz;      // voxels per mm of ray
+  float idx, idy, idz;   // 1 / (dx, dy, dz): mm of ray per voxel, infinite on axes it does not move along
   float step;            // mm
   float lx, ly, lz;      // world unit vector towards the eye (headlight)
   double tEnter;         // mm from the eye (or image plane) to sample 0
@@ -195,12 +196,13 @@ inline void integrateBasic(const Grid& g, const Ray& ray, int64_t k0, const Shad
 inline bool entryInto(const Ray& ray, const float lo[3], const float hi[3], float& tEntry) {
   float t0 = -std::numeric_limits<float>::infinity(), t1 = std::numeric_limits<float>::infinity();
   const float o[3] = {ray.ox, ray.oy, ray.oz}, d[3] = {ray.dx, ray.dy, ray.dz};
+  const float inv[3] = {ray.idx, ray.idy, ray.idz};
   for (int a = 0; a < 3; ++a) {
     if (d[a] == 0.f) {
       if (o[a] < lo[a] || o[a] > hi[a]) return false;
       continue;
     }
-    float ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
+    float ta = (lo[a] - o[a]) * inv[a], tb = (hi[a] - o[a]) * inv[a];
     if (ta > tb) std::swap(ta, tb);
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
@@ -213,15 +215,15 @@ inline bool entryInto(const Ray& ray, const float lo[3], const float hi[3], floa
 // on every side.
 inline float leapExit(const Ray& ray, const Loc& l, float x, float y, float z, int grow) {
   float t = std::numeric_limits<float>::infinity();
-  auto axis = [&t, grow](float p, float d, int cell) {
+  auto axis = [&t, grow](float p, float d, float inv, int cell) {
     if (d == 0.f) return;
     int brick = cell >> 2;
     float bound = float((d > 0.f ? brick + grow + 1 : brick - grow) * 4);
-    t = std::min(t, (bound - p) / d);
+    t = std::min(t, (bound - p) * inv);
   };
-  axis(x, ray.dx, l.ix);
-  axis(y, ray.dy, l.iy);
-  axis(z, ray.dz, l.iz);
+  axis(x, ray.dx, ray.idx, l.ix);
+  axis(y, ray.dy, ray.idy, l.iy);
+  axis(z, ray.dz, ray.idz, l.iz);
   return t;
 }
 

@@ -74,18 +74,20 @@ struct VoxelBox {
   }
 };
 
-// Slab test of a voxel-space ray against a box; returns false when it misses.
+// Slab test of a voxel-space ray against a box; returns false when it misses. inv gets 1/d per axis
+// (infinite on axes the ray does not move along), which the kernels reuse for their own slab tests.
 bool clipToBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& lo, const glm::dvec3& hi,
-               double& t0, double& t1) {
+               double& t0, double& t1, glm::dvec3& inv) {
   t0 = 0.0;
   t1 = std::numeric_limits<double>::infinity();
   for (int a = 0; a < 3; ++a) {
     if (d[a] == 0.0) {
+      inv[a] = std::numeric_limits<double>::infinity();
       if (o[a] < lo[a] || o[a] > hi[a]) return false;
       continue;
     }
-    double inv = 1.0 / d[a];
-    double ta = (lo[a] - o[a]) * inv, tb = (hi[a] - o[a]) * inv;
+    inv[a] = 1.0 / d[a];
+    double ta = (lo[a] - o[a]) * inv[a], tb = (hi[a] - o[a]) * inv[a];
     if (ta > tb) std::swap(ta, tb);
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
@@ -100,6 +102,7 @@ struct FrameContext {
   Grid grid;
   kernels::Shading shading;
   double step;
+  double invStep;
   RenderMode mode;
   bool corridor;  // preview with space cells present: the distance buffer is used
   CorridorSettings corridorSettings;
@@ -110,24 +113,52 @@ struct FrameContext {
   int tileSize;
   int tilesX, tilesY;
 
-  // Voxel-space ray through pixel (px, py) before clipping.
+  // Per-frame constants for setupRay: the camera frame in voxel units, so a pixel's ray costs one
+  // normalisation and the clip's three reciprocals.
+  glm::dvec3 invSpacing{1.0};
+  glm::dvec3 eyeVoxel{0.0}, forwardVoxel{0.0};  // perspective eye; parallel direction (per mm)
+  std::vector<double> columnOffset, rowOffset;  // image-plane offsets along right and up per pixel
+
+  void prepareRays() {
+    invSpacing = 1.0 / volume->spacing;
+    eyeVoxel = (frame.eye - volume->origin) * invSpacing;
+    forwardVoxel = frame.forward * invSpacing;
+    const bool persp = frame.projection == Projection::Perspective;
+    columnOffset.resize(size_t(frame.width));
+    rowOffset.resize(size_t(frame.height));
+    for (int px = 0; px < frame.width; ++px)
+      columnOffset[size_t(px)] = (2.0 * (px + 0.5) / frame.width - 1.0) * (persp ? frame.tanHalfX : frame.halfWidthMm);
+    for (int py = 0; py < frame.height; ++py)
+      rowOffset[size_t(py)] = (1.0 - 2.0 * (py + 0.5) / frame.height) * (persp ? frame.tanHalfY : frame.halfHeightMm);
+  }
+
+  // Voxel-space ray through pixel (px, py)'s centre before clipping; dirWorld is unit length.
   void voxelRay(int px, int py, glm::dvec3& o, glm::dvec3& d, glm::dvec3& dirWorld) const {
-    glm::dvec3 ow;
-    frame.ray(px + 0.5, py + 0.5, ow, dirWorld);
-    o = (ow - volume->origin) / volume->spacing;
-    d = dirWorld / volume->spacing;
+    const glm::dvec3 offset = columnOffset[size_t(px)] * frame.right + rowOffset[size_t(py)] * frame.up;
+    if (frame.projection == Projection::Perspective) {
+      const glm::dvec3 v = frame.forward + offset;
+      dirWorld = v / std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+      o = eyeVoxel;
+      d = dirWorld * invSpacing;
+    } else {
+      dirWorld = frame.forward;
+      o = eyeVoxel + offset * invSpacing;
+      d = forwardVoxel;
+    }
   }
 
   bool setupRay(int px, int py, Ray& r) const {
     glm::dvec3 o, d, dw;
     voxelRay(px, py, o, d, dw);
     double t0, t1;
-    if (!clipToBox(o, d, box.lo, box.hi, t0, t1)) return false;
-    double n = std::floor((t1 - t0) / step) + 1.0;
+    glm::dvec3 inv;
+    if (!clipToBox(o, d, box.lo, box.hi, t0, t1, inv)) return false;
+    double n = std::floor((t1 - t0) * invStep) + 1.0;
     if (!(n >= 1.0)) return false;
     glm::dvec3 e = o + t0 * d;
     r.ox = float(e.x), r.oy = float(e.y), r.oz = float(e.z);
     r.dx = float(d.x), r.dy = float(d.y), r.dz = float(d.z);
+    r.idx = float(inv.x), r.idy = float(inv.y), r.idz = float(inv.z);
     r.step = float(step);
     r.lx = float(-dw.x), r.ly = float(-dw.y), r.lz = float(-dw.z);
     r.tEnter = t0;
@@ -229,7 +260,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
           case RenderMode::Oracle: {
             float d = fc.oracle->depth[pix];
             if (std::isfinite(d)) {
-              int64_t k0 = std::llround((double(d) - ray.tEnter) / double(ray.step));
+              int64_t k0 = int64_t(std::floor((double(d) - ray.tEnter) * fc.invStep + 0.5));
               k0 = std::clamp<int64_t>(k0, 0, ray.count);
               kernels::integrateSkipping<kShade>(g, ray, k0, fc.shading, acc, c, noop);
             }
@@ -356,6 +387,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .grid = {},
                   .shading = kernels::Shading{float(settings.opacityCutoff)},
                   .step = step,
+                  .invStep = 1.0 / step,
                   .mode = mode,
                   // The corridor only pays off when rays can cross space cells.
                   .corridor = mode == RenderMode::Preview && cells_.spaceCells() > 0,
@@ -367,6 +399,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .tileSize = tileSize,
                   .tilesX = (w + tileSize - 1) / tileSize,
                   .tilesY = (h + tileSize - 1) / tileSize};
+  fc.prepareRays();
   if (fc.corridor && fc.frame.projection == Projection::Parallel) {
     fc.tmpl.build(fc.frame, vol.spacing);
     stats.footprintTemplates = 1;
