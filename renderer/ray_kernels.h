@@ -101,6 +101,7 @@ struct Ray {
   float dx, dy, dz;      // voxels per mm of ray
   float idx, idy, idz;   // 1 / (dx, dy, dz): mm of ray per voxel, infinite on axes it does not move along
   float step;            // mm
+  float invStep;         // 1 / step
   float lx, ly, lz;      // world unit vector towards the eye (headlight)
   double tEnter;         // mm from the eye (or image plane) to sample 0
   int64_t count;         // samples on the clipped segment
@@ -243,12 +244,13 @@ inline void integrateSkipping(const Grid& g, const Ray& ray, int64_t k0, const S
                                     size_t(g.bnx) * (size_t(l.iy >> 2) + size_t(g.bny) * size_t(l.iz >> 2))];
       float jump = 0.f;
       if (far) {
-        // Samples strictly before the exit of the brick grown by far-1 bricks stay within space cells
-        // (with the one-cell margin for rounding); the sample landed on is checked as usual.
-        jump = leapExit(ray, l, x, y, z, far - 1) / ray.step;
+        // Samples up to the exit of the brick grown by far-1 bricks stay within space cells (with the
+        // one-cell margin for rounding); the first sample beyond is checked as usual.
+        jump = leapExit(ray, l, x, y, z, far - 1) * ray.invStep;
       }
       if (jump >= 1.f) {
-        k += std::min<int64_t>(int64_t(jump), ray.count);
+        // The sample at floor(jump) still lies before the exit: skip it too.
+        k += std::min<int64_t>(int64_t(jump), ray.count) + 1;
         ++c.leaps;
       } else {
         ++k;

@@ -160,6 +160,7 @@ struct FrameContext {
     r.dx = float(d.x), r.dy = float(d.y), r.dz = float(d.z);
     r.idx = float(inv.x), r.idy = float(inv.y), r.idz = float(inv.z);
     r.step = float(step);
+    r.invStep = float(invStep);
     r.lx = float(-dw.x), r.ly = float(-dw.y), r.lz = float(-dw.z);
     r.tEnter = t0;
     r.count = int64_t(std::min(n, 1e12));
