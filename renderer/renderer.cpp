@@ -459,11 +459,19 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   stats.ranCorridor = fc.corridor;
   stats.tilesCancelled = cancelled.load();
 
-  // Enlargement factor at the median first-hit depth.
+  // Enlargement factor at the median first-hit depth, taken over at most 64 x 64 evenly spread pixels:
+  // a statistic, so it should not cost the frame a full-image selection.
   std::vector<float> depths;
-  depths.reserve(out.depth.size());
-  for (float d : out.depth)
-    if (std::isfinite(d)) depths.push_back(d);
+  const int sx = std::max(1, w / 64), sy = std::max(1, h / 64);
+  depths.reserve(size_t(w / sx + 1) * size_t(h / sy + 1));
+  for (int y = sy / 2; y < h; y += sy)
+    for (int x = sx / 2; x < w; x += sx) {
+      float d = out.depth[size_t(y) * size_t(w) + size_t(x)];
+      if (std::isfinite(d)) depths.push_back(d);
+    }
+  if (depths.empty())  // a small object between the spread pixels
+    for (float d : out.depth)
+      if (std::isfinite(d)) depths.push_back(d);
   double voxelMm = std::cbrt(vol.spacing.x * vol.spacing.y * vol.spacing.z);
   if (!depths.empty()) {
     auto mid = depths.begin() + long(depths.size() / 2);
