@@ -107,6 +107,8 @@ struct FrameContext {
   bool corridor;  // preview with space cells present: the distance buffer is used
   CorridorSettings corridorSettings;
   double guardMm;  // corridorSettings.guardVoxels in mm for this volume
+  float guardMmF;
+  float boxLo[3], boxHi[3];  // box in float, for the per-pixel slab tests
   FootprintTemplate tmpl;  // parallel projection only
   CellProjector projector;  // perspective
   const Image* oracle;
@@ -169,10 +171,11 @@ struct FrameContext {
 };
 
 // Voxel-space box of a cell, limited to the clip box on one-voxel axes.
-void cellBox(const FrameContext& fc, const glm::ivec3& cell, float lo[3], float hi[3]) {
+void cellBox(const FrameContext& fc, int cx, int cy, int cz, float lo[3], float hi[3]) {
+  const int cell[3] = {cx, cy, cz};
   for (int a = 0; a < 3; ++a) {
-    lo[a] = float(std::max(double(cell[a]), fc.box.lo[a]));
-    hi[a] = float(std::min(double(cell[a] + 1), fc.box.hi[a]));
+    lo[a] = std::max(float(cell[a]), fc.boxLo[a]);
+    hi[a] = std::min(float(cell[a] + 1), fc.boxHi[a]);
   }
 }
 
@@ -205,7 +208,7 @@ void projectCell(const FrameContext& fc, const PixelRect& rect, const Ray& ray, 
   if (fc.corridorSettings.start == CorridorStart::ReuseDistance) {
     // The first ray's own entry distance into the cell, reused unchanged by the whole footprint.
     float lo[3], hi[3];
-    cellBox(fc, cell, lo, hi);
+    cellBox(fc, cell.x, cell.y, cell.z, lo, hi);
     float t = 0;
     if (!kernels::entryInto(ray, lo, hi, t)) t = 0;
     fill.kind = DistanceEntry::kReuse;
@@ -279,9 +282,9 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
               k0 = int64_t(std::floor((double(known.startMm) - ray.tEnter) / double(ray.step)));
             } else if (known.kind == DistanceEntry::kOwnEntry) {
               float lo[3], hi[3], t = 0;
-              cellBox(fc, glm::ivec3(known.cx, known.cy, known.cz), lo, hi);
+              cellBox(fc, known.cx, known.cy, known.cz, lo, hi);
               if (kernels::entryInto(ray, lo, hi, t))
-                k0 = int64_t(std::floor((double(t) - fc.guardMm) / double(ray.step)));
+                k0 = int64_t(std::floor((t - fc.guardMmF) * ray.invStep));
               else
                 search = true;  // the outline was a hair wide for this ray: it finds its own start
             }
@@ -394,6 +397,9 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .corridor = mode == RenderMode::Preview && cells_.spaceCells() > 0,
                   .corridorSettings = settings.corridor,
                   .guardMm = settings.corridor.guardVoxels * std::cbrt(vol.spacing.x * vol.spacing.y * vol.spacing.z),
+                  .guardMmF = 0,
+                  .boxLo = {},
+                  .boxHi = {},
                   .tmpl = {},
                   .projector = CellProjector(frame, vol.origin, vol.spacing),
                   .oracle = oracleDepth,
@@ -401,6 +407,8 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .tilesX = (w + tileSize - 1) / tileSize,
                   .tilesY = (h + tileSize - 1) / tileSize};
   fc.prepareRays();
+  fc.guardMmF = float(fc.guardMm);
+  for (int a = 0; a < 3; ++a) fc.boxLo[a] = float(fc.box.lo[a]), fc.boxHi[a] = float(fc.box.hi[a]);
   if (fc.corridor && fc.frame.projection == Projection::Parallel) {
     fc.tmpl.build(fc.frame, vol.spacing);
     stats.footprintTemplates = 1;
