@@ -122,6 +122,8 @@ struct FrameContext {
   std::vector<double> columnOffset, rowOffset;  // image-plane offsets along right and up per pixel
 
   void prepareRays() {
+    guardMmF = float(guardMm);
+    for (int a = 0; a < 3; ++a) boxLo[a] = float(box.lo[a]), boxHi[a] = float(box.hi[a]);
     invSpacing = 1.0 / volume->spacing;
     eyeVoxel = (frame.eye - volume->origin) * invSpacing;
     forwardVoxel = frame.forward * invSpacing;
@@ -405,10 +407,13 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .oracle = oracleDepth,
                   .tileSize = tileSize,
                   .tilesX = (w + tileSize - 1) / tileSize,
-                  .tilesY = (h + tileSize - 1) / tileSize};
+                  .tilesY = (h + tileSize - 1) / tileSize,
+                  .invSpacing = {},
+                  .eyeVoxel = {},
+                  .forwardVoxel = {},
+                  .columnOffset = {},
+                  .rowOffset = {}};
   fc.prepareRays();
-  fc.guardMmF = float(fc.guardMm);
-  for (int a = 0; a < 3; ++a) fc.boxLo[a] = float(fc.box.lo[a]), fc.boxHi[a] = float(fc.box.hi[a]);
   if (fc.corridor && fc.frame.projection == Projection::Parallel) {
     fc.tmpl.build(fc.frame, vol.spacing);
     stats.footprintTemplates = 1;

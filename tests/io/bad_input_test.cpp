@@ -145,7 +145,11 @@ TEST(BadInput, TruncatedDicomSlice) {
     spec.columns = 64;
     spec.rows = 64;
     spec.position[2] = 2.0 * k;
-    testing::writeDicomSlice(dir.file("s" + std::to_string(k) + ".dcm"), spec);
+    // Appended, not "s" + to_string(k): GCC 12 warns a false -Wrestrict on that operator+ (GCC bug 105329).
+    std::string name = "s";
+    name += std::to_string(k);
+    name += ".dcm";
+    testing::writeDicomSlice(dir.file(name), spec);
   }
   std::string bytes = testing::readBytes(dir.file("s1.dcm"));
   testing::writeBytes(dir.file("s1.dcm"), bytes.substr(0, bytes.size() - 3000));
