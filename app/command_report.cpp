@@ -33,6 +33,7 @@ std::vector<Variant> corridorVariants() {
   v.push_back({"guard_1", "own entry, 1 voxel earlier (default)", {CorridorStart::OwnEntry, 1.0, 0}});
   v.push_back({"guard_3", "own entry, 3 voxels earlier", {CorridorStart::OwnEntry, 3.0, 0}});
   v.push_back({"edge_recheck", "own entry, outline edge re-cast (1 px)", {CorridorStart::OwnEntry, 0.0, 1}});
+  v.push_back({"block_3", "own entry into the 3x3x3 block, 1 voxel earlier", {CorridorStart::OwnEntry, 1.0, 0, 3}});
   return v;
 }
 

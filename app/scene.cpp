@@ -48,6 +48,10 @@ void addViewOptions(CLI::App& cmd, ViewOptions& v) {
       ->check(CLI::Range(8, 4096));
   cmd.add_option("--cutoff", v.opacityCutoff, "Early ray termination: stop once accumulated opacity reaches this")
       ->check(CLI::Range(0.01, 1.0));
+  cmd.add_option("--block", v.blockCells, "Preview: edge in cells of the block projected per searching ray (1, 3, 5, 7)")
+      ->check(CLI::IsMember({1, 3, 5, 7}));
+  cmd.add_option("--guard", v.guardVoxels, "Preview: footprint rays start this many voxels before their block")
+      ->check(CLI::Range(0.0, 8.0));
 }
 
 std::vector<int> parseSize(const std::string& text, size_t parts, int maxEach) {
@@ -192,6 +196,8 @@ RenderSettings settingsFromOptions(const ViewOptions& v) {
   s.shading = v.shade == "on";
   s.tileSize = v.tileSize;
   s.opacityCutoff = v.opacityCutoff;
+  s.corridor.blockCells = v.blockCells;
+  s.corridor.guardVoxels = v.guardVoxels;
   return s;
 }
 

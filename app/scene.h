@@ -46,6 +46,8 @@ struct ViewOptions {
   std::string shade = "on";
   int tileSize = 64;
   double opacityCutoff = 0.98;
+  int blockCells = CorridorSettings{}.blockCells;     // preview: edge of the projected block, in cells
+  double guardVoxels = CorridorSettings{}.guardVoxels;  // preview: footprint rays start this much earlier
 };
 
 void addSceneOptions(CLI::App& cmd, SceneOptions& options, bool volumeRequired = false);

@@ -72,14 +72,15 @@ CellProjector::CellProjector(const CameraFrame& frame, const glm::dvec3& gridOri
   cy_ = 0.5 * frame.height;
 }
 
-bool CellProjector::project(const glm::ivec3& cell, ConvexOutline& out) const {
-  const glm::dvec3 base = origin_ + double(cell.x) * step_[0] + double(cell.y) * step_[1] + double(cell.z) * step_[2];
+bool CellProjector::projectBlock(const glm::ivec3& lo, int edge, ConvexOutline& out) const {
+  const glm::dvec3 base = origin_ + double(lo.x) * step_[0] + double(lo.y) * step_[1] + double(lo.z) * step_[2];
+  const double e = double(edge);
   glm::dvec2 projected[8];
   for (int c = 0; c < 8; ++c) {
     glm::dvec3 p = base;
-    if (c & 1) p += step_[0];
-    if (c & 2) p += step_[1];
-    if (c & 4) p += step_[2];
+    if (c & 1) p += e * step_[0];
+    if (c & 2) p += e * step_[1];
+    if (c & 4) p += e * step_[2];
     if (p.z <= 1e-9) return false;
     double inv = 1.0 / p.z;
     projected[c] = glm::dvec2(cx_ + sx_ * p.x * inv, cy_ + sy_ * p.y * inv);

@@ -50,7 +50,9 @@ struct FootprintTemplate {
 class CellProjector {
  public:
   CellProjector(const CameraFrame& frame, const glm::dvec3& gridOrigin, const glm::dvec3& spacing);
-  bool project(const glm::ivec3& cell, ConvexOutline& out) const;
+  bool project(const glm::ivec3& cell, ConvexOutline& out) const { return projectBlock(cell, 1, out); }
+  // The box of cells [lo, lo + edge) per axis, projected the same way.
+  bool projectBlock(const glm::ivec3& lo, int edge, ConvexOutline& out) const;
 
  private:
   glm::dvec3 origin_;    // camera coordinates (right, up, forward) of voxel (0,0,0), mm

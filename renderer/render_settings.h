@@ -25,6 +25,10 @@ struct CorridorSettings {
   // a one-voxel guard removes most of the preview error for a few extra cell checks (corridor report).
   double guardVoxels = 1.0;
   int edgeRecheckPx = 0; // footprint pixels within this many pixels of the outline cast their own ray
+  // Edge of the projected block in cells (odd, 1..7): 1 projects the first non-space cell itself, as in
+  // the paper; 3 projects the 3x3x3 cells centred on it, so one searching ray fills about 9x the pixels,
+  // and footprint rays start at their entry into the block, a cell before the projected cell.
+  int blockCells = 1;
 };
 
 struct RenderSettings {

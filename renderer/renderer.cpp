@@ -109,6 +109,7 @@ struct FrameContext {
   double guardMm;  // corridorSettings.guardVoxels in mm for this volume
   float guardMmF;
   float boxLo[3], boxHi[3];  // box in float, for the per-pixel slab tests
+  int blockRadius;           // cells the projected block extends on each side of the projected cell
   FootprintTemplate tmpl;  // parallel projection only
   CellProjector projector;  // perspective
   const Image* oracle;
@@ -172,12 +173,13 @@ struct FrameContext {
   }
 };
 
-// Voxel-space box of a cell, limited to the clip box on one-voxel axes.
+// Voxel-space box of the projected block around a cell (the cell itself for blockCells = 1), limited
+// to the clip box.
 void cellBox(const FrameContext& fc, int cx, int cy, int cz, float lo[3], float hi[3]) {
   const int cell[3] = {cx, cy, cz};
   for (int a = 0; a < 3; ++a) {
-    lo[a] = std::max(float(cell[a]), fc.boxLo[a]);
-    hi[a] = std::min(float(cell[a] + 1), fc.boxHi[a]);
+    lo[a] = std::max(float(cell[a] - fc.blockRadius), fc.boxLo[a]);
+    hi[a] = std::min(float(cell[a] + fc.blockRadius + 1), fc.boxHi[a]);
   }
 }
 
@@ -197,13 +199,14 @@ void projectCell(const FrameContext& fc, const PixelRect& rect, const Ray& ray, 
                  std::vector<DistanceEntry>& entries, FrameStats& local) {
   const Volume& vol = *fc.volume;
   const glm::ivec3 cell(l.ix, l.iy, l.iz);
+  const glm::ivec3 blockLo = cell - fc.blockRadius;  // may reach outside the grid: the slab test clips
   ConvexOutline outline;
   if (fc.frame.projection == Projection::Parallel) {
     glm::dvec2 p0;
-    fc.frame.project(vol.worldOf(glm::dvec3(cell)), p0);
+    fc.frame.project(vol.worldOf(glm::dvec3(blockLo)), p0);
     outline = fc.tmpl.placedAt(p0);
   } else {
-    if (!fc.projector.project(cell, outline)) return;
+    if (!fc.projector.projectBlock(blockLo, 2 * fc.blockRadius + 1, outline)) return;
   }
   ++local.cellsProjected;
   DistanceEntry fill;
@@ -402,6 +405,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .guardMmF = 0,
                   .boxLo = {},
                   .boxHi = {},
+                  .blockRadius = std::clamp(settings.corridor.blockCells, 1, 7) / 2,
                   .tmpl = {},
                   .projector = CellProjector(frame, vol.origin, vol.spacing),
                   .oracle = oracleDepth,
@@ -415,7 +419,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .rowOffset = {}};
   fc.prepareRays();
   if (fc.corridor && fc.frame.projection == Projection::Parallel) {
-    fc.tmpl.build(fc.frame, vol.spacing);
+    fc.tmpl.build(fc.frame, vol.spacing * double(2 * fc.blockRadius + 1));
     stats.footprintTemplates = 1;
   }
   Grid& g = fc.grid;

@@ -80,15 +80,18 @@ TEST(Corridor, FlatWallFacingParallelCameraIsExact) {
   r.setTransferFunction(TransferFunction::colonoscopyPreset());
   Camera c = parallelLookAt({19.5, 19.5, -10}, {19.5, 19.5, 30}, 30.0);
   Image basic = renderWith(r, c, RenderMode::Basic, 96, 96);
-  for (CorridorStart rule : {CorridorStart::OwnEntry, CorridorStart::ReuseDistance}) {
+  // The paper's rule and own entry, with single cells; own entry also with 3x3x3 blocks.
+  for (auto [rule, block] : {std::pair{CorridorStart::OwnEntry, 1}, std::pair{CorridorStart::ReuseDistance, 1},
+                             std::pair{CorridorStart::OwnEntry, 3}}) {
     RenderSettings s;
     s.mode = RenderMode::Preview;
     s.width = s.height = 96;
     s.corridor.start = rule;
+    s.corridor.blockCells = block;
     Image preview;
     FrameStats st;
     r.render(c, s, preview, st);
-    EXPECT_EQ(preview.rgba, basic.rgba);
+    EXPECT_EQ(preview.rgba, basic.rgba) << "block " << block;
     EXPECT_GT(st.cellsProjected, 0u);
     EXPECT_LT(st.spaceTraversalShare(), 0.2) << "footprints should cover most pixels";
     EXPECT_EQ(st.footprintTemplates, 1u) << "parallel projection builds one template per view";

@@ -71,32 +71,36 @@ TEST(Footprint, ParallelTemplateCoversExactlyTheHexagon) {
   EXPECT_GT(checkedPixels, 100000);
 }
 
-TEST(Footprint, PerspectiveOutlineContainsEveryPixelWhoseRayEntersTheCell) {
+// Edge 1 is a single cell; edge 3 the block of 3x3x3 cells projected with CorridorSettings::blockCells = 3.
+class PerspectiveBlock : public ::testing::TestWithParam<int> {};
+
+TEST_P(PerspectiveBlock, OutlineContainsEveryPixelWhoseRayEntersTheBlock) {
+  const int edge = GetParam();
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-1, 1), sp(0.4, 2.0);
   int hits = 0;
   for (int trial = 0; trial < 300; ++trial) {
     glm::dvec3 spacing(sp(rng), sp(rng), sp(rng));
     glm::ivec3 cell(trial % 3, (trial / 3) % 2, 0);  // cells away from the grid origin too
-    glm::dvec3 centre = (glm::dvec3(cell) + 0.5) * spacing;
+    glm::dvec3 centre = (glm::dvec3(cell) + 0.5 * edge) * spacing;
     // Eye 1.5 to 30 cell sizes away, looking roughly at the cell.
     glm::dvec3 dir = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)) + glm::dvec3(1e-3));
-    double dist = (1.5 + 28.5 * (0.5 + 0.5 * u(rng))) * glm::length(spacing);
+    double dist = (1.5 + 28.5 * (0.5 + 0.5 * u(rng))) * edge * glm::length(spacing);
     glm::dvec3 eye = centre + dir * dist;
     Camera cam = perspectiveLookAt(eye, centre + glm::dvec3(u(rng), u(rng), u(rng)) * 0.5, 20 + 120 * (0.5 + 0.5 * u(rng)));
     CameraFrame frame(cam, 80, 60);
     ConvexOutline outline;
-    if (!CellProjector(frame, glm::dvec3(0), spacing).project(cell, outline)) continue;
+    if (!CellProjector(frame, glm::dvec3(0), spacing).projectBlock(cell, edge, outline)) continue;
     PixelSet covered;
     rasterizeOutline(outline, PixelRect{0, 0, 80, 60}, 1e-6, [&](int x, int y) { covered.insert({x, y}); });
     for (int y = 0; y < 60; ++y)
       for (int x = 0; x < 80; ++x) {
         glm::dvec3 o, d;
         frame.ray(x + 0.5, y + 0.5, o, d);
-        // Slab test in world space against the cell box.
+        // Slab test in world space against the block's box.
         double t0 = 0, t1 = 1e300;
         for (int a = 0; a < 3; ++a) {
-          double lo = cell[a] * spacing[a], hi = (cell[a] + 1) * spacing[a];
+          double lo = cell[a] * spacing[a], hi = (cell[a] + edge) * spacing[a];
           if (d[a] == 0) {
             if (o[a] < lo || o[a] > hi) t0 = 2e300;
             continue;
@@ -108,12 +112,14 @@ TEST(Footprint, PerspectiveOutlineContainsEveryPixelWhoseRayEntersTheCell) {
         if (t0 < t1 - 1e-9 * (1 + t1)) {
           ++hits;
           EXPECT_TRUE(covered.count({x, y})) << "trial " << trial << ": ray of pixel " << x << "," << y
-                                             << " enters the cell but is outside the footprint";
+                                             << " enters the block but is outside the footprint";
         }
       }
   }
   EXPECT_GT(hits, 1000);
 }
+
+INSTANTIATE_TEST_SUITE_P(Edges, PerspectiveBlock, ::testing::Values(1, 3));
 
 }  // namespace
 }  // namespace corridor::test
