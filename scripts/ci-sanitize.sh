@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# AddressSanitizer + UndefinedBehaviorSanitizer build of the loader and parser tests (and the
-# corridor binary for the command-line bad-input test), run with ctest -L io. Only those targets
-# are built, without the viewer, to stay within a few minutes on 2 cores.
+# AddressSanitizer + UndefinedBehaviorSanitizer build of the loader, parser and renderer tests (and
+# the corridor binary for the command-line bad-input test), run with ctest -L 'io|renderer'. The
+# renderer tests cover the ray kernels' unaligned 4-byte gradient loads and table lookups. Only those
+# targets are built, without the viewer, to stay within a few minutes on 2 cores.
 # Usage: scripts/ci-sanitize.sh   env: BUILD (default build-sanitize), JOBS (default 2)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -9,10 +10,10 @@ BUILD=${BUILD:-$ROOT/build-sanitize}
 JOBS=${JOBS:-2}
 cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCORRIDOR_SANITIZE=ON -DCORRIDOR_BUILD_VIEWER=OFF \
   > "$BUILD.configure.log" 2>&1 || { cat "$BUILD.configure.log"; exit 1; }
-ninja -C "$BUILD" -j "$JOBS" corridor_parser_tests corridor_io_tests corridor
+ninja -C "$BUILD" -j "$JOBS" corridor_parser_tests corridor_io_tests corridor_renderer_tests corridor
 # VTK and GDCM are not instrumented; their one-time allocations are not ours to report as leaks.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:detect_odr_violation=0}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$ROOT/scripts/lsan-suppressions.txt}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 cd "$BUILD"
-ctest -L io --output-on-failure -j "$JOBS" --timeout 600
+ctest -L 'io|renderer' --output-on-failure -j "$JOBS" --timeout 600
