@@ -107,7 +107,7 @@ struct FrameContext {
   bool corridor;  // preview with space cells present: the distance buffer is used
   CorridorSettings corridorSettings;
   double guardMm;  // corridorSettings.guardVoxels in mm for this volume
-  float guardMmF;
+  float guardMmF;             // guardMm, for the float slab tests
   float boxLo[3], boxHi[3];  // box in float, for the per-pixel slab tests
   int blockRadius;           // cells the projected block extends on each side of the projected cell
   FootprintTemplate tmpl;  // parallel projection only
