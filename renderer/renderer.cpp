@@ -50,15 +50,6 @@ double Renderer::effectiveStepMm(const RenderSettings& s) const {
 
 namespace {
 
-uint64_t transparentSetHash(const TransferLut& lut) {
-  uint64_t h = 1469598103934665603ull;
-  for (size_t i = 0; i < lut.alpha.size(); ++i) {
-    h ^= lut.alpha[i] > 0.f ? 1u : 0u;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
 double elapsedMs(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -332,14 +323,13 @@ bool Renderer::ensureLut(double stepMm) {
   if (lutStep_ == stepMm) return false;
   lut_.build(tf_, stepMm);
   lutStep_ = stepMm;
-  lutTransparentHash_ = transparentSetHash(lut_);
   return true;
 }
 
 bool Renderer::ensureClassified(int threads) {
-  if (classified_ && lutTransparentHash_ == classifiedHash_) return false;
+  if (classified_ && lut_.transparentSetHash == classifiedHash_) return false;
   cells_.classify(*volume_, lut_, threads);
-  classifiedHash_ = lutTransparentHash_;
+  classifiedHash_ = lut_.transparentSetHash;
   classified_ = true;
   return true;
 }

@@ -58,7 +58,6 @@ class Renderer {
   GradientVolume gradients_;  // built on the first shaded frame of a volume
   TransferLut lut_;
   double lutStep_ = -1;              // < 0: the LUT is stale (new transfer function)
-  uint64_t lutTransparentHash_ = 0;  // transparent set of the current LUT
   uint64_t classifiedHash_ = 0;      // transparent set the cells were classified for
   bool classified_ = false;
 };

@@ -138,18 +138,19 @@ uint64_t TransferFunction::opacityHash() const {
 }
 
 void TransferLut::build(const TransferFunction& tf, double stepMm) {
-  alpha.assign(kSize, 0.f);
   entries.assign(kSize, Entry{});
   nonZeroPrefix.assign(kSize + 1, 0);
+  transparentSetHash = 1469598103934665603ull;
   for (int i = 0; i < kSize; ++i) {
     double hu = double(std::min(i - kOffset, 32767));
     double op = tf.opacityAt(hu);
     // Opacity is defined per mm; -expm1(s*log1p(-op)) = 1-(1-op)^s stays accurate for tiny steps.
     double a = op >= 1.0 ? 1.0 : -std::expm1(stepMm * std::log1p(-op));
     auto c = tf.colourAt(hu);
-    alpha[i] = float(std::clamp(a, 0.0, 1.0));
-    entries[i] = Entry{alpha[i], float(c[0]), float(c[1]), float(c[2])};
-    nonZeroPrefix[i + 1] = nonZeroPrefix[i] + (alpha[i] > 0.f ? 1u : 0u);
+    entries[i] = Entry{float(std::clamp(a, 0.0, 1.0)), float(c[0]), float(c[1]), float(c[2])};
+    const bool visible = entries[i].alpha > 0.f;
+    nonZeroPrefix[i + 1] = nonZeroPrefix[i] + (visible ? 1u : 0u);
+    transparentSetHash = (transparentSetHash ^ (visible ? 1u : 0u)) * 1099511628211ull;  // FNV-1a
   }
 }
 

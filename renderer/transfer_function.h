@@ -55,9 +55,9 @@ struct TransferLut {
   struct alignas(16) Entry {
     float alpha, red, green, blue;  // alpha step-corrected
   };
-  std::vector<float> alpha;                // step-corrected opacity, the same values as entries[i].alpha
   std::vector<Entry> entries;
-  std::vector<uint32_t> nonZeroPrefix;     // nonZeroPrefix[i] = count of alpha[j] > 0 for j < i
+  std::vector<uint32_t> nonZeroPrefix;     // nonZeroPrefix[i] = count of entries[j].alpha > 0 for j < i
+  uint64_t transparentSetHash = 0;         // of which entries have zero alpha: classification's input
 
   void build(const TransferFunction& tf, double stepMm);
   // True when every entry in [lo, hi] HU has zero alpha.
