@@ -32,18 +32,8 @@ CameraFrame::CameraFrame(const Camera& camera, int w, int h)
   tanHalfX = tanHalfY * aspect;
   halfWidthMm = 0.5 * camera.viewWidthMm;
   halfHeightMm = halfWidthMm / aspect;
-}
-
-void CameraFrame::ray(double px, double py, glm::dvec3& origin, glm::dvec3& direction) const {
-  double nx = 2.0 * px / width - 1.0;
-  double ny = 1.0 - 2.0 * py / height;
-  if (projection == Projection::Perspective) {
-    origin = eye;
-    direction = glm::normalize(forward + (nx * tanHalfX) * right + (ny * tanHalfY) * up);
-  } else {
-    origin = eye + (nx * halfWidthMm) * right + (ny * halfHeightMm) * up;
-    direction = forward;
-  }
+  ndcPerPixelX = 2.0 / (w > 0 ? w : 1);
+  ndcPerPixelY = 2.0 / (h > 0 ? h : 1);
 }
 
 bool CameraFrame::project(const glm::dvec3& world, glm::dvec2& pixel) const {

@@ -1,6 +1,8 @@
 #pragma once
 // Pinhole or parallel camera in world mm, and the image-plane mapping the renderer and the corridor
 // footprints share.
+#include <cmath>
+
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
@@ -27,10 +29,22 @@ struct CameraFrame {
   int width = 0, height = 0;
   double tanHalfY = 1, tanHalfX = 1;   // perspective
   double halfWidthMm = 1, halfHeightMm = 1;  // parallel
+  double ndcPerPixelX = 1, ndcPerPixelY = 1;  // 2 / width, 2 / height: ray() multiplies, once per pixel
 
   CameraFrame(const Camera& camera, int width, int height);
-  // World ray through an image point (pixel units); direction is unit length.
-  void ray(double px, double py, glm::dvec3& origin, glm::dvec3& direction) const;
+  // World ray through an image point (pixel units); direction is unit length. Inline: the renderer
+  // calls it once per pixel.
+  void ray(double px, double py, glm::dvec3& origin, glm::dvec3& direction) const {
+    const double nx = px * ndcPerPixelX - 1.0, ny = 1.0 - py * ndcPerPixelY;
+    if (projection == Projection::Perspective) {
+      const glm::dvec3 v = forward + (nx * tanHalfX) * right + (ny * tanHalfY) * up;
+      origin = eye;
+      direction = v / std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+    } else {
+      origin = eye + (nx * halfWidthMm) * right + (ny * halfHeightMm) * up;
+      direction = forward;
+    }
+  }
   // Image point of a world position; returns false when it lies on or behind the eye (perspective).
   bool project(const glm::dvec3& world, glm::dvec2& pixel) const;
   // Size in mm of one pixel at distance t along the ray through the image centre.

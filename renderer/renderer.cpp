@@ -97,9 +97,7 @@ struct FrameContext {
   RenderMode mode;
   bool corridor;  // preview with space cells present: the distance buffer is used
   CorridorSettings corridorSettings;
-  double guardMm;  // corridorSettings.guardVoxels in mm for this volume
-  float guardMmF;             // guardMm, for the float slab tests
-  float boxLo[3], boxHi[3];  // box in float, for the per-pixel slab tests
+  float guardMm;   // corridorSettings.guardVoxels in mm for this volume
   int blockRadius;           // cells the projected block extends on each side of the projected cell
   FootprintTemplate tmpl;  // parallel projection only
   CellProjector projector;  // perspective
@@ -107,40 +105,15 @@ struct FrameContext {
   int tileSize;
   int tilesX, tilesY;
 
-  // Per-frame constants for setupRay: the camera frame in voxel units, so a pixel's ray costs one
-  // normalisation and the clip's three reciprocals.
+  // Per-frame constant for setupRay: rays go to voxel units by multiplying, not dividing, per pixel.
   glm::dvec3 invSpacing{1.0};
-  glm::dvec3 eyeVoxel{0.0}, forwardVoxel{0.0};  // perspective eye; parallel direction (per mm)
-  std::vector<double> columnOffset, rowOffset;  // image-plane offsets along right and up per pixel
-
-  void prepareRays() {
-    guardMmF = float(guardMm);
-    for (int a = 0; a < 3; ++a) boxLo[a] = float(box.lo[a]), boxHi[a] = float(box.hi[a]);
-    invSpacing = 1.0 / volume->spacing;
-    eyeVoxel = (frame.eye - volume->origin) * invSpacing;
-    forwardVoxel = frame.forward * invSpacing;
-    const bool persp = frame.projection == Projection::Perspective;
-    columnOffset.resize(size_t(frame.width));
-    rowOffset.resize(size_t(frame.height));
-    for (int px = 0; px < frame.width; ++px)
-      columnOffset[size_t(px)] = (2.0 * (px + 0.5) / frame.width - 1.0) * (persp ? frame.tanHalfX : frame.halfWidthMm);
-    for (int py = 0; py < frame.height; ++py)
-      rowOffset[size_t(py)] = (1.0 - 2.0 * (py + 0.5) / frame.height) * (persp ? frame.tanHalfY : frame.halfHeightMm);
-  }
 
   // Voxel-space ray through pixel (px, py)'s centre before clipping; dirWorld is unit length.
   void voxelRay(int px, int py, glm::dvec3& o, glm::dvec3& d, glm::dvec3& dirWorld) const {
-    const glm::dvec3 offset = columnOffset[size_t(px)] * frame.right + rowOffset[size_t(py)] * frame.up;
-    if (frame.projection == Projection::Perspective) {
-      const glm::dvec3 v = frame.forward + offset;
-      dirWorld = v / std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
-      o = eyeVoxel;
-      d = dirWorld * invSpacing;
-    } else {
-      dirWorld = frame.forward;
-      o = eyeVoxel + offset * invSpacing;
-      d = forwardVoxel;
-    }
+    glm::dvec3 ow;
+    frame.ray(px + 0.5, py + 0.5, ow, dirWorld);
+    o = (ow - volume->origin) * invSpacing;
+    d = dirWorld * invSpacing;
   }
 
   bool setupRay(int px, int py, Ray& r) const {
@@ -169,8 +142,9 @@ struct FrameContext {
 void cellBox(const FrameContext& fc, int cx, int cy, int cz, float lo[3], float hi[3]) {
   const int cell[3] = {cx, cy, cz};
   for (int a = 0; a < 3; ++a) {
-    lo[a] = std::max(float(cell[a] - fc.blockRadius), fc.boxLo[a]);
-    hi[a] = std::min(float(cell[a] + fc.blockRadius + 1), fc.boxHi[a]);
+    // The box's bounds are whole or half voxels, exact in float.
+    lo[a] = std::max(float(cell[a] - fc.blockRadius), float(fc.box.lo[a]));
+    hi[a] = std::min(float(cell[a] + fc.blockRadius + 1), float(fc.box.hi[a]));
   }
 }
 
@@ -208,7 +182,7 @@ void projectCell(const FrameContext& fc, const PixelRect& rect, const Ray& ray, 
     float t = 0;
     if (!kernels::entryInto(ray, lo, hi, t)) t = 0;
     fill.kind = DistanceEntry::kReuse;
-    fill.startMm = float(ray.tEnter + double(std::max(t, 0.f)) - fc.guardMm);
+    fill.startMm = float(ray.tEnter + double(std::max(t, 0.f)) - double(fc.guardMm));
   } else {
     fill.kind = DistanceEntry::kOwnEntry;
     fill.cx = int16_t(cell.x), fill.cy = int16_t(cell.y), fill.cz = int16_t(cell.z);
@@ -280,7 +254,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
               float lo[3], hi[3], t = 0;
               cellBox(fc, known.cx, known.cy, known.cz, lo, hi);
               if (kernels::entryInto(ray, lo, hi, t))
-                k0 = int64_t(std::floor((t - fc.guardMmF) * ray.invStep));
+                k0 = int64_t(std::floor((t - fc.guardMm) * ray.invStep));
               else
                 search = true;  // the outline was a hair wide for this ray: it finds its own start
             }
@@ -391,10 +365,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   // The corridor only pays off when rays can cross space cells.
                   .corridor = mode == RenderMode::Preview && cells_.spaceCells() > 0,
                   .corridorSettings = settings.corridor,
-                  .guardMm = settings.corridor.guardVoxels * std::cbrt(vol.spacing.x * vol.spacing.y * vol.spacing.z),
-                  .guardMmF = 0,
-                  .boxLo = {},
-                  .boxHi = {},
+                  .guardMm = float(settings.corridor.guardVoxels * std::cbrt(vol.spacing.x * vol.spacing.y * vol.spacing.z)),
                   .blockRadius = std::clamp(settings.corridor.blockCells, 1, 7) / 2,
                   .tmpl = {},
                   .projector = CellProjector(frame, vol.origin, vol.spacing),
@@ -402,12 +373,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .tileSize = tileSize,
                   .tilesX = (w + tileSize - 1) / tileSize,
                   .tilesY = (h + tileSize - 1) / tileSize,
-                  .invSpacing = {},
-                  .eyeVoxel = {},
-                  .forwardVoxel = {},
-                  .columnOffset = {},
-                  .rowOffset = {}};
-  fc.prepareRays();
+                  .invSpacing = 1.0 / vol.spacing};
   if (fc.corridor && fc.frame.projection == Projection::Parallel) {
     fc.tmpl.build(fc.frame, vol.spacing * double(2 * fc.blockRadius + 1));
     stats.footprintTemplates = 1;
