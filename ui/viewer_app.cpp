@@ -66,10 +66,8 @@ std::string ViewerReport::summary() const {
 ViewerApp::ViewerApp(ViewerScene scene, ViewerConfig config)
     : scene_(std::move(scene)), config_(std::move(config)), autopilot_(CenterlinePath(scene_.path)) {
   if (scene_.volume) worker_ = std::make_unique<RenderWorker>(scene_.volume, scene_.tf);
-  camera_.setPose(scene_.startCamera.position, scene_.startCamera.forward, scene_.startCamera.up);
-  lens_ = scene_.startCamera;
   autoSwitch_.delayS = config_.autoDelayS;
-  autopilot_.setArcLength(autopilot_.path().nearestArcLength(camera_.pose().position));
+  placeAtSceneStart();
   autopilot_.setPlaying(config_.autopilotPlaying);
 
   IMGUI_CHECKVERSION();
@@ -151,6 +149,12 @@ void ViewerApp::handleViewerKey(int key) {
   } else if (key == keys::Tab) {
     config_.showPanel = !config_.showPanel;
   }
+}
+
+void ViewerApp::placeAtSceneStart() {
+  camera_.setPose(scene_.startCamera.position, scene_.startCamera.forward, scene_.startCamera.up);
+  lens_ = scene_.startCamera;
+  autopilot_.setArcLength(autopilot_.path().nearestArcLength(camera_.pose().position));
 }
 
 void ViewerApp::goHome() {
@@ -236,8 +240,8 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   bool wasLoading = loader_ != nullptr;
   pollLoader(nowS);
   ImGui::NewFrame();
-  if (wasLoading && dt > 0) report_.loadingFrameS.push_back(dt);
   if (dt > 0) {  // UI frame rate, counted while loading too
+    if (wasLoading) report_.loadingFrameS.push_back(dt);
     fpsAccumS_ += dt;
     ++fpsFrames_;
     if (fpsAccumS_ >= 0.5) {
@@ -248,7 +252,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   }
 
   if (!worker_) {  // the first scan is still loading: only the panel and the overlay
-    if (config_.showPanel) drawPanel(nowS);
+    if (config_.showPanel) drawPanel();
     drawModeOverlay(windowW, windowH);
     ImGui::Render();
     return;
@@ -266,34 +270,34 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   }
   steeredLastFrame_ = steering;
 
-  if (config_.showPanel) drawPanel(nowS);
+  if (config_.showPanel) drawPanel();
   drawModeOverlay(windowW, windowH);
   ImGui::Render();
 
-  FrameRequest look = currentRequest(nowS, windowW, windowH);
+  FrameRequest request = currentRequest(nowS, windowW, windowH);
+  FrameRequest look = request;
   look.settings.mode = RenderMode::Preview;
-  movedThisFrame_ = !lastLook_ || !lastLook_->sameImageAs(look);
-  if (movedThisFrame_) {
+  bool moved = !lastLook_ || !lastLook_->sameImageAs(look);
+  if (moved) {
     autoSwitch_.noteChange(nowS);
     if (lastLook_) awaitingExactAfterStop_ = config_.mode == ViewMode::Auto;
     lastLook_ = look;
   }
-  FrameRequest request = currentRequest(nowS, windowW, windowH);
+  // The change just noted restarts Auto's stillness delay.
+  request.settings.mode = autoSwitch_.modeFor(config_.mode, nowS);
   WorkerProgress before = worker_->progress();
   worker_->submit(request);
   if (config_.synchronous) worker_->waitIdle();
 
-  if (lastNowS_ > 0 && dt > 0) {
-    if (movedThisFrame_) report_.flyingFrameS.push_back(dt);
+  if (dt > 0) {
+    if (moved) report_.flyingFrameS.push_back(dt);
     if (before.busy && before.mode == RenderMode::Exact) report_.exactBusyFrameS.push_back(dt);
   }
 
   FinishedFrame latest = worker_->latest();
   if (latest.serial != workerSerial_) {
     workerSerial_ = latest.serial;
-    uint64_t serial = shown_.serial + 1;
-    shown_ = std::move(latest);
-    shown_.serial = serial;
+    show(std::move(latest));
     if (awaitingFirstImage_) {
       report_.firstImageAtS.push_back(nowS);
       awaitingFirstImage_ = false;
@@ -332,6 +336,11 @@ void ViewerApp::requestLoad(const std::string& path) {
   startLoading(std::move(request));
 }
 
+void ViewerApp::show(FinishedFrame frame) {
+  frame.serial = shown_.serial + 1;
+  shown_ = std::move(frame);
+}
+
 LoadProgressState ViewerApp::loadProgress() const {
   return loader_ ? loader_->progress() : LoadProgressState{};
 }
@@ -362,14 +371,10 @@ void ViewerApp::adoptScene(LoadedScene loaded, double nowS) {
   AutopilotSettings pilotSettings = autopilot_.settings;
   autopilot_ = Autopilot(CenterlinePath(scene_.path));
   autopilot_.settings = pilotSettings;
-  camera_.setPose(scene_.startCamera.position, scene_.startCamera.forward, scene_.startCamera.up);
-  lens_ = scene_.startCamera;
-  autopilot_.setArcLength(autopilot_.path().nearestArcLength(camera_.pose().position));
+  placeAtSceneStart();
   autopilot_.setPlaying(loadedSceneAutopilot_ && !autopilot_.path().empty());
   navigator_.releaseAll();
-  uint64_t serial = shown_.serial + 1;  // a blank frame: the old scan's image must not linger
-  shown_ = FinishedFrame{};
-  shown_.serial = serial;
+  show(FinishedFrame{});  // a blank frame: the old scan's image must not linger
   workerSerial_ = worker_->latest().serial;  // the loader's warm-up frame is not for the screen
   lastLook_.reset();
   awaitingExactAfterStop_ = false;
@@ -416,7 +421,6 @@ void ViewerApp::drawLoadState() {
 }
 
 void ViewerApp::drawModeOverlay(int windowW, int windowH) {
-  (void)windowW;
   std::string text = "no frame yet";
   WorkerProgress p = worker_ ? worker_->progress() : WorkerProgress{};
   if (loader_) {
@@ -439,8 +443,7 @@ void ViewerApp::drawModeOverlay(int windowW, int windowH) {
   draw->AddText(at, IM_COL32(255, 255, 120, 255), text.c_str());
 }
 
-void ViewerApp::drawPanel(double nowS) {
-  (void)nowS;
+void ViewerApp::drawPanel() {
   float width = std::min(270.0f, float(windowW_) * 0.6f);
   ImGui::SetNextWindowPos(ImVec2(0, 0), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(width, float(windowH_)), ImGuiCond_Always);

@@ -75,7 +75,7 @@ class ViewerApp {
 
   // The finished render to show (image null before the first one).
   const FinishedFrame& shown() const { return shown_; }
-  // ImGui draw data of the last frame() (null with the panel hidden).
+  // Whether the presenter draws ImGui's output of the last frame() over the image.
   bool panelVisible() const { return config_.showPanel; }
   // Screenshot button: true once per click; withPanel says whether to grab the composed window.
   bool takeScreenshotRequest(bool& withPanel);
@@ -113,8 +113,12 @@ class ViewerApp {
   void drawLoadState();
   void handleEvent(const InputEvent& e);
   void handleViewerKey(int key);
-  void drawPanel(double nowS);
+  void drawPanel();
   void drawModeOverlay(int windowW, int windowH);
+  // Camera and lens at scene_.startCamera, the autopilot at the nearest point of the path.
+  void placeAtSceneStart();
+  // Puts frame on screen under the next serial.
+  void show(FinishedFrame frame);
   void goHome();
   void jumpToArc(double s);
   TransferFunction currentTf() const;
@@ -144,7 +148,6 @@ class ViewerApp {
   float tfShiftHu_ = 0;
   double lastNowS_ = -1;
   bool steeredLastFrame_ = false;
-  bool movedThisFrame_ = false;
   bool awaitingExactAfterStop_ = false;
   bool screenshotRequested_ = false, screenshotWithPanel_ = true;
   int screenshotCount_ = 0;
