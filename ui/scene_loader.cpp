@@ -53,6 +53,16 @@ Camera cameraAtVolumeCentre(const Volume& volume, const Camera& lens) {
   return c;
 }
 
+// The path without its leading and trailing points that fail keep; unchanged when fewer than 2 remain.
+template <typename Keep>
+std::vector<glm::dvec3> trimEnds(const std::vector<glm::dvec3>& path, Keep keep) {
+  size_t first = 0, last = path.size();
+  while (first < last && !keep(first)) ++first;
+  while (last > first && !keep(last - 1)) --last;
+  if (last - first < 2) return path;
+  return std::vector<glm::dvec3>(path.begin() + std::ptrdiff_t(first), path.begin() + std::ptrdiff_t(last));
+}
+
 }  // namespace
 
 std::string choosePreset(const Volume& volume, const std::vector<glm::dvec3>& path, std::string* why) {
@@ -68,19 +78,11 @@ std::string choosePreset(const Volume& volume, const std::vector<glm::dvec3>& pa
 std::vector<glm::dvec3> trimToWallDistance(const Centerline& centerline, double clearanceMm) {
   const std::vector<glm::dvec3>& path = centerline.points;
   if (centerline.wallDistanceMm.size() != path.size()) return path;
-  size_t first = 0, last = path.size();
-  while (first < last && centerline.wallDistanceMm[first] < clearanceMm) ++first;
-  while (last > first && centerline.wallDistanceMm[last - 1] < clearanceMm) --last;
-  if (last - first < 2) return path;
-  return std::vector<glm::dvec3>(path.begin() + std::ptrdiff_t(first), path.begin() + std::ptrdiff_t(last));
+  return trimEnds(path, [&](size_t i) { return centerline.wallDistanceMm[i] >= clearanceMm; });
 }
 
 std::vector<glm::dvec3> trimToFreeSpace(const std::vector<glm::dvec3>& path, const LumenGuard& guard) {
-  size_t first = 0, last = path.size();
-  while (first < last && !guard.isFree(path[first])) ++first;
-  while (last > first && !guard.isFree(path[last - 1])) --last;
-  if (last - first < 2) return path;
-  return std::vector<glm::dvec3>(path.begin() + std::ptrdiff_t(first), path.begin() + std::ptrdiff_t(last));
+  return trimEnds(path, [&](size_t i) { return guard.isFree(path[i]); });
 }
 
 LoadedScene loadViewerScene(const SceneLoadRequest& request,

@@ -15,6 +15,7 @@
 
 #include "io/lumen_centerline.h"
 #include "renderer/camera.h"
+#include "ui/lumen_guard.h"
 #include "ui/render_worker.h"
 #include "ui/viewer_scene.h"
 
@@ -28,7 +29,8 @@ struct SceneLoadRequest {
   std::string pathFile;    // centerline file (world mm); empty: computed with an automatic seed
   Camera lens;             // projection and field of view of the start camera
   std::optional<Camera> startCamera;  // user's --camera/--look; none: at the start of the centerline
-  double wallClearanceMm = 2.5;       // the autopilot path is trimmed to where the camera keeps this clearance
+  // The autopilot path is trimmed to where the camera keeps this clearance.
+  double wallClearanceMm = LumenGuard::kDefaultClearanceMm;
 };
 
 // The stages and their share of the overall fraction.
@@ -58,7 +60,6 @@ std::string choosePreset(const Volume& volume, const std::vector<glm::dvec3>& pa
 // classification (a path file drawn for another threshold). Both return the path unchanged when
 // fewer than 2 points would remain.
 std::vector<glm::dvec3> trimToWallDistance(const Centerline& centerline, double clearanceMm);
-class LumenGuard;
 std::vector<glm::dvec3> trimToFreeSpace(const std::vector<glm::dvec3>& path, const LumenGuard& guard);
 
 // The whole job on the calling thread. progress may be empty; `cancel` (may be null) stops it at the
