@@ -33,9 +33,10 @@ struct ScriptedEvent {
 };
 
 // Event script, one event per line, '#' starts a comment, times non-decreasing:
-//   <seconds> key_down|key_up|key_press <KEY>     KEY: W A S D Q E R F SPACE UP DOWN LEFT RIGHT HOME SHIFT
-//   ... <seconds> mouse_move <x> <y> <seconds> mouse_down|mouse_up|click <left|right|middle> <seconds> scroll
-//   <notches>
+//   <seconds> key_down|key_up|key_press <KEY>     KEY: a letter or digit, or a name keyFromName knows
+//   <seconds> mouse_move <x> <y>
+//   <seconds> mouse_down|mouse_up|click [left|right|middle]   (left when omitted)
+//   <seconds> scroll <notches>
 // key_press and click expand to a down and an up event at the same time.
 // Throws std::runtime_error naming the line on malformed input.
 std::vector<ScriptedEvent> parseEventScript(const std::string& text);

@@ -13,15 +13,19 @@ namespace corridor::ui {
 
 namespace {
 
+void writeWindowPng(const FramePresenter& presenter, int w, int h, const std::string& path) {
+  std::vector<uint8_t> rgba;
+  presenter.readPixels(w, h, rgba);
+  writePng(path, w, h, rgba.data());
+}
+
 void handleScreenshotButton(ViewerApp& app, FramePresenter& presenter, int w, int h) {
   bool withPanel = true;
   if (!app.takeScreenshotRequest(withPanel)) return;
   std::string path = app.nextScreenshotPath();
   try {
     if (withPanel) {
-      std::vector<uint8_t> rgba;
-      presenter.readPixels(w, h, rgba);
-      writePng(path, w, h, rgba.data());
+      writeWindowPng(presenter, w, h, path);
     } else if (app.shown().image) {
       writePng(path, *app.shown().image);
     }
@@ -102,11 +106,7 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
     presenter.draw(app.shown().image.get(), app.shown().serial, w, h, app.panelVisible());
     handleScreenshotButton(app, presenter, w, h);
     bool last = options.seconds > 0 && t >= options.seconds;
-    if (last && !options.grabPath.empty()) {
-      std::vector<uint8_t> rgba;
-      presenter.readPixels(w, h, rgba);
-      writePng(options.grabPath, w, h, rgba.data());
-    }
+    if (last && !options.grabPath.empty()) writeWindowPng(presenter, w, h, options.grabPath);
     window.swapBuffers();
     if (last) break;
     std::this_thread::sleep_until(frameStart + period);
