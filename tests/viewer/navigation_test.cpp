@@ -6,7 +6,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "renderer/renderer.h"
+#include "air_box.h"
 #include "ui/fly_camera.h"
 #include "ui/input_events.h"
 #include "ui/lumen_guard.h"
@@ -105,25 +105,6 @@ TEST(Navigator, DragLooksScrollChangesSpeedQERoll) {
   EXPECT_NEAR(std::acos(glm::dot(r.pose().up, up0)), 0.5 * n.settings.rollRadPerS, 1e-9);
   EXPECT_NEAR(glm::dot(r.pose().forward, glm::dvec3(0, 0, 1)), 1.0, 1e-12);  // roll keeps the view direction
 }
-
-// A 40x20x20 mm box of air (-1000 HU) with soft-tissue walls (40 HU) two voxels thick around it.
-struct AirBox {
-  std::shared_ptr<Volume> volume = std::make_shared<Volume>();
-  std::shared_ptr<const CellGrid> cells;
-  AirBox() {
-    volume->dims = {44, 24, 24};
-    volume->spacing = glm::dvec3(1.0);
-    volume->hu.assign(volume->voxelCount(), 40);
-    for (int z = 2; z < 22; ++z)
-      for (int y = 2; y < 22; ++y)
-        for (int x = 2; x < 42; ++x) volume->hu[volume->index(x, y, z)] = -1000;
-    Renderer r;
-    r.setVolume(volume);
-    r.setTransferFunction(TransferFunction::colonoscopyPreset());
-    r.prepare();
-    cells = std::make_shared<CellGrid>(r.cells());
-  }
-};
 
 TEST(LumenGuard, AMoveIntoTheWallIsStopped) {
   AirBox box;

@@ -15,9 +15,9 @@
 #include <glm/geometric.hpp>
 #include <glm/vector_relational.hpp>
 
+#include "air_box.h"
 #include "small_colon_scene.h"
 #include "io/phantom_colon.h"
-#include "renderer/renderer.h"
 #include "ui/lumen_guard.h"
 #include "ui/scene_loader.h"
 #include "ui/viewer_app.h"
@@ -35,8 +35,6 @@ fs::path tempDir() {
   fs::create_directories(dir);
   return dir;
 }
-
-ViewerScene smallColon() { return makeSmallColonScene(); }
 
 ViewerConfig headlessConfig() {
   ViewerConfig c;
@@ -72,7 +70,7 @@ double frameUntilLoaded(ViewerApp& app, double timeoutS = 60) {
 }
 
 void expectBadFileKeepsTheScene(const std::string& badPath, const std::string& expectedWords) {
-  ViewerApp app(smallColon(), headlessConfig());
+  ViewerApp app(makeSmallColonScene(), headlessConfig());
   buildFonts();
   app.frame(0.0, 160, 120);
   ASSERT_TRUE(app.shown().image);
@@ -116,7 +114,7 @@ TEST(ViewerLoad, ATruncatedDicomSliceShowsItsErrorAndKeepsTheCurrentScan) {
   fs::path cut = dir / "slice.dcm";
   fs::copy_file(slice, cut, fs::copy_options::overwrite_existing);
   fs::resize_file(cut, fs::file_size(slice) / 2);
-  ViewerApp app(smallColon(), headlessConfig());
+  ViewerApp app(makeSmallColonScene(), headlessConfig());
   buildFonts();
   app.frame(0.0, 160, 120);
   const Volume* before = app.scene().volume.get();
@@ -143,27 +141,8 @@ TEST(ViewerLoad, PresetRuleCallsALumenLeavingTheTopOfTheScanAnAirway) {
   EXPECT_EQ(choosePreset(v, {}, &why), "colon");
 }
 
-// A 40x20x20 mm box of air with tissue walls, at 0.5 mm voxels: the clearance is in mm, not voxels.
-struct FineAirBox {
-  std::shared_ptr<Volume> volume = std::make_shared<Volume>();
-  std::shared_ptr<const CellGrid> cells;
-  FineAirBox() {
-    volume->dims = {88, 48, 48};
-    volume->spacing = glm::dvec3(0.5);
-    volume->hu.assign(volume->voxelCount(), 40);
-    for (int z = 4; z < 44; ++z)
-      for (int y = 4; y < 44; ++y)
-        for (int x = 4; x < 84; ++x) volume->hu[volume->index(x, y, z)] = -1000;
-    Renderer r;
-    r.setVolume(volume);
-    r.setTransferFunction(TransferFunction::colonoscopyPreset());
-    r.prepare();
-    cells = std::make_shared<CellGrid>(r.cells());
-  }
-};
-
 TEST(ViewerLoad, TheLumenGuardKeepsTheDefaultClearanceInMillimetres) {
-  FineAirBox box;
+  AirBox box(2);  // 0.5 mm voxels: the clearance is in mm, not voxels
   LumenGuard guard(box.volume, box.cells);
   EXPECT_DOUBLE_EQ(guard.clearanceMm(), 2.5);
   glm::dvec3 from(20, 12, 12);
@@ -175,7 +154,7 @@ TEST(ViewerLoad, TheLumenGuardKeepsTheDefaultClearanceInMillimetres) {
 }
 
 TEST(ViewerLoad, ACameraNearerTheWallThanTheClearanceStillCannotEnterIt) {
-  FineAirBox box;
+  AirBox box(2);  // 0.5 mm voxels: the clearance is in mm, not voxels
   LumenGuard guard(box.volume, box.cells);
   glm::dvec3 from(41.0, 12, 12);  // 1 mm from the wall: inside space, but not free
   ASSERT_FALSE(guard.isFree(from));
