@@ -4,10 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <stdexcept>
 
 #include <vtkCallbackCommand.h>
@@ -21,7 +19,6 @@
 #include <vtkNIFTIImageReader.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
-#include <vtkShortArray.h>
 #include <vtkSmartPointer.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkType.h>
@@ -84,10 +81,14 @@ int64_t gzipStatedSize(const std::string& path) {
   return int64_t(b[0]) | int64_t(b[1]) << 8 | int64_t(b[2]) << 16 | int64_t(b[3]) << 24;
 }
 
+// The file holding the voxel payload: `path` itself, or the detached data file beside it.
+std::string payloadPath(const std::string& path, const VolumeHeader& h) {
+  return h.dataFile.empty() ? path : (fs::path(path).parent_path() / fs::path(h.dataFile)).string();
+}
+
 // The voxel payload the header promises must be in the file before VTK allocates for it.
 void checkPayload(const std::string& path, const VolumeHeader& h, bool payloadGzipped) {
-  const std::string dataPath =
-      h.dataFile.empty() ? path : (fs::path(path).parent_path() / fs::path(h.dataFile)).string();
+  const std::string dataPath = payloadPath(path, h);
   const int64_t size = fileSize(dataPath);
   if (size < 0) throw std::runtime_error(path + ": data file " + dataPath + " is missing or unreadable");
   const int64_t need = h.payloadBytes();
@@ -95,7 +96,7 @@ void checkPayload(const std::string& path, const VolumeHeader& h, bool payloadGz
   if (payloadGzipped) {
     // The stated size counts the whole decompressed file (header included for .nii.gz).
     int64_t stated = gzipStatedSize(dataPath);
-    int64_t expected = need + (h.dataFile.empty() && path == dataPath && lowerExtension(path) == ".nii.gz" ? h.dataOffset : 0);
+    int64_t expected = need + (h.dataFile.empty() && lowerExtension(path) == ".nii.gz" ? h.dataOffset : 0);
     if (stated >= 0 && expected < (int64_t(1) << 32) && stated < expected)
       throw std::runtime_error(path + ": truncated or size mismatch: header says " + dims + " " + h.scalarType + " (" +
                                std::to_string(expected) + " bytes decompressed), the gzip stream holds " +
@@ -165,11 +166,9 @@ void addConversionNotes(LoadReport* report, size_t low, size_t high, size_t nonF
   if (nonFinite) report->notes.push_back(std::to_string(nonFinite) + " NaN/infinite voxels set to -1024 HU (air)");
 }
 
-// Scalars of a VTK image in VTK's index order -> HU int16, with notes on what was changed.
-std::vector<int16_t> huSamples(vtkImageData* image, const std::string& path, double slope, double intercept,
+// A VTK image's scalars (non-null) in VTK's index order -> HU int16, with notes on what was changed.
+std::vector<int16_t> huSamples(vtkDataArray* scalars, const std::string& path, double slope, double intercept,
                                LoadReport* report) {
-  vtkDataArray* scalars = image->GetPointData() ? image->GetPointData()->GetScalars() : nullptr;
-  if (!scalars) throw std::runtime_error(path + ": image has no scalar data");
   if (scalars->GetNumberOfComponents() != 1)
     throw std::runtime_error(path + ": unsupported pixel type (" + std::to_string(scalars->GetNumberOfComponents()) +
                              " components, e.g. RGB; a scalar CT volume is needed)");
@@ -212,11 +211,9 @@ Volume finish(std::vector<int16_t> samples, const glm::ivec3& dims, const glm::d
   }
 }
 
-std::vector<int16_t> nrrdSamples(const std::string& path, const VolumeHeader& h, LoadReport* report) {
-  const std::string dataPath =
-      h.dataFile.empty() ? path : (fs::path(path).parent_path() / fs::path(h.dataFile)).string();
-  const size_t bytes = size_t(h.payloadBytes());
-  std::string payload(bytes, '\0');
+// Exactly `bytes` bytes of the payload into `dst`, raw or gunzipped.
+void readNrrdPayload(const std::string& path, const VolumeHeader& h, char* dst, size_t bytes) {
+  const std::string dataPath = payloadPath(path, h);
   if (h.compressed) {
     int fd = ::open(dataPath.c_str(), O_RDONLY);
     if (fd < 0) throw std::runtime_error(path + ": cannot open data file " + dataPath);
@@ -232,7 +229,7 @@ std::vector<int16_t> nrrdSamples(const std::string& path, const VolumeHeader& h,
     size_t got = 0;
     while (got < bytes) {
       const unsigned chunk = unsigned(std::min<size_t>(bytes - got, size_t(1) << 30));
-      int n = gzread(gz, payload.data() + got, chunk);
+      int n = gzread(gz, dst + got, chunk);
       if (n <= 0) break;
       got += size_t(n);
     }
@@ -244,20 +241,23 @@ std::vector<int16_t> nrrdSamples(const std::string& path, const VolumeHeader& h,
     std::ifstream in(dataPath, std::ios::binary);
     const int64_t size = fileSize(dataPath);
     in.seekg(h.dataOffset < 0 ? std::streamoff(size - int64_t(bytes)) : std::streamoff(h.dataOffset));
-    in.read(payload.data(), std::streamsize(bytes));
+    in.read(dst, std::streamsize(bytes));
     if (size_t(in.gcount()) != bytes) throw std::runtime_error(path + ": truncated voxel data");
   }
-  if (h.bigEndian && h.bytesPerSample > 1)
-    for (size_t i = 0; i < bytes; i += size_t(h.bytesPerSample))
-      std::reverse(payload.begin() + std::ptrdiff_t(i), payload.begin() + std::ptrdiff_t(i) + h.bytesPerSample);
+}
+
+std::vector<int16_t> nrrdSamples(const std::string& path, const VolumeHeader& h, LoadReport* report) {
   const size_t n = size_t(h.voxelCount());
   std::vector<int16_t> out(n);
   size_t low = 0, high = 0, nonFinite = 0;
-  const char* data = payload.data();
+  // Read straight into samples of the file's type: one payload-sized buffer, no extra copy of it.
   auto convert = [&](auto sample) {
     using T = decltype(sample);
     std::vector<T> typed(n);
-    std::memcpy(typed.data(), data, n * sizeof(T));
+    char* bytes = reinterpret_cast<char*>(typed.data());
+    readNrrdPayload(path, h, bytes, n * sizeof(T));
+    if (h.bigEndian && sizeof(T) > 1)
+      for (size_t i = 0; i < n; ++i) std::reverse(bytes + i * sizeof(T), bytes + (i + 1) * sizeof(T));
     convertSamples(typed.data(), n, 1.0, 0.0, out, low, high, nonFinite);
   };
   const std::string& t = h.scalarType;
@@ -403,7 +403,7 @@ Volume loadVolume(const std::string& path, LoadReport* report, const LoadOptions
   if (!scalars || size_t(scalars->GetNumberOfTuples()) != size_t(d.x) * size_t(d.y) * size_t(d.z))
     throw std::runtime_error(path + ": sample count does not match dimensions");
   if (progress) progress(0.7);
-  std::vector<int16_t> samples = huSamples(image, path, slope, intercept, report);
+  std::vector<int16_t> samples = huSamples(scalars, path, slope, intercept, report);
 
   glm::dmat3 axes(1.0);
   glm::dvec3 origin(0.0);
