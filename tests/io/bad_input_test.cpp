@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 
 #include <unistd.h>
 
@@ -15,20 +14,8 @@
 namespace corridor {
 namespace {
 
+using testing::expectRefused;
 using testing::TempDir;
-
-// Loading `path` fails with a message naming it and containing `reason`.
-void expectRefused(const std::string& path, const std::string& reason, const LoadOptions& options = {}) {
-  try {
-    loadVolume(path, nullptr, options);
-    ADD_FAILURE() << path << " was accepted; expected: " << reason;
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(std::filesystem::path(path).filename().string()), std::string::npos) << what;
-    EXPECT_NE(what.find(reason), std::string::npos) << "message: " << what << "\nexpected: " << reason;
-    EXPECT_EQ(what.find('\n'), std::string::npos) << "not one line: " << what;
-  }
-}
 
 std::string mha(const std::string& dims, const std::string& type = "MET_SHORT", const std::string& extra = "") {
   return "ObjectType = Image\nNDims = 3\nDimSize = " + dims + "\nElementType = " + type + "\n" + extra +
@@ -153,12 +140,7 @@ TEST(BadInput, TruncatedDicomSlice) {
   }
   std::string bytes = testing::readBytes(dir.file("s1.dcm"));
   testing::writeBytes(dir.file("s1.dcm"), bytes.substr(0, bytes.size() - 3000));
-  try {
-    loadVolume(dir.path().string());
-    FAIL() << "a truncated slice was accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("s1.dcm"), std::string::npos) << e.what();
-  }
+  expectRefused(dir.path().string(), "s1.dcm");
 }
 
 TEST(BadInput, SingleSliceSeriesIsTwoDimensional) {

@@ -14,6 +14,7 @@ namespace corridor {
 namespace {
 
 using testing::DicomSliceSpec;
+using testing::expectRefused;
 using testing::TempDir;
 
 // Slices at z = 10, 12.5, 15, ... written in reverse name order, each filled with a distinct HU.
@@ -109,23 +110,13 @@ TEST(DicomSeries, MissingSliceIsResampledWithANote) {
 TEST(DicomSeries, LargeGapAndDuplicatePositionAreRefused) {
   {
     TempDir dir;
-    writeSeries(dir, {0, 2, 4, 30});
-    try {
-      loadVolume(dir.path().string());
-      FAIL() << "a 26 mm gap in 2 mm slices was accepted";
-    } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("gap"), std::string::npos) << e.what();
-    }
+    writeSeries(dir, {0, 2, 4, 30});  // a 26 mm gap in 2 mm slices
+    expectRefused(dir.path().string(), "gap");
   }
   {
     TempDir dir;
     writeSeries(dir, {0, 2, 2, 4});
-    try {
-      loadVolume(dir.path().string());
-      FAIL() << "duplicate slice positions were accepted";
-    } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("same position"), std::string::npos) << e.what();
-    }
+    expectRefused(dir.path().string(), "same position");
   }
 }
 

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <gtest/gtest.h>
+
 #include <gdcmAttribute.h>
 #include <gdcmImage.h>
 #include <gdcmImageWriter.h>
@@ -44,6 +46,18 @@ void writeGzip(const std::string& path, const std::string& bytes) {
   gzFile gz = gzopen(path.c_str(), "wb");
   if (!gz || gzwrite(gz, bytes.data(), unsigned(bytes.size())) != int(bytes.size())) throw std::runtime_error("gzip " + path);
   gzclose(gz);
+}
+
+void expectRefused(const std::string& path, const std::string& reason, const LoadOptions& options) {
+  try {
+    loadVolume(path, nullptr, options);
+    ADD_FAILURE() << path << " was accepted; expected: " << reason;
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(std::filesystem::path(path).filename().string()), std::string::npos) << what;
+    EXPECT_NE(what.find(reason), std::string::npos) << "message: " << what << "\nexpected: " << reason;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << "not one line: " << what;
+  }
 }
 
 std::string sharedData(const std::string& relative) {

@@ -1,10 +1,13 @@
 #pragma once
 // Helpers shared by the io tests: a fresh temporary directory per test, byte-exact fixture files,
-// and the path of the shared real-CT data (tests needing it skip when it is absent).
+// the check that a load is refused with a proper message, and the path of the shared real-CT data
+// (tests needing it skip when it is absent).
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include "io/volume_io.h"
 
 namespace corridor::testing {
 
@@ -25,6 +28,9 @@ class TempDir {
 void writeBytes(const std::string& path, const std::string& bytes);
 std::string readBytes(const std::string& path);
 void writeGzip(const std::string& path, const std::string& bytes);
+
+// Loading `path` fails with a one-line message naming its last component and containing `reason`.
+void expectRefused(const std::string& path, const std::string& reason, const LoadOptions& options = {});
 
 // ../shared/data relative to the project root, or "" when absent.
 std::string sharedData(const std::string& relative);

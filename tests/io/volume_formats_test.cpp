@@ -77,12 +77,7 @@ TEST(VolumeFormats, ObliqueOrientationIsRefused) {
   TempDir dir;
   testing::writeBytes(dir.file("o.mha"), mhaHeader("MET_SHORT", "TransformMatrix = 0.866 0.5 0 -0.5 0.866 0 0 0 1\n") +
                                              testing::rawBytes(pattern<int16_t>()));
-  try {
-    loadVolume(dir.file("o.mha"));
-    FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("oblique"), std::string::npos) << e.what();
-  }
+  testing::expectRefused(dir.file("o.mha"), "oblique");
 }
 
 TEST(VolumeFormats, FloatIsRoundedClippedAndNaNSanitised) {
@@ -140,6 +135,16 @@ TEST(VolumeFormats, NrrdGzip) {
   testing::writeBytes(dir.file("a.nhdr"), header);
   testing::writeGzip(dir.file("a.raw.gz"), testing::rawBytes(pattern<int16_t>()));
   expectPattern(loadVolume(dir.file("a.nhdr")));
+}
+
+TEST(VolumeFormats, NrrdBigEndianIsSwapped) {
+  TempDir dir;
+  std::string payload = testing::rawBytes(pattern<float>());
+  for (size_t i = 0; i < payload.size(); i += sizeof(float))
+    std::reverse(payload.begin() + std::ptrdiff_t(i), payload.begin() + std::ptrdiff_t(i + sizeof(float)));
+  testing::writeBytes(dir.file("b.nrrd"),
+                      "NRRD0004\ntype: float\ndimension: 3\nsizes: 4 3 2\nencoding: raw\nendian: big\n\n" + payload);
+  expectPattern(loadVolume(dir.file("b.nrrd")));
 }
 
 TEST(VolumeFormats, NiftiSformFlipAndScaling) {
