@@ -23,6 +23,12 @@ std::string mm(const glm::dvec3& p) {
   return s.str();
 }
 
+// Grid coordinates of linear index `v` (x fastest): the inverse of Volume::index.
+glm::ivec3 coordsOf(size_t v, const glm::ivec3& dims) {
+  const size_t sy = size_t(dims.x), sz = sy * size_t(dims.y);
+  return glm::ivec3(int(v % sy), int(v / sy % size_t(dims.y)), int(v / sz));
+}
+
 struct Component {
   std::vector<uint32_t> voxels;  // indices into the volume
   glm::ivec3 lo{0}, hi{0};       // inclusive bounding box
@@ -40,22 +46,22 @@ Component floodFill(const Volume& vol, size_t seed, int16_t airBelowHu, std::vec
   c.voxels.push_back(uint32_t(seed));
   for (size_t head = 0; head < c.voxels.size(); ++head) {
     const size_t v = c.voxels[head];
-    const int x = int(v % sy), y = int(v / sy % size_t(d.y)), z = int(v / sz);
-    c.lo = glm::min(c.lo, glm::ivec3(x, y, z));
-    c.hi = glm::max(c.hi, glm::ivec3(x, y, z));
-    if (x == 0 || y == 0 || x == d.x - 1 || y == d.y - 1) c.touchesSides = true;
+    const glm::ivec3 p = coordsOf(v, d);
+    c.lo = glm::min(c.lo, p);
+    c.hi = glm::max(c.hi, p);
+    if (p.x == 0 || p.y == 0 || p.x == d.x - 1 || p.y == d.y - 1) c.touchesSides = true;
     auto visit = [&](bool inside, size_t n) {
       if (inside && !visited[n] && vol.hu[n] < airBelowHu) {
         visited[n] = 1;
         c.voxels.push_back(uint32_t(n));
       }
     };
-    visit(x > 0, v - sx);
-    visit(x + 1 < d.x, v + sx);
-    visit(y > 0, v - sy);
-    visit(y + 1 < d.y, v + sy);
-    visit(z > 0, v - sz);
-    visit(z + 1 < d.z, v + sz);
+    visit(p.x > 0, v - sx);
+    visit(p.x + 1 < d.x, v + sx);
+    visit(p.y > 0, v - sy);
+    visit(p.y + 1 < d.y, v + sy);
+    visit(p.z > 0, v - sz);
+    visit(p.z + 1 < d.z, v + sz);
   }
   return c;
 }
@@ -131,6 +137,7 @@ struct LocalGrid {
   std::vector<float> wallMm;  // distance to the nearest non-lumen voxel centre, mm (0 outside)
   size_t size() const { return size_t(dims.x) * size_t(dims.y) * size_t(dims.z); }
   size_t index(int x, int y, int z) const { return size_t(x) + size_t(dims.x) * (size_t(y) + size_t(dims.y) * size_t(z)); }
+  size_t index(const glm::ivec3& p) const { return index(p.x, p.y, p.z); }
 };
 
 LocalGrid localGrid(const Volume& vol, const Component& c) {
@@ -139,11 +146,7 @@ LocalGrid localGrid(const Volume& vol, const Component& c) {
   g.dims = c.hi - c.lo + 3;
   g.spacing = vol.spacing;
   g.lumen.assign(g.size(), 0);
-  const size_t sy = size_t(vol.dims.x), sz = size_t(vol.dims.x) * size_t(vol.dims.y);
-  for (uint32_t v : c.voxels) {
-    int x = int(v % sy), y = int(v / sy % size_t(vol.dims.y)), z = int(v / sz);
-    g.lumen[g.index(x - g.lo.x, y - g.lo.y, z - g.lo.z)] = 1;
-  }
+  for (uint32_t v : c.voxels) g.lumen[g.index(coordsOf(v, vol.dims) - g.lo)] = 1;
   // Separable exact EDT: x lines, then y, then z, in double to keep the large "far" value exact.
   std::vector<double> d2(g.size());
   for (size_t i = 0; i < g.size(); ++i) d2[i] = g.lumen[i] ? 1e30 : 0.0;
@@ -195,18 +198,17 @@ void shortestPaths(const LocalGrid& g, size_t start, bool weighted, std::vector<
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
   cost[start] = 0;
   queue.push({0.f, start});
-  const size_t sy = size_t(g.dims.x), sz = size_t(g.dims.x) * size_t(g.dims.y);
   // 1 / (d^2 + c): the path runs where the lumen is widest; c keeps the wall voxels finite.
   auto weight = [&](size_t i) { return weighted ? 1.0 / (double(g.wallMm[i]) * g.wallMm[i] + 0.25) : 1.0; };
   while (!queue.empty()) {
     auto [c, v] = queue.top();
     queue.pop();
     if (c > cost[v]) continue;
-    const int x = int(v % sy), y = int(v / sy % size_t(g.dims.y)), z = int(v / sz);
+    const glm::ivec3 p = coordsOf(v, g.dims);
     const double wv = weight(v);
     for (const Neighbour& n : nb) {
       // The margin is never lumen, so neighbours of lumen voxels stay inside the grid.
-      const size_t u = g.index(x + n.offset.x, y + n.offset.y, z + n.offset.z);
+      const size_t u = g.index(p + n.offset);
       if (!g.lumen[u]) continue;
       const float next = float(c + n.lengthMm * 0.5 * (wv + weight(u)));
       if (next < cost[u]) {
@@ -282,16 +284,6 @@ std::vector<glm::dvec3> smooth(const std::vector<glm::dvec3>& in, double sigmaMm
 
 }  // namespace
 
-std::vector<uint8_t> lumenMask(const Volume& vol, const glm::dvec3& seedMm, double airBelowHu) {
-  vol.validate();
-  const auto threshold = int16_t(std::clamp(airBelowHu, -32768.0, 32767.0));
-  std::vector<uint8_t> visited(vol.voxelCount(), 0);
-  Component c = floodFill(vol, airVoxelNear(vol, seedMm, threshold, "seed"), threshold, visited);
-  std::vector<uint8_t> mask(vol.voxelCount(), 0);
-  for (uint32_t v : c.voxels) mask[v] = 1;
-  return mask;
-}
-
 Centerline findLumenCenterline(const Volume& vol, const CenterlineOptions& options) {
   vol.validate();
   if (!(options.spacingMm > 0) || !std::isfinite(options.spacingMm)) throw std::runtime_error("centerline spacing must be positive");
@@ -334,18 +326,13 @@ Centerline findLumenCenterline(const Volume& vol, const CenterlineOptions& optio
   result.lumenMl = double(lumen.voxels.size()) * vol.spacing.x * vol.spacing.y * vol.spacing.z / 1000.0;
   const LocalGrid g = localGrid(vol, lumen);
   progress(0.5);
-  auto toLocal = [&](size_t v) {
-    const size_t sy = size_t(vol.dims.x), sz = size_t(vol.dims.x) * size_t(vol.dims.y);
-    return g.index(int(v % sy) - g.lo.x, int(v / sy % size_t(vol.dims.y)) - g.lo.y, int(v / sz) - g.lo.z);
-  };
-  auto worldOfLocal = [&](size_t i) {
-    const size_t sy = size_t(g.dims.x), sz = size_t(g.dims.x) * size_t(g.dims.y);
-    return vol.worldOf(glm::dvec3(g.lo + glm::ivec3(int(i % sy), int(i / sy % size_t(g.dims.y)), int(i / sz))));
-  };
+  auto worldOfLocal = [&](size_t i) { return vol.worldOf(glm::dvec3(g.lo + coordsOf(i, g.dims))); };
+  // Local grid coordinates of the voxel nearest to a world point (may lie outside the grid).
+  auto localVoxelOf = [&](const glm::dvec3& p) { return glm::ivec3(glm::round(vol.voxelOf(p))) - g.lo; };
 
   size_t seed;
   if (options.seedMm) {
-    seed = toLocal(lumen.voxels.front());
+    seed = g.index(coordsOf(lumen.voxels.front(), vol.dims) - g.lo);
   } else {
     seed = size_t(std::max_element(g.wallMm.begin(), g.wallMm.end()) - g.wallMm.begin());  // the deepest point
   }
@@ -354,13 +341,11 @@ Centerline findLumenCenterline(const Volume& vol, const CenterlineOptions& optio
   size_t start = seed, end;
   if (options.endMm) {
     const size_t endVoxel = airVoxelNear(vol, *options.endMm, threshold, "end point");
-    const size_t sy = size_t(vol.dims.x), sz = size_t(vol.dims.x) * size_t(vol.dims.y);
-    const glm::ivec3 ev(int(endVoxel % sy), int(endVoxel / sy % size_t(vol.dims.y)), int(endVoxel / sz));
-    const glm::ivec3 local = ev - g.lo;
+    const glm::ivec3 local = coordsOf(endVoxel, vol.dims) - g.lo;
     if (glm::any(glm::lessThan(local, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(local, g.dims)) ||
-        !g.lumen[g.index(local.x, local.y, local.z)])
+        !g.lumen[g.index(local)])
       throw std::runtime_error("end point " + mm(*options.endMm) + " is not in the lumen connected to the seed");
-    end = g.index(local.x, local.y, local.z);
+    end = g.index(local);
   } else {
     shortestPaths(g, seed, false, lengthFrom, nullptr);
     end = farthest(lengthFrom);
@@ -389,8 +374,7 @@ Centerline findLumenCenterline(const Volume& vol, const CenterlineOptions& optio
       int count = 0;
       for (auto it = first; it != last && run < 20.0; ++it, ++count) {
         if (it != first) run += glm::length(*it - *(it - 1));
-        glm::ivec3 l = glm::ivec3(glm::round(vol.voxelOf(*it))) - g.lo;
-        sum += g.wallMm[g.index(l.x, l.y, l.z)];
+        sum += g.wallMm[g.index(localVoxelOf(*it))];
       }
       return count ? sum / count : 0.0;
     };
@@ -401,9 +385,9 @@ Centerline findLumenCenterline(const Volume& vol, const CenterlineOptions& optio
   progress(0.9);
 
   auto insideLumen = [&](const glm::dvec3& p) {
-    glm::ivec3 l = glm::ivec3(glm::round(vol.voxelOf(p))) - g.lo;
+    const glm::ivec3 l = localVoxelOf(p);
     if (glm::any(glm::lessThan(l, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(l, g.dims))) return false;
-    return g.lumen[g.index(l.x, l.y, l.z)] != 0;
+    return g.lumen[g.index(l)] != 0;
   };
   const double fine = std::min(0.5, options.spacingMm);
   const std::vector<glm::dvec3> even = resample(raw, fine);
@@ -418,8 +402,8 @@ Centerline findLumenCenterline(const Volume& vol, const CenterlineOptions& optio
   result.lengthMm = 0;
   for (size_t i = 1; i < result.points.size(); ++i) result.lengthMm += glm::length(result.points[i] - result.points[i - 1]);
   for (const glm::dvec3& p : result.points) {
-    glm::ivec3 l = glm::clamp(glm::ivec3(glm::round(vol.voxelOf(p))) - g.lo, glm::ivec3(0), g.dims - 1);
-    result.wallDistanceMm.push_back(g.wallMm[g.index(l.x, l.y, l.z)]);
+    const glm::ivec3 l = glm::clamp(localVoxelOf(p), glm::ivec3(0), g.dims - 1);
+    result.wallDistanceMm.push_back(g.wallMm[g.index(l)]);
   }
   progress(1.0);
   return result;

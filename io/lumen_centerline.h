@@ -43,7 +43,4 @@ struct Centerline {
 // or when the end is not connected to the seed.
 Centerline findLumenCenterline(const Volume& volume, const CenterlineOptions& options = {});
 
-// 0/1 lumen mask of the component holding `seedMm` (same rule as above), on the volume's grid.
-std::vector<uint8_t> lumenMask(const Volume& volume, const glm::dvec3& seedMm, double airBelowHu);
-
 }  // namespace corridor
