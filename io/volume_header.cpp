@@ -21,6 +21,14 @@ std::string trim(std::string_view s) {
   return std::string(s.substr(b, e - b));
 }
 
+// The line that starts at `pos`, trimmed; `pos` moves past its newline (to the end if it has none).
+std::string nextLine(std::string_view text, size_t& pos) {
+  const size_t nl = text.find('\n', pos);
+  const std::string_view line = text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
+  pos = nl == std::string_view::npos ? text.size() : nl + 1;
+  return trim(line);
+}
+
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   return s;
@@ -83,16 +91,13 @@ VolumeHeader parseMetaImageHeader(std::string_view text) {
   bool sawDataFile = false;
   size_t headerEnd = 0;
   while (pos < text.size() && !sawDataFile) {
-    size_t nl = text.find('\n', pos);
-    std::string_view line = text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
-    pos = nl == std::string_view::npos ? text.size() : nl + 1;
-    std::string l = trim(line);
+    const std::string l = nextLine(text, pos);
     if (l.empty()) continue;
     size_t eq = l.find('=');
     if (eq == std::string::npos) fail("MetaImage header line without '=': '" + l.substr(0, 40) + "'");
-    std::string key = trim(std::string_view(l).substr(0, eq)), value = trim(std::string_view(l).substr(eq + 1));
-    fields[lower(key)] = value;
-    if (lower(key) == "elementdatafile") {
+    const std::string key = lower(trim(std::string_view(l).substr(0, eq)));
+    fields[key] = trim(std::string_view(l).substr(eq + 1));
+    if (key == "elementdatafile") {
       sawDataFile = true;
       headerEnd = pos;
     }
@@ -196,10 +201,7 @@ VolumeHeader parseNrrdHeader(std::string_view text) {
   ++pos;
   bool ended = false;
   while (pos < text.size()) {
-    size_t nl = text.find('\n', pos);
-    std::string_view line = text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
-    pos = nl == std::string_view::npos ? text.size() : nl + 1;
-    std::string l = trim(line);
+    const std::string l = nextLine(text, pos);
     if (l.empty()) {
       ended = true;
       break;
