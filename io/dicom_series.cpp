@@ -113,7 +113,7 @@ int64_t uncompressedPixelBytesInFile(const std::string& file) {
   return int64_t(bytes.size() - valueStart);
 }
 
-// Stored values of one decoded slice -> HU, rows*columns samples appended as double.
+// Stored values of one decoded slice -> HU, rows*columns samples appended as float.
 void appendHu(const std::string& file, const gdcm::Image& image, int rows, int columns, std::vector<float>& out) {
   const gdcm::PixelFormat& pf = image.GetPixelFormat();
   if (pf.GetSamplesPerPixel() != 1)

@@ -129,10 +129,9 @@ ColonPhantom makeColonPhantom(const ColonPhantomOptions& opt) {
   const double reach = 30.0;
   std::vector<float> bestDist(vol.voxelCount(), std::numeric_limits<float>::infinity());
   std::vector<int32_t> bestIndex(vol.voxelCount(), -1);
-  auto toVoxel = [&](const glm::dvec3& w) { return (w - vol.origin) / vol.spacing; };
   tbb::parallel_for(tbb::blocked_range<int>(0, d.z, 4), [&](const tbb::blocked_range<int>& r) {
     for (size_t i = 0; i < np; ++i) {
-      glm::dvec3 lo = glm::floor(toVoxel(path[i] - reach)), hi = glm::ceil(toVoxel(path[i] + reach));
+      glm::dvec3 lo = glm::floor(vol.voxelOf(path[i] - reach)), hi = glm::ceil(vol.voxelOf(path[i] + reach));
       int z0 = std::max(int(lo.z), r.begin()), z1 = std::min(int(hi.z), r.end() - 1);
       int y0 = std::max(int(lo.y), 0), y1 = std::min(int(hi.y), d.y - 1);
       int x0 = std::max(int(lo.x), 0), x1 = std::min(int(hi.x), d.x - 1);

@@ -4,7 +4,6 @@
 
 #include <chrono>
 #include <cstdlib>
-#include <cstring>
 
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
@@ -12,10 +11,8 @@
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPiecewiseFunction.h>
-#include <vtkPointData.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
-#include <vtkShortArray.h>
 #include <vtkVolume.h>
 #include <vtkVolumeProperty.h>
 
