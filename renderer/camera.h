@@ -19,6 +19,7 @@ struct Camera {
   double viewWidthMm = 100.0;     // parallel only: image width in world mm
 
   static Camera lookAt(const glm::dvec3& eye, const glm::dvec3& target, const glm::dvec3& up);
+  bool operator==(const Camera&) const = default;
 };
 
 // Orthonormal camera frame for one image size. Pixel (px, py) has its centre at (px + 0.5, py + 0.5);

@@ -29,6 +29,7 @@ struct CorridorSettings {
   // the paper; 3 projects the 3x3x3 cells centred on it, so one searching ray fills about 9x the pixels,
   // and footprint rays start at their entry into the block, a cell before the projected cell.
   int blockCells = 1;
+  bool operator==(const CorridorSettings&) const = default;
 };
 
 struct RenderSettings {
@@ -40,6 +41,8 @@ struct RenderSettings {
   int threads = 0;                // <= 0: all hardware threads
   int tileSize = 64;              // image tiles scheduled across threads; preview footprints clip to tiles
   CorridorSettings corridor;
+  // Every field: a frame rendered with equal settings is the same image (the viewer relies on it).
+  bool operator==(const RenderSettings&) const = default;
 };
 
 const char* toString(RenderMode mode);

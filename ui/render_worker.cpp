@@ -4,28 +4,8 @@
 
 namespace corridor::ui {
 
-namespace {
-
-bool sameCamera(const Camera& a, const Camera& b) {
-  return a.position == b.position && a.forward == b.forward && a.up == b.up && a.projection == b.projection &&
-         a.verticalFovDeg == b.verticalFovDeg && a.viewWidthMm == b.viewWidthMm;
-}
-
-// Every field of RenderSettings and CorridorSettings: one left out would let a changed setting pass
-// for the frame already on screen.
-bool sameSettings(const RenderSettings& a, const RenderSettings& b) {
-  return a.mode == b.mode && a.width == b.width && a.height == b.height && a.stepMm == b.stepMm &&
-         a.shading == b.shading && a.opacityCutoff == b.opacityCutoff && a.threads == b.threads &&
-         a.tileSize == b.tileSize && a.corridor.start == b.corridor.start &&
-         a.corridor.guardVoxels == b.corridor.guardVoxels &&
-         a.corridor.edgeRecheckPx == b.corridor.edgeRecheckPx && a.corridor.blockCells == b.corridor.blockCells;
-}
-
-}  // namespace
-
 bool FrameRequest::sameImageAs(const FrameRequest& other) const {
-  return sameCamera(camera, other.camera) && sameSettings(settings, other.settings) &&
-         tf == other.tf;
+  return camera == other.camera && settings == other.settings && tf == other.tf;
 }
 
 struct RenderWorker::RendererBox {
