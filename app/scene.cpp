@@ -124,7 +124,7 @@ Scene loadScene(const SceneOptions& o) {
   }
   if (!o.pathFile.empty()) s.path = loadPath(o.pathFile);
   if (!o.tfPath.empty()) s.tf = TransferFunction::load(o.tfPath);
-  else s.tf = o.preset == "bronchus" ? TransferFunction::bronchoscopyPreset() : TransferFunction::colonoscopyPreset();
+  else s.tf = TransferFunction::presetNamed(o.preset);
   return s;
 }
 

@@ -78,6 +78,10 @@ TransferFunction TransferFunction::colonoscopyPreset() {
                            {400, 1.0, 1.00, 0.95, 0.88}});
 }
 
+TransferFunction TransferFunction::presetNamed(const std::string& name) {
+  return name == "bronchus" ? bronchoscopyPreset() : colonoscopyPreset();
+}
+
 TransferFunction TransferFunction::bronchoscopyPreset() {
   return TransferFunction({{-1024, 0.0, 0.0, 0.0, 0.0},
                            {-850, 0.0, 0.85, 0.55, 0.50},

@@ -31,6 +31,8 @@ class TransferFunction {
   static TransferFunction colonoscopyPreset();
   // Same shape for bronchoscopy: airway wall from about -700 HU.
   static TransferFunction bronchoscopyPreset();
+  // "bronchus" -> bronchoscopyPreset(), anything else (the command line checks names) -> colonoscopy.
+  static TransferFunction presetNamed(const std::string& name);
 
   // Returns a copy whose opacity ramp is moved by shiftHu (window/level-style adjustment).
   TransferFunction shifted(double shiftHu) const;

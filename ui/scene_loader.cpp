@@ -135,7 +135,7 @@ LoadedScene loadViewerScene(const SceneLoadRequest& request,
     std::string preset = request.preset;
     if (preset.empty()) preset = choosePreset(*volume, scene.path, &scene.tfNote);
     else scene.tfNote = preset + " preset (chosen by the user)";
-    scene.tf = preset == "bronchus" ? TransferFunction::bronchoscopyPreset() : TransferFunction::colonoscopyPreset();
+    scene.tf = TransferFunction::presetNamed(preset);
   }
 
   start = Clock::now();
