@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.."
 BUILD=${CORRIDOR_BUILD_DIR:-build}
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD" -j "$(nproc)"
+./scripts/check-test-labels.sh "$BUILD"
 start=$SECONDS
 ctest --test-dir "$BUILD" --output-on-failure -j "$(nproc)" --timeout 600
 echo "ctest stage: $((SECONDS - start)) s"

@@ -19,7 +19,7 @@ gtest_discover_tests(corridor_io_tests PROPERTIES LABELS "io" DISCOVERY_TIMEOUT 
 add_executable(corridor_parser_tests parser_test.cpp)
 target_link_libraries(corridor_parser_tests PRIVATE corridor_volume_header corridor_io corridor_renderer
   GTest::gtest_main corridor_warnings)
-gtest_discover_tests(corridor_parser_tests PROPERTIES LABELS "io;parser" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(corridor_parser_tests PROPERTIES LABELS "io-parser" DISCOVERY_TIMEOUT 60)
 
 # The command line: bad input gives exit status 2 and one line on stderr, never a crash.
 if(TARGET corridor)

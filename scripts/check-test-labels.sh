@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Fails when a ctest label the docs advertise selects no test. Labels are matched as ctest does
+# (`ctest -L` takes a regular expression), so `-L unit` selects the label `viewer-unit`.
+# Usage: scripts/check-test-labels.sh BUILD_DIR
+set -euo pipefail
+build=${1:?usage: check-test-labels.sh BUILD_DIR}
+advertised=(renderer cli report io parser viewer unit screenshot window scan)
+status=0
+for label in "${advertised[@]}"; do
+  count=$(ctest --test-dir "$build" -N -L "$label" | sed -n 's/^Total Tests: //p')
+  if [ "${count:-0}" -eq 0 ]; then
+    echo "label check: ctest -L $label selects no test" >&2
+    status=1
+  else
+    echo "label check: ctest -L $label selects $count tests"
+  fi
+done
+exit $status
