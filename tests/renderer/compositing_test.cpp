@@ -46,6 +46,9 @@ TEST(Compositing, OpacityCorrectionConvergesAsTheStepShrinks) {
   r.setVolume(vol);
   r.setTransferFunction(TransferFunction({{-100, 0.3, 1, 1, 1}, {100, 0.3, 1, 1, 1}}));
   Camera c = parallelLookAt({2.5, 2.5, -5}, {2.5, 2.5, 10}, 2.0);
+  // White emission over black along 11 mm of constant opacity 0.3 per mm.
+  const double mu = -std::log(1.0 - 0.3);
+  const double limit = 1.0 - std::exp(-mu * 11.0);
   double previous = -1;
   for (double step : {2.0, 1.0, 0.5, 0.1, 0.01, 0.001}) {
     RenderSettings s;
@@ -58,13 +61,14 @@ TEST(Compositing, OpacityCorrectionConvergesAsTheStepShrinks) {
     FrameStats st;
     r.render(c, s, img, st);
     double v = img.rgba[0] / 255.0;
-    EXPECT_TRUE(std::isfinite(v));
-    EXPECT_GE(v, 0.0);
-    EXPECT_LE(v, 1.0);
+    // The error against the step-independent limit shrinks with the step (within a byte's rounding)
+    // and stays within one step's worth of absorption.
+    double error = std::fabs(v - limit);
+    EXPECT_LE(error, mu * step + 2.0 / 255.0) << "step " << step;
     if (previous >= 0) {
-      EXPECT_NEAR(v, previous, 0.1) << "step " << step;
+      EXPECT_LE(error, previous + 1.0 / 255.0) << "step " << step;
     }
-    previous = v;
+    previous = error;
   }
 }
 

@@ -19,6 +19,18 @@ struct Outcome {
 
 // Renders basic, exact and preview; asserts no NaN depth, exact == basic, and preview PSNR at least
 // minPreviewPsnr (dB, +inf when it must be exact too).
+// Whether a case must show something is decided from its data: some ray hits the volume, the
+// volume holds a voxel the transfer function makes visible, and the step is shorter than the
+// volume (a longer one samples each ray once, at its entry). A case that shows nothing when it
+// should is a case that tests nothing.
+bool anyVisibleVoxel(const Volume& vol, const TransferFunction& tf) {
+  TransferLut lut;
+  lut.build(tf, 1.0);
+  for (int16_t v : vol.hu)
+    if (lut.entries[size_t(int(v) + 32768)].alpha > 0.f) return true;
+  return false;
+}
+
 Outcome checkCase(const std::shared_ptr<Volume>& vol, const TransferFunction& tf, const Camera& cam, int w, int h,
                   double minPreviewPsnr, double stepMm = 0.0, const std::string& what = "") {
   Renderer r;
@@ -43,10 +55,11 @@ Outcome checkCase(const std::shared_ptr<Volume>& vol, const TransferFunction& tf
     }
   EXPECT_EQ(exact.rgba, out.basicImage.rgba) << what << ": exact differs from basic";
   out.previewError = compareImages(preview, out.basicImage);
-  // Every case except the deliberately empty ones must show something, or it tests nothing.
-  bool expectEmpty = what.find("away") != std::string::npos || what.find("all space") != std::string::npos;
-  if (!expectEmpty) {
-    EXPECT_GT(out.basic.samples, 0u) << what << ": nothing visible";
+  const double extentMm = std::min({(vol->dims.x - 1) * vol->spacing.x, (vol->dims.y - 1) * vol->spacing.y,
+                                    (vol->dims.z - 1) * vol->spacing.z});
+  const bool stepResolvesVolume = !(stepMm > 0) || stepMm < extentMm || extentMm == 0;
+  if (out.basic.raysHitVolume > 0 && anyVisibleVoxel(*vol, tf) && stepResolvesVolume) {
+    EXPECT_GT(out.basic.colourLookups, 0u) << what << ": nothing visible";
   }
   EXPECT_GE(out.previewError.psnrDb, minPreviewPsnr) << what << ": preview error too large";
   return out;
@@ -119,7 +132,9 @@ TEST(Stability, DegenerateAndExtremeVolumes) {
             1e9, 0, "slab edge-on");
   // Very elongated: 300 x 3 x 3 with a target near the far end.
   auto rod = boxInAir({300, 3, 3}, {1, 1, 1}, {280, 0, 0}, {300, 3, 3});
-  checkCase(rod, tf, perspectiveLookAt({1, 1, 1}, {299, 1, 1}, 30), 24, 24, 30.0, 0, "elongated");
+  // A 0.3 degree view keeps every ray inside the 2 mm cross-section over the 280 mm to the target.
+  Outcome rodSeen = checkCase(rod, tf, perspectiveLookAt({1, 1, 1}, {299, 1, 1}, 0.3), 24, 24, 30.0, 0, "elongated");
+  EXPECT_EQ(rodSeen.basic.raysHitVolume, 24u * 24u);
   // Strongly anisotropic 0.5 x 0.5 x 5 mm.
   auto aniso = boxInAir({40, 40, 8}, {0.5, 0.5, 5}, {10, 10, 2}, {30, 30, 6});
   checkCase(aniso, tf, perspectiveLookAt({10, -20, 20}, {10, 10, 20}, 60), 40, 40, 30.0, 0, "anisotropic");
@@ -148,13 +163,14 @@ TEST(Stability, AllSpaceAllOpaqueAndCheckerboard) {
   Outcome solid = checkCase(makeVolume({16, 16, 16}, {1, 1, 1}, 200), tf, cam, 32, 32, 1e9, 0, "all opaque");
   EXPECT_FALSE(solid.preview.ranCorridor);
   // Checkerboard of 1-voxel space / non-space: the corridor's worst case. Its error and cost are
-  // reported; the stated bound is loose on purpose (most footprints cross many cell boundaries).
+  // reported; the bound is set from the measured value (most footprints cross many cell boundaries).
   auto checker = makeVolume({32, 32, 32}, {1, 1, 1}, -1000);
   for (int z = 0; z < 32; ++z)
     for (int y = 0; y < 32; ++y)
       for (int x = 0; x < 32; ++x)
         if (((x / 2) + (y / 2) + (z / 2)) % 2 == 0) checker->hu[checker->index(x, y, z)] = 60;
-  Outcome cb = checkCase(checker, tf, perspectiveLookAt({16, -20, 16}, {16, 16, 16}, 60), 96, 96, 10.0, 0,
+  // Measured 39.0 dB; the bound keeps a 3 dB margin.
+  Outcome cb = checkCase(checker, tf, perspectiveLookAt({16, -20, 16}, {16, 16, 16}, 60), 96, 96, 36.0, 0,
                          "checkerboard");
   std::cout << "[checkerboard] preview PSNR " << cb.previewError.psnrDb << " dB, differing "
             << cb.previewError.pixelsDifferingPct << "%, rays searching " << 100 * cb.preview.spaceTraversalShare()
@@ -169,12 +185,19 @@ TEST(Stability, StiffTransferFunctionAndExtremeSteps) {
   auto blobs = makeRandomBlobs(21, {32, 32, 32}, {1, 1, 1});
   Camera cam = perspectiveLookAt({16, -25, 16}, {16, 16, 16}, 60);
   checkCase(blobs, stiff, cam, 48, 48, 20.0, 0, "stiff 1 HU ramp");
+  Image fine;
   for (double step : {1e-3, 0.05, 4.0, 50.0}) {
     auto start = std::chrono::steady_clock::now();
-    Outcome o = checkCase(blobs, wallTf(), cam, 24, 24, step > 1 ? 10.0 : 20.0, step, "step " + std::to_string(step));
+    // Preview measured identical to basic at every one of these steps; 50 dB leaves room for rounding.
+    Outcome o = checkCase(blobs, wallTf(), cam, 24, 24, 50.0, step, "step " + std::to_string(step));
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     EXPECT_LT(seconds, 60.0) << "bounded time";
-    for (size_t i = 0; i < o.basicImage.rgba.size(); ++i) ASSERT_LE(o.basicImage.rgba[i], 255);
+    if (step == 1e-3) fine = o.basicImage;
+    // Coarser steps drift from the finest one, but boundedly: measured 63.2, 23.3 and 13.0 dB at
+    // 0.05, 4 and 50 mm; the bounds keep a 3 dB margin.
+    const double againstFine = compareImages(o.basicImage, fine).psnrDb;
+    const double minAgainstFine = step == 1e-3 ? 1e9 : step == 0.05 ? 60.0 : step == 4.0 ? 20.0 : 10.0;
+    EXPECT_GE(againstFine, minAgainstFine) << "step " << step << ": basic against the finest step";
   }
 }
 
