@@ -16,6 +16,8 @@ option(CORRIDOR_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
 option(CORRIDOR_X86_64_V2 "Compile for x86-64-v2 on x86-64 hosts" ON)
 option(CORRIDOR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CORRIDOR_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(CORRIDOR_TSAN "Build with ThreadSanitizer (the viewer's worker and loader threads)" OFF)
+option(CORRIDOR_WERROR "Treat compiler warnings as errors (CI builds)" OFF)
 
 # Warnings and floating-point policy live in one INTERFACE target every project target links.
 # -ffp-contract=off: exact mode must reproduce basic casting bit for bit, so the compiler may not
@@ -23,6 +25,9 @@ option(CORRIDOR_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 add_library(corridor_warnings INTERFACE)
 target_compile_options(corridor_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion -ffp-contract=off)
+if(CORRIDOR_WERROR)
+  target_compile_options(corridor_warnings INTERFACE -Werror)
+endif()
 if(CORRIDOR_NATIVE)
   target_compile_options(corridor_warnings INTERFACE -march=native)
 elseif(CORRIDOR_X86_64_V2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
@@ -33,12 +38,24 @@ if(CORRIDOR_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(CORRIDOR_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED COMPONENTS tbb)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+if(CORRIDOR_TSAN)
+  # See tests/support/tsan_serial_tbb.cpp: TBB runs on one thread under TSan.
+  add_library(corridor_tsan_serial_tbb OBJECT tests/support/tsan_serial_tbb.cpp)
+  target_link_libraries(corridor_tsan_serial_tbb PRIVATE TBB::tbb)
+  link_libraries(corridor_tsan_serial_tbb)
+endif()
 
 add_subdirectory(renderer)
 add_subdirectory(io)
