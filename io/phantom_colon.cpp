@@ -1,14 +1,15 @@
 #include "io/phantom_colon.h"
 
-#include <algorithm>
-#include <cmath>
-#include <limits>
-#include <stdexcept>
-
-#include <glm/geometric.hpp>
-#include <glm/common.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace corridor {
 namespace {
@@ -17,11 +18,21 @@ namespace {
 constexpr double kExtentMm[3] = {175.0, 105.0, 200.0};
 constexpr double kAirHu = -1000, kWallHu = 40, kFatHu = -100, kMuscleHu = 50, kBoneHu = 650;
 constexpr double kWallMm = 3.0;
+constexpr double kPvHalfMm = 1.0;  // partial-volume half width, mm: about a CT point-spread function
 
 // Rectum -> sigmoid -> descending -> flexure -> ascending -> caecum, in mm of the 175x105x200 box.
-const glm::dvec3 kPathControl[] = {
-    {88, 55, 22},  {88, 50, 42},   {115, 38, 58}, {95, 66, 78},  {125, 55, 96}, {135, 50, 128},
-    {128, 45, 156}, {98, 40, 172}, {60, 48, 164}, {42, 58, 135}, {46, 62, 100}, {44, 55, 64}};
+const glm::dvec3 kPathControl[] = {{88, 55, 22},  {88, 50, 42},   {115, 38, 58},  {95, 66, 78},
+                                   {125, 55, 96}, {135, 50, 128}, {128, 45, 156}, {98, 40, 172},
+                                   {60, 48, 164}, {42, 58, 135},  {46, 62, 100},  {44, 55, 64}};
+
+// The second gas segment in the classic box: a capsule along y between the ascending and descending
+// colon, below the transverse colon and above the sigmoid loop.
+const glm::dvec3 kPocketA{87, 28, 122}, kPocketB{87, 64, 122};
+constexpr double kPocketRadiusClassicMm = 13.0, kPocketRadiusCtMm = 16.0;
+
+// CT geometry: a fixed adult abdomen (300 x 220 mm across) in the scanner's field of view.
+constexpr double kBodyHalfWidthMm = 150.0, kBodyHalfDepthMm = 110.0;
+constexpr double kMinFieldOfViewMm[3] = {310.0, 260.0, 250.0};
 
 glm::dvec3 catmullRom(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& p2, const glm::dvec3& p3,
                       double t) {
@@ -31,15 +42,16 @@ glm::dvec3 catmullRom(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dve
 }
 
 // Dense spline through the control points, resampled at `spacing` mm of arc length.
-std::vector<glm::dvec3> resampledPath(double spacing) {
-  const int n = int(std::size(kPathControl));
+std::vector<glm::dvec3> resampledPath(const std::vector<glm::dvec3>& control, double spacing) {
+  const int n = int(control.size());
   std::vector<glm::dvec3> dense;
   for (int i = 0; i + 1 < n; ++i) {
-    const glm::dvec3& p0 = kPathControl[std::max(i - 1, 0)];
-    const glm::dvec3& p3 = kPathControl[std::min(i + 2, n - 1)];
-    for (int s = 0; s < 200; ++s) dense.push_back(catmullRom(p0, kPathControl[i], kPathControl[i + 1], p3, s / 200.0));
+    const glm::dvec3& p0 = control[size_t(std::max(i - 1, 0))];
+    const glm::dvec3& p3 = control[size_t(std::min(i + 2, n - 1))];
+    for (int s = 0; s < 200; ++s)
+      dense.push_back(catmullRom(p0, control[size_t(i)], control[size_t(i + 1)], p3, s / 200.0));
   }
-  dense.push_back(kPathControl[n - 1]);
+  dense.push_back(control.back());
   std::vector<glm::dvec3> out{dense.front()};
   double carried = 0;
   for (size_t i = 1; i < dense.size(); ++i) {
@@ -75,7 +87,161 @@ double smoothstep(double e0, double e1, double x) {
   return t * t * (3.0 - 2.0 * t);
 }
 
+// 1 well inside a shape with signed distance `sd` (mm, < 0 inside), 0 well outside, blurred by the
+// partial-volume width.
+double insideOf(double sd) {
+  return 1.0 - smoothstep(-kPvHalfMm, kPvHalfMm, sd);
+}
+
+double mix(double a, double b, double t) {
+  return a + (b - a) * t;
+}
+
+// Signed distance (mm) to an axis-aligned ellipse (x/y) or ellipsoid, to first order in the
+// normalised radius: exact on circles and spheres, close to the surface otherwise.
+double ellipseDistance(double dx, double dy, double rx, double ry) {
+  const double u = dx / rx, v = dy / ry, r = std::hypot(u, v);
+  if (r < 1e-9) return -std::min(rx, ry);
+  return (r - 1.0) * r / std::hypot(u / rx, v / ry);
+}
+
+double ellipsoidDistance(const glm::dvec3& d, const glm::dvec3& radii) {
+  const glm::dvec3 u = d / radii;
+  const double r = glm::length(u);
+  if (r < 1e-9) return -std::min({radii.x, radii.y, radii.z});
+  return (r - 1.0) * r / glm::length(u / radii);
+}
+
+double capsuleDistance(const glm::dvec3& p, const GasPocket& c) {
+  const glm::dvec3 ab = c.b - c.a;
+  const double t = std::clamp(glm::dot(p - c.a, ab) / glm::dot(ab, ab), 0.0, 1.0);
+  return glm::length(p - (c.a + t * ab)) - c.radiusMm;
+}
+
+// Tissue at a world point before the colon is carved in, and whether it lies in the air around the body.
+struct Tissue {
+  double hu = kFatHu;
+  bool outside = false;       // the outside-air blend applies
+  double outsideBlend = 0.0;  // 0: body, 1: air
+};
+
+// The classic layout: an elliptical abdomen of fat with a muscle rim and a spine; air outside.
+Tissue classicTissue(const glm::dvec3& w) {
+  Tissue t;
+  double ex = (w.x - 87.5) / 86.0, ey = (w.y - 52.5) / 51.5;
+  double body = std::sqrt(ex * ex + ey * ey);
+  double hu = kFatHu;
+  hu += (kMuscleHu - kFatHu) * smoothstep(0.88, 0.9, body);
+  double spine = std::hypot(w.x - 87.5, w.y - 96.0) - 7.0;
+  hu += (kBoneHu - hu) * (1.0 - smoothstep(-kPvHalfMm, kPvHalfMm, spine));
+  t.hu = hu;
+  if (body > 1.0) {
+    t.outside = true;
+    t.outsideBlend = smoothstep(1.0, 1.01, body);
+  }
+  return t;
+}
+
+// The CT-geometry abdomen, centred (cx, cy) in x/y; the patient lies on the table (posterior = +y,
+// as in DICOM's LPS frame; +x is the patient's left).
+struct CtAbdomen {
+  double cx = 0, cy = 0, heightMm = 0;
+
+  Tissue at(const glm::dvec3& w) const {
+    constexpr double kSkinHu = 30, kSubcutaneousFatHu = -105, kVisceralFatHu = -90, kAbdominalMuscleHu = 45;
+    constexpr double kBackMuscleHu = 55, kPsoasHu = 50, kLiverHu = 60, kCorticalHu = 750, kTrabecularHu = 220;
+    constexpr double kDiscHu = 80, kCsfHu = 15, kTableHu = 150;
+    const double dx = w.x - cx, dy = w.y - cy;
+    Tissue t;
+    const double skin = ellipseDistance(dx, dy, kBodyHalfWidthMm, kBodyHalfDepthMm);  // < 0 inside
+    const double depth = -skin;
+    // Subcutaneous fat thicker at the flanks, then the muscle wall, then visceral fat.
+    const double u = dx / kBodyHalfWidthMm, v = dy / kBodyHalfDepthMm;
+    const double flank = (u * u) / (u * u + v * v + 1e-12);
+    const double fatMm = 12.0 + 10.0 * flank;
+    double hu = kSkinHu;
+    hu = mix(hu, kSubcutaneousFatHu, smoothstep(-kPvHalfMm, kPvHalfMm, depth - 2.0));
+    hu = mix(hu, kAbdominalMuscleHu, smoothstep(-kPvHalfMm, kPvHalfMm, depth - 2.0 - fatMm));
+    hu = mix(hu, kVisceralFatHu, smoothstep(-kPvHalfMm, kPvHalfMm, depth - 11.0 - fatMm));
+    // Back muscles either side of the spinous process, psoas muscles widening towards the pelvis.
+    for (double side : {-1.0, 1.0}) {
+      hu = mix(hu, kBackMuscleHu, insideOf(ellipseDistance(dx - side * 32.0, dy - 78.0, 24.0, 15.0)));
+      const double psoasMm = 6.0 + 14.0 * (1.0 - std::clamp(w.z / heightMm, 0.0, 1.0));
+      hu = mix(hu, kPsoasHu, insideOf(std::hypot(dx - side * 38.0, dy - 40.0) - psoasMm));
+    }
+    // Liver under the right diaphragm, at the top of the scan.
+    hu = mix(hu, kLiverHu,
+             insideOf(ellipsoidDistance(glm::dvec3(dx + 75.0, dy + 5.0, w.z - heightMm - 10.0),
+                                        glm::dvec3(65.0, 70.0, 75.0))));
+    // Spine: vertebral bodies (cortical shell, trabecular core, discs every 34 mm), the spinal canal
+    // in its neural arch, and the spinous process.
+    const double vertebra = ellipseDistance(dx, dy - 46.0, 21.0, 17.0);
+    const double discPhase = std::fmod(std::fabs(w.z), 34.0) - 17.0;
+    const double core = std::fabs(discPhase) < 4.0 ? kDiscHu : kTrabecularHu;
+    hu = mix(hu, kCorticalHu, insideOf(vertebra));
+    hu = mix(hu, core, insideOf(vertebra + 2.0));
+    const double canal = std::hypot(dx, dy - 70.0);
+    hu = mix(hu, kCorticalHu, insideOf(canal - 11.0));
+    hu = mix(hu, kCsfHu, insideOf(canal - 7.0));
+    hu = mix(hu, kCorticalHu, insideOf(ellipseDistance(dx, dy - 84.0, 4.0, 9.0)));
+    t.hu = hu;
+    if (skin > -kPvHalfMm) {
+      t.outside = true;
+      t.outsideBlend = smoothstep(-kPvHalfMm, kPvHalfMm, skin);
+      // The table under the patient, narrower than the field of view.
+      const double table = std::max(std::fabs(dy - (kBodyHalfDepthMm + 10.0)) - 4.0, std::fabs(dx) - 140.0);
+      if (table < kPvHalfMm) {
+        t.hu = mix(kAirHu + (t.hu - kAirHu) * (1.0 - t.outsideBlend), kTableHu, insideOf(table));
+        t.outsideBlend = 0.0;
+      }
+    }
+    return t;
+  }
+};
+
+// Where the colon and the pocket lie: the classic box as it is, or mapped into the CT abdomen.
+struct Layout {
+  bool ct = false;
+  glm::dvec3 scale{1.0}, offset{0.0};  // CT: world = offset + (classic - (87.5, 52.5, 22)) * scale
+  std::vector<glm::dvec3> control;
+  GasPocket pocket;
+  CtAbdomen abdomen;
+
+  glm::dvec3 map(const glm::dvec3& classic) const {
+    return ct ? offset + (classic - glm::dvec3(87.5, 52.5, 22.0)) * scale : classic;
+  }
+};
+
+Layout makeLayout(const Volume& vol, bool ct) {
+  Layout l;
+  l.ct = ct;
+  if (ct) {
+    const glm::dvec3 extent = glm::dvec3(vol.dims) * vol.spacing;
+    l.abdomen.cx = 0.5 * extent.x;
+    l.abdomen.cy = 0.5 * extent.y - 5.0;
+    l.abdomen.heightMm = extent.z;
+    // Spread the colon over the abdomen: across to 65 mm inside the skin, in front of the spine,
+    // from 35 mm above the bottom of the scan to 105 mm below its top.
+    l.scale = glm::dvec3((kBodyHalfWidthMm - 65.0) / 47.5, 1.5, (extent.z - 140.0) / 150.0);
+    l.offset = glm::dvec3(l.abdomen.cx, l.abdomen.cy - 15.0, 35.0);
+  }
+  for (const glm::dvec3& p : kPathControl) l.control.push_back(l.map(p));
+  l.pocket.a = l.map(kPocketA);
+  l.pocket.b = l.map(kPocketB);
+  l.pocket.radiusMm = ct ? kPocketRadiusCtMm : kPocketRadiusClassicMm;
+  return l;
+}
+
 }  // namespace
+
+double GasPocket::volumeMl() const {
+  const double r = radiusMm;
+  return (M_PI * r * r * glm::length(b - a) + 4.0 / 3.0 * M_PI * r * r * r) / 1000.0;
+}
+
+double GasPocket::lengthMm() const {
+  return glm::length(b - a) + 2.0 * radiusMm;
+}
 
 ColonPhantom makeColonPhantom(const ColonPhantomOptions& opt) {
   const glm::ivec3 d = opt.dims;
@@ -86,12 +252,30 @@ ColonPhantom makeColonPhantom(const ColonPhantomOptions& opt) {
   ColonPhantom ph;
   Volume& vol = ph.volume;
   vol.dims = d;
-  vol.spacing = glm::dvec3(kExtentMm[0] / d.x, kExtentMm[1] / d.y, kExtentMm[2] / d.z);
+  if (opt.spacingMm) {
+    const glm::dvec3 s = *opt.spacingMm;
+    if (!(s.x > 0 && s.y > 0 && s.z > 0) || !std::isfinite(s.x + s.y + s.z))
+      throw std::invalid_argument("phantom spacing must be positive");
+    const glm::dvec3 extent = glm::dvec3(d) * s;
+    for (int a = 0; a < 3; ++a)
+      if (extent[a] < kMinFieldOfViewMm[a])
+        throw std::invalid_argument(
+            "the CT-geometry phantom needs a field of view of at least 310 x 260 x 250 mm; " +
+            std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z) +
+            " voxels at this spacing give " + std::to_string(int(extent.x)) + " x " +
+            std::to_string(int(extent.y)) + " x " + std::to_string(int(extent.z)) + " mm");
+    vol.spacing = s;
+  } else {
+    vol.spacing = glm::dvec3(kExtentMm[0] / d.x, kExtentMm[1] / d.y, kExtentMm[2] / d.z);
+  }
   vol.origin = glm::dvec3(0.0);
   vol.hu.assign(vol.voxelCount(), int16_t(kAirHu));
+  ph.ctGeometry = bool(opt.spacingMm);
+  const Layout layout = makeLayout(vol, ph.ctGeometry);
+  if (opt.gasPocket) ph.gasPocket = layout.pocket;
 
   // Centerline at 1 mm with a rotation-minimising frame for the fold and polyp angles.
-  const std::vector<glm::dvec3> path = resampledPath(1.0);
+  const std::vector<glm::dvec3> path = resampledPath(layout.control, 1.0);
   const size_t np = path.size();
   std::vector<glm::dvec3> tangent(np), normal(np), binormal(np);
   std::vector<double> radius(np), arc(np, 0.0);
@@ -149,20 +333,24 @@ ColonPhantom makeColonPhantom(const ColonPhantomOptions& opt) {
     }
   });
 
-  const double pvHalf = 1.0;  // partial-volume half width, mm: about a CT point-spread function
+  const double pvHalf = kPvHalfMm;
   tbb::parallel_for(tbb::blocked_range<int>(0, d.z), [&](const tbb::blocked_range<int>& r) {
     for (int z = r.begin(); z != r.end(); ++z)
       for (int y = 0; y < d.y; ++y)
         for (int x = 0; x < d.x; ++x) {
           const size_t v = vol.index(x, y, z);
           const glm::dvec3 w = vol.worldOf(glm::dvec3(x, y, z));
-          // Body: an elliptical abdomen of fat with a muscle rim and a spine; air outside.
-          double ex = (w.x - 87.5) / 86.0, ey = (w.y - 52.5) / 51.5;
-          double body = std::sqrt(ex * ex + ey * ey);
-          double hu = kFatHu;
-          hu += (kMuscleHu - kFatHu) * smoothstep(0.88, 0.9, body);
-          double spine = std::hypot(w.x - 87.5, w.y - 96.0) - 7.0;
-          hu += (kBoneHu - hu) * (1.0 - smoothstep(-pvHalf, pvHalf, spine));
+          const Tissue tissue = layout.ct ? layout.abdomen.at(w) : classicTissue(w);
+          double hu = tissue.hu;
+          if (ph.gasPocket) {
+            // The pocket: gas inside a wall like the colon's, carved into the tissue.
+            const double sd = capsuleDistance(w, *ph.gasPocket);
+            if (sd < kWallMm + pvHalf) {
+              double wall = kAirHu + (kWallHu - kAirHu) * smoothstep(-pvHalf, pvHalf, sd);
+              double outer = smoothstep(kWallMm - pvHalf, kWallMm + pvHalf, sd);
+              hu = wall * (1.0 - outer) + hu * outer;
+            }
+          }
           if (int32_t i = bestIndex[v]; i >= 0) {
             const size_t c = size_t(i);
             glm::dvec3 rel = w - path[c];
@@ -184,7 +372,7 @@ ColonPhantom makeColonPhantom(const ColonPhantomOptions& opt) {
             double in = 1.0 - smoothstep(-pvHalf, pvHalf, dp);
             if (in > 0) hu = hu + (kWallHu - hu) * in;
           }
-          if (body > 1.0) hu = kAirHu + (hu - kAirHu) * (1.0 - smoothstep(1.0, 1.01, body));
+          if (tissue.outside) hu = kAirHu + (hu - kAirHu) * (1.0 - tissue.outsideBlend);
           hu += opt.noiseHu * gaussian(opt.seed, v);
           vol.hu[v] = int16_t(std::lround(std::clamp(hu, -1024.0, 3071.0)));
         }
