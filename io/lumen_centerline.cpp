@@ -1,17 +1,21 @@
 #include "io/lumen_centerline.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
 #include <limits>
 #include <queue>
 #include <sstream>
 #include <stdexcept>
 
-#include <glm/geometric.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "io/air_regions.h"
 
 namespace corridor {
 namespace {
@@ -29,49 +33,12 @@ glm::ivec3 coordsOf(size_t v, const glm::ivec3& dims) {
   return glm::ivec3(int(v % sy), int(v / sy % size_t(dims.y)), int(v / sz));
 }
 
-struct Component {
-  std::vector<uint32_t> voxels;  // indices into the volume
-  glm::ivec3 lo{0}, hi{0};       // inclusive bounding box
-  bool touchesSides = false;     // reaches an x or y face of the volume
-};
-
-// 6-connected flood fill over voxels below `airBelowHu`, marking `visited`.
-Component floodFill(const Volume& vol, size_t seed, int16_t airBelowHu, std::vector<uint8_t>& visited) {
-  Component c;
-  const glm::ivec3 d = vol.dims;
-  const size_t sx = 1, sy = size_t(d.x), sz = size_t(d.x) * size_t(d.y);
-  c.lo = glm::ivec3(d);
-  c.hi = glm::ivec3(-1);
-  visited[seed] = 1;
-  c.voxels.push_back(uint32_t(seed));
-  for (size_t head = 0; head < c.voxels.size(); ++head) {
-    const size_t v = c.voxels[head];
-    const glm::ivec3 p = coordsOf(v, d);
-    c.lo = glm::min(c.lo, p);
-    c.hi = glm::max(c.hi, p);
-    if (p.x == 0 || p.y == 0 || p.x == d.x - 1 || p.y == d.y - 1) c.touchesSides = true;
-    auto visit = [&](bool inside, size_t n) {
-      if (inside && !visited[n] && vol.hu[n] < airBelowHu) {
-        visited[n] = 1;
-        c.voxels.push_back(uint32_t(n));
-      }
-    };
-    visit(p.x > 0, v - sx);
-    visit(p.x + 1 < d.x, v + sx);
-    visit(p.y > 0, v - sy);
-    visit(p.y + 1 < d.y, v + sy);
-    visit(p.z > 0, v - sz);
-    visit(p.z + 1 < d.z, v + sz);
-  }
-  return c;
-}
-
 glm::ivec3 voxelIndexOf(const Volume& vol, const glm::dvec3& world, const char* what) {
   glm::dvec3 v = glm::round(vol.voxelOf(world));
   for (int a = 0; a < 3; ++a)
     if (!(v[a] >= 0 && v[a] <= vol.dims[a] - 1))
-      throw std::runtime_error(std::string(what) + " " + mm(world) + " lies outside the volume (" + mm(vol.worldMin()) +
-                               " to " + mm(vol.worldMax()) + ")");
+      throw std::runtime_error(std::string(what) + " " + mm(world) + " lies outside the volume (" +
+                               mm(vol.worldMin()) + " to " + mm(vol.worldMax()) + ")");
   return glm::ivec3(v);
 }
 
@@ -108,8 +75,10 @@ void distanceLine(const double* f, int n, double step, double* out, int* v, doub
     for (;;) {
       const double pq = q * step, pv = v[k] * step;
       s = ((f[q] + pq * pq) - (f[v[k]] + pv * pv)) / (2.0 * (pq - pv));
-      if (s <= z[k] && k > 0) --k;
-      else break;
+      if (s <= z[k] && k > 0)
+        --k;
+      else
+        break;
     }
     if (s <= z[k]) {  // k == 0: q replaces the first parabola
       v[0] = q;
@@ -136,17 +105,26 @@ struct LocalGrid {
   std::vector<uint8_t> lumen;
   std::vector<float> wallMm;  // distance to the nearest non-lumen voxel centre, mm (0 outside)
   size_t size() const { return size_t(dims.x) * size_t(dims.y) * size_t(dims.z); }
-  size_t index(int x, int y, int z) const { return size_t(x) + size_t(dims.x) * (size_t(y) + size_t(dims.y) * size_t(z)); }
+  size_t index(int x, int y, int z) const {
+    return size_t(x) + size_t(dims.x) * (size_t(y) + size_t(dims.y) * size_t(z));
+  }
   size_t index(const glm::ivec3& p) const { return index(p.x, p.y, p.z); }
 };
 
-LocalGrid localGrid(const Volume& vol, const Component& c) {
+// The region's voxels as a mask over its bounding box plus a one-voxel margin, and their distance to the
+// wall.
+LocalGrid localGrid(const Volume& vol, const AirRegions& regions, uint32_t region) {
+  const AirRegion& c = regions.regions[region];
   LocalGrid g;
   g.lo = c.lo - 1;
   g.dims = c.hi - c.lo + 3;
   g.spacing = vol.spacing;
   g.lumen.assign(g.size(), 0);
-  for (uint32_t v : c.voxels) g.lumen[g.index(coordsOf(v, vol.dims) - g.lo)] = 1;
+  for (const AirRun& r : regions.runs) {
+    if (r.region != region) continue;
+    const size_t at = g.index(r.x0 - g.lo.x, r.y - g.lo.y, r.z - g.lo.z);
+    std::fill_n(g.lumen.begin() + std::ptrdiff_t(at), r.x1 - r.x0, uint8_t(1));
+  }
   // Separable exact EDT: x lines, then y, then z, in double to keep the large "far" value exact.
   std::vector<double> d2(g.size());
   for (size_t i = 0; i < g.size(); ++i) d2[i] = g.lumen[i] ? 1e30 : 0.0;
@@ -157,17 +135,18 @@ LocalGrid localGrid(const Volume& vol, const Component& c) {
     const int len = n[axis], n1 = n[a1];
     const size_t sAxis = stride[size_t(axis)], s1 = stride[size_t(a1)], s2 = stride[size_t(a2)];
     const double step = g.spacing[axis];
-    tbb::parallel_for(tbb::blocked_range<int>(0, n[a1] * n[a2], 64), [&d2, len, n1, sAxis, s1, s2, step](const tbb::blocked_range<int>& r) {
-      const size_t count = static_cast<size_t>(len);
-      std::vector<double> f(count), out(count), z(count + 1);
-      std::vector<int> v(count);
-      for (int line = r.begin(); line != r.end(); ++line) {
-        const size_t base = size_t(line % n1) * s1 + size_t(line / n1) * s2;
-        for (int q = 0; q < len; ++q) f[size_t(q)] = d2[base + size_t(q) * sAxis];
-        distanceLine(f.data(), len, step, out.data(), v.data(), z.data());
-        for (int q = 0; q < len; ++q) d2[base + size_t(q) * sAxis] = out[size_t(q)];
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<int>(0, n[a1] * n[a2], 64),
+                      [&d2, len, n1, sAxis, s1, s2, step](const tbb::blocked_range<int>& r) {
+                        const size_t count = static_cast<size_t>(len);
+                        std::vector<double> f(count), out(count), z(count + 1);
+                        std::vector<int> v(count);
+                        for (int line = r.begin(); line != r.end(); ++line) {
+                          const size_t base = size_t(line % n1) * s1 + size_t(line / n1) * s2;
+                          for (int q = 0; q < len; ++q) f[size_t(q)] = d2[base + size_t(q) * sAxis];
+                          distanceLine(f.data(), len, step, out.data(), v.data(), z.data());
+                          for (int q = 0; q < len; ++q) d2[base + size_t(q) * sAxis] = out[size_t(q)];
+                        }
+                      });
   }
   g.wallMm.resize(g.size());
   for (size_t i = 0; i < g.size(); ++i) g.wallMm[i] = float(std::sqrt(std::min(d2[i], 1e12)));
@@ -188,9 +167,28 @@ std::vector<Neighbour> neighbours26(const glm::dvec3& spacing) {
   return out;
 }
 
-// Dijkstra over lumen voxels from `start`. weighted: step cost grows near the wall (the centerline
-// metric); otherwise plain path length (to find the far end). Returns the cost per voxel and parents.
-void shortestPaths(const LocalGrid& g, size_t start, bool weighted, std::vector<float>& cost, std::vector<int64_t>* parent) {
+// A grid of graph nodes: passable voxels, each 26-connected to its passable neighbours; the grid's
+// outer layer is never passable, so neighbour indices stay inside it.
+struct GraphView {
+  glm::ivec3 dims{0};
+  glm::dvec3 spacing{1.0};
+  const uint8_t* passable = nullptr;
+  const float* wallMm = nullptr;
+  size_t size() const { return size_t(dims.x) * size_t(dims.y) * size_t(dims.z); }
+  size_t index(const glm::ivec3& p) const {
+    return size_t(p.x) + size_t(dims.x) * (size_t(p.y) + size_t(dims.y) * size_t(p.z));
+  }
+};
+
+GraphView viewOf(const LocalGrid& g) {
+  return {g.dims, g.spacing, g.lumen.data(), g.wallMm.data()};
+}
+
+// Dijkstra over the passable nodes from `start`. weighted: step cost grows near the wall (the
+// centerline metric); otherwise plain path length (to find the far end). Stops once `stopAt` is
+// settled. Returns the cost per node and parents.
+void shortestPaths(const GraphView& g, size_t start, bool weighted, std::vector<float>& cost,
+                   std::vector<int64_t>* parent, const std::atomic<bool>* cancel, size_t stopAt = SIZE_MAX) {
   const std::vector<Neighbour> nb = neighbours26(g.spacing);
   cost.assign(g.size(), std::numeric_limits<float>::infinity());
   if (parent) parent->assign(g.size(), -1);
@@ -200,16 +198,19 @@ void shortestPaths(const LocalGrid& g, size_t start, bool weighted, std::vector<
   queue.push({0.f, start});
   // 1 / (d^2 + c): the path runs where the lumen is widest; c keeps the wall voxels finite.
   auto weight = [&](size_t i) { return weighted ? 1.0 / (double(g.wallMm[i]) * g.wallMm[i] + 0.25) : 1.0; };
+  size_t settled = 0;
   while (!queue.empty()) {
     auto [c, v] = queue.top();
     queue.pop();
     if (c > cost[v]) continue;
+    if (v == stopAt) break;
+    if ((++settled & 0xFFFF) == 0 && cancel && cancel->load(std::memory_order_relaxed))
+      throw SearchCancelled{};
     const glm::ivec3 p = coordsOf(v, g.dims);
     const double wv = weight(v);
     for (const Neighbour& n : nb) {
-      // The margin is never lumen, so neighbours of lumen voxels stay inside the grid.
       const size_t u = g.index(p + n.offset);
-      if (!g.lumen[u]) continue;
+      if (!g.passable[u]) continue;
       const float next = float(c + n.lengthMm * 0.5 * (wv + weight(u)));
       if (next < cost[u]) {
         cost[u] = next;
@@ -218,6 +219,61 @@ void shortestPaths(const LocalGrid& g, size_t start, bool weighted, std::vector<
       }
     }
   }
+}
+
+// The lumen on a coarser grid for the long searches: `factor` fine voxels per cell along each axis,
+// a cell passable when any of its voxels is lumen; its wall distance and representative are those of
+// its deepest lumen voxel. One cell of margin all round.
+struct CoarseGrid {
+  glm::ivec3 factor{1}, dims{0};
+  glm::dvec3 spacing{1.0};
+  std::vector<uint8_t> lumen;
+  std::vector<float> wallMm;
+  std::vector<uint32_t> deepest;  // fine local index of the cell's deepest lumen voxel
+  size_t index(const glm::ivec3& p) const {
+    return size_t(p.x) + size_t(dims.x) * (size_t(p.y) + size_t(dims.y) * size_t(p.z));
+  }
+  glm::ivec3 cellOf(const glm::ivec3& fine) const { return fine / factor + 1; }
+  GraphView view() const { return {dims, spacing, lumen.data(), wallMm.data()}; }
+};
+
+// Cells of about kCoarseCellMm: voxels finer than that are grouped, coarser ones kept.
+constexpr double kCoarseCellMm = 1.6;
+
+glm::ivec3 coarseFactor(const glm::dvec3& spacing) {
+  return glm::max(glm::ivec3(1), glm::ivec3(glm::floor(glm::dvec3(kCoarseCellMm) / spacing)));
+}
+
+CoarseGrid coarsen(const LocalGrid& g, const glm::ivec3& factor) {
+  CoarseGrid c;
+  c.factor = factor;
+  c.dims = (g.dims + factor - 1) / factor + 2;
+  c.spacing = g.spacing * glm::dvec3(factor);
+  const size_t n = size_t(c.dims.x) * size_t(c.dims.y) * size_t(c.dims.z);
+  c.lumen.assign(n, 0);
+  c.wallMm.assign(n, 0.f);
+  c.deepest.assign(n, 0);
+  tbb::parallel_for(tbb::blocked_range<int>(1, c.dims.z - 1), [&](const tbb::blocked_range<int>& r) {
+    for (int cz = r.begin(); cz != r.end(); ++cz)
+      for (int cy = 1; cy < c.dims.y - 1; ++cy)
+        for (int cx = 1; cx < c.dims.x - 1; ++cx) {
+          const glm::ivec3 lo = (glm::ivec3(cx, cy, cz) - 1) * factor, hi = glm::min(lo + factor, g.dims);
+          float best = -1.f;
+          size_t at = 0;
+          for (int z = lo.z; z < hi.z; ++z)
+            for (int y = lo.y; y < hi.y; ++y)
+              for (int x = lo.x; x < hi.x; ++x) {
+                const size_t i = g.index(x, y, z);
+                if (g.lumen[i] && g.wallMm[i] > best) best = g.wallMm[i], at = i;
+              }
+          if (best < 0) continue;
+          const size_t ci = c.index({cx, cy, cz});
+          c.lumen[ci] = 1;
+          c.wallMm[ci] = best;
+          c.deepest[ci] = uint32_t(at);
+        }
+  });
+  return c;
 }
 
 size_t farthest(const std::vector<float>& cost) {
@@ -255,8 +311,10 @@ std::vector<glm::dvec3> resample(const std::vector<glm::dvec3>& in, double step)
     t0 = t;
   }
   const double rest = glm::length(in.back() - out.back());
-  if (rest >= 0.5 * step || out.size() == 1) out.push_back(in.back());
-  else out.back() = in.back();
+  if (rest >= 0.5 * step || out.size() == 1)
+    out.push_back(in.back());
+  else
+    out.back() = in.back();
   return out;
 }
 
@@ -286,99 +344,157 @@ std::vector<glm::dvec3> smooth(const std::vector<glm::dvec3>& in, double sigmaMm
 
 Centerline findLumenCenterline(const Volume& vol, const CenterlineOptions& options) {
   vol.validate();
-  if (!(options.spacingMm > 0) || !std::isfinite(options.spacingMm)) throw std::runtime_error("centerline spacing must be positive");
-  if (vol.voxelCount() >= size_t(UINT32_MAX)) throw std::runtime_error("volume too large for the centerline search");
+  if (!(options.spacingMm > 0) || !std::isfinite(options.spacingMm))
+    throw std::runtime_error("centerline spacing must be positive");
+  if (vol.voxelCount() >= size_t(UINT32_MAX))
+    throw std::runtime_error("volume too large for the centerline search");
+  const std::atomic<bool>* cancel = options.cancel;
   auto progress = [&](double f) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) throw SearchCancelled{};
     if (options.progress) options.progress(f);
   };
+  progress(0.0);
   const auto threshold = int16_t(std::clamp(options.airBelowHu, -32768.0, 32767.0));
   Centerline result;
-  std::vector<uint8_t> visited(vol.voxelCount(), 0);
-  Component lumen;
+  // The seed's voxel first: a seed outside the volume or not in air is refused before any labelling.
+  size_t seedVoxel = SIZE_MAX;
+  if (options.seedMm) seedVoxel = airVoxelNear(vol, *options.seedMm, threshold, "seed");
+  const AirRegions regions = labelAirRegions(vol, threshold, cancel);
+  progress(0.25);
+  uint32_t lumen = 0;
   if (options.seedMm) {
-    lumen = floodFill(vol, airVoxelNear(vol, *options.seedMm, threshold, "seed"), threshold, visited);
+    lumen = uint32_t(regions.regionAt(coordsOf(seedVoxel, vol.dims)));
   } else {
     // The air around the body reaches the x/y sides; gas inside it does not (the z ends may be cut).
     // Lung parenchyma (about -850 HU) also falls below a lumen threshold; gas in a bowel or airway
     // is near -1000 HU, so regions whose mean is above kGasMeanHu are passed over while any gas one exists.
     constexpr double kGasMeanHu = -900;
     result.automaticSeed = true;
-    Component largestAny;
-    for (size_t v = 0; v < vol.voxelCount(); ++v) {
-      if (visited[v] || vol.hu[v] >= threshold) continue;
-      Component c = floodFill(vol, v, threshold, visited);
-      if ((v & 0xFFFFF) == 0) progress(0.3 * double(v) / double(vol.voxelCount()));
-      if (c.touchesSides || c.voxels.size() < 8) continue;
-      double sum = 0;
-      for (uint32_t i : c.voxels) sum += vol.hu[i];
-      const bool gas = sum / double(c.voxels.size()) < kGasMeanHu;
-      if (gas && c.voxels.size() > lumen.voxels.size()) lumen = c;
-      if (c.voxels.size() > largestAny.voxels.size()) largestAny = std::move(c);
+    int64_t largestGas = -1, largestAny = -1;
+    for (size_t i = 0; i < regions.regions.size(); ++i) {
+      const AirRegion& c = regions.regions[i];
+      if (c.touchesSides || c.voxels < 8) continue;
+      if (c.meanHu < kGasMeanHu && (largestGas < 0 || c.voxels > regions.regions[size_t(largestGas)].voxels))
+        largestGas = int64_t(i);
+      if (largestAny < 0 || c.voxels > regions.regions[size_t(largestAny)].voxels) largestAny = int64_t(i);
     }
-    if (lumen.voxels.empty()) lumen = std::move(largestAny);
-    if (lumen.voxels.empty())
+    if (largestGas < 0) largestGas = largestAny;
+    if (largestGas < 0)
       throw std::runtime_error("no air region below " + std::to_string(threshold) +
                                " HU inside the body (give --seed or another --threshold)");
+    lumen = uint32_t(largestGas);
   }
-  progress(0.3);
-  visited = {};
-  result.lumenVoxels = lumen.voxels.size();
-  result.lumenMl = double(lumen.voxels.size()) * vol.spacing.x * vol.spacing.y * vol.spacing.z / 1000.0;
-  const LocalGrid g = localGrid(vol, lumen);
-  progress(0.5);
+  const size_t lumenVoxels = regions.regions[lumen].voxels;
+  result.lumenVoxels = lumenVoxels;
+  result.lumenMl = double(lumenVoxels) * vol.spacing.x * vol.spacing.y * vol.spacing.z / 1000.0;
+  const LocalGrid g = localGrid(vol, regions, lumen);
+  progress(0.4);
   auto worldOfLocal = [&](size_t i) { return vol.worldOf(glm::dvec3(g.lo + coordsOf(i, g.dims))); };
   // Local grid coordinates of the voxel nearest to a world point (may lie outside the grid).
   auto localVoxelOf = [&](const glm::dvec3& p) { return glm::ivec3(glm::round(vol.voxelOf(p))) - g.lo; };
 
   size_t seed;
   if (options.seedMm) {
-    seed = g.index(coordsOf(lumen.voxels.front(), vol.dims) - g.lo);
+    seed = g.index(coordsOf(seedVoxel, vol.dims) - g.lo);
   } else {
-    seed = size_t(std::max_element(g.wallMm.begin(), g.wallMm.end()) - g.wallMm.begin());  // the deepest point
+    seed =
+        size_t(std::max_element(g.wallMm.begin(), g.wallMm.end()) - g.wallMm.begin());  // the deepest point
   }
   result.seedMm = worldOfLocal(seed);
-  std::vector<float> lengthFrom;
-  size_t start = seed, end;
+  std::optional<size_t> endGiven;
   if (options.endMm) {
     const size_t endVoxel = airVoxelNear(vol, *options.endMm, threshold, "end point");
     const glm::ivec3 local = coordsOf(endVoxel, vol.dims) - g.lo;
     if (glm::any(glm::lessThan(local, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(local, g.dims)) ||
         !g.lumen[g.index(local)])
-      throw std::runtime_error("end point " + mm(*options.endMm) + " is not in the lumen connected to the seed");
-    end = g.index(local);
-  } else {
-    shortestPaths(g, seed, false, lengthFrom, nullptr);
-    end = farthest(lengthFrom);
-    if (!options.seedMm) {
-      // Automatic seed: run end to end (the two mutually farthest points), not from the middle.
-      progress(0.6);
-      start = end;
-      shortestPaths(g, start, false, lengthFrom, nullptr);
-      end = farthest(lengthFrom);
-    }
+      throw std::runtime_error("end point " + mm(*options.endMm) +
+                               " is not in the lumen connected to the seed");
+    endGiven = g.index(local);
   }
-  progress(0.75);
+  const bool endToEnd = !options.endMm && (!options.seedMm || options.endToEnd);
+
+  // The far ends and a first path on the coarse grid (or the full one when the voxels are coarse already).
+  const glm::ivec3 factor = options.coarseGraph ? coarseFactor(vol.spacing) : glm::ivec3(1);
+  const bool coarse = factor != glm::ivec3(1);
+  const CoarseGrid cg = coarse ? coarsen(g, factor) : CoarseGrid{};
+  const GraphView search = coarse ? cg.view() : viewOf(g);
+  auto nodeOf = [&](size_t fine) { return coarse ? cg.index(cg.cellOf(coordsOf(fine, g.dims))) : fine; };
+  auto fineOf = [&](size_t node) { return coarse ? size_t(cg.deepest[node]) : node; };
+  progress(0.5);
+  std::vector<float> lengthFrom;
+  size_t start = seed, end;
+  if (endGiven) {
+    end = *endGiven;
+  } else {
+    shortestPaths(search, nodeOf(seed), false, lengthFrom, nullptr, cancel);
+    size_t far = farthest(lengthFrom);
+    if (endToEnd) {
+      // Run end to end (the two mutually farthest points), not from the middle.
+      progress(0.6);
+      start = fineOf(far);
+      shortestPaths(search, far, false, lengthFrom, nullptr, cancel);
+      far = farthest(lengthFrom);
+    }
+    end = fineOf(far);
+  }
+  progress(0.7);
   std::vector<float> cost;
   std::vector<int64_t> parent;
-  shortestPaths(g, start, true, cost, &parent);
-  if (!std::isfinite(cost[end])) throw std::runtime_error("end point is not connected to the seed through the lumen");
+  bool found = false;
+  if (coarse) {
+    // The centred path on the coarse grid, then the same search on the full grid inside a corridor of
+    // cells around it (kCorridorCells either side): the fine path in a fraction of the lumen.
+    shortestPaths(search, nodeOf(start), true, cost, &parent, cancel, nodeOf(end));
+    if (std::isfinite(cost[nodeOf(end)])) {
+      constexpr int kCorridorCells = 3;
+      std::vector<uint8_t> near(cg.lumen.size(), 0);
+      for (int64_t v = int64_t(nodeOf(end)); v >= 0; v = parent[size_t(v)]) {
+        const glm::ivec3 c = coordsOf(size_t(v), cg.dims);
+        const glm::ivec3 lo = glm::max(c - kCorridorCells, glm::ivec3(0));
+        const glm::ivec3 hi = glm::min(c + kCorridorCells, cg.dims - 1);
+        for (int z = lo.z; z <= hi.z; ++z)
+          for (int y = lo.y; y <= hi.y; ++y)
+            for (int x = lo.x; x <= hi.x; ++x) near[cg.index({x, y, z})] = 1;
+      }
+      std::vector<uint8_t> passable(g.size(), 0);
+      tbb::parallel_for(tbb::blocked_range<int>(0, g.dims.z), [&](const tbb::blocked_range<int>& r) {
+        for (int z = r.begin(); z != r.end(); ++z)
+          for (int y = 0; y < g.dims.y; ++y)
+            for (int x = 0; x < g.dims.x; ++x) {
+              const size_t i = g.index(x, y, z);
+              passable[i] = g.lumen[i] && near[cg.index(cg.cellOf({x, y, z}))];
+            }
+      });
+      progress(0.8);
+      GraphView corridor = viewOf(g);
+      corridor.passable = passable.data();
+      shortestPaths(corridor, start, true, cost, &parent, cancel, end);
+      found = std::isfinite(cost[end]);
+    }
+  }
+  // The full grid: without a coarse grid, or when the corridor missed the end (a coarse cell joined
+  // two parts of the lumen that only touch diagonally at full resolution).
+  if (!found) shortestPaths(viewOf(g), start, true, cost, &parent, cancel, end);
+  if (!std::isfinite(cost[end]))
+    throw std::runtime_error("end point is not connected to the seed through the lumen");
   std::vector<glm::dvec3> raw;
   for (int64_t v = int64_t(end); v >= 0; v = parent[size_t(v)]) raw.push_back(worldOfLocal(size_t(v)));
   std::reverse(raw.begin(), raw.end());
   if (raw.size() < 2) raw.push_back(raw.front());
-  if (!options.seedMm && !options.endMm) {
-    // End to end with no seed: start at the wider end (the trachea, not a bronchus tip), so a
-    // fly-through enters the lumen the way an endoscope would.
-    auto meanWidth = [&](auto first, auto last) {
-      double sum = 0, run = 0;
-      int count = 0;
-      for (auto it = first; it != last && run < 20.0; ++it, ++count) {
+  if (endToEnd) {
+    // End to end: start at the wider end (the trachea, not a bronchus tip), so a fly-through enters
+    // the lumen the way an endoscope would. Width: the largest wall distance within 30 mm of the end
+    // (a mean over the rounded tip itself would depend on exactly where the path ends).
+    auto endWidth = [&](auto first, auto last) {
+      double widest = 0, run = 0;
+      for (auto it = first; it != last && run < 30.0; ++it) {
         if (it != first) run += glm::length(*it - *(it - 1));
-        sum += g.wallMm[g.index(localVoxelOf(*it))];
+        widest = std::max(widest, double(g.wallMm[g.index(localVoxelOf(*it))]));
       }
-      return count ? sum / count : 0.0;
+      return widest;
     };
-    if (meanWidth(raw.rbegin(), raw.rend()) > meanWidth(raw.begin(), raw.end())) std::reverse(raw.begin(), raw.end());
+    if (endWidth(raw.rbegin(), raw.rend()) > endWidth(raw.begin(), raw.end()))
+      std::reverse(raw.begin(), raw.end());
   }
   result.startMm = raw.front();
   result.endMm = raw.back();
@@ -400,7 +516,8 @@ Centerline findLumenCenterline(const Volume& vol, const CenterlineOptions& optio
     }
   }
   result.lengthMm = 0;
-  for (size_t i = 1; i < result.points.size(); ++i) result.lengthMm += glm::length(result.points[i] - result.points[i - 1]);
+  for (size_t i = 1; i < result.points.size(); ++i)
+    result.lengthMm += glm::length(result.points[i] - result.points[i - 1]);
   for (const glm::dvec3& p : result.points) {
     const glm::ivec3 l = glm::clamp(localVoxelOf(p), glm::ivec3(0), g.dims - 1);
     result.wallDistanceMm.push_back(g.wallMm[g.index(l)]);
