@@ -1,13 +1,15 @@
 // The centerline stays in the lumen: on the phantom against its known centerline, in the chest CT's
 // trachea, and inside the abdomen CT's colon mask.
+#include "io/lumen_centerline.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
-
 #include <glm/geometric.hpp>
+#include <iostream>
 
-#include "io/lumen_centerline.h"
 #include "io/phantom_colon.h"
 #include "io/volume_io.h"
 #include "tests/io/io_test_support.h"
@@ -15,7 +17,9 @@
 namespace corridor {
 namespace {
 
-glm::ivec3 nearestVoxel(const Volume& v, const glm::dvec3& world) { return glm::ivec3(glm::round(v.voxelOf(world))); }
+glm::ivec3 nearestVoxel(const Volume& v, const glm::dvec3& world) {
+  return glm::ivec3(glm::round(v.voxelOf(world)));
+}
 
 bool inVolume(const Volume& v, const glm::ivec3& p) {
   return glm::all(glm::greaterThanEqual(p, glm::ivec3(0))) && glm::all(glm::lessThan(p, v.dims));
@@ -37,7 +41,8 @@ TEST(LumenCenterline, PhantomFollowsTheKnownCenterline) {
   ASSERT_GT(c.points.size(), 10u);
   expectEvenSpacing(c, 1.0);
   double known = 0;
-  for (size_t i = 1; i < ph.centerline.size(); ++i) known += glm::length(ph.centerline[i] - ph.centerline[i - 1]);
+  for (size_t i = 1; i < ph.centerline.size(); ++i)
+    known += glm::length(ph.centerline[i] - ph.centerline[i - 1]);
   double worst = 0, sum = 0;
   for (const glm::dvec3& p : c.points) {
     // Distance to the known polyline (its points are 2 mm apart; nearest vertex is within 1 mm of it).
@@ -49,12 +54,15 @@ TEST(LumenCenterline, PhantomFollowsTheKnownCenterline) {
     }
     // Inside the lumen: well within the nominal radius of the tube around the known centerline.
     ASSERT_LT(best, ph.lumenRadiusMm[at] - 3.0) << "point " << p.x << "," << p.y << "," << p.z;
-    ASSERT_LT(ph.volume.at(nearestVoxel(ph.volume, p).x, nearestVoxel(ph.volume, p).y, nearestVoxel(ph.volume, p).z), -800);
+    ASSERT_LT(ph.volume.at(nearestVoxel(ph.volume, p).x, nearestVoxel(ph.volume, p).y,
+                           nearestVoxel(ph.volume, p).z),
+              -800);
     worst = std::max(worst, best);
     sum += best;
   }
-  std::cout << "phantom: centerline " << c.lengthMm << " mm (known " << known << " mm), mean distance to the known "
-            << sum / double(c.points.size()) << " mm, max " << worst << " mm\n";
+  std::cout << "phantom: centerline " << c.lengthMm << " mm (known " << known
+            << " mm), mean distance to the known " << sum / double(c.points.size()) << " mm, max " << worst
+            << " mm\n";
   EXPECT_LT(sum / double(c.points.size()), 3.0);
   EXPECT_NEAR(c.lengthMm, known, 0.15 * known);
 }
@@ -66,13 +74,83 @@ TEST(LumenCenterline, PhantomAutomaticSeedFindsTheColonNotTheOutsideAir) {
   Centerline c = findLumenCenterline(ph.volume, {});
   EXPECT_TRUE(c.automaticSeed);
   double known = 0;
-  for (size_t i = 1; i < ph.centerline.size(); ++i) known += glm::length(ph.centerline[i] - ph.centerline[i - 1]);
+  for (size_t i = 1; i < ph.centerline.size(); ++i)
+    known += glm::length(ph.centerline[i] - ph.centerline[i - 1]);
   EXPECT_GT(c.lengthMm, 0.9 * known);  // end to end, not a short stub
   for (const glm::dvec3& p : c.points) {
     double best = 1e9;
     for (const glm::dvec3& q : ph.centerline) best = std::min(best, glm::length(p - q));
     ASSERT_LT(best, 20.0);
   }
+}
+
+// Largest distance from a point of `a` (more than `skipEndsMm` along it from either end) to the polyline `b`.
+double maxDeviation(const std::vector<glm::dvec3>& a, const std::vector<glm::dvec3>& b, double skipEndsMm) {
+  auto toPolyline = [](const glm::dvec3& p, const std::vector<glm::dvec3>& line) {
+    double best = 1e9;
+    for (size_t i = 0; i + 1 < line.size(); ++i) {
+      const glm::dvec3 ab = line[i + 1] - line[i];
+      const double t = std::clamp(glm::dot(p - line[i], ab) / std::max(glm::dot(ab, ab), 1e-12), 0.0, 1.0);
+      best = std::min(best, glm::length(p - (line[i] + t * ab)));
+    }
+    return best;
+  };
+  std::vector<double> arc(a.size(), 0.0);
+  for (size_t i = 1; i < a.size(); ++i) arc[i] = arc[i - 1] + glm::length(a[i] - a[i - 1]);
+  double worst = 0;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (arc[i] >= skipEndsMm && arc.back() - arc[i] >= skipEndsMm)
+      worst = std::max(worst, toPolyline(a[i], b));
+  return worst;
+}
+
+TEST(LumenCenterline, CoarseSearchMatchesTheFullResolutionSearch) {
+  // The default phantom (0.7 x 0.7 x 1.0 mm): the coarse grid groups 2 x 2 x 1 voxels.
+  ColonPhantom ph = makeColonPhantom({});
+  for (bool seeded : {true, false}) {
+    CenterlineOptions opt;
+    if (seeded) opt.seedMm = ph.centerline.front(), opt.endMm = ph.centerline.back();
+    opt.coarseGraph = false;
+    const Centerline full = findLumenCenterline(ph.volume, opt);
+    opt.coarseGraph = true;
+    const Centerline coarse = findLumenCenterline(ph.volume, opt);
+    // Away from the ends the two paths run together; at an end the farthest point of a rounded tip is
+    // not sharply defined (any voxel on its cap is nearly as far), so the ends only share the cap.
+    const double deviation = std::max(maxDeviation(full.points, coarse.points, 20.0),
+                                      maxDeviation(coarse.points, full.points, 20.0));
+    const double allOf = std::max(maxDeviation(full.points, coarse.points, 0.0),
+                                  maxDeviation(coarse.points, full.points, 0.0));
+    std::cout << (seeded ? "seeded" : "automatic") << ": full " << full.lengthMm << " mm, coarse "
+              << coarse.lengthMm << " mm, max deviation " << deviation << " mm beyond 20 mm from the ends, "
+              << allOf << " mm in all\n";
+    EXPECT_LT(deviation, 2.0);
+    EXPECT_LT(allOf, 10.0);
+    EXPECT_NEAR(coarse.lengthMm, full.lengthMm, 0.02 * full.lengthMm);
+    EXPECT_LT(glm::length(coarse.startMm - full.startMm), 10.0);
+    EXPECT_LT(glm::length(coarse.endMm - full.endMm), 10.0);
+    EXPECT_EQ(coarse.lumenVoxels, full.lumenVoxels);
+  }
+}
+
+TEST(LumenCenterline, ReportsProgressAndCanBeCancelled) {
+  ColonPhantomOptions po;
+  po.dims = {125, 75, 100};
+  ColonPhantom ph = makeColonPhantom(po);
+  std::vector<double> seen;
+  CenterlineOptions opt;
+  opt.progress = [&](double f) { seen.push_back(f); };
+  findLumenCenterline(ph.volume, opt);
+  ASSERT_GE(seen.size(), 4u);
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_EQ(seen.front(), 0.0);
+  EXPECT_EQ(seen.back(), 1.0);
+  // Cancelled from the progress callback, as a loader thread's owner would.
+  std::atomic<bool> cancel{false};
+  opt.cancel = &cancel;
+  opt.progress = [&](double f) {
+    if (f >= 0.5) cancel = true;
+  };
+  EXPECT_THROW(findLumenCenterline(ph.volume, opt), SearchCancelled);
 }
 
 TEST(LumenCenterline, SeedOutsideAirIsRefused) {
