@@ -1,6 +1,6 @@
 # The corridor executable: one binary, one subcommand per file.
 add_library(corridor_app_core STATIC scene.cpp frame_report.cpp command_render.cpp command_bench.cpp
-  command_phantom.cpp command_flythrough.cpp command_centerline.cpp method_comparison.cpp
+  command_phantom.cpp command_flythrough.cpp command_centerline.cpp command_segments.cpp method_comparison.cpp
   command_report.cpp)
 target_include_directories(corridor_app_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(corridor_app_core PUBLIC corridor_renderer corridor_io corridor_vtk_reference CLI11::CLI11

@@ -8,6 +8,7 @@ void addRenderCommand(CLI::App& app);
 void addBenchCommand(CLI::App& app);
 void addPhantomCommand(CLI::App& app);
 void addCenterlineCommand(CLI::App& app);
+void addSegmentsCommand(CLI::App& app);
 void addViewCommand(CLI::App& app);
 void addScreenshotCommand(CLI::App& app);
 void addFlythroughCommand(CLI::App& app);

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   corridor::app::addBenchCommand(app);
   corridor::app::addPhantomCommand(app);
   corridor::app::addCenterlineCommand(app);
+  corridor::app::addSegmentsCommand(app);
 #ifdef CORRIDOR_HAS_VIEWER
   corridor::app::addViewCommand(app);
   corridor::app::addScreenshotCommand(app);

@@ -16,7 +16,8 @@ target_include_directories(corridor_volume_header PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(corridor_volume_header PUBLIC glm::glm PRIVATE corridor_warnings)
 
 add_library(corridor_io STATIC phantom_colon.cpp path_file.cpp png_image.cpp volume_io.cpp dicom_series.cpp
-  axis_aligned_grid.cpp lumen_centerline.cpp air_regions.cpp)
+  axis_aligned_grid.cpp lumen_centerline.cpp air_regions.cpp lumen_grid.cpp
+  gas_segments.cpp)
 target_include_directories(corridor_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(corridor_io PUBLIC corridor_renderer corridor_volume_header
   PRIVATE ${VTK_LIBRARIES} ${GDCM_CORE_LIBRARIES} ZLIB::ZLIB TBB::tbb PkgConfig::STB corridor_warnings)

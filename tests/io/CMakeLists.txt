@@ -9,7 +9,7 @@ find_package(ZLIB REQUIRED)
 
 add_executable(corridor_io_tests
   io_test_support.cpp volume_formats_test.cpp dicom_series_test.cpp bad_input_test.cpp lumen_centerline_test.cpp
-  phantom_colon_test.cpp)
+  phantom_colon_test.cpp gas_segments_test.cpp)
 target_include_directories(corridor_io_tests SYSTEM PRIVATE ${CORRIDOR_TEST_GDCM_INCLUDE})
 target_compile_definitions(corridor_io_tests PRIVATE CORRIDOR_PROJECT_ROOT="${PROJECT_SOURCE_DIR}")
 target_link_libraries(corridor_io_tests PRIVATE corridor_io corridor_renderer ${CORRIDOR_TEST_GDCM} ZLIB::ZLIB
@@ -27,4 +27,8 @@ if(TARGET corridor)
   add_test(NAME corridor_cli_bad_input
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh $<TARGET_FILE:corridor>)
   set_tests_properties(corridor_cli_bad_input PROPERTIES LABELS "io;cli")
+  # corridor segments on the phantom (exit 0, two segments, JSON) and refused input (exit 2).
+  add_test(NAME corridor_cli_segments
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_segments_test.sh $<TARGET_FILE:corridor>)
+  set_tests_properties(corridor_cli_segments PROPERTIES LABELS "io;cli")
 endif()

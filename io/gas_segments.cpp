@@ -1,0 +1,112 @@
+#include "io/gas_segments.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <limits>
+#include <stdexcept>
+
+#include "io/air_regions.h"
+#include "io/lumen_grid.h"
+
+namespace corridor {
+namespace {
+
+// Unit eigenvector of the largest eigenvalue of a symmetric positive semi-definite 3x3 matrix
+// (columns c), by power iteration from the axis with the largest diagonal entry.
+glm::dvec3 principalDirection(const glm::dvec3 c[3]) {
+  int start = 0;
+  for (int a = 1; a < 3; ++a)
+    if (c[a][a] > c[start][start]) start = a;
+  glm::dvec3 v(0.0);
+  v[start] = 1.0;
+  for (int i = 0; i < 100; ++i) {
+    const glm::dvec3 next = c[0] * v.x + c[1] * v.y + c[2] * v.z;
+    const double n = glm::length(next);
+    if (!(n > 0)) break;
+    v = next / n;
+  }
+  return v;
+}
+
+}  // namespace
+
+std::vector<GasSegment> findGasSegments(const Volume& vol, const GasSegmentOptions& options) {
+  if (!(options.minMl >= 0) || !std::isfinite(options.minMl))
+    throw std::invalid_argument("minimum segment volume must be a finite number of ml >= 0");
+  auto progress = [&](double f) {
+    if (options.cancel && options.cancel->load(std::memory_order_relaxed)) throw SearchCancelled{};
+    if (options.progress) options.progress(f);
+  };
+  progress(0.0);
+  const auto threshold = int16_t(std::clamp(options.airBelowHu, -32768.0, 32767.0));
+  const AirRegions regions = labelAirRegions(vol, threshold, options.cancel);
+  progress(0.4);
+  const double voxelMl = vol.spacing.x * vol.spacing.y * vol.spacing.z / 1000.0;
+  std::vector<uint32_t> chosen;
+  for (size_t i = 0; i < regions.regions.size(); ++i) {
+    const AirRegion& r = regions.regions[i];
+    if (r.touchesSides || double(r.voxels) * voxelMl <= options.minMl || r.meanHu >= options.gasMeanBelowHu)
+      continue;
+    chosen.push_back(uint32_t(i));
+  }
+  std::stable_sort(chosen.begin(), chosen.end(), [&](uint32_t a, uint32_t b) {
+    return regions.regions[a].voxels > regions.regions[b].voxels;
+  });
+
+  std::vector<GasSegment> out;
+  for (size_t k = 0; k < chosen.size(); ++k) {
+    const uint32_t id = chosen[k];
+    const AirRegion& r = regions.regions[id];
+    GasSegment s;
+    s.voxels = r.voxels;
+    s.volumeMl = double(r.voxels) * voxelMl;
+    s.meanHu = r.meanHu;
+    s.lo = r.lo;
+    s.hi = r.hi;
+    // Covariance of the voxel positions in mm, from the region's moments.
+    const double n = double(r.voxels);
+    const glm::dvec3 mean = r.sum / n, sp = vol.spacing;
+    const double xx = r.sumXX / n - mean.x * mean.x, yy = r.sumYY / n - mean.y * mean.y;
+    const double zz = r.sumZZ / n - mean.z * mean.z, xy = r.sumXY / n - mean.x * mean.y;
+    const double xz = r.sumXZ / n - mean.x * mean.z, yz = r.sumYZ / n - mean.y * mean.z;
+    const glm::dvec3 cov[3] = {glm::dvec3(xx * sp.x * sp.x, xy * sp.x * sp.y, xz * sp.x * sp.z),
+                               glm::dvec3(xy * sp.x * sp.y, yy * sp.y * sp.y, yz * sp.y * sp.z),
+                               glm::dvec3(xz * sp.x * sp.z, yz * sp.y * sp.z, zz * sp.z * sp.z)};
+    s.principalAxis = principalDirection(cov);
+    // Extent along it: each run's end voxels bound its projection; plus one voxel box's shadow.
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const AirRun& run : regions.runs) {
+      if (run.region != id) continue;
+      for (int x : {run.x0, run.x1 - 1}) {
+        const double t = glm::dot(vol.worldOf(glm::dvec3(x, run.y, run.z)), s.principalAxis);
+        lo = std::min(lo, t), hi = std::max(hi, t);
+      }
+    }
+    s.lengthMm = hi - lo + glm::dot(glm::abs(s.principalAxis), sp);
+    // The deepest voxel: the maximum of the region's distance transform.
+    const LocalGrid g = localGrid(vol, regions, id);
+    const size_t deepest = size_t(std::max_element(g.wallMm.begin(), g.wallMm.end()) - g.wallMm.begin());
+    const size_t gx = size_t(g.dims.x), gy = size_t(g.dims.y);
+    s.seedVoxel = g.lo + glm::ivec3(int(deepest % gx), int(deepest / gx % gy), int(deepest / (gx * gy)));
+    s.seedMm = vol.worldOf(glm::dvec3(s.seedVoxel));
+    s.seedWallMm = g.wallMm[deepest];
+    out.push_back(std::move(s));
+    progress(0.4 + 0.2 * double(k + 1) / double(chosen.size()));
+  }
+  if (options.centerlines) {
+    for (size_t k = 0; k < out.size(); ++k) {
+      CenterlineOptions c;
+      c.airBelowHu = options.airBelowHu;
+      c.seedMm = out[k].seedMm;
+      c.endToEnd = true;
+      c.cancel = options.cancel;
+      out[k].centerline = findLumenCenterline(vol, c);
+      progress(0.6 + 0.4 * double(k + 1) / double(out.size()));
+    }
+  }
+  progress(1.0);
+  return out;
+}
+
+}  // namespace corridor

@@ -1,0 +1,105 @@
+// Gas segments: a synthetic two-segment colon inside a body, the phantom's second gas segment, and
+// that the air around the body, small bubbles and lung-like air are not listed.
+#include "io/gas_segments.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <glm/geometric.hpp>
+
+#include "io/phantom_colon.h"
+
+namespace corridor {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// 1 mm voxels: air outside an elliptical body of soft tissue; inside it two gas tubes (one along x,
+// one along z cut by the volume's bottom face, as a scan cuts the rectum), a 0.1 ml bubble and a
+// lung-like region at -850 HU.
+struct TwoSegmentColon {
+  Volume volume;
+  double tubeAMl = 0, tubeBMl = 0;
+  TwoSegmentColon() {
+    Volume& v = volume;
+    v.dims = {140, 110, 90};
+    v.spacing = glm::dvec3(1.0);
+    v.hu.assign(v.voxelCount(), -1000);
+    const double rA = 9.0, rB = 7.0;
+    for (int z = 0; z < v.dims.z; ++z)
+      for (int y = 0; y < v.dims.y; ++y)
+        for (int x = 0; x < v.dims.x; ++x) {
+          const double ex = (x - 69.5) / 66.0, ey = (y - 54.5) / 50.0;
+          if (ex * ex + ey * ey > 1.0) continue;  // outside the body: air touching the sides
+          int16_t hu = 40;
+          if (x >= 25 && x < 105 && std::hypot(y - 40.0, z - 45.0) <= rA)
+            hu = -1000;                                                   // tube A, 80 mm along x
+          if (z < 60 && std::hypot(x - 70.0, y - 78.0) <= rB) hu = -990;  // tube B, z 0..59
+          if (std::hypot(x - 30.0, y - 75.0) + std::fabs(z - 20.0) < 3.0) hu = -1000;  // a tiny bubble
+          if (std::hypot(x - 110.0, y - 70.0) < 8 && z > 20 && z < 50) hu = -850;      // lung-like
+          v.hu[v.index(x, y, z)] = hu;
+        }
+    tubeAMl = kPi * rA * rA * 80.0 / 1000.0;
+    tubeBMl = kPi * rB * rB * 60.0 / 1000.0;
+  }
+};
+
+TEST(GasSegments, TwoSeparateTubesInsideTheBodyAndNothingElse) {
+  TwoSegmentColon colon;
+  GasSegmentOptions opt;
+  opt.minMl = 1.0;
+  const std::vector<GasSegment> found = findGasSegments(colon.volume, opt);
+  ASSERT_EQ(found.size(), 2u);
+  const GasSegment &a = found[0], &b = found[1];  // largest first
+  // Within 4 %: the voxelised discs hold a few lattice points fewer than pi r^2.
+  EXPECT_NEAR(a.volumeMl, colon.tubeAMl, 0.04 * colon.tubeAMl);
+  EXPECT_NEAR(b.volumeMl, colon.tubeBMl, 0.04 * colon.tubeBMl);
+  EXPECT_NEAR(a.lengthMm, 80.0, 2.0);
+  EXPECT_NEAR(b.lengthMm, 60.0, 2.0);
+  EXPECT_GT(std::fabs(a.principalAxis.x), 0.99);
+  EXPECT_GT(std::fabs(b.principalAxis.z), 0.99);
+  // Seeds deep inside each tube: on its axis, in gas.
+  EXPECT_LE(std::hypot(a.seedVoxel.y - 40.0, a.seedVoxel.z - 45.0), 1.0);
+  EXPECT_LE(std::hypot(b.seedVoxel.x - 70.0, b.seedVoxel.y - 78.0), 1.0);
+  EXPECT_NEAR(a.seedWallMm, 9.0, 1.5);
+  for (const GasSegment& s : found)
+    EXPECT_LT(colon.volume.at(s.seedVoxel.x, s.seedVoxel.y, s.seedVoxel.z), -800);
+  // The bubble is listed only when the minimum allows it; the outside air never.
+  opt.minMl = 0.01;
+  EXPECT_EQ(findGasSegments(colon.volume, opt).size(), 3u);
+  opt.gasMeanBelowHu = -800;  // the -850 HU region counts as gas with a laxer mean
+  EXPECT_EQ(findGasSegments(colon.volume, opt).size(), 4u);
+  opt.minMl = -1;
+  EXPECT_THROW(findGasSegments(colon.volume, opt), std::invalid_argument);
+}
+
+TEST(GasSegments, CentrelinePerSegmentRunsItsLength) {
+  TwoSegmentColon colon;
+  GasSegmentOptions opt;
+  opt.minMl = 1.0;
+  opt.centerlines = true;
+  const std::vector<GasSegment> found = findGasSegments(colon.volume, opt);
+  ASSERT_EQ(found.size(), 2u);
+  ASSERT_TRUE(found[0].centerline && found[1].centerline);
+  EXPECT_NEAR(found[0].centerline->lengthMm, 80.0, 12.0);  // end to end, ends rounded by the smoothing
+  EXPECT_NEAR(found[1].centerline->lengthMm, 60.0, 10.0);
+  EXPECT_NEAR(found[0].centerline->lumenMl, found[0].volumeMl, 1e-9);
+}
+
+TEST(GasSegments, PhantomHasItsColonAndASecondSegment) {
+  ColonPhantomOptions o;
+  o.dims = {125, 75, 100};
+  const ColonPhantom ph = makeColonPhantom(o);
+  const std::vector<GasSegment> found = findGasSegments(ph.volume);
+  ASSERT_EQ(found.size(), 2u);
+  ASSERT_TRUE(ph.gasPocket);
+  // The pocket's gas is the air below -800 HU: a little inside its nominal radius (partial volume).
+  EXPECT_NEAR(found[1].volumeMl, ph.gasPocket->volumeMl(), 0.15 * ph.gasPocket->volumeMl());
+  EXPECT_GT(found[1].volumeMl, 20.0);
+  EXPECT_GT(found[0].volumeMl, 200.0);
+  o.gasPocket = false;
+  EXPECT_EQ(findGasSegments(makeColonPhantom(o).volume).size(), 1u);
+}
+
+}  // namespace
+}  // namespace corridor
