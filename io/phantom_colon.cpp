@@ -150,10 +150,18 @@ struct CtAbdomen {
   Tissue at(const glm::dvec3& w) const {
     constexpr double kSkinHu = 30, kSubcutaneousFatHu = -105, kVisceralFatHu = -90, kAbdominalMuscleHu = 45;
     constexpr double kBackMuscleHu = 55, kPsoasHu = 50, kLiverHu = 60, kCorticalHu = 750, kTrabecularHu = 220;
-    constexpr double kDiscHu = 80, kCsfHu = 15, kTableHu = 150;
+    constexpr double kDiscHu = 80, kCsfHu = 15;
     const double dx = w.x - cx, dy = w.y - cy;
     Tissue t;
     const double skin = ellipseDistance(dx, dy, kBodyHalfWidthMm, kBodyHalfDepthMm);  // < 0 inside
+    if (skin >= kPvHalfMm) {
+      // Clear of the body: all air (the outside blend is 1, so the body's tissue would not count).
+      t.hu = kAirHu;
+      t.outside = true;
+      t.outsideBlend = 1.0;
+      addTable(dx, dy, t);
+      return t;
+    }
     const double depth = -skin;
     // Subcutaneous fat thicker at the flanks, then the muscle wall, then visceral fat.
     const double u = dx / kBodyHalfWidthMm, v = dy / kBodyHalfDepthMm;
@@ -188,14 +196,19 @@ struct CtAbdomen {
     if (skin > -kPvHalfMm) {
       t.outside = true;
       t.outsideBlend = smoothstep(-kPvHalfMm, kPvHalfMm, skin);
-      // The table under the patient, narrower than the field of view.
-      const double table = std::max(std::fabs(dy - (kBodyHalfDepthMm + 10.0)) - 4.0, std::fabs(dx) - 140.0);
-      if (table < kPvHalfMm) {
-        t.hu = mix(kAirHu + (t.hu - kAirHu) * (1.0 - t.outsideBlend), kTableHu, insideOf(table));
-        t.outsideBlend = 0.0;
-      }
+      addTable(dx, dy, t);
     }
     return t;
+  }
+
+  // The table under the patient, narrower than the field of view.
+  static void addTable(double dx, double dy, Tissue& t) {
+    constexpr double kTableHu = 150;
+    const double table = std::max(std::fabs(dy - (kBodyHalfDepthMm + 10.0)) - 4.0, std::fabs(dx) - 140.0);
+    if (table < kPvHalfMm) {
+      t.hu = mix(kAirHu + (t.hu - kAirHu) * (1.0 - t.outsideBlend), kTableHu, insideOf(table));
+      t.outsideBlend = 0.0;
+    }
   }
 };
 
