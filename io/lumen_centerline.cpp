@@ -99,7 +99,7 @@ GraphView viewOf(const LocalGrid& g) {
 // centerline metric); otherwise plain path length (to find the far end). Stops once `stopAt` is
 // settled. Returns the cost per node and parents.
 void shortestPaths(const GraphView& g, size_t start, bool weighted, std::vector<float>& cost,
-                   std::vector<int64_t>* parent, const std::atomic<bool>* cancel, size_t stopAt = SIZE_MAX) {
+                   std::vector<int32_t>* parent, const std::atomic<bool>* cancel, size_t stopAt = SIZE_MAX) {
   const std::vector<Neighbour> nb = neighbours26(g.spacing);
   cost.assign(g.size(), std::numeric_limits<float>::infinity());
   if (parent) parent->assign(g.size(), -1);
@@ -125,7 +125,7 @@ void shortestPaths(const GraphView& g, size_t start, bool weighted, std::vector<
       const float next = float(c + n.lengthMm * 0.5 * (wv + weight(u)));
       if (next < cost[u]) {
         cost[u] = next;
-        if (parent) (*parent)[u] = int64_t(v);
+        if (parent) (*parent)[u] = int32_t(v);
         queue.push({next, u});
       }
     }
@@ -299,6 +299,8 @@ Centerline findLumenCenterline(const Volume& vol, const CenterlineOptions& optio
   result.lumenVoxels = lumenVoxels;
   result.lumenMl = double(lumenVoxels) * vol.spacing.x * vol.spacing.y * vol.spacing.z / 1000.0;
   const LocalGrid g = localGrid(vol, regions, lumen);
+  if (g.size() >= size_t(INT32_MAX))
+    throw std::runtime_error("lumen bounding box too large for the centerline search");
   progress(0.4);
   auto worldOfLocal = [&](size_t i) { return vol.worldOf(glm::dvec3(g.lo + coordsOf(i, g.dims))); };
   // Local grid coordinates of the voxel nearest to a world point (may lie outside the grid).
@@ -350,7 +352,7 @@ Centerline findLumenCenterline(const Volume& vol, const CenterlineOptions& optio
   }
   progress(0.7);
   std::vector<float> cost;
-  std::vector<int64_t> parent;
+  std::vector<int32_t> parent;  // local indices: a grid is under 2^31 voxels (checked below)
   bool found = false;
   if (coarse) {
     // The centred path on the coarse grid, then the same search on the full grid inside a corridor of
