@@ -9,6 +9,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <iostream>
+#include <thread>
 
 #include "io/phantom_colon.h"
 #include "io/volume_io.h"
@@ -151,6 +152,24 @@ TEST(LumenCenterline, ReportsProgressAndCanBeCancelled) {
     if (f >= 0.5) cancel = true;
   };
   EXPECT_THROW(findLumenCenterline(ph.volume, opt), SearchCancelled);
+}
+
+TEST(LumenCenterline, TwoThreadsAtOnceGiveTheSameResultAsOne) {
+  ColonPhantomOptions po;
+  po.dims = {125, 75, 100};
+  const ColonPhantom ph = makeColonPhantom(po);
+  const Centerline alone = findLumenCenterline(ph.volume, {});
+  Centerline a, b;
+  std::thread ta([&] { a = findLumenCenterline(ph.volume, {}); });
+  std::thread tb([&] {
+    CenterlineOptions opt;
+    opt.seedMm = ph.centerline.front();
+    b = findLumenCenterline(ph.volume, opt);
+  });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a.points, alone.points);
+  EXPECT_GT(b.lengthMm, 100.0);
 }
 
 TEST(LumenCenterline, SeedOutsideAirIsRefused) {
