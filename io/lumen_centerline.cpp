@@ -369,13 +369,21 @@ Centerline findLumenCenterline(const Volume& vol, const CenterlineOptions& optio
           for (int y = lo.y; y <= hi.y; ++y)
             for (int x = lo.x; x <= hi.x; ++x) near[cg.index({x, y, z})] = 1;
       }
+      // Only the marked cells' voxels are visited.
       std::vector<uint8_t> passable(g.size(), 0);
-      tbb::parallel_for(tbb::blocked_range<int>(0, g.dims.z), [&](const tbb::blocked_range<int>& r) {
-        for (int z = r.begin(); z != r.end(); ++z)
-          for (int y = 0; y < g.dims.y; ++y)
-            for (int x = 0; x < g.dims.x; ++x) {
-              const size_t i = g.index(x, y, z);
-              passable[i] = g.lumen[i] && near[cg.index(cg.cellOf({x, y, z}))];
+      tbb::parallel_for(tbb::blocked_range<int>(1, cg.dims.z - 1), [&](const tbb::blocked_range<int>& r) {
+        for (int cz = r.begin(); cz != r.end(); ++cz)
+          for (int cy = 1; cy < cg.dims.y - 1; ++cy)
+            for (int cx = 1; cx < cg.dims.x - 1; ++cx) {
+              if (!near[cg.index({cx, cy, cz})]) continue;
+              const glm::ivec3 lo = (glm::ivec3(cx, cy, cz) - 1) * cg.factor;
+              const glm::ivec3 hi = glm::min(lo + cg.factor, g.dims);
+              for (int z = lo.z; z < hi.z; ++z)
+                for (int y = lo.y; y < hi.y; ++y)
+                  for (int x = lo.x; x < hi.x; ++x) {
+                    const size_t i = g.index(x, y, z);
+                    passable[i] = g.lumen[i];
+                  }
             }
       });
       progress(0.8);

@@ -68,7 +68,8 @@ LocalGrid localGrid(const Volume& vol, const AirRegions& regions, uint32_t regio
   const glm::ivec3 n = g.dims;
   const std::array<size_t, 3> stride = {1, size_t(g.dims.x), size_t(g.dims.x) * size_t(g.dims.y)};
   for (int axis = 0; axis < 3; ++axis) {
-    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    // Lines ordered with the lowest-stride other axis fastest, so neighbouring lines share cache lines.
+    const int a1 = axis == 0 ? 1 : 0, a2 = 3 - axis - a1;
     const int len = n[axis], n1 = n[a1];
     const size_t sAxis = stride[size_t(axis)], s1 = stride[size_t(a1)], s2 = stride[size_t(a2)];
     const double step = g.spacing[axis];
