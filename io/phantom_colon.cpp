@@ -97,12 +97,18 @@ double mix(double a, double b, double t) {
   return a + (b - a) * t;
 }
 
+// sqrt(a^2 + b^2) without std::hypot's overflow care (a quarter of the CT phantom's time): the
+// arguments here are millimetres.
+double planarLength(double a, double b) {
+  return std::sqrt(a * a + b * b);
+}
+
 // Signed distance (mm) to an axis-aligned ellipse (x/y) or ellipsoid, to first order in the
 // normalised radius: exact on circles and spheres, close to the surface otherwise.
 double ellipseDistance(double dx, double dy, double rx, double ry) {
-  const double u = dx / rx, v = dy / ry, r = std::hypot(u, v);
+  const double u = dx / rx, v = dy / ry, r = planarLength(u, v);
   if (r < 1e-9) return -std::min(rx, ry);
-  return (r - 1.0) * r / std::hypot(u / rx, v / ry);
+  return (r - 1.0) * r / planarLength(u / rx, v / ry);
 }
 
 double ellipsoidDistance(const glm::dvec3& d, const glm::dvec3& radii) {
@@ -175,7 +181,7 @@ struct CtAbdomen {
     for (double side : {-1.0, 1.0}) {
       hu = mix(hu, kBackMuscleHu, insideOf(ellipseDistance(dx - side * 32.0, dy - 78.0, 24.0, 15.0)));
       const double psoasMm = 6.0 + 14.0 * (1.0 - std::clamp(w.z / heightMm, 0.0, 1.0));
-      hu = mix(hu, kPsoasHu, insideOf(std::hypot(dx - side * 38.0, dy - 40.0) - psoasMm));
+      hu = mix(hu, kPsoasHu, insideOf(planarLength(dx - side * 38.0, dy - 40.0) - psoasMm));
     }
     // Liver under the right diaphragm, at the top of the scan.
     hu = mix(hu, kLiverHu,
@@ -188,7 +194,7 @@ struct CtAbdomen {
     const double core = std::fabs(discPhase) < 4.0 ? kDiscHu : kTrabecularHu;
     hu = mix(hu, kCorticalHu, insideOf(vertebra));
     hu = mix(hu, core, insideOf(vertebra + 2.0));
-    const double canal = std::hypot(dx, dy - 70.0);
+    const double canal = planarLength(dx, dy - 70.0);
     hu = mix(hu, kCorticalHu, insideOf(canal - 11.0));
     hu = mix(hu, kCsfHu, insideOf(canal - 7.0));
     hu = mix(hu, kCorticalHu, insideOf(ellipseDistance(dx, dy - 84.0, 4.0, 9.0)));
