@@ -60,8 +60,9 @@ void addSegmentsCommand(CLI::App& app) {
               << " gas segment" << (segments.size() == 1 ? "" : "s") << " over " << std::setprecision(1)
               << o->minMl << " ml below " << o->thresholdHu << " HU, found in " << std::setprecision(0)
               << ms(t1, t2) << " ms\n";
-    std::cout << "  #  volume ml  length mm  mean HU  seed voxel       seed mm                 wall mm"
-              << (o->centerlines ? "  centerline mm" : "") << "\n";
+    std::cout
+        << "  #  volume ml  length mm  extent mm  mean HU  seed voxel       seed mm                 wall mm"
+        << (o->centerlines ? "  centerline mm" : "") << "\n";
     nlohmann::json list = nlohmann::json::array();
     for (size_t i = 0; i < segments.size(); ++i) {
       const GasSegment& s = segments[i];
@@ -69,13 +70,15 @@ void addSegmentsCommand(CLI::App& app) {
       voxel << s.seedVoxel.x << "," << s.seedVoxel.y << "," << s.seedVoxel.z;
       world << std::fixed << std::setprecision(1) << s.seedMm.x << "," << s.seedMm.y << "," << s.seedMm.z;
       std::cout << std::setw(3) << i + 1 << std::setw(11) << std::setprecision(1) << s.volumeMl
-                << std::setw(11) << s.lengthMm << std::setw(9) << std::setprecision(0) << s.meanHu << "  "
-                << std::left << std::setw(17) << voxel.str() << std::setw(24) << world.str() << std::right
-                << std::setprecision(1) << std::setw(7) << s.seedWallMm;
+                << std::setw(11) << s.lengthMm << std::setw(11) << s.extentMm << std::setw(9)
+                << std::setprecision(0) << s.meanHu << "  " << std::left << std::setw(17) << voxel.str()
+                << std::setw(24) << world.str() << std::right << std::setprecision(1) << std::setw(7)
+                << s.seedWallMm;
       if (s.centerline) std::cout << std::setw(15) << s.centerline->lengthMm;
       std::cout << "\n";
       nlohmann::json j = {{"volume_ml", s.volumeMl},
                           {"length_mm", s.lengthMm},
+                          {"extent_mm", s.extentMm},
                           {"seed", {s.seedVoxel.x, s.seedVoxel.y, s.seedVoxel.z}},
                           {"seed_mm", {s.seedMm.x, s.seedMm.y, s.seedMm.z}},
                           {"seed_wall_mm", s.seedWallMm},
@@ -90,12 +93,15 @@ void addSegmentsCommand(CLI::App& app) {
       list.push_back(j);
     }
     if (!o->json.empty()) {
-      nlohmann::json doc = {{"volume", o->volume},
-                            {"seed_is", "voxel indices i,j,k; seed_mm is the same voxel in world mm"},
-                            {"length_is", "extent along the principal axis, mm"},
-                            {"min_ml", o->minMl},
-                            {"threshold_hu", o->thresholdHu},
-                            {"segments", list}};
+      nlohmann::json doc = {
+          {"volume", o->volume},
+          {"seed_is", "voxel indices i,j,k; seed_mm is the same voxel in world mm"},
+          {"length_is",
+           "length_mm: longest shortest path through the segment (2 mm cells); extent_mm: span "
+           "along its principal axis"},
+          {"min_ml", o->minMl},
+          {"threshold_hu", o->thresholdHu},
+          {"segments", list}};
       std::ofstream f(o->json);
       f << doc.dump(2) << "\n";
       if (!f) throw std::runtime_error(o->json + ": cannot write");

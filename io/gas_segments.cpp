@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <limits>
+#include <queue>
 #include <stdexcept>
+#include <utility>
 
 #include "io/air_regions.h"
 #include "io/lumen_grid.h"
@@ -27,6 +30,91 @@ glm::dvec3 principalDirection(const glm::dvec3 c[3]) {
     v = next / n;
   }
   return v;
+}
+
+// The segment's length in mm: on cells of about kLengthCellMm (a cell is inside when any of its
+// voxels is, with the largest wall distance of its voxels), the two mutually farthest cells A and B
+// (by path length), then the path from A to B that keeps away from the wall (step cost length /
+// (d^2 + 0.25), as the centerline's), measured along its 26-neighbour steps, plus one cell (the path
+// joins cell centres).
+constexpr double kLengthCellMm = 2.0;
+
+double centredLengthMm(const LocalGrid& g) {
+  const glm::ivec3 f = glm::max(glm::ivec3(1), glm::ivec3(glm::floor(glm::dvec3(kLengthCellMm) / g.spacing)));
+  const glm::dvec3 cell = glm::dvec3(f) * g.spacing;
+  const glm::ivec3 dims = (g.dims + f - 1) / f + 2;  // one cell of margin all round
+  auto index = [&](const glm::ivec3& c) {
+    return size_t(c.x) + size_t(dims.x) * (size_t(c.y) + size_t(dims.y) * size_t(c.z));
+  };
+  std::vector<float> wall(size_t(dims.x) * size_t(dims.y) * size_t(dims.z), -1.f);  // < 0: outside
+  size_t any = 0;
+  for (int z = 0; z < g.dims.z; ++z)
+    for (int y = 0; y < g.dims.y; ++y)
+      for (int x = 0; x < g.dims.x; ++x) {
+        const size_t i = g.index(x, y, z);
+        if (!g.lumen[i]) continue;
+        any = index(glm::ivec3(x, y, z) / f + 1);
+        wall[any] = std::max(wall[any], g.wallMm[i]);
+      }
+  struct Step {
+    ptrdiff_t offset;
+    double mm;
+  };
+  std::vector<Step> steps;
+  for (int z = -1; z <= 1; ++z)
+    for (int y = -1; y <= 1; ++y)
+      for (int x = -1; x <= 1; ++x)
+        if (x || y || z)
+          steps.push_back({ptrdiff_t(x) + ptrdiff_t(dims.x) * (ptrdiff_t(y) + ptrdiff_t(dims.y) * z),
+                           glm::length(glm::dvec3(x, y, z) * cell)});
+  std::vector<double> cost;
+  std::vector<size_t> parent;
+  auto weight = [&](size_t i, bool centred) {
+    return centred ? 1.0 / (double(wall[i]) * wall[i] + 0.25) : 1.0;
+  };
+  // Dijkstra from `start`; returns the last node settled (the farthest).
+  auto search = [&](size_t start, bool centred) {
+    cost.assign(wall.size(), std::numeric_limits<double>::infinity());
+    parent.assign(wall.size(), SIZE_MAX);
+    using Item = std::pair<double, size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    cost[start] = 0;
+    queue.push({0.0, start});
+    size_t last = start;
+    while (!queue.empty()) {
+      auto [c, v] = queue.top();
+      queue.pop();
+      if (c > cost[v]) continue;
+      last = v;
+      for (const Step& s : steps) {
+        const size_t u = size_t(ptrdiff_t(v) + s.offset);
+        if (wall[u] < 0) continue;
+        const double next = c + s.mm * 0.5 * (weight(v, centred) + weight(u, centred));
+        if (next < cost[u]) cost[u] = next, parent[u] = v, queue.push({next, u});
+      }
+    }
+    return last;
+  };
+  const size_t a = search(any, false);
+  const size_t b = search(a, false);
+  search(a, true);
+  // Measured in chords over every kChordCells-th cell, so the staircase of 26-neighbour steps does not
+  // count while bends (a colon's are 15 mm or more in radius) still do.
+  constexpr int kChordCells = 4;
+  std::vector<glm::dvec3> path;
+  for (size_t v = b;; v = parent[v]) {
+    const size_t sx = size_t(dims.x), sxy = sx * size_t(dims.y);
+    path.push_back(glm::dvec3(double(v % sx), double(v / sx % size_t(dims.y)), double(v / sxy)) * cell);
+    if (parent[v] == SIZE_MAX) break;
+  }
+  double length = 0;
+  size_t at = 0;
+  while (at + 1 < path.size()) {
+    const size_t next = std::min(at + kChordCells, path.size() - 1);
+    length += glm::length(path[next] - path[at]);
+    at = next;
+  }
+  return length + (cell.x + cell.y + cell.z) / 3.0;
 }
 
 }  // namespace
@@ -83,9 +171,10 @@ std::vector<GasSegment> findGasSegments(const Volume& vol, const GasSegmentOptio
         lo = std::min(lo, t), hi = std::max(hi, t);
       }
     }
-    s.lengthMm = hi - lo + glm::dot(glm::abs(s.principalAxis), sp);
+    s.extentMm = hi - lo + glm::dot(glm::abs(s.principalAxis), sp);
     // The deepest voxel: the maximum of the region's distance transform.
     const LocalGrid g = localGrid(vol, regions, id);
+    s.lengthMm = centredLengthMm(g);
     const size_t deepest = size_t(std::max_element(g.wallMm.begin(), g.wallMm.end()) - g.wallMm.begin());
     const size_t gx = size_t(g.dims.x), gy = size_t(g.dims.y);
     s.seedVoxel = g.lo + glm::ivec3(int(deepest % gx), int(deepest / gx % gy), int(deepest / (gx * gy)));

@@ -28,10 +28,14 @@ struct GasSegment {
   size_t voxels = 0;
   double volumeMl = 0;
   double meanHu = 0;
-  // Extent along the region's principal axis (the eigenvector of its voxel positions' covariance
-  // with the largest eigenvalue), voxel boxes included, mm. A winding colon is longer along its
-  // centerline: see centerline->lengthMm.
+  // Length through the segment, mm: between its two mutually farthest points (along it), along a
+  // path that keeps to its middle, on cells of about 2 mm (an unsmoothed, coarse centerline: a few
+  // per cent longer than a smoothed one).
   double lengthMm = 0;
+  // Extent along the region's principal axis (the eigenvector of its voxel positions' covariance
+  // with the largest eigenvalue), voxel boxes included, mm: the straight span, shorter than lengthMm
+  // for a winding segment.
+  double extentMm = 0;
   glm::dvec3 principalAxis{0.0};  // unit vector, world frame
   glm::ivec3 seedVoxel{0};        // voxel indices of the region's deepest voxel (farthest from its wall)
   glm::dvec3 seedMm{0.0};         // the same voxel in world mm

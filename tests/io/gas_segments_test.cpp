@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <iostream>
 
 #include "io/phantom_colon.h"
 
@@ -54,8 +55,14 @@ TEST(GasSegments, TwoSeparateTubesInsideTheBodyAndNothingElse) {
   // Within 4 %: the voxelised discs hold a few lattice points fewer than pi r^2.
   EXPECT_NEAR(a.volumeMl, colon.tubeAMl, 0.04 * colon.tubeAMl);
   EXPECT_NEAR(b.volumeMl, colon.tubeBMl, 0.04 * colon.tubeBMl);
-  EXPECT_NEAR(a.lengthMm, 80.0, 2.0);
-  EXPECT_NEAR(b.lengthMm, 60.0, 2.0);
+  EXPECT_NEAR(a.extentMm, 80.0, 2.0);
+  EXPECT_NEAR(b.extentMm, 60.0, 2.0);
+  // Through the tube: at most corner to opposite corner (82.0 and 61.6 mm), measured along 26-neighbour
+  // steps, which run up to 8 % long off the grid's axes.
+  EXPECT_GT(a.lengthMm, 78.0);
+  EXPECT_LT(a.lengthMm, 92.0);
+  EXPECT_GT(b.lengthMm, 58.0);
+  EXPECT_LT(b.lengthMm, 69.0);
   EXPECT_GT(std::fabs(a.principalAxis.x), 0.99);
   EXPECT_GT(std::fabs(b.principalAxis.z), 0.99);
   // Seeds deep inside each tube: on its axis, in gas.
@@ -97,6 +104,14 @@ TEST(GasSegments, PhantomHasItsColonAndASecondSegment) {
   EXPECT_NEAR(found[1].volumeMl, ph.gasPocket->volumeMl(), 0.15 * ph.gasPocket->volumeMl());
   EXPECT_GT(found[1].volumeMl, 20.0);
   EXPECT_GT(found[0].volumeMl, 200.0);
+  // The colon's length through it against its known centerline (382 mm); its straight span is far less.
+  double known = 0;
+  for (size_t i = 1; i < ph.centerline.size(); ++i)
+    known += glm::length(ph.centerline[i] - ph.centerline[i - 1]);
+  std::cout << "phantom colon: length " << found[0].lengthMm << " mm (known centerline " << known
+            << " mm), extent " << found[0].extentMm << " mm\n";
+  EXPECT_NEAR(found[0].lengthMm, known, 0.1 * known);
+  EXPECT_LT(found[0].extentMm, 0.7 * known);
   o.gasPocket = false;
   EXPECT_EQ(findGasSegments(makeColonPhantom(o).volume).size(), 1u);
 }
