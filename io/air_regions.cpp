@@ -71,11 +71,10 @@ int64_t AirRegions::regionAt(const glm::ivec3& p) const {
 std::vector<uint32_t> AirRegions::voxelsOf(uint32_t region) const {
   std::vector<uint32_t> out;
   out.reserve(regions.at(region).voxels);
-  for (const AirRun& r : runs) {
-    if (r.region != region) continue;
+  forEachRun(region, [&](const AirRun& r) {
     const size_t base = size_t(dims.x) * (size_t(r.y) + size_t(dims.y) * size_t(r.z));
     for (int x = r.x0; x < r.x1; ++x) out.push_back(uint32_t(base + size_t(x)));
-  }
+  });
   return out;
 }
 
@@ -179,6 +178,13 @@ AirRegions labelAirRegions(const Volume& vol, int16_t belowHu, const std::atomic
   }
   for (size_t i = 0; i < out.regions.size(); ++i)
     out.regions[i].meanHu = huSum[i] / double(out.regions[i].voxels);
+  // Group the runs by region (a counting sort, stable).
+  out.regionRunStart.assign(out.regions.size() + 1, 0);
+  for (const AirRun& r : out.runs) ++out.regionRunStart[r.region + 1];
+  for (size_t i = 0; i < out.regions.size(); ++i) out.regionRunStart[i + 1] += out.regionRunStart[i];
+  out.runsByRegion.resize(out.runs.size());
+  std::vector<size_t> next(out.regionRunStart.begin(), out.regionRunStart.end() - 1);
+  for (size_t i = 0; i < out.runs.size(); ++i) out.runsByRegion[next[out.runs[i].region]++] = uint32_t(i);
   return out;
 }
 

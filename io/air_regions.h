@@ -42,6 +42,15 @@ struct AirRegions {
   std::vector<size_t>
       rowStart;  // runs of row (y, z) are runs[rowStart[r] .. rowStart[r + 1]), r = y + dims.y z
   std::vector<AirRegion> regions;
+  // Run indices grouped by region: region r's runs are runsByRegion[regionRunStart[r] ..
+  // regionRunStart[r + 1]), in storage order.
+  std::vector<uint32_t> runsByRegion;
+  std::vector<size_t> regionRunStart;
+
+  template <typename F>
+  void forEachRun(uint32_t region, F&& f) const {
+    for (size_t i = regionRunStart[region]; i < regionRunStart[region + 1]; ++i) f(runs[runsByRegion[i]]);
+  }
 
   // The region holding voxel p, or -1 when p is not below the threshold.
   int64_t regionAt(const glm::ivec3& p) const;

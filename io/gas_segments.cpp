@@ -164,13 +164,12 @@ std::vector<GasSegment> findGasSegments(const Volume& vol, const GasSegmentOptio
     s.principalAxis = principalDirection(cov);
     // Extent along it: each run's end voxels bound its projection; plus one voxel box's shadow.
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const AirRun& run : regions.runs) {
-      if (run.region != id) continue;
+    regions.forEachRun(id, [&](const AirRun& run) {
       for (int x : {run.x0, run.x1 - 1}) {
         const double t = glm::dot(vol.worldOf(glm::dvec3(x, run.y, run.z)), s.principalAxis);
         lo = std::min(lo, t), hi = std::max(hi, t);
       }
-    }
+    });
     s.extentMm = hi - lo + glm::dot(glm::abs(s.principalAxis), sp);
     // The deepest voxel: the maximum of the region's distance transform.
     const LocalGrid g = localGrid(vol, regions, id);

@@ -352,7 +352,7 @@ Centerline findLumenCenterline(const Volume& vol, const CenterlineOptions& optio
   }
   progress(0.7);
   std::vector<float> cost;
-  std::vector<int32_t> parent;  // local indices: a grid is under 2^31 voxels (checked below)
+  std::vector<int32_t> parent;  // local indices: the grid is under 2^31 voxels (checked above)
   bool found = false;
   if (coarse) {
     // The centred path on the coarse grid, then the same search on the full grid inside a corridor of

@@ -57,11 +57,10 @@ LocalGrid localGrid(const Volume& vol, const AirRegions& regions, uint32_t regio
   g.dims = c.hi - c.lo + 3;
   g.spacing = vol.spacing;
   g.lumen.assign(g.size(), 0);
-  for (const AirRun& r : regions.runs) {
-    if (r.region != region) continue;
+  regions.forEachRun(region, [&](const AirRun& r) {
     const size_t at = g.index(r.x0 - g.lo.x, r.y - g.lo.y, r.z - g.lo.z);
     std::fill_n(g.lumen.begin() + std::ptrdiff_t(at), r.x1 - r.x0, uint8_t(1));
-  }
+  });
   // Separable exact EDT: x lines, then y, then z, in double to keep the large "far" value exact.
   std::vector<double> d2(g.size());
   for (size_t i = 0; i < g.size(); ++i) d2[i] = g.lumen[i] ? 1e30 : 0.0;
