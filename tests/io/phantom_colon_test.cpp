@@ -81,10 +81,10 @@ TEST(ColonPhantom, CtGeometryHasAnAbdomenInAScannersFieldOfView) {
     air += h < -900;
   }
   const double n = double(v.voxelCount());
-  EXPECT_GT(fat / n, 0.10);
-  EXPECT_GT(soft / n, 0.03);
-  EXPECT_GT(bone / n, 0.002);
-  EXPECT_GT(air / n, 0.3);  // mostly the air around the body
+  EXPECT_GT(double(fat) / n, 0.10);
+  EXPECT_GT(double(soft) / n, 0.03);
+  EXPECT_GT(double(bone) / n, 0.002);
+  EXPECT_GT(double(air) / n, 0.3);  // mostly the air around the body
   // The colon's centerline runs through gas, inside the body (never near the field of view's edge).
   for (const glm::dvec3& p : ph.centerline) {
     ASSERT_LT(huAt(v, p), -800) << p.x << "," << p.y << "," << p.z;
