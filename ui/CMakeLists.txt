@@ -31,3 +31,4 @@ add_library(corridor_ui STATIC viewer_app.cpp frame_presenter.cpp offscreen_sess
   viewer_run.cpp)
 target_link_libraries(corridor_ui PUBLIC corridor_ui_core corridor_imgui_gl corridor_io
   PRIVATE corridor_shaders PkgConfig::GLFW3 PkgConfig::OSMESA corridor_warnings)
+add_subdirectory(reading)

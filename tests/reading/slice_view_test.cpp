@@ -1,0 +1,187 @@
+// Slices: patient orientation (LPS and RAS), the image <-> world mapping, window/level, the HU under
+// a pixel, and the camera marker.
+#include "ui/reading/slice_view.h"
+
+#include <gtest/gtest.h>
+
+#include <glm/geometric.hpp>
+
+#include "ui/reading/slice_overlay.h"
+
+namespace corridor::reading {
+namespace {
+
+// 40 x 30 x 20 voxels of 1 x 1 x 2 mm at origin (-10, 5, 100), all -1000 HU but one 400 HU voxel.
+Volume markedVolume(glm::ivec3 marked) {
+  Volume v;
+  v.dims = {40, 30, 20};
+  v.spacing = {1.0, 1.0, 2.0};
+  v.origin = {-10, 5, 100};
+  v.hu.assign(v.voxelCount(), -1000);
+  v.hu[v.index(marked.x, marked.y, marked.z)] = 400;
+  return v;
+}
+
+// Image point of the brightest pixel.
+glm::dvec2 brightest(const Image& image) {
+  int best = -1;
+  glm::dvec2 at(-1);
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const int g = image.rgba[(size_t(y) * size_t(image.width) + size_t(x)) * 4];
+      if (g > best) best = g, at = {x + 0.5, y + 0.5};
+    }
+  return at;
+}
+
+TEST(SliceView, AxialCoronalSagittalShowPatientLeftAnteriorSuperiorWhereRadiologistsExpect) {
+  // LPS: a voxel at high x (patient left), low y (anterior), high z (superior).
+  const glm::ivec3 marked{35, 3, 17};
+  const Volume v = markedVolume(marked);
+  const glm::dvec3 at = v.worldOf(glm::dvec3(marked));
+  const WindowLevel window = windowPreset("abdomen");
+
+  const SliceGeometry axial = SliceGeometry::through(v, SliceAxis::Axial, at);
+  const glm::dvec2 a = brightest(renderSlice(v, axial, window));
+  EXPECT_GT(a.x, axial.width / 2.0);   // patient left on the image right
+  EXPECT_LT(a.y, axial.height / 2.0);  // anterior at the top
+
+  const SliceGeometry coronal = SliceGeometry::through(v, SliceAxis::Coronal, at);
+  const glm::dvec2 c = brightest(renderSlice(v, coronal, window));
+  EXPECT_GT(c.x, coronal.width / 2.0);   // left on the right
+  EXPECT_LT(c.y, coronal.height / 2.0);  // superior at the top
+
+  const SliceGeometry sagittal = SliceGeometry::through(v, SliceAxis::Sagittal, at);
+  const glm::dvec2 s = brightest(renderSlice(v, sagittal, window));
+  EXPECT_LT(s.x, sagittal.width / 2.0);   // anterior on the left
+  EXPECT_LT(s.y, sagittal.height / 2.0);  // superior at the top
+
+  EXPECT_EQ(orientationLabels(SliceAxis::Axial).left, 'R');
+  EXPECT_EQ(orientationLabels(SliceAxis::Axial).top, 'A');
+  EXPECT_EQ(orientationLabels(SliceAxis::Sagittal).left, 'A');
+  EXPECT_EQ(orientationLabels(SliceAxis::Coronal).bottom, 'I');
+}
+
+TEST(SliceView, RasVolumesMirrorLeftRightAndAnteriorPosterior) {
+  // In RAS, high x is the patient's right and high y anterior: the same voxel now belongs on the
+  // image left (axial, coronal) and, for low y = posterior, at the bottom of the axial slice.
+  const glm::ivec3 marked{35, 3, 17};
+  const Volume v = markedVolume(marked);
+  const glm::dvec3 at = v.worldOf(glm::dvec3(marked));
+  const WindowLevel window = windowPreset("abdomen");
+  const SliceGeometry axial = SliceGeometry::through(v, SliceAxis::Axial, at, PatientFrame::RAS);
+  const glm::dvec2 a = brightest(renderSlice(v, axial, window));
+  EXPECT_LT(a.x, axial.width / 2.0);
+  EXPECT_GT(a.y, axial.height / 2.0);
+  const SliceGeometry sagittal = SliceGeometry::through(v, SliceAxis::Sagittal, at, PatientFrame::RAS);
+  EXPECT_GT(brightest(renderSlice(v, sagittal, window)).x, sagittal.width / 2.0);  // posterior on the right
+}
+
+TEST(SliceView, ImageAndWorldMapBothWaysAndPixelsAreSquareMillimetres) {
+  const Volume v = markedVolume({1, 1, 1});
+  for (SliceAxis axis : {SliceAxis::Axial, SliceAxis::Coronal, SliceAxis::Sagittal})
+    for (PatientFrame frame : {PatientFrame::LPS, PatientFrame::RAS}) {
+      const glm::dvec3 p{3.25, 17.5, 121.0};
+      const SliceGeometry g = SliceGeometry::through(v, axis, p, frame);
+      const glm::dvec3 back = g.toWorld(g.toPixel(p));
+      EXPECT_NEAR(back[g.rightAxis], p[g.rightAxis], 1e-9) << toString(axis);
+      EXPECT_NEAR(back[g.downAxis], p[g.downAxis], 1e-9) << toString(axis);
+      EXPECT_NEAR(back[g.normalAxis], g.planeMm(), 1e-12);
+      EXPECT_NEAR(std::abs(g.distanceFromPlane(p)), std::abs(p[g.normalAxis] - g.planeMm()), 1e-12);
+      // One pixel to the right is pixelMm along the image-right axis.
+      const glm::dvec3 step = g.toWorld(g.toPixel(p) + glm::dvec2(1, 0)) - back;
+      EXPECT_NEAR(glm::length(step), g.pixelMm, 1e-9);
+    }
+  // Coronal of 1 x 2 mm voxels: 1 mm pixels, 20 slices of 2 mm become 39 mm = 39 rows + 1.
+  const SliceGeometry coronal = SliceGeometry::through(v, SliceAxis::Coronal, v.origin);
+  EXPECT_DOUBLE_EQ(coronal.pixelMm, 1.0);
+  EXPECT_EQ(coronal.width, 40);
+  EXPECT_EQ(coronal.height, 39);
+  // The axial plane through z = 121 mm is voxel plane 10 or 11 (z spacing 2 mm from 100).
+  const SliceGeometry axial = SliceGeometry::through(v, SliceAxis::Axial, {0, 10, 121.2});
+  EXPECT_EQ(axial.sliceIndex, 11);
+  EXPECT_DOUBLE_EQ(axial.planeMm(), 122.0);
+  EXPECT_EQ(axial.stepped(-3).sliceIndex, 8);
+  EXPECT_EQ(axial.stepped(100).sliceIndex, 19);
+  EXPECT_EQ(axial.stepped(-100).sliceIndex, 0);
+}
+
+TEST(SliceView, WindowPresetsAndDragging) {
+  const WindowLevel colon = windowPreset("colon");
+  EXPECT_EQ(colon.width, 2000);
+  EXPECT_EQ(colon.level, -600);
+  EXPECT_EQ(colon.grey(-1600), 0);
+  EXPECT_EQ(colon.grey(400), 255);
+  EXPECT_EQ(colon.grey(-600), 128);
+  EXPECT_EQ(windowPreset("lung"), (WindowLevel{1500, -600}));
+  EXPECT_EQ(windowPreset("abdomen"), (WindowLevel{400, 40}));
+  EXPECT_THROW(windowPreset("brain"), std::invalid_argument);
+  const WindowLevel wider = colon.dragged(10, 0), higher = colon.dragged(0, 10);
+  EXPECT_GT(wider.width, colon.width);
+  EXPECT_EQ(wider.level, colon.level);
+  EXPECT_GT(higher.level, colon.level);
+  EXPECT_GE(colon.dragged(-1e6, 0).width, 1.0);
+}
+
+TEST(SliceView, VoxelUnderAPixelIsTheStoredSample) {
+  const glm::ivec3 marked{12, 20, 5};
+  const Volume v = markedVolume(marked);
+  const glm::dvec3 at = v.worldOf(glm::dvec3(marked));
+  for (SliceAxis axis : {SliceAxis::Axial, SliceAxis::Coronal, SliceAxis::Sagittal}) {
+    const SliceGeometry g = SliceGeometry::through(v, axis, at);
+    const auto hit = voxelUnder(v, g, g.toPixel(at));
+    ASSERT_TRUE(hit) << toString(axis);
+    EXPECT_EQ(hit->voxel, marked);
+    EXPECT_EQ(hit->hu, 400);
+    const auto beside = voxelUnder(v, g, g.toPixel(at) + glm::dvec2(1.0 / g.pixelMm * 2.0, 0));
+    ASSERT_TRUE(beside);
+    EXPECT_EQ(beside->hu, -1000);
+    EXPECT_FALSE(voxelUnder(v, g, {-1, 3}));
+    EXPECT_FALSE(voxelUnder(v, g, {3, g.height + 0.5}));
+  }
+}
+
+TEST(SliceView, CameraMarkerPointsAlongTheViewWithASymmetricWedge) {
+  const Volume v = markedVolume({1, 1, 1});
+  const glm::dvec3 eye{10, 20, 130};
+  // Looking toward the patient's left (+x in LPS) and slightly up: on the axial slice the tip is to
+  // the right of the dot, on the sagittal slice the direction is almost perpendicular to the plane.
+  const glm::dvec3 forward = glm::normalize(glm::dvec3(1, 0, 0.01));
+  const SliceGeometry axial = SliceGeometry::through(v, SliceAxis::Axial, eye);
+  const CameraMarker m = cameraMarker(axial, eye, forward, 90, 20);
+  ASSERT_TRUE(m.inPlane);
+  EXPECT_NEAR(m.directionTip.x - m.position.x, 20.0 / axial.pixelMm, 1e-9);
+  EXPECT_NEAR(m.directionTip.y, m.position.y, 1e-9);
+  EXPECT_NEAR(glm::length(m.wedgeLeft - m.position), 20.0, 1e-9);
+  // 90 degrees: the edges are 45 degrees either side, mirror images about the view direction.
+  EXPECT_NEAR(m.wedgeLeft.x, m.wedgeRight.x, 1e-9);
+  EXPECT_NEAR(m.wedgeLeft.y - m.position.y, -(m.wedgeRight.y - m.position.y), 1e-9);
+  EXPECT_NEAR(m.wedgeRight.y - m.position.y, 20.0 * std::sqrt(0.5), 1e-9);
+  EXPECT_NEAR(m.distanceFromPlaneMm, eye.z - axial.planeMm(), 1e-12);
+  const SliceGeometry sagittal = SliceGeometry::through(v, SliceAxis::Sagittal, eye);
+  EXPECT_TRUE(cameraMarker(sagittal, eye, forward, 90, 20).inPlane);  // the 0.01 upward tilt shows
+  EXPECT_FALSE(cameraMarker(sagittal, eye, {1, 0, 0}, 90, 20).inPlane);
+}
+
+TEST(SliceOverlay, MarkerLabelsAndLinesChangeOnlyTheirPixels) {
+  const Volume v = markedVolume({1, 1, 1});
+  const SliceGeometry axial = SliceGeometry::through(v, SliceAxis::Axial, v.origin);
+  Image image = renderSlice(v, axial, windowPreset("abdomen"));
+  const Image blank = image;
+  drawOrientationLabels(image, SliceAxis::Axial, 1);
+  size_t changed = 0;
+  for (size_t i = 0; i < image.rgba.size(); ++i) changed += image.rgba[i] != blank.rgba[i];
+  EXPECT_GT(changed, 4u * 3u * 10u);  // four letters of at least 10 dots, three channels
+  // The left-edge letter is an R: its top-left dot is set, the top-right of an L would not be.
+  const int top = (image.height - 7) / 2;
+  EXPECT_EQ(image.rgba[(size_t(top) * size_t(image.width) + 2) * 4], 255);
+  Image line = blank;
+  drawLine(line, {0.5, 5.5}, {20.5, 5.5}, kMeasureColour);
+  EXPECT_EQ(line.rgba[(5 * size_t(line.width) + 10) * 4 + 1], kMeasureColour[1]);
+  EXPECT_EQ(line.rgba[(6 * size_t(line.width) + 10) * 4 + 1],
+            blank.rgba[(6 * size_t(line.width) + 10) * 4 + 1]);
+  drawLine(line, {-1e9, 0}, {1e9, 0}, kMeasureColour);  // clipped, no crash
+}
+
+}  // namespace
+}  // namespace corridor::reading

@@ -1,0 +1,77 @@
+#pragma once
+// What a reading keeps: findings, bookmarks, wall coverage, the camera, the transfer function and the
+// view settings, for one scan. Plain data the viewer edits and session_file.h saves as JSON.
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <string>
+#include <vector>
+
+#include "renderer/camera.h"
+#include "renderer/transfer_function.h"
+#include "ui/reading/slice_view.h"
+
+namespace corridor::reading {
+
+// A finding: a lesion the reader marked at a picked point.
+struct Finding {
+  int id = 0;                  // 1, 2, ... in the order marked; stable across save and load
+  glm::dvec3 positionMm{0.0};  // world mm (the volume's frame)
+  glm::ivec3 voxel{0};         // nearest voxel index of positionMm
+  double sizeMm = 0;           // largest diameter; 0: not measured
+  std::string note;
+  Camera camera;  // the view that showed it: flying back restores this camera
+  bool operator==(const Finding&) const = default;
+};
+
+// A camera pose worth coming back to, without a lesion.
+struct Bookmark {
+  std::string name;
+  Camera camera;
+  bool operator==(const Bookmark&) const = default;
+};
+
+// Seen wall cells (coverage.h) as runs of cell indices over a cell grid of cellDims, so a session
+// stays small and refuses to apply to another grid.
+struct CoverageRecord {
+  glm::ivec3 cellDims{0};
+  std::vector<std::pair<uint64_t, uint64_t>> seenRuns;  // [first cell index, count], increasing
+  bool operator==(const CoverageRecord&) const = default;
+};
+
+// The transfer function by name ("colon", "bronchus", "custom") with the ramp shift of the panel;
+// the control points are kept too, so a custom (--tf) function comes back as it was.
+struct TransferSetting {
+  std::string name = "colon";
+  double shiftHu = 0;
+  std::vector<ControlPoint> points;
+  bool operator==(const TransferSetting&) const = default;
+};
+
+struct ViewSettings {
+  std::string renderMode = "auto";  // auto | preview | exact | basic
+  bool shading = true;
+  double renderScale = 1.0;
+  WindowLevel window{2000, -600};
+  std::string windowPreset = "colon";  // or "custom" after dragging
+  bool showSlices = true;
+  bool showCoverageTint = false;
+  bool operator==(const ViewSettings&) const = default;
+};
+
+struct ReadingSession {
+  static constexpr int kVersion = 1;
+  std::string scanPath;  // file or DICOM directory as given; empty for the built-in phantom
+  std::string seriesUid;
+  std::vector<Finding> findings;
+  std::vector<Bookmark> bookmarks;
+  CoverageRecord coverage;
+  Camera camera;
+  TransferSetting transfer;
+  ViewSettings view;
+  bool operator==(const ReadingSession&) const = default;
+
+  // Adds a finding with the next id (one above the largest so far) and returns it.
+  Finding& addFinding(Finding finding);
+};
+
+}  // namespace corridor::reading

@@ -1,0 +1,88 @@
+#include "ui/reading/slice_overlay.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+
+namespace corridor::reading {
+namespace {
+
+void blendPixel(Image& image, int x, int y, const Rgba& c) {
+  if (x < 0 || y < 0 || x >= image.width || y >= image.height) return;
+  uint8_t* p = &image.rgba[(size_t(y) * size_t(image.width) + size_t(x)) * 4];
+  const int a = c[3];
+  for (int i = 0; i < 3; ++i) p[i] = uint8_t((c[size_t(i)] * a + p[i] * (255 - a) + 127) / 255);
+  p[3] = 255;
+}
+
+// 5x7 dots per letter, one byte per row, bit 4 the leftmost column.
+struct Glyph {
+  char letter;
+  uint8_t rows[7];
+};
+constexpr Glyph kGlyphs[] = {
+    {'A', {0x0E, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11}}, {'P', {0x1E, 0x11, 0x11, 0x1E, 0x10, 0x10, 0x10}},
+    {'R', {0x1E, 0x11, 0x11, 0x1E, 0x14, 0x12, 0x11}}, {'L', {0x10, 0x10, 0x10, 0x10, 0x10, 0x10, 0x1F}},
+    {'S', {0x0F, 0x10, 0x10, 0x0E, 0x01, 0x01, 0x1E}}, {'I', {0x0E, 0x04, 0x04, 0x04, 0x04, 0x04, 0x0E}},
+};
+
+}  // namespace
+
+void drawLine(Image& image, const glm::dvec2& from, const glm::dvec2& to, const Rgba& colour) {
+  const double length = glm::length(to - from);
+  if (!std::isfinite(length)) return;
+  // Half-pixel steps along the longer axis; a long off-image line costs at most its clipped span.
+  const int steps = std::clamp(int(std::ceil(2.0 * length)), 1, 4 * (image.width + image.height));
+  int lastX = -1, lastY = -1;
+  for (int s = 0; s <= steps; ++s) {
+    const glm::dvec2 p = from + (to - from) * (double(s) / steps);
+    const int x = int(std::floor(p.x)), y = int(std::floor(p.y));
+    if (x == lastX && y == lastY) continue;
+    blendPixel(image, x, y, colour);
+    lastX = x, lastY = y;
+  }
+}
+
+void drawCrosshair(Image& image, const glm::dvec2& c, double half, const Rgba& colour) {
+  drawLine(image, c - glm::dvec2(half, 0), c - glm::dvec2(2, 0), colour);
+  drawLine(image, c + glm::dvec2(2, 0), c + glm::dvec2(half, 0), colour);
+  drawLine(image, c - glm::dvec2(0, half), c - glm::dvec2(0, 2), colour);
+  drawLine(image, c + glm::dvec2(0, 2), c + glm::dvec2(0, half), colour);
+}
+
+void drawCameraMarker(Image& image, const CameraMarker& m, const Rgba& colour) {
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx)
+      if (dx * dx + dy * dy <= 5)
+        blendPixel(image, int(std::floor(m.position.x)) + dx, int(std::floor(m.position.y)) + dy, colour);
+  if (!m.inPlane) return;
+  drawLine(image, m.position, m.directionTip, colour);
+  Rgba faint = colour;
+  faint[3] = uint8_t(colour[3] * 2 / 3);
+  drawLine(image, m.position, m.wedgeLeft, faint);
+  drawLine(image, m.position, m.wedgeRight, faint);
+  drawLine(image, m.wedgeLeft, m.wedgeRight, faint);
+}
+
+void drawLetter(Image& image, char letter, int x, int y, int scale, const Rgba& colour) {
+  for (const Glyph& g : kGlyphs) {
+    if (g.letter != letter) continue;
+    for (int row = 0; row < 7; ++row)
+      for (int col = 0; col < 5; ++col)
+        if (g.rows[row] & (0x10 >> col))
+          for (int sy = 0; sy < scale; ++sy)
+            for (int sx = 0; sx < scale; ++sx)
+              blendPixel(image, x + col * scale + sx, y + row * scale + sy, colour);
+  }
+}
+
+void drawOrientationLabels(Image& image, SliceAxis axis, int scale, const Rgba& colour) {
+  const OrientationLabels l = orientationLabels(axis);
+  const int w = 5 * scale, h = 7 * scale, margin = 2 * scale;
+  drawLetter(image, l.left, margin, (image.height - h) / 2, scale, colour);
+  drawLetter(image, l.right, image.width - w - margin, (image.height - h) / 2, scale, colour);
+  drawLetter(image, l.top, (image.width - w) / 2, margin, scale, colour);
+  drawLetter(image, l.bottom, (image.width - w) / 2, image.height - h - margin, scale, colour);
+}
+
+}  // namespace corridor::reading

@@ -1,0 +1,190 @@
+#include "ui/reading/slice_view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <stdexcept>
+
+namespace corridor::reading {
+
+const char* toString(SliceAxis axis) {
+  switch (axis) {
+    case SliceAxis::Axial:
+      return "axial";
+    case SliceAxis::Coronal:
+      return "coronal";
+    case SliceAxis::Sagittal:
+      return "sagittal";
+  }
+  return "?";
+}
+
+OrientationLabels orientationLabels(SliceAxis axis) {
+  switch (axis) {
+    case SliceAxis::Axial:
+      return {'R', 'L', 'A', 'P'};
+    case SliceAxis::Coronal:
+      return {'R', 'L', 'S', 'I'};
+    case SliceAxis::Sagittal:
+      return {'A', 'P', 'S', 'I'};
+  }
+  return {'?', '?', '?', '?'};
+}
+
+WindowLevel WindowLevel::dragged(double dxPixels, double dyPixels) const {
+  // One pixel of drag changes the window by 0.5 % of its width, at least 1 HU.
+  const double huPerPixel = std::max(1.0, 0.005 * width);
+  WindowLevel w = *this;
+  w.width = std::max(1.0, width + dxPixels * huPerPixel);
+  w.level = level + dyPixels * huPerPixel;
+  return w;
+}
+
+uint8_t WindowLevel::grey(double hu) const {
+  const double t = std::clamp((hu - (level - 0.5 * width)) / width, 0.0, 1.0);
+  return uint8_t(std::lround(t * 255.0));
+}
+
+const std::array<WindowPreset, 4>& windowPresets() {
+  static const std::array<WindowPreset, 4> presets{
+      {{"abdomen", {400, 40}}, {"lung", {1500, -600}}, {"bone", {1800, 400}}, {"colon", {2000, -600}}}};
+  return presets;
+}
+
+WindowLevel windowPreset(const std::string& name) {
+  for (const WindowPreset& p : windowPresets())
+    if (name == p.name) return p.window;
+  throw std::invalid_argument("window preset '" + name + "': expected abdomen, lung, bone or colon");
+}
+
+SliceGeometry SliceGeometry::through(const Volume& volume, SliceAxis axis, const glm::dvec3& world,
+                                     PatientFrame frame) {
+  SliceGeometry g;
+  g.axis = axis;
+  g.frame = frame;
+  // Image right and down in LPS; RAS flips the x and y world axes.
+  switch (axis) {
+    case SliceAxis::Axial:  // right = patient left (+x), down = posterior (+y)
+      g.normalAxis = 2, g.rightAxis = 0, g.downAxis = 1, g.rightSign = 1, g.downSign = 1;
+      break;
+    case SliceAxis::Coronal:  // right = patient left (+x), down = inferior (-z)
+      g.normalAxis = 1, g.rightAxis = 0, g.downAxis = 2, g.rightSign = 1, g.downSign = -1;
+      break;
+    case SliceAxis::Sagittal:  // right = posterior (+y), down = inferior (-z)
+      g.normalAxis = 0, g.rightAxis = 1, g.downAxis = 2, g.rightSign = 1, g.downSign = -1;
+      break;
+  }
+  if (frame == PatientFrame::RAS) {
+    if (g.rightAxis < 2) g.rightSign = -g.rightSign;
+    if (g.downAxis < 2) g.downSign = -g.downSign;
+  }
+  g.worldMin = volume.worldMin();
+  g.worldMax = volume.worldMax();
+  g.pixelMm = std::min(volume.spacing[g.rightAxis], volume.spacing[g.downAxis]);
+  g.width = int(std::floor((g.worldMax[g.rightAxis] - g.worldMin[g.rightAxis]) / g.pixelMm + 1e-9)) + 1;
+  g.height = int(std::floor((g.worldMax[g.downAxis] - g.worldMin[g.downAxis]) / g.pixelMm + 1e-9)) + 1;
+  g.sliceCount = volume.dims[g.normalAxis];
+  const double v = volume.voxelOf(world)[g.normalAxis];
+  g.sliceIndex = std::clamp(int(std::lround(std::isfinite(v) ? v : 0.0)), 0, g.sliceCount - 1);
+  return g;
+}
+
+double SliceGeometry::planeMm() const {
+  const int n = normalAxis;
+  const double spacing = sliceCount > 1 ? (worldMax[n] - worldMin[n]) / (sliceCount - 1) : 0.0;
+  return worldMin[n] + sliceIndex * spacing;
+}
+
+SliceGeometry SliceGeometry::stepped(int steps) const {
+  SliceGeometry g = *this;
+  g.sliceIndex = std::clamp(sliceIndex + steps, 0, sliceCount - 1);
+  return g;
+}
+
+glm::dvec3 SliceGeometry::toWorld(const glm::dvec2& pixel) const {
+  glm::dvec3 w(0.0);
+  w[normalAxis] = planeMm();
+  const double r = (pixel.x - 0.5) * pixelMm, d = (pixel.y - 0.5) * pixelMm;
+  w[rightAxis] = rightSign > 0 ? worldMin[rightAxis] + r : worldMax[rightAxis] - r;
+  w[downAxis] = downSign > 0 ? worldMin[downAxis] + d : worldMax[downAxis] - d;
+  return w;
+}
+
+glm::dvec2 SliceGeometry::toPixel(const glm::dvec3& world) const {
+  const double r =
+      rightSign > 0 ? world[rightAxis] - worldMin[rightAxis] : worldMax[rightAxis] - world[rightAxis];
+  const double d = downSign > 0 ? world[downAxis] - worldMin[downAxis] : worldMax[downAxis] - world[downAxis];
+  return {r / pixelMm + 0.5, d / pixelMm + 0.5};
+}
+
+double SliceGeometry::distanceFromPlane(const glm::dvec3& world) const {
+  return world[normalAxis] - planeMm();
+}
+
+bool SliceGeometry::contains(const glm::dvec2& pixel) const {
+  return pixel.x >= 0 && pixel.y >= 0 && pixel.x < width && pixel.y < height;
+}
+
+Image renderSlice(const Volume& volume, const SliceGeometry& slice, const WindowLevel& window) {
+  Image image;
+  image.resize(slice.width, slice.height);
+  const int ra = slice.rightAxis, da = slice.downAxis;
+  const int nr = volume.dims[ra], nd = volume.dims[da];
+  glm::ivec3 voxel(0);
+  voxel[slice.normalAxis] = slice.sliceIndex;
+  auto sample = [&](int r, int d) {
+    voxel[ra] = r;
+    voxel[da] = d;
+    return double(volume.at(voxel.x, voxel.y, voxel.z));
+  };
+  for (int y = 0; y < slice.height; ++y)
+    for (int x = 0; x < slice.width; ++x) {
+      const glm::dvec3 v = volume.voxelOf(slice.toWorld({x + 0.5, y + 0.5}));
+      const double fr = std::clamp(v[ra], 0.0, double(nr - 1)), fd = std::clamp(v[da], 0.0, double(nd - 1));
+      const int r0 = std::min(int(fr), std::max(nr - 2, 0)), d0 = std::min(int(fd), std::max(nd - 2, 0));
+      const int r1 = std::min(r0 + 1, nr - 1), d1 = std::min(d0 + 1, nd - 1);
+      const double tr = fr - r0, td = fd - d0;
+      const double top = sample(r0, d0) * (1 - tr) + sample(r1, d0) * tr;
+      const double bottom = sample(r0, d1) * (1 - tr) + sample(r1, d1) * tr;
+      const uint8_t g = window.grey(top * (1 - td) + bottom * td);
+      uint8_t* px = &image.rgba[(size_t(y) * size_t(slice.width) + size_t(x)) * 4];
+      px[0] = px[1] = px[2] = g;
+      px[3] = 255;
+    }
+  return image;
+}
+
+std::optional<VoxelValue> voxelUnder(const Volume& volume, const SliceGeometry& slice,
+                                     const glm::dvec2& pixel) {
+  if (!slice.contains(pixel)) return std::nullopt;
+  const glm::dvec3 v = glm::round(volume.voxelOf(slice.toWorld(pixel)));
+  const glm::ivec3 voxel(v);
+  for (int a = 0; a < 3; ++a)
+    if (voxel[a] < 0 || voxel[a] >= volume.dims[a]) return std::nullopt;
+  return VoxelValue{voxel, volume.at(voxel.x, voxel.y, voxel.z)};
+}
+
+CameraMarker cameraMarker(const SliceGeometry& slice, const glm::dvec3& position, const glm::dvec3& forward,
+                          double fovDeg, double lengthMm) {
+  CameraMarker m;
+  m.position = slice.toPixel(position);
+  m.distanceFromPlaneMm = slice.distanceFromPlane(position);
+  // The view direction in image pixels (right, down), per mm of world travel.
+  glm::dvec2 dir(forward[slice.rightAxis] * slice.rightSign, forward[slice.downAxis] * slice.downSign);
+  const double len = glm::length(dir);
+  if (len < 1e-6) return m;
+  m.inPlane = true;
+  dir /= len;
+  const double scale = lengthMm / slice.pixelMm;
+  const double half = 0.5 * fovDeg * M_PI / 180.0;
+  auto rotated = [&](double a) {
+    return glm::dvec2(dir.x * std::cos(a) - dir.y * std::sin(a), dir.x * std::sin(a) + dir.y * std::cos(a));
+  };
+  m.directionTip = m.position + dir * scale;
+  // Image y grows downward, so a positive angle turns clockwise on screen: the wedge's right edge.
+  m.wedgeRight = m.position + rotated(half) * scale;
+  m.wedgeLeft = m.position + rotated(-half) * scale;
+  return m;
+}
+
+}  // namespace corridor::reading
