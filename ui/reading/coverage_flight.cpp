@@ -1,0 +1,67 @@
+#include "ui/reading/coverage_flight.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace corridor::reading {
+
+CoverageFlightResult flyForCoverage(Renderer& renderer, WallCoverage& coverage,
+                                    const std::vector<glm::dvec3>& path,
+                                    const CoverageFlightSettings& settings,
+                                    const std::function<void(double)>& progress) {
+  ui::CenterlinePath centerline(path);
+  if (centerline.empty())
+    throw std::invalid_argument("coverage flight needs a path of at least two distinct points");
+  if (!(settings.frameSpacingMm > 0)) throw std::invalid_argument("frame spacing must be positive");
+  ui::Autopilot autopilot(centerline);
+  autopilot.settings = settings.autopilot;
+  const double dt = settings.frameSpacingMm / autopilot.settings.speedMmPerS;
+  const int legs = settings.bothDirections ? 2 : 1;
+  const int framesPerLeg = int(std::ceil(centerline.length() / settings.frameSpacingMm)) + 1;
+
+  RenderSettings render;
+  render.mode = settings.mode;
+  render.width = settings.width;
+  render.height = settings.height;
+  render.shading = false;  // coverage reads the depth only
+  Camera lens;
+  lens.verticalFovDeg = settings.fovDeg;
+
+  CoverageFlightResult result;
+  result.pathLengthMm = centerline.length();
+  Image image;
+  FrameStats stats;
+  ui::Pose pose = autopilot.poseAt(0.0, +1, settings.upHint);
+  auto show = [&] {
+    Camera camera = lens;
+    camera.position = pose.position;
+    camera.forward = pose.forward;
+    camera.up = pose.up;
+    renderer.render(camera, render, image, stats);
+    coverage.addFrame(CameraFrame(camera, render.width, render.height), image);
+    ++result.frames;
+    if (progress) progress(std::min(1.0, double(result.frames) / double(legs * framesPerLeg)));
+  };
+  for (int leg = 0; leg < legs; ++leg) {
+    autopilot.setDirection(leg == 0 ? +1 : -1);
+    autopilot.setArcLength(leg == 0 ? 0.0 : centerline.length());
+    autopilot.setPlaying(true);
+    // The return leg starts from the settled pose facing back: Autopilot::update turns the view by
+    // blending toward the look-ahead, which never turns a view that points exactly away from it
+    // (a straight path reversed).
+    if (leg > 0) pose = autopilot.poseAt(centerline.length(), -1, pose.up);
+    show();
+    while (autopilot.playing()) {
+      pose = autopilot.update(dt, pose);
+      show();
+    }
+    if (leg == 0) {
+      result.framesForward = result.frames;
+      result.seenShareForward = coverage.seenShare();
+    }
+  }
+  result.seenShare = coverage.seenShare();
+  return result;
+}
+
+}  // namespace corridor::reading

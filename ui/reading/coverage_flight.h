@@ -1,0 +1,41 @@
+#pragma once
+// Flying a centerline as the viewer's autopilot does (ui/autopilot.h: look-ahead window, smooth
+// turning, the turn at the end of the path) and feeding every shown frame to a WallCoverage: the
+// window-free core of `corridor coverage` and of its tests.
+#include <functional>
+#include <glm/vec3.hpp>
+#include <vector>
+
+#include "renderer/render_settings.h"
+#include "renderer/renderer.h"
+#include "ui/autopilot.h"
+#include "ui/reading/wall_coverage.h"
+
+namespace corridor::reading {
+
+struct CoverageFlightSettings {
+  double fovDeg = 90;  // vertical field of view of the square (or WxH) frame
+  int width = 128, height = 128;
+  double frameSpacingMm = 2.0;  // one frame per this much travel (the viewer shows one per speed / fps)
+  bool bothDirections = false;  // forward to the end, then (turned round at the end) back to the start
+  RenderMode mode = RenderMode::Exact;  // exact: the depth of the correct (basic) image, faster
+  ui::AutopilotSettings autopilot;
+  glm::dvec3 upHint{0, 0, 1};
+};
+
+struct CoverageFlightResult {
+  double seenShareForward = 0;  // after the forward leg, 0..1 by area
+  double seenShare = 0;         // at the end (equals seenShareForward for one direction)
+  int framesForward = 0, frames = 0;
+  double pathLengthMm = 0;
+};
+
+// `renderer` holds the volume and transfer function that `coverage` was built on (its cells).
+// progress(fraction of frames done), may be empty. Throws std::invalid_argument for a path of
+// fewer than two distinct points or a frame spacing <= 0.
+CoverageFlightResult flyForCoverage(Renderer& renderer, WallCoverage& coverage,
+                                    const std::vector<glm::dvec3>& path,
+                                    const CoverageFlightSettings& settings,
+                                    const std::function<void(double)>& progress = {});
+
+}  // namespace corridor::reading

@@ -1,0 +1,95 @@
+#pragma once
+// Which part of the colon wall a reading has seen. On the renderer's cell grid: the lumen is the
+// space cells 6-connected to seed points (the centerline), the wall is the non-space cells
+// 6-adjacent to a lumen cell. A shown frame sees the wall cells its first-hit points fall in, when
+// the ray meets the wall within a viewing-angle limit of the wall's normal.
+//
+// Areas: each wall cell stands for the wall surface through it, sum over its faces shared with
+// lumen cells of face area x |normal component across that face| (for a plane this sums to its
+// true area whatever its orientation). Normals point from the wall into the lumen, from the HU
+// gradient (or, where it is flat, the directions to the neighbouring lumen cells). World mm.
+#include <array>
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <optional>
+#include <vector>
+
+#include "renderer/camera.h"
+#include "renderer/cell_grid.h"
+#include "renderer/image.h"
+#include "renderer/volume.h"
+#include "ui/reading/reading_session.h"
+
+namespace corridor::reading {
+
+struct CoverageSettings {
+  // A first hit counts when the angle between the wall normal and the direction back to the eye is
+  // at most this: grazing views show a wall too foreshortened to read.
+  double maxViewAngleDeg = 75.0;
+};
+
+struct UnseenPatch {
+  double areaMm2 = 0;
+  glm::dvec3 centreMm{0.0};  // the patch's wall cell nearest its area-weighted centroid
+  glm::dvec3 normal{0.0};    // area-weighted mean normal (into the lumen), unit
+  size_t cells = 0;
+};
+
+class WallCoverage {
+ public:
+  // Seeds outside the volume or in non-space cells are ignored; with none in space the wall is empty.
+  WallCoverage(const Volume& volume, const CellGrid& cells, const std::vector<glm::dvec3>& lumenSeedsMm,
+               const CoverageSettings& settings = {});
+
+  // Marks the wall cells seen by one shown frame (rendered with `frame`, any mode: its depth buffer).
+  // Returns how many wall cells were seen for the first time.
+  size_t addFrame(const CameraFrame& frame, const Image& image);
+
+  size_t wallCells() const { return wall_.size(); }
+  size_t seenCells() const { return seenCount_; }
+  double wallAreaMm2() const { return wallArea_; }
+  double seenAreaMm2() const { return seenArea_; }
+  double seenShare() const { return wallArea_ > 0 ? seenArea_ / wallArea_ : 0.0; }  // 0..1, by area
+  bool isWall(size_t cellIndex) const { return state_[cellIndex] != kNotWall; }
+  bool isSeen(size_t cellIndex) const { return state_[cellIndex] == kSeen; }
+  // The wall cell a world point belongs to (its own cell, else the nearest wall cell of the 26 around it).
+  std::optional<size_t> wallCellAt(const glm::dvec3& world) const;
+
+  // Connected (26-neighbour) unseen wall, largest area first, at most maxCount.
+  std::vector<UnseenPatch> unseenPatches(size_t maxCount = 10) const;
+  // A camera in the lumen looking at the largest unseen patch: on the patch's normal, as far as 20 mm
+  // back while the way to the patch stays in lumen cells at least clearanceMm from the wall (falling
+  // back to no clearance in a narrow lumen). Empty when everything is seen or no lumen cell faces it.
+  std::optional<Camera> nextUnseenView(double clearanceMm = 2.5) const;
+
+  // Per pixel of a rendered frame: 1 where its first hit is an unseen wall cell (the tint mask).
+  std::vector<uint8_t> unseenMask(const CameraFrame& frame, const Image& image) const;
+
+  CoverageRecord record() const;
+  // Restores seen cells saved by record(); false (nothing changed) when the grid differs.
+  bool restore(const CoverageRecord& record);
+  void clearSeen();
+
+ private:
+  static constexpr uint8_t kNotWall = 0, kUnseen = 1, kSeen = 2;
+  size_t wallSlot(size_t cellIndex) const;  // position in wall_ (cellIndex must be a wall cell)
+  glm::dvec3 cellCentre(size_t cellIndex) const;
+  bool isLumen(const glm::ivec3& cell) const;
+  bool lumenAt(const glm::dvec3& world) const;
+
+  const Volume* volume_;
+  glm::ivec3 dims_;
+  CoverageSettings settings_;
+  std::vector<uint8_t> lumen_;     // per cell: 1 = lumen space cell
+  std::vector<uint8_t> state_;     // per cell: kNotWall, kUnseen, kSeen
+  std::vector<size_t> wall_;       // wall cell indices, increasing
+  std::vector<float> area_;        // per wall cell, mm^2
+  std::vector<glm::vec3> normal_;  // per wall cell, unit, into the lumen
+  double wallArea_ = 0, seenArea_ = 0;
+  size_t seenCount_ = 0;
+};
+
+// Blends `colour` (alpha = strength) over the pixels where mask is non-zero.
+void applyTint(Image& image, const std::vector<uint8_t>& mask, const std::array<uint8_t, 4>& colour);
+
+}  // namespace corridor::reading
