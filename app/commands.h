@@ -12,5 +12,6 @@ void addViewCommand(CLI::App& app);
 void addScreenshotCommand(CLI::App& app);
 void addFlythroughCommand(CLI::App& app);
 void addReportCommand(CLI::App& app);
+void addCoverageCommand(CLI::App& app);
 
 }  // namespace corridor::app

@@ -2,3 +2,14 @@
 add_executable(corridor_reading_tests slice_view_test.cpp picking_test.cpp session_test.cpp coverage_test.cpp)
 target_link_libraries(corridor_reading_tests PRIVATE corridor_reading GTest::gtest_main corridor_warnings)
 gtest_discover_tests(corridor_reading_tests PROPERTIES LABELS "reading;unit" DISCOVERY_TIMEOUT 60)
+
+# `corridor coverage` end to end on a small phantom, and its refusal of a bad size.
+if(TARGET corridor)
+  add_test(NAME reading.cli_coverage COMMAND corridor coverage --phantom colon --dims 64x40x52 --both-directions
+    --size 48x48 --json ${CMAKE_CURRENT_BINARY_DIR}/coverage.json)
+  set_tests_properties(reading.cli_coverage PROPERTIES LABELS "reading;cli"
+    PASS_REGULAR_EXPRESSION "seen_pct [0-9.]+ \\(seen_pct_forward [0-9.]+\\).*unseen patch 1: [0-9.]+ mm2 at")
+  add_test(NAME reading.cli_coverage_bad_size COMMAND corridor coverage --phantom colon --dims 64x40x52 --size 0x4)
+  set_tests_properties(reading.cli_coverage_bad_size PROPERTIES LABELS "reading;cli"
+    PASS_REGULAR_EXPRESSION "^corridor: error: size '0x4': [^\n]*\n$")
+endif()

@@ -1,0 +1,142 @@
+// corridor coverage VOLUME [--path FILE] [--both-directions] [--fov DEG] [--size WxH] [--json FILE]:
+// flies the centerline as the viewer's autopilot does and reports the share of the colon wall seen
+// and the largest unseen patches (ui/reading/wall_coverage.h).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/commands.h"
+#include "app/scene.h"
+#include "io/lumen_centerline.h"
+#include "renderer/renderer.h"
+#include "ui/reading/coverage_flight.h"
+#include "ui/reading/wall_coverage.h"
+
+namespace corridor::app {
+namespace {
+
+std::string mm(const glm::dvec3& p) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(1) << p.x << "," << p.y << "," << p.z;
+  return s.str();
+}
+
+nlohmann::json vec(const glm::dvec3& p) {
+  return nlohmann::json::array({p.x, p.y, p.z});
+}
+
+}  // namespace
+
+void addCoverageCommand(CLI::App& app) {
+  struct Options {
+    SceneOptions scene;
+    bool bothDirections = false;
+    double fovDeg = 90, frameSpacingMm = 2.0, maxAngleDeg = reading::CoverageSettings{}.maxViewAngleDeg;
+    std::string size = "128x128", json;
+    int patches = 5;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "coverage", "Fly the centerline as the autopilot does and report the share of the colon wall seen");
+  addSceneOptions(*cmd, o->scene);
+  cmd->add_flag("--both-directions", o->bothDirections,
+                "Fly to the end and back (seen_pct_forward is the first leg)");
+  cmd->add_option("--fov", o->fovDeg, "Vertical field of view, degrees")->check(CLI::Range(1.0, 179.0));
+  cmd->add_option("--size", o->size, "Frame size WxH (first hits are counted per pixel)");
+  cmd->add_option("--frame-spacing", o->frameSpacingMm, "mm of travel between frames")
+      ->check(CLI::Range(0.1, 50.0));
+  cmd->add_option("--max-angle", o->maxAngleDeg,
+                  "Largest angle between the wall normal and the view that counts, degrees")
+      ->check(CLI::Range(1.0, 89.9));
+  cmd->add_option("--patches", o->patches, "How many of the largest unseen patches to list")
+      ->check(CLI::Range(0, 1000));
+  cmd->add_option("--json", o->json, "Write the result as JSON to this file");
+  cmd->callback([o] {
+    const std::vector<int> wh = parseSize(o->size, 2, 2048);
+    using Clock = std::chrono::steady_clock;
+    Scene scene = loadScene(o->scene);
+    std::vector<glm::dvec3> path = scene.path;
+    if (path.size() < 2) {
+      std::cerr << "corridor: computing the centerline (no --path)\n";
+      path = findLumenCenterline(*scene.volume).points;
+    }
+    auto t0 = Clock::now();
+    Renderer renderer;
+    renderer.setVolume(scene.volume);
+    renderer.setTransferFunction(scene.tf);
+    renderer.prepare();
+    reading::CoverageSettings coverageSettings;
+    coverageSettings.maxViewAngleDeg = o->maxAngleDeg;
+    reading::WallCoverage coverage(*scene.volume, renderer.cells(), path, coverageSettings);
+    if (coverage.wallCells() == 0)
+      throw std::runtime_error(
+          "coverage: the path does not run through space cells of the transfer function (no wall)");
+    reading::CoverageFlightSettings flight;
+    flight.fovDeg = o->fovDeg;
+    flight.width = wh[0];
+    flight.height = wh[1];
+    flight.frameSpacingMm = o->frameSpacingMm;
+    flight.bothDirections = o->bothDirections;
+    const bool terminal = isatty(fileno(stderr));
+    const reading::CoverageFlightResult r =
+        reading::flyForCoverage(renderer, coverage, path, flight, [terminal](double f) {
+          if (terminal) std::cerr << "\rflying: " << int(f * 100) << "%" << std::flush;
+        });
+    if (terminal) std::cerr << "\r\033[K";
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    const std::vector<reading::UnseenPatch> patches = coverage.unseenPatches(size_t(o->patches));
+    const std::optional<Camera> next = coverage.nextUnseenView();
+
+    std::cout << std::fixed << std::setprecision(1) << "coverage of " << scene.name << ": path "
+              << r.pathLengthMm << " mm " << (o->bothDirections ? "both directions" : "forward") << ", "
+              << r.frames << " frames " << wh[0] << "x" << wh[1] << " fov " << o->fovDeg
+              << ", view angle <= " << o->maxAngleDeg << " deg\n"
+              << "wall " << coverage.wallCells() << " cells, " << coverage.wallAreaMm2() << " mm2; seen_pct "
+              << std::setprecision(2) << 100.0 * r.seenShare;
+    if (o->bothDirections) std::cout << " (seen_pct_forward " << 100.0 * r.seenShareForward << ")";
+    std::cout << std::setprecision(1) << " in " << seconds << " s\n";
+    for (size_t i = 0; i < patches.size(); ++i)
+      std::cout << "unseen patch " << i + 1 << ": " << patches[i].areaMm2 << " mm2 at "
+                << mm(patches[i].centreMm) << "\n";
+    if (next)
+      std::cout << "next unseen view: camera " << mm(next->position) << " looking " << mm(next->forward)
+                << "\n";
+
+    if (!o->json.empty()) {
+      nlohmann::json j = {{"volume", scene.name},
+                          {"path_length_mm", r.pathLengthMm},
+                          {"both_directions", o->bothDirections},
+                          {"frames", r.frames},
+                          {"size", {wh[0], wh[1]}},
+                          {"fov_deg", o->fovDeg},
+                          {"frame_spacing_mm", o->frameSpacingMm},
+                          {"max_view_angle_deg", o->maxAngleDeg},
+                          {"wall_cells", coverage.wallCells()},
+                          {"wall_area_mm2", coverage.wallAreaMm2()},
+                          {"seen_area_mm2", coverage.seenAreaMm2()},
+                          {"seen_pct", 100.0 * r.seenShare},
+                          {"seconds", seconds}};
+      if (o->bothDirections) j["seen_pct_forward"] = 100.0 * r.seenShareForward;
+      nlohmann::json list = nlohmann::json::array();
+      for (const reading::UnseenPatch& p : patches)
+        list.push_back({{"area_mm2", p.areaMm2},
+                        {"centre", vec(p.centreMm)},
+                        {"normal", vec(p.normal)},
+                        {"cells", p.cells}});
+      j["unseen_patches"] = list;
+      if (next) j["next_unseen_view"] = {{"position", vec(next->position)}, {"forward", vec(next->forward)}};
+      std::ofstream out(o->json);
+      out << j.dump(2) << "\n";
+      if (!out) throw std::runtime_error(o->json + ": cannot write");
+    }
+  });
+}
+
+}  // namespace corridor::app
