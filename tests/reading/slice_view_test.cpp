@@ -74,6 +74,8 @@ TEST(SliceView, RasVolumesMirrorLeftRightAndAnteriorPosterior) {
   EXPECT_LT(a.x, axial.width / 2.0);
   EXPECT_GT(a.y, axial.height / 2.0);
   const SliceGeometry sagittal = SliceGeometry::through(v, SliceAxis::Sagittal, at, PatientFrame::RAS);
+  EXPECT_EQ(patientFrameOfFormat("NIfTI"), PatientFrame::RAS);
+  EXPECT_EQ(patientFrameOfFormat("DICOM series"), PatientFrame::LPS);
   EXPECT_GT(brightest(renderSlice(v, sagittal, window)).x, sagittal.width / 2.0);  // posterior on the right
 }
 

@@ -7,6 +7,10 @@
 
 namespace corridor::reading {
 
+PatientFrame patientFrameOfFormat(const std::string& format) {
+  return format == "NIfTI" ? PatientFrame::RAS : PatientFrame::LPS;
+}
+
 const char* toString(SliceAxis axis) {
   switch (axis) {
     case SliceAxis::Axial:

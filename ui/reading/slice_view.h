@@ -20,6 +20,9 @@ namespace corridor::reading {
 
 // LPS: +x patient left, +y posterior, +z superior. RAS: +x right, +y anterior, +z superior.
 enum class PatientFrame { LPS, RAS };
+// The frame loadVolume puts a file's voxels in, from LoadReport::format: RAS for "NIfTI", else LPS
+// (DICOM, MetaImage, NRRD, VTK XML image and the built-in phantom).
+PatientFrame patientFrameOfFormat(const std::string& loadReportFormat);
 
 enum class SliceAxis { Axial, Coronal, Sagittal };
 const char* toString(SliceAxis axis);
