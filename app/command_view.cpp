@@ -32,6 +32,8 @@ struct ViewerCommandOptions {
   bool imageOnly = false;
   bool freezeTimings = false;
   int threads = 0;
+  bool reading = false;     // slices, picking, findings, coverage (ui/reading_view.h)
+  std::string sessionPath;  // implies reading
 };
 
 void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
@@ -54,6 +56,9 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
   cmd.add_flag("--autopilot", o.autopilot, "Start with the autopilot playing");
   cmd.add_flag("--no-panel", o.noPanel, "Hide the ImGui panel (Tab toggles it)");
   cmd.add_option("--threads", o.threads, "Render threads (0 = all)");
+  cmd.add_flag("--reading", o.reading, "Reading layout: slices beside the 3-D view, picking, findings, coverage");
+  cmd.add_option("--session", o.sessionPath,
+                 "Reading session JSON: restored when it exists, written by Save (implies --reading)");
   if (headless) {
     cmd.add_flag("--image-only", o.imageOnly, "Write the rendered image instead of the composed window");
     cmd.add_flag("--freeze-timings", o.freezeTimings, "Panel shows no wall-clock numbers (stable baselines)");
@@ -149,6 +154,13 @@ PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headle
   config.synchronous = headless;
   config.freezeTimings = o.freezeTimings;
   config.autopilotPlaying = o.autopilot;
+  config.reading = o.reading || !o.sessionPath.empty();
+  config.readingOptions.sessionPath = o.sessionPath;
+  // NIfTI files load in RAS, everything else (DICOM, MetaImage, NRRD, the phantom) in LPS.
+  const std::string& v = o.scene.volumePath;
+  const bool nifti = v.size() > 4 && (v.rfind(".nii") == v.size() - 4 || v.rfind(".nii.gz") == v.size() - 7);
+  config.readingOptions.patientFrame = nifti ? reading::PatientFrame::RAS : reading::PatientFrame::LPS;
+  if (headless) config.readingOptions.autosavePath.clear();  // screenshots leave no files behind
   p.app = std::make_unique<ui::ViewerApp>(std::move(vs), config);
   if (scanFile) p.app->startLoading(std::move(load));
   return p;

@@ -28,7 +28,7 @@ target_compile_definitions(corridor_imgui_gl PUBLIC IMGUI_IMPL_OPENGL_LOADER_CUS
 target_link_libraries(corridor_imgui_gl PUBLIC PkgConfig::IMGUI ${CMAKE_DL_LIBS})
 
 add_library(corridor_ui STATIC viewer_app.cpp frame_presenter.cpp offscreen_session.cpp window_session.cpp
-  viewer_run.cpp)
-target_link_libraries(corridor_ui PUBLIC corridor_ui_core corridor_imgui_gl corridor_io
+  viewer_run.cpp reading_view.cpp)
+target_link_libraries(corridor_ui PUBLIC corridor_ui_core corridor_reading corridor_imgui_gl corridor_io
   PRIVATE corridor_shaders PkgConfig::GLFW3 PkgConfig::OSMESA corridor_warnings)
 add_subdirectory(reading)

@@ -69,13 +69,14 @@ FramePresenter::FramePresenter(GlProcLookup lookup) {
 
 FramePresenter::~FramePresenter() {
   ImGui_ImplOpenGL3_Shutdown();
+  for (const OverlaySlot& s : overlaySlots_) glDeleteTextures(1, &s.texture);
   glDeleteTextures(1, &texture_);
   glDeleteVertexArrays(1, &vertexArray_);
   glDeleteProgram(program_);
 }
 
 void FramePresenter::draw(const Image* image, uint64_t imageSerial, int framebufferW, int framebufferH,
-                          bool withPanel) {
+                          bool withPanel, const ViewportRect* area, const std::vector<OverlayTexture>* overlays) {
   glViewport(0, 0, framebufferW, framebufferH);
   glClearColor(0.05f, 0.05f, 0.06f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);
@@ -91,6 +92,11 @@ void FramePresenter::draw(const Image* image, uint64_t imageSerial, int framebuf
       uploadedSerial_ = imageSerial;
     }
     ViewportRect r = fitKeepingAspect(image->width, image->height, framebufferW, framebufferH);
+    if (area && area->width > 0 && area->height > 0) {
+      r = fitKeepingAspect(image->width, image->height, area->width, area->height);
+      r.x += area->x;
+      r.y += framebufferH - area->y - area->height;  // top-left origin to GL's bottom-left
+    }
     glViewport(r.x, r.y, r.width, r.height);
     glDisable(GL_BLEND);
     glDisable(GL_SCISSOR_TEST);
@@ -102,8 +108,43 @@ void FramePresenter::draw(const Image* image, uint64_t imageSerial, int framebuf
     glViewport(0, 0, framebufferW, framebufferH);
   }
   if (withPanel) {
+    if (overlays && !overlays->empty()) useOverlayTextures(*overlays);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   }
+}
+
+void FramePresenter::useOverlayTextures(const std::vector<OverlayTexture>& overlays) {
+  for (const OverlayTexture& o : overlays) {
+    if (!o.image || o.image->width <= 0) continue;
+    auto slot = std::find_if(overlaySlots_.begin(), overlaySlots_.end(),
+                             [&](const OverlaySlot& s) { return s.marker == o.marker; });
+    if (slot == overlaySlots_.end()) {
+      OverlaySlot s{o.marker, 0, ~uint64_t(0)};
+      glGenTextures(1, &s.texture);
+      glBindTexture(GL_TEXTURE_2D, s.texture);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      overlaySlots_.push_back(s);
+      slot = overlaySlots_.end() - 1;
+    }
+    if (slot->serial != o.serial) {
+      glBindTexture(GL_TEXTURE_2D, slot->texture);
+      glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+      glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, o.image->width, o.image->height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                   o.image->rgba.data());
+      slot->serial = o.serial;
+    }
+  }
+  // ImGui's commands name the markers; give them this context's textures.
+  ImDrawData* data = ImGui::GetDrawData();
+  if (!data) return;
+  for (int l = 0; l < data->CmdListsCount; ++l)
+    for (ImDrawCmd& cmd : data->CmdLists[l]->CmdBuffer)
+      for (const OverlaySlot& s : overlaySlots_)
+        if (cmd.TextureId == s.marker) cmd.TextureId = reinterpret_cast<ImTextureID>(uintptr_t(s.texture));
 }
 
 void FramePresenter::readPixels(int width, int height, std::vector<uint8_t>& rgba) const {

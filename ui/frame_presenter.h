@@ -7,6 +7,7 @@
 
 #include "renderer/image.h"
 #include "ui/gl_loader.h"
+#include "ui/overlay_texture.h"
 
 namespace corridor::ui {
 
@@ -27,15 +28,25 @@ class FramePresenter {
 
   // image may be null (nothing rendered yet: the window is cleared); it is uploaded again only when
   // imageSerial changes. withPanel draws ImGui's last ImGui::Render() output.
-  void draw(const Image* image, uint64_t imageSerial, int framebufferW, int framebufferH, bool withPanel);
+  // area: where the image is letterboxed (window pixels, top-left origin; null = the whole
+  // framebuffer); overlays: the panel's images (overlay_texture.h), uploaded when their serial changes.
+  void draw(const Image* image, uint64_t imageSerial, int framebufferW, int framebufferH, bool withPanel,
+            const ViewportRect* area = nullptr, const std::vector<OverlayTexture>* overlays = nullptr);
   // The framebuffer as RGBA rows top-down (glReadPixels is bottom-up), alpha forced to 255 because
   // ImGui's blending leaves it below 1.
   void readPixels(int width, int height, std::vector<uint8_t>& rgba) const;
 
  private:
+  void useOverlayTextures(const std::vector<OverlayTexture>& overlays);
   unsigned program_ = 0, texture_ = 0, vertexArray_ = 0;
   int samplerLocation_ = -1;
   uint64_t uploadedSerial_ = ~uint64_t(0);
+  struct OverlaySlot {
+    void* marker;
+    unsigned texture;
+    uint64_t serial;
+  };
+  std::vector<OverlaySlot> overlaySlots_;
 };
 
 }  // namespace corridor::ui

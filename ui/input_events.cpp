@@ -23,7 +23,7 @@ int keyFromName(const std::string& name) {
       {"PAGEUP", keys::PageUp},       {"PAGEDOWN", keys::PageDown},
       {"HOME", keys::Home},           {"END", keys::End},
       {"SHIFT", keys::LeftShift},     {"CTRL", keys::LeftControl},
-      {"ALT", keys::LeftAlt}};
+      {"ALT", keys::LeftAlt},         {"F1", keys::F1}};
   auto it = named.find(n);
   return it == named.end() ? -1 : it->second;
 }

@@ -11,6 +11,7 @@ namespace keys {
 inline constexpr int Space = 32, A = 65, D = 68, E = 69, F = 70, Q = 81, R = 82, S = 83, W = 87;
 inline constexpr int Escape = 256, Enter = 257, Tab = 258, Backspace = 259, Insert = 260, Delete = 261;
 inline constexpr int Right = 262, Left = 263, Down = 264, Up = 265, PageUp = 266, PageDown = 267;
+inline constexpr int F1 = 290;
 inline constexpr int Home = 268, End = 269, LeftShift = 340, LeftControl = 341, LeftAlt = 342;
 inline constexpr int RightShift = 344, RightControl = 345, RightAlt = 346;
 inline constexpr int Count = 512;

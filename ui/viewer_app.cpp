@@ -69,6 +69,7 @@ ViewerApp::ViewerApp(ViewerScene scene, ViewerConfig config)
   autoSwitch_.delayS = config_.autoDelayS;
   placeAtSceneStart();
   autopilot_.setPlaying(config_.autopilotPlaying);
+  if (config_.reading) reading_ = std::make_unique<ReadingView>(config_.readingOptions);
 
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -108,6 +109,25 @@ std::string ViewerApp::nextScreenshotPath() {
   return config_.screenshotPrefix + "-" + std::to_string(++screenshotCount_) + ".png";
 }
 
+float ViewerApp::panelWidth() const {
+  return config_.showPanel ? std::min(270.0f, float(windowW_) * 0.6f) : 0.0f;
+}
+
+ReadingFrame ViewerApp::readingFrame(double nowS) const {
+  ReadingFrame f;
+  f.scene = &scene_;
+  f.shown = &shown_;
+  f.pose = camera_.pose();
+  f.lens = lens_;
+  f.guard = &guard_;
+  f.cells = guardCells_;
+  f.windowW = windowW_;
+  f.windowH = windowH_;
+  f.panelWidth = panelWidth();
+  f.nowS = nowS;
+  return f;
+}
+
 TransferFunction ViewerApp::currentTf() const {
   TransferFunction base = tfChoice_ == 1   ? TransferFunction::colonoscopyPreset()
                           : tfChoice_ == 2 ? TransferFunction::bronchoscopyPreset()
@@ -133,7 +153,7 @@ FrameRequest ViewerApp::currentRequest(double nowS, int windowW, int windowH) co
 
 bool ViewerApp::settled(double nowS) const {
   if (!shown_.image || loader_) return false;
-  FrameRequest now = currentRequest(nowS, windowW_, windowH_);
+  FrameRequest now = currentRequest(nowS, viewArea_.width, viewArea_.height);
   if (config_.mode == ViewMode::Auto && now.settings.mode != RenderMode::Exact) return false;
   return shown_.request.sameImageAs(now);
 }
@@ -179,11 +199,15 @@ void ViewerApp::handleEvent(const InputEvent& e) {
       break;
     case EventType::MouseDown:
       if (e.button >= 0 && e.button < 5) io.MouseDown[e.button] = true;
-      if (!io.WantCaptureMouse) navigator_.mouseDown(e.button, io.MousePos.x, io.MousePos.y);
+      if (!io.WantCaptureMouse) {
+        if (reading_) reading_->mouseDown(e.button, io.MousePos.x, io.MousePos.y);
+        navigator_.mouseDown(e.button, io.MousePos.x, io.MousePos.y);
+      }
       break;
     case EventType::MouseUp:
       if (e.button >= 0 && e.button < 5) io.MouseDown[e.button] = false;
       navigator_.mouseUp(e.button);  // always, so a drag never sticks
+      if (reading_ && !io.WantCaptureMouse) reading_->mouseUp(e.button, io.MousePos.x, io.MousePos.y);
       break;
     case EventType::Scroll:
       io.MouseWheel += float(e.scroll);
@@ -191,7 +215,7 @@ void ViewerApp::handleEvent(const InputEvent& e) {
       break;
     case EventType::KeyDown:
       if (e.key >= 0 && e.key < keys::Count) io.KeysDown[e.key] = true;
-      if (!io.WantCaptureKeyboard) {
+      if (!io.WantCaptureKeyboard && !(reading_ && reading_->key(e.key, io.KeyCtrl))) {
         navigator_.keyDown(e.key);
         handleViewerKey(e.key);
       }
@@ -201,6 +225,7 @@ void ViewerApp::handleEvent(const InputEvent& e) {
       navigator_.keyUp(e.key);
       break;
     case EventType::Character:
+      if (reading_ && !io.WantCaptureKeyboard && reading_->character(e.codepoint)) break;
       io.AddInputCharacter(e.codepoint);
       break;
   }
@@ -233,6 +258,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   lastNowS_ = nowS;
   windowW_ = windowW;
   windowH_ = windowH;
+  viewArea_ = reading_ ? reading_->viewArea(windowW, windowH, panelWidth()) : WindowRect{0, 0, windowW, windowH};
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2(float(windowW), float(windowH));
   io.DeltaTime = dt > 0 ? float(dt) : 1.0f / 60.0f;
@@ -269,12 +295,19 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     camera_.setPose(autopilot_.update(dt, camera_.pose()));
   }
   steeredLastFrame_ = steering;
+  if (reading_) {
+    if (std::optional<Camera> to = reading_->takeCameraMove()) {  // fly-to: a finding, a slice click
+      camera_.setPose(to->position, to->forward, to->up);
+      autopilot_.setPlaying(false);
+    }
+  }
 
   if (config_.showPanel) drawPanel();
+  if (reading_) reading_->draw(readingFrame(nowS));
   drawModeOverlay(windowW, windowH);
   ImGui::Render();
 
-  FrameRequest request = currentRequest(nowS, windowW, windowH);
+  FrameRequest request = currentRequest(nowS, viewArea_.width, viewArea_.height);
   FrameRequest look = request;
   look.settings.mode = RenderMode::Preview;
   bool moved = !lastLook_ || !lastLook_->sameImageAs(look);
@@ -337,6 +370,7 @@ void ViewerApp::requestLoad(const std::string& path) {
 }
 
 void ViewerApp::show(FinishedFrame frame) {
+  if (reading_) reading_->frameShown(frame);
   frame.serial = shown_.serial + 1;
   shown_ = std::move(frame);
 }
@@ -444,7 +478,7 @@ void ViewerApp::drawModeOverlay(int windowW, int windowH) {
 }
 
 void ViewerApp::drawPanel() {
-  float width = std::min(270.0f, float(windowW_) * 0.6f);
+  float width = panelWidth();
   ImGui::SetNextWindowPos(ImVec2(0, 0), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(width, float(windowH_)), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.75f);
@@ -542,6 +576,7 @@ void ViewerApp::drawPanel() {
   ImGui::Checkbox("With panel", &screenshotWithPanel_);
   ImGui::SameLine();
   if (ImGui::Button("Screenshot")) screenshotRequested_ = true;
+  if (reading_) reading_->drawPanelSection(readingFrame(lastNowS_));
   drawVolumeSection();
   if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
   ImGui::PopItemWidth();

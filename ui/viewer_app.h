@@ -21,6 +21,7 @@
 #include "ui/input_events.h"
 #include "ui/lumen_guard.h"
 #include "ui/navigator.h"
+#include "ui/reading_view.h"
 #include "ui/render_worker.h"
 #include "ui/scene_loader.h"
 #include "ui/viewer_scene.h"
@@ -44,6 +45,9 @@ struct ViewerConfig {
   SceneLoadRequest loadDefaults;
   std::function<void(const LoadProgressState&)> loadEcho;  // e.g. terminal progress; loading thread
   std::function<void(const std::string& line)> loadFinished;  // summary or error line; UI thread
+  // The reading layout (ui/reading_view.h): slices beside the 3-D view, picking, findings, coverage.
+  bool reading = false;
+  ReadingOptions readingOptions;
 };
 
 // UI frame-rate and latency numbers gathered during a run (view --report).
@@ -75,8 +79,15 @@ class ViewerApp {
 
   // The finished render to show (image null before the first one).
   const FinishedFrame& shown() const { return shown_; }
-  // Whether the presenter draws ImGui's output of the last frame() over the image.
-  bool panelVisible() const { return config_.showPanel; }
+  // Whether the presenter draws ImGui's output of the last frame() over the image (the panel, and
+  // the slice views of the reading layout).
+  bool panelVisible() const { return config_.showPanel || (reading_ && reading_->slicesVisible()); }
+  // Where the presenter letterboxes the image (window pixels, top-left origin): the whole window, or
+  // the 3-D view of the reading layout; and the slice images the ImGui windows draw.
+  const WindowRect& viewArea() const { return viewArea_; }
+  const std::vector<OverlayTexture>* overlayTextures() const { return reading_ ? &reading_->textures() : nullptr; }
+  const ReadingView* reading() const { return reading_.get(); }
+  bool quitRequested() const { return reading_ && reading_->quitRequested(); }
   // Screenshot button: true once per click; withPanel says whether to grab the composed window.
   bool takeScreenshotRequest(bool& withPanel);
   std::string nextScreenshotPath();
@@ -122,6 +133,8 @@ class ViewerApp {
   void goHome();
   void jumpToArc(double s);
   TransferFunction currentTf() const;
+  float panelWidth() const;
+  ReadingFrame readingFrame(double nowS) const;
 
   ViewerScene scene_;
   ViewerConfig config_;
@@ -157,6 +170,8 @@ class ViewerApp {
   int fpsFrames_ = 0;
   double lastPreviewMs_ = 0, lastExactMs_ = 0;
   int windowW_ = 0, windowH_ = 0;
+  std::unique_ptr<ReadingView> reading_;  // config_.reading
+  WindowRect viewArea_;                   // of the 3-D image in the window
 };
 
 }  // namespace corridor::ui

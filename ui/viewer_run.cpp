@@ -19,6 +19,12 @@ void writeWindowPng(const FramePresenter& presenter, int w, int h, const std::st
   writePng(path, w, h, rgba.data());
 }
 
+void drawApp(const ViewerApp& app, FramePresenter& presenter, int w, int h) {
+  const WindowRect& a = app.viewArea();
+  const ViewportRect area{a.x, a.y, a.width, a.height};  // top-left origin, as draw() takes it
+  presenter.draw(app.shown().image.get(), app.shown().serial, w, h, app.panelVisible(), &area, app.overlayTextures());
+}
+
 void handleScreenshotButton(ViewerApp& app, FramePresenter& presenter, int w, int h) {
   bool withPanel = true;
   if (!app.takeScreenshotRequest(withPanel)) return;
@@ -49,7 +55,7 @@ Rgba8Image runOffscreen(ViewerApp& app, const RunOptions& options) {
     while (next < options.script.size() && options.script[next].timeS <= t + 1e-9)
       app.pushEvent(options.script[next++].event);
     app.frame(t, w, h);
-    presenter.draw(app.shown().image.get(), app.shown().serial, w, h, app.panelVisible());
+    drawApp(app, presenter, w, h);
     handleScreenshotButton(app, presenter, w, h);
   };
   // A scan loading on its thread: draw (at virtual time 0, real time passing) until it is in, so
@@ -91,7 +97,7 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
   double start = window.timeS();
   auto period = std::chrono::duration<double>(1.0 / options.maxUiFps);
   auto frameStart = std::chrono::steady_clock::now();
-  while (!window.shouldClose()) {
+  while (!window.shouldClose() && !app.quitRequested()) {
     window.pollEvents();
     double t = window.timeS() - start;
     while (next < options.script.size() && options.script[next].timeS <= t)
@@ -103,7 +109,7 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
       continue;
     }
     app.frame(t, w, h);
-    presenter.draw(app.shown().image.get(), app.shown().serial, w, h, app.panelVisible());
+    drawApp(app, presenter, w, h);
     handleScreenshotButton(app, presenter, w, h);
     bool last = options.seconds > 0 && t >= options.seconds;
     if (last && !options.grabPath.empty()) writeWindowPng(presenter, w, h, options.grabPath);

@@ -1,0 +1,519 @@
+#include "ui/reading_view.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <glm/geometric.hpp>
+
+#include "ui/input_events.h"
+#include "ui/reading/findings_report.h"
+#include "ui/reading/slice_overlay.h"
+
+namespace corridor::ui {
+namespace {
+
+constexpr reading::SliceAxis kAxes[3] = {reading::SliceAxis::Axial, reading::SliceAxis::Coronal,
+                                         reading::SliceAxis::Sagittal};
+const char* kAxisTitles[3] = {"Axial", "Coronal", "Sagittal"};
+const char* kWindowNames[] = {"Abdomen W400 L40", "Lung W1500 L-600", "Bone W1800 L400", "Colon W2000 L-600"};
+constexpr std::array<uint8_t, 4> kUnseenTint{255, 40, 200, 110};
+
+void tooltip(const char* text) {
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
+}
+
+// The letterboxed rectangle of an image inside area (window pixels, top-left origin).
+WindowRect letterbox(int imageW, int imageH, const WindowRect& area) {
+  WindowRect r;
+  if (imageW <= 0 || imageH <= 0 || area.width <= 0 || area.height <= 0) return r;
+  const double scale = std::min(double(area.width) / imageW, double(area.height) / imageH);
+  r.width = std::max(1, int(imageW * scale + 0.5));
+  r.height = std::max(1, int(imageH * scale + 0.5));
+  r.x = area.x + (area.width - r.width) / 2;
+  r.y = area.y + (area.height - r.height) / 2;
+  return r;
+}
+
+}  // namespace
+
+ReadingView::ReadingView(ReadingOptions options) : options_(std::move(options)) {
+  if (!options_.sessionPath.empty() && std::filesystem::exists(options_.sessionPath)) {
+    reading::loadSession(options_.sessionPath, session_);  // throws one line when refused
+    window_ = session_.view.window;
+    windowPreset_ = -1;
+    for (size_t i = 0; i < reading::windowPresets().size(); ++i)
+      if (session_.view.windowPreset == reading::windowPresets()[i].name) windowPreset_ = int(i);
+    showSlices_ = session_.view.showSlices;
+    tint_ = session_.view.showCoverageTint;
+    cameraMove_ = session_.camera;
+    pendingCoverage_ = session_.coverage;
+  }
+  lastSaved_ = session_;
+  if (!options_.autosavePath.empty())
+    autosaver_ = std::make_unique<reading::Autosaver>(options_.autosavePath);
+  for (int i = 0; i < 3; ++i) textures_.push_back({overlayMarker(i), nullptr, 0});
+}
+
+WindowRect ReadingView::viewArea(int windowW, int windowH, float panelWidth) const {
+  const int column = showSlices_ ? int(std::lround(std::min(0.3 * windowW, windowH / 3.0 * 1.5))) : 0;
+  WindowRect r{int(panelWidth), 0, windowW - int(panelWidth) - column, windowH};
+  if (r.width < 32) r = {0, 0, windowW, windowH};
+  return r;
+}
+
+Camera ReadingView::currentCamera(const ReadingFrame& frame) const {
+  Camera c = frame.lens;
+  c.position = frame.pose.position;
+  c.forward = frame.pose.forward;
+  c.up = frame.pose.up;
+  return c;
+}
+
+void ReadingView::ensureCoverage(const ReadingFrame& frame) {
+  if (!options_.trackCoverage || !frame.cells || !frame.scene || !frame.scene->volume) return;
+  if (frame.cells.get() == coverageCells_ && coverage_) return;
+  coverage_ = std::make_unique<reading::WallCoverage>(*frame.scene->volume, *frame.cells, frame.scene->path);
+  coverageCells_ = frame.cells.get();
+  if (pendingCoverage_) {
+    coverage_->restore(*pendingCoverage_);
+    pendingCoverage_.reset();
+  }
+}
+
+void ReadingView::frameShown(FinishedFrame& frame) {
+  if (!frame.image) return;
+  if (coverage_ && volume_)
+    coverage_->addFrame(CameraFrame(frame.request.camera, frame.image->width, frame.image->height),
+                        *frame.image);
+  if (tint_ && coverage_) {
+    auto tinted = std::make_shared<Image>(*frame.image);
+    reading::applyTint(
+        *tinted,
+        coverage_->unseenMask(CameraFrame(frame.request.camera, tinted->width, tinted->height), *tinted),
+        kUnseenTint);
+    frame.image = std::move(tinted);
+  }
+  shownImage_ = frame.image;
+  shownCamera_ = frame.request.camera;
+}
+
+void ReadingView::draw(const ReadingFrame& frame) {
+  nowS_ = frame.nowS;
+  if (!frame.scene || !frame.scene->volume) return;
+  if (volume_ != frame.scene->volume) {  // a new scan: nothing of the old one applies
+    volume_ = frame.scene->volume;
+    coverage_.reset();
+    coverageCells_ = nullptr;
+    picked_.reset();
+    measurement_.clear();
+    for (int& o : sliceOffset_) o = 0;
+  }
+  ensureCoverage(frame);
+  const WindowRect area = viewArea(frame.windowW, frame.windowH, frame.panelWidth);
+  if (shownImage_) shownRect_ = letterbox(shownImage_->width, shownImage_->height, area);
+  if (showSlices_) {
+    const int column = frame.windowW - area.x - area.width;
+    const int h = frame.windowH / 3;
+    for (int i = 0; i < 3; ++i)
+      drawSlice(i, frame, {frame.windowW - column, i * h, column, i == 2 ? frame.windowH - 2 * h : h});
+  }
+  draw3dOverlay(frame);
+  if (showHelp_) drawHelp();
+  if (quitAsked_) {
+    ImGui::SetNextWindowPos(ImVec2(float(frame.windowW) * 0.5f, float(frame.windowH) * 0.5f),
+                            ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+    ImGui::Begin("Quit?", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse);
+    ImGui::Text("Findings or bookmarks are not saved to a session file.");
+    if (ImGui::Button("Save and quit")) {
+      saveSession();
+      quitConfirmed_ = true;
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Quit")) quitConfirmed_ = true;
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel (Esc)")) quitAsked_ = false;
+    ImGui::End();
+  }
+  syncSession(frame);
+}
+
+void ReadingView::drawSlice(int i, const ReadingFrame& frame, const WindowRect& rect) {
+  const Volume& volume = *frame.scene->volume;
+  const reading::SliceGeometry g =
+      reading::SliceGeometry::through(volume, kAxes[i], frame.pose.position, options_.patientFrame)
+          .stepped(sliceOffset_[i]);
+  SliceKey key{g.sliceIndex, window_,           frame.pose.position, frame.pose.forward,
+               picked_,      measurement_.from, measurement_.to,     &volume};
+  if (!(key == sliceKeys_[i]) || !textures_[size_t(i)].image) {
+    auto image = std::make_shared<Image>(reading::renderSlice(volume, g, window_));
+    const double fov = frame.lens.projection == Projection::Perspective ? frame.lens.verticalFovDeg : 10.0;
+    reading::drawCameraMarker(*image,
+                              reading::cameraMarker(g, frame.pose.position, frame.pose.forward, fov, 25.0));
+    if (picked_) reading::drawCrosshair(*image, g.toPixel(*picked_), 8, reading::kPickColour);
+    if (measurement_.from) {
+      const glm::dvec2 a = g.toPixel(*measurement_.from);
+      reading::drawCrosshair(*image, a, 4, reading::kMeasureColour);
+      if (measurement_.to) reading::drawLine(*image, a, g.toPixel(*measurement_.to), reading::kMeasureColour);
+    }
+    reading::drawOrientationLabels(*image, kAxes[i], 1);
+    textures_[size_t(i)] = {overlayMarker(i), std::move(image), ++textureSerial_};
+    sliceKeys_[i] = key;
+  }
+  const Image& image = *textures_[size_t(i)].image;
+  char title[96];
+  std::snprintf(title, sizeof title, "%s  %d/%d%s###slice%d", kAxisTitles[i], g.sliceIndex + 1, g.sliceCount,
+                sliceOffset_[i] ? " (scrolled)" : "", i);
+  ImGui::SetNextWindowPos(ImVec2(float(rect.x), float(rect.y)), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(float(rect.width), float(rect.height)), ImGuiCond_Always);
+  ImGui::SetNextWindowBgAlpha(1.0f);
+  ImGui::Begin(title, nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float lineH = ImGui::GetTextLineHeightWithSpacing();
+  const WindowRect fit =
+      letterbox(image.width, image.height, {0, 0, int(avail.x), std::max(1, int(avail.y - lineH))});
+  ImGui::SetCursorPosX(ImGui::GetCursorPosX() + float(fit.x));
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  ImGui::Image(textures_[size_t(i)].marker, ImVec2(float(fit.width), float(fit.height)));
+  const ImGuiIO& io = ImGui::GetIO();
+  if (ImGui::IsItemHovered()) {
+    const glm::dvec2 pixel(double(io.MousePos.x - origin.x) * image.width / std::max(1, fit.width),
+                           double(io.MousePos.y - origin.y) * image.height / std::max(1, fit.height));
+    if (auto v = reading::voxelUnder(volume, g, pixel))
+      ImGui::Text("HU %d at voxel %d, %d, %d", int(v->hu), v->voxel.x, v->voxel.y, v->voxel.z);
+    else
+      ImGui::Text(" ");
+    if (ImGui::IsMouseClicked(0)) {
+      sliceOffset_[0] = sliceOffset_[1] = sliceOffset_[2] = 0;
+      moveToSlicePoint(frame, g, g.toWorld(pixel));
+    }
+    if (io.MouseWheel != 0) sliceOffset_[i] += io.MouseWheel > 0 ? 1 : -1;
+    if (ImGui::IsMouseDragging(1)) {
+      window_ = window_.dragged(io.MouseDelta.x, io.MouseDelta.y);
+      windowPreset_ = -1;
+    }
+    ImGui::SetTooltip("Click: move the camera here\nWheel: next slice\nRight-drag: window (width) and level");
+  } else {
+    ImGui::Text("W %.0f L %.0f", window_.width, window_.level);
+  }
+  ImGui::End();
+}
+
+void ReadingView::draw3dOverlay(const ReadingFrame& frame) {
+  if (!shownImage_ || shownRect_.width <= 0) return;
+  (void)frame;
+  ImDrawList* draw = ImGui::GetBackgroundDrawList();
+  const CameraFrame cf(shownCamera_, shownImage_->width, shownImage_->height);
+  auto toWindow = [&](const glm::dvec3& world, ImVec2& out) {
+    glm::dvec2 p;
+    if (!cf.project(world, p)) return false;
+    out = ImVec2(float(shownRect_.x + p.x * shownRect_.width / shownImage_->width),
+                 float(shownRect_.y + p.y * shownRect_.height / shownImage_->height));
+    return true;
+  };
+  const ImU32 pickColour = IM_COL32(0, 230, 255, 255), measureColour = IM_COL32(120, 255, 80, 255);
+  ImVec2 a, b;
+  if (picked_ && toWindow(*picked_, a)) {
+    draw->AddLine(ImVec2(a.x - 8, a.y), ImVec2(a.x - 2, a.y), pickColour);
+    draw->AddLine(ImVec2(a.x + 2, a.y), ImVec2(a.x + 8, a.y), pickColour);
+    draw->AddLine(ImVec2(a.x, a.y - 8), ImVec2(a.x, a.y - 2), pickColour);
+    draw->AddLine(ImVec2(a.x, a.y + 2), ImVec2(a.x, a.y + 8), pickColour);
+  }
+  if (measurement_.from && toWindow(*measurement_.from, a)) {
+    draw->AddCircle(a, 3, measureColour);
+    if (measurement_.to && toWindow(*measurement_.to, b)) {
+      draw->AddCircle(b, 3, measureColour);
+      draw->AddLine(a, b, measureColour, 2.0f);
+      char label[32];
+      std::snprintf(label, sizeof label, "%.1f mm", measurement_.lengthMm());
+      const ImVec2 mid((a.x + b.x) * 0.5f + 6, (a.y + b.y) * 0.5f - 6);
+      draw->AddRectFilled(ImVec2(mid.x - 2, mid.y - 1),
+                          ImVec2(mid.x + ImGui::CalcTextSize(label).x + 2, mid.y + ImGui::GetFontSize() + 1),
+                          IM_COL32(0, 0, 0, 160));
+      draw->AddText(mid, measureColour, label);
+    }
+  }
+  if (measuring_) {
+    const char* hint = "Measuring: click two points on the wall (Esc: stop)";
+    draw->AddText(ImVec2(float(shownRect_.x + 6), float(shownRect_.y + 4)), IM_COL32(120, 255, 80, 255),
+                  hint);
+  }
+}
+
+void ReadingView::drawHelp() {
+  const ImGuiIO& io = ImGui::GetIO();
+  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.5f), ImGuiCond_Always,
+                          ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowBgAlpha(0.92f);
+  ImGui::Begin("Keys and mouse (F1 or ? to close)", nullptr,
+               ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoMove);
+  const char* rows[][2] = {
+      {"Left-drag in 3-D", "look around"},
+      {"Click in 3-D", "pick the wall point (shown on the slices)"},
+      {"M, then two clicks", "measure a distance in mm"},
+      {"W/S A/D R/F, arrows", "fly forward/back, sideways, up/down"},
+      {"Q/E", "roll (Shift: faster)"},
+      {"Space / B / Home", "autopilot play-pause / reverse / back to the start"},
+      {"Click a slice", "move the camera there (kept in the lumen)"},
+      {"Wheel on a slice", "next or previous slice"},
+      {"Right-drag on a slice", "window width (sideways) and level (up-down)"},
+      {"V", "show or hide the slices (full-window 3-D view)"},
+      {"Tab", "show or hide the panel"},
+      {"F1 or ?", "this help"},
+      {"Esc", "close this help, stop measuring, clear the pick"},
+      {"Ctrl+Q", "quit (asks first when findings are not saved)"},
+  };
+  if (ImGui::BeginTable("help", 2, ImGuiTableFlags_RowBg)) {
+    for (const auto& row : rows) {
+      ImGui::TableNextRow();
+      ImGui::TableSetColumnIndex(0);
+      ImGui::TextColored(ImVec4(1, 1, 0.6f, 1), "%s", row[0]);
+      ImGui::TableSetColumnIndex(1);
+      ImGui::TextUnformatted(row[1]);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::End();
+}
+
+void ReadingView::drawPanelSection(const ReadingFrame& frame) {
+  if (!ImGui::CollapsingHeader("Reading", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  int preset = windowPreset_ < 0 ? 4 : windowPreset_;
+  const char* names[] = {kWindowNames[0], kWindowNames[1], kWindowNames[2], kWindowNames[3], "Custom"};
+  if (ImGui::Combo("Slice window", &preset, names, 5) && preset < 4) {
+    windowPreset_ = preset;
+    window_ = reading::windowPresets()[size_t(preset)].window;
+  }
+  tooltip("CT window of the slices (W width, L level in HU); right-drag on a slice adjusts it");
+  ImGui::Checkbox("Slices (V)", &showSlices_);
+  tooltip(
+      "Show the axial, coronal and sagittal slices through the camera; off: the 3-D view fills the window");
+  ImGui::SameLine();
+  ImGui::Checkbox("Measure (M)", &measuring_);
+  tooltip("Click two points on the wall in the 3-D view to measure the distance between them");
+  if (measurement_.complete()) {
+    ImGui::Text("Distance %.1f mm", measurement_.lengthMm());
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Clear")) measurement_.clear();
+    tooltip("Forget the measurement");
+  }
+  if (picked_)
+    ImGui::Text("Point %.1f, %.1f, %.1f mm", picked_->x, picked_->y, picked_->z);
+  else
+    ImGui::TextDisabled("Click the wall in the 3-D view to pick a point");
+  ImGui::InputText("Note", note_, sizeof note_);
+  tooltip("A short note stored with the next finding");
+  if (ImGui::Button("Mark finding") && picked_) markFinding(frame);
+  tooltip("Record a finding at the picked point, with the measured size and this view");
+  ImGui::SameLine();
+  if (ImGui::Button("Bookmark view")) {
+    session_.bookmarks.push_back(
+        {"View " + std::to_string(session_.bookmarks.size() + 1), currentCamera(frame)});
+    message_ = "Bookmarked this view";
+  }
+  tooltip("Remember the current camera to come back to");
+  if (!session_.findings.empty()) ImGui::Text("Findings (click to fly there)");
+  for (const reading::Finding& f : session_.findings) {
+    char label[320];
+    if (f.sizeMm > 0)
+      std::snprintf(label, sizeof label, "%d: %.1f mm  %s##finding%d", f.id, f.sizeMm, f.note.c_str(), f.id);
+    else
+      std::snprintf(label, sizeof label, "%d: no size  %s##finding%d", f.id, f.note.c_str(), f.id);
+    if (ImGui::Selectable(label)) {
+      cameraMove_ = f.camera;
+      picked_ = f.positionMm;
+    }
+    tooltip("Fly back to the view that showed this finding");
+  }
+  for (size_t b = 0; b < session_.bookmarks.size(); ++b) {
+    const std::string label = session_.bookmarks[b].name + "##bookmark" + std::to_string(b);
+    if (ImGui::Selectable(label.c_str())) cameraMove_ = session_.bookmarks[b].camera;
+    tooltip("Fly back to this bookmarked view");
+  }
+  if (coverage_) {
+    ImGui::Text("Wall seen %.1f%%", 100.0 * coverage_->seenShare());
+    tooltip(
+        "Share of the colon wall (by area) that frames on screen have shown within 75 degrees of face-on");
+    ImGui::SameLine();
+    ImGui::Checkbox("Tint unseen", &tint_);
+    tooltip("Tint wall not yet seen in the 3-D view (from the next frame)");
+    if (ImGui::Button("Go to next unseen region")) {
+      if (auto c = coverage_->nextUnseenView()) {
+        Camera cam = frame.lens;
+        cam.position = c->position, cam.forward = c->forward, cam.up = c->up;
+        cameraMove_ = cam;
+        message_ = "Looking at the largest unseen patch";
+      } else {
+        message_ = "No unseen region the camera can face from the lumen";
+      }
+    }
+    tooltip("Place the camera in the lumen facing the largest patch of wall not yet seen");
+  } else if (options_.trackCoverage) {
+    ImGui::TextDisabled("Wall coverage starts when the scan is classified");
+  }
+  if (ImGui::Button("Save session")) saveSession();
+  tooltip("Write findings, bookmarks, coverage, camera and view settings to the session file");
+  ImGui::SameLine();
+  if (ImGui::Button("Export findings")) {
+    const std::string base = options_.sessionPath.empty()
+                                 ? std::string("corridor-reading")
+                                 : std::filesystem::path(options_.sessionPath).replace_extension().string();
+    try {
+      reading::exportFindingsReport(base + "-findings.md", session_);
+      message_ = "Wrote " + base + "-findings.md";
+    } catch (const std::exception& e) {
+      message_ = e.what();
+    }
+  }
+  tooltip("Write the findings list as a Markdown report next to the session file");
+  if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
+}
+
+void ReadingView::markFinding(const ReadingFrame& frame) {
+  reading::Finding f;
+  f.positionMm = *picked_;
+  f.voxel = glm::ivec3(glm::round(volume_->voxelOf(*picked_)));
+  f.sizeMm =
+      measurement_.complete() ? reading::largestDiameterMm({*measurement_.from, *measurement_.to}) : 0.0;
+  f.note = note_;
+  f.camera = currentCamera(frame);
+  const reading::Finding& added = session_.addFinding(f);
+  note_[0] = '\0';
+  message_ = "Finding " + std::to_string(added.id) + " marked";
+}
+
+void ReadingView::moveToSlicePoint(const ReadingFrame& frame, const reading::SliceGeometry& slice,
+                                   const glm::dvec3& world) {
+  auto place = [&](const glm::dvec3& p) {
+    Camera c = currentCamera(frame);
+    c.position = p;
+    cameraMove_ = c;
+    message_.clear();
+  };
+  if (!frame.guard || !frame.guard->active() || frame.guard->isFree(world)) return place(world);
+  // Kept in the lumen: the nearest free point in the clicked slice's plane, within 15 mm.
+  for (double r = 1.0; r <= 15.0; r += 1.0)
+    for (int k = 0; k < 24; ++k) {
+      const double a = 2.0 * M_PI * k / 24.0;
+      glm::dvec3 p = world;
+      p[slice.rightAxis] += r * std::cos(a);
+      p[slice.downAxis] += r * std::sin(a);
+      if (frame.guard->isFree(p)) return place(p);
+    }
+  message_ = "That point is not in the lumen";
+}
+
+void ReadingView::pick3d(double x, double y) {
+  if (!shownImage_ || !shownRect_.contains(x, y) || !volume_) return;
+  const glm::dvec2 pixel((x - shownRect_.x) * shownImage_->width / shownRect_.width,
+                         (y - shownRect_.y) * shownImage_->height / shownRect_.height);
+  const CameraFrame cf(shownCamera_, shownImage_->width, shownImage_->height);
+  const std::optional<glm::dvec3> hit = measuring_ ? reading::pickEdge(*volume_, cf, *shownImage_, pixel)
+                                                   : reading::pickFirstHit(cf, *shownImage_, pixel);
+  if (!hit) {
+    message_ = "Nothing there to pick";
+    return;
+  }
+  picked_ = hit;
+  if (measuring_) measurement_.add(*hit);
+  char text[128];
+  std::snprintf(text, sizeof text, "Picked %.1f, %.1f, %.1f mm", hit->x, hit->y, hit->z);
+  message_ = text;
+}
+
+bool ReadingView::mouseDown(int button, double x, double y) {
+  if (button == 0 && shownRect_.contains(x, y)) pressAt_ = glm::dvec2(x, y);
+  return false;  // the navigator still starts its look-around drag
+}
+
+bool ReadingView::mouseUp(int button, double x, double y) {
+  if (button != 0 || !pressAt_) return false;
+  const bool click = glm::length(glm::dvec2(x, y) - *pressAt_) <= 3.0;
+  pressAt_.reset();
+  if (click) pick3d(x, y);
+  return click;
+}
+
+bool ReadingView::key(int key, bool ctrl) {
+  if (ctrl && key == 'Q') {
+    const bool unsaved =
+        session_.findings != lastSaved_.findings || session_.bookmarks != lastSaved_.bookmarks;
+    (unsaved ? quitAsked_ : quitConfirmed_) = true;
+    return true;
+  }
+  if (ctrl) return false;
+  switch (key) {
+    case keys::F1:
+      showHelp_ = !showHelp_;
+      return true;
+    case keys::Escape:
+      if (showHelp_)
+        showHelp_ = false;
+      else if (quitAsked_)
+        quitAsked_ = false;
+      else if (measuring_)
+        measuring_ = false;
+      else
+        picked_.reset(), measurement_.clear();
+      return true;
+    case 'M':
+      measuring_ = !measuring_;
+      return true;
+    case 'V':
+      showSlices_ = !showSlices_;
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool ReadingView::character(unsigned codepoint) {
+  if (codepoint != '?') return false;
+  showHelp_ = !showHelp_;
+  return true;
+}
+
+std::optional<Camera> ReadingView::takeCameraMove() {
+  std::optional<Camera> move = cameraMove_;
+  cameraMove_.reset();
+  return move;
+}
+
+void ReadingView::syncSession(const ReadingFrame& frame) {
+  session_.scanPath = frame.scene->name;
+  session_.camera = currentCamera(frame);
+  session_.transfer.name = "scene";
+  session_.transfer.points = frame.scene->tf.points();
+  session_.view.window = window_;
+  session_.view.windowPreset =
+      windowPreset_ < 0 ? "custom" : reading::windowPresets()[size_t(windowPreset_)].name;
+  session_.view.showSlices = showSlices_;
+  session_.view.showCoverageTint = tint_;
+  if (!autosaver_ || nowS_ - lastAutosaveS_ < 2.0) return;
+  lastAutosaveS_ = nowS_;
+  if (coverage_) session_.coverage = coverage_->record();
+  try {
+    autosaver_->save(session_);
+  } catch (const std::exception& e) {
+    message_ = e.what();
+  }
+}
+
+void ReadingView::saveSession() {
+  const std::string path =
+      options_.sessionPath.empty() ? std::string("corridor-reading.json") : options_.sessionPath;
+  if (coverage_) session_.coverage = coverage_->record();
+  try {
+    reading::saveSession(path, session_);
+    lastSaved_ = session_;
+    message_ = "Saved " + path;
+  } catch (const std::exception& e) {
+    message_ = e.what();
+  }
+}
+
+}  // namespace corridor::ui

@@ -1,0 +1,143 @@
+#pragma once
+// The reading tools in the viewer window: three slice views beside the 3-D view, picking and
+// measuring by clicking the 3-D view, findings and bookmarks with fly-to, wall coverage with its
+// tint, the help overlay, and the session file. The logic lives in corridor_reading (ui/reading/);
+// this class is its ImGui face. ViewerApp owns one when ViewerConfig::reading is set and calls it at
+// fixed points of its frame; it never makes a GL call (slice images go out as OverlayTextures).
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "renderer/camera.h"
+#include "renderer/cell_grid.h"
+#include "ui/fly_camera.h"
+#include "ui/lumen_guard.h"
+#include "ui/overlay_texture.h"
+#include "ui/reading/picking.h"
+#include "ui/reading/reading_session.h"
+#include "ui/reading/session_file.h"
+#include "ui/reading/slice_view.h"
+#include "ui/reading/wall_coverage.h"
+#include "ui/render_worker.h"
+#include "ui/viewer_scene.h"
+
+namespace corridor::ui {
+
+struct ReadingOptions {
+  std::string sessionPath;  // --session: loaded at start when it exists, written by Save
+  std::string autosavePath = reading::defaultAutosavePath();  // "" = no autosave
+  reading::PatientFrame patientFrame = reading::PatientFrame::LPS;
+  bool trackCoverage = true;
+};
+
+// Window pixels, origin top-left.
+struct WindowRect {
+  int x = 0, y = 0, width = 0, height = 0;
+  bool contains(double px, double py) const {
+    return px >= x && py >= y && px < x + width && py < y + height;
+  }
+};
+
+// What the viewer hands the reading tools each UI frame.
+struct ReadingFrame {
+  const ViewerScene* scene = nullptr;
+  const FinishedFrame* shown = nullptr;
+  Pose pose;
+  Camera lens;
+  const LumenGuard* guard = nullptr;
+  std::shared_ptr<const CellGrid> cells;  // of the frame on screen; null before classification
+  int windowW = 0, windowH = 0;
+  float panelWidth = 0;  // 0 when the panel is hidden
+  double nowS = 0;       // UI clock, seconds
+};
+
+class ReadingView {
+ public:
+  explicit ReadingView(ReadingOptions options);
+
+  // Where the 3-D image goes: between the panel and the slice column, or the whole window right of
+  // the panel when the slices are hidden (V).
+  WindowRect viewArea(int windowW, int windowH, float panelWidth) const;
+  // A new frame reached the screen: coverage counts its first hits; with the tint on, `frame.image`
+  // is replaced by a tinted copy.
+  void frameShown(FinishedFrame& frame);
+  // Every UI frame, between ImGui::NewFrame and Render: slice windows, 3-D overlays, help.
+  void draw(const ReadingFrame& frame);
+  // The panel's "Reading" section (inside the panel window).
+  void drawPanelSection(const ReadingFrame& frame);
+
+  // Input the viewer did not give ImGui: a left click (press and release within a few pixels) in the
+  // 3-D view picks; returns true when it used the event.
+  bool mouseDown(int button, double x, double y);
+  bool mouseUp(int button, double x, double y);
+  // F1, Escape, M (measure), V (slices), Ctrl+Q; '?' arrives as a character. True when used.
+  bool key(int key, bool ctrl);
+  bool character(unsigned codepoint);
+
+  // Set by the tools; the viewer applies and clears them.
+  std::optional<Camera> takeCameraMove();
+  bool quitRequested() const { return quitConfirmed_; }
+
+  const std::vector<OverlayTexture>& textures() const { return textures_; }
+  const reading::ReadingSession& session() const { return session_; }
+  const reading::Measurement& measurement() const { return measurement_; }
+  const std::optional<glm::dvec3>& picked() const { return picked_; }
+  const reading::WallCoverage* coverage() const { return coverage_.get(); }
+  bool helpVisible() const { return showHelp_; }
+  bool slicesVisible() const { return showSlices_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  void ensureCoverage(const ReadingFrame& frame);
+  void drawSlice(int index, const ReadingFrame& frame, const WindowRect& rect);
+  void draw3dOverlay(const ReadingFrame& frame);
+  void drawHelp();
+  void pick3d(double x, double y);
+  void moveToSlicePoint(const ReadingFrame& frame, const reading::SliceGeometry& slice,
+                        const glm::dvec3& world);
+  void markFinding(const ReadingFrame& frame);
+  void syncSession(const ReadingFrame& frame);
+  Camera currentCamera(const ReadingFrame& frame) const;
+  void saveSession();
+
+  ReadingOptions options_;
+  reading::ReadingSession session_;
+  std::optional<reading::ReadingSession> loadedFromFile_;  // applied to the camera at the first frame
+  reading::ReadingSession lastSaved_;
+  std::unique_ptr<reading::Autosaver> autosaver_;
+  double lastAutosaveS_ = -1e9;
+  reading::WindowLevel window_ = reading::windowPreset("colon");
+  int windowPreset_ = 3;            // index into windowPresets(); -1 custom
+  int sliceOffset_[3] = {0, 0, 0};  // planes scrolled away from the camera's
+  std::vector<OverlayTexture> textures_;
+  uint64_t textureSerial_ = 0;
+  struct SliceKey {  // what a slice image depends on: redrawn only when it changes
+    int sliceIndex = -1;
+    reading::WindowLevel window;
+    glm::dvec3 position{0.0}, forward{0.0};
+    std::optional<glm::dvec3> picked, from, to;
+    const Volume* volume = nullptr;
+    bool operator==(const SliceKey&) const = default;
+  };
+  SliceKey sliceKeys_[3];
+  bool showSlices_ = true, showHelp_ = false, measuring_ = false, tint_ = false;
+  bool quitAsked_ = false, quitConfirmed_ = false;
+  reading::Measurement measurement_;
+  std::optional<glm::dvec3> picked_;
+  char note_[256] = {};
+  std::optional<Camera> cameraMove_;
+  std::shared_ptr<const Volume> volume_;  // the scene's, kept alive for the coverage and picking
+  std::unique_ptr<reading::WallCoverage> coverage_;
+  const CellGrid* coverageCells_ = nullptr;
+  std::optional<reading::CoverageRecord> pendingCoverage_;
+  // The 3-D frame on screen, for picking: its camera frame and where it was drawn.
+  std::shared_ptr<const Image> shownImage_;
+  Camera shownCamera_;
+  WindowRect shownRect_;
+  std::optional<glm::dvec2> pressAt_;
+  std::string message_;
+  double nowS_ = 0;
+};
+
+}  // namespace corridor::ui
