@@ -40,6 +40,7 @@ WindowRect letterbox(int imageW, int imageH, const WindowRect& area) {
 }  // namespace
 
 ReadingView::ReadingView(ReadingOptions options) : options_(std::move(options)) {
+  tint_ = options_.tintUnseen;
   if (!options_.sessionPath.empty() && std::filesystem::exists(options_.sessionPath)) {
     reading::loadSession(options_.sessionPath, session_);  // throws one line when refused
     window_ = session_.view.window;
@@ -85,15 +86,15 @@ void ReadingView::ensureCoverage(const ReadingFrame& frame) {
 
 void ReadingView::frameShown(FinishedFrame& frame) {
   if (!frame.image) return;
-  if (coverage_ && volume_)
-    coverage_->addFrame(CameraFrame(frame.request.camera, frame.image->width, frame.image->height),
-                        *frame.image);
-  if (tint_ && coverage_) {
+  const CameraFrame cf(frame.request.camera, frame.image->width, frame.image->height);
+  // The tint shows the wall no earlier frame has seen, so a missed region lights up in the first
+  // frame that shows it and clears once a later frame has shown it too.
+  std::vector<uint8_t> unseen;
+  if (tint_ && coverage_) unseen = coverage_->unseenMask(cf, *frame.image);
+  if (coverage_) coverage_->addFrame(cf, *frame.image);
+  if (!unseen.empty()) {
     auto tinted = std::make_shared<Image>(*frame.image);
-    reading::applyTint(
-        *tinted,
-        coverage_->unseenMask(CameraFrame(frame.request.camera, tinted->width, tinted->height), *tinted),
-        kUnseenTint);
+    reading::applyTint(*tinted, unseen, kUnseenTint);
     frame.image = std::move(tinted);
   }
   shownImage_ = frame.image;

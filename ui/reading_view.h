@@ -29,6 +29,7 @@ struct ReadingOptions {
   std::string autosavePath = reading::defaultAutosavePath();  // "" = no autosave
   reading::PatientFrame patientFrame = reading::PatientFrame::LPS;
   bool trackCoverage = true;
+  bool tintUnseen = false;  // start with unseen wall tinted in the 3-D view
 };
 
 // Window pixels, origin top-left.
@@ -60,7 +61,7 @@ class ReadingView {
   // the panel when the slices are hidden (V).
   WindowRect viewArea(int windowW, int windowH, float panelWidth) const;
   // A new frame reached the screen: coverage counts its first hits; with the tint on, `frame.image`
-  // is replaced by a tinted copy.
+  // is replaced by a copy with the wall no earlier frame had seen tinted.
   void frameShown(FinishedFrame& frame);
   // Every UI frame, between ImGui::NewFrame and Render: slice windows, 3-D overlays, help.
   void draw(const ReadingFrame& frame);

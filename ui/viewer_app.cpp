@@ -471,7 +471,9 @@ void ViewerApp::drawModeOverlay(int windowW, int windowH) {
   }
   ImDrawList* draw = ImGui::GetForegroundDrawList();
   ImVec2 size = ImGui::CalcTextSize(text.c_str());
-  ImVec2 at(float(windowW) - size.x - 8.0f, float(windowH) - size.y - 6.0f);
+  // Bottom right of the 3-D view (the whole window unless the reading layout shares it).
+  (void)windowW;
+  ImVec2 at(float(viewArea_.x + viewArea_.width) - size.x - 8.0f, float(windowH) - size.y - 6.0f);
   draw->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + size.x + 4, at.y + size.y + 2),
                       IM_COL32(0, 0, 0, 170));
   draw->AddText(at, IM_COL32(255, 255, 120, 255), text.c_str());
@@ -490,6 +492,7 @@ void ViewerApp::drawPanel() {
   RenderMode onScreen = shown_.request.settings.mode;
   WorkerProgress progress = worker_ ? worker_->progress() : WorkerProgress{};
   drawLoadState();
+  if (reading_) reading_->drawPanelSection(readingFrame(lastNowS_));  // the reader's tools first
   ImGui::TextColored(ImVec4(1, 1, 0.5f, 1), "On screen: %s", shown_.image ? toString(onScreen) : "-");
   int mode = int(config_.mode);
   if (ImGui::Combo("Mode", &mode, kModeNames, 4)) config_.mode = ViewMode(mode);
@@ -576,7 +579,6 @@ void ViewerApp::drawPanel() {
   ImGui::Checkbox("With panel", &screenshotWithPanel_);
   ImGui::SameLine();
   if (ImGui::Button("Screenshot")) screenshotRequested_ = true;
-  if (reading_) reading_->drawPanelSection(readingFrame(lastNowS_));
   drawVolumeSection();
   if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
   ImGui::PopItemWidth();

@@ -13,3 +13,13 @@ if(TARGET corridor)
   set_tests_properties(reading.cli_coverage_bad_size PROPERTIES LABELS "reading;cli"
     PASS_REGULAR_EXPRESSION "^corridor: error: size '0x4': [^\n]*\n$")
 endif()
+
+# The reading layout in the viewer window through OSMesa, against tests/reading/baselines.
+add_executable(corridor_reading_screenshot_tests reading_screenshot_test.cpp)
+target_include_directories(corridor_reading_screenshot_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../viewer)
+target_link_libraries(corridor_reading_screenshot_tests PRIVATE corridor_ui corridor_test_support GTest::gtest_main
+  corridor_warnings)
+target_compile_definitions(corridor_reading_screenshot_tests PRIVATE
+  CORRIDOR_READING_BASELINES="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
+gtest_discover_tests(corridor_reading_screenshot_tests PROPERTIES LABELS "reading;screenshot" DISCOVERY_TIMEOUT 60
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

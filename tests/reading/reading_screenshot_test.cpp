@@ -1,0 +1,164 @@
+// The reading layout in the viewer window, drawn through OSMesa and compared with baselines
+// (tests/reading/baselines; CORRIDOR_UPDATE_BASELINES=1 rewrites them): the four-view layout, the
+// slices' camera marker after a flight, a measurement, the coverage tint, the help overlay and the
+// findings list restored from a session file.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <glm/geometric.hpp>
+#include <memory>
+
+#include "baseline_compare.h"
+#include "small_colon_scene.h"
+#include "ui/reading/session_file.h"
+#include "ui/viewer_app.h"
+#include "ui/viewer_run.h"
+
+namespace corridor::ui {
+namespace {
+
+const ViewerScene& colonScene() {
+  static const ViewerScene scene = makeSmallColonScene();
+  return scene;
+}
+
+void expectMatchesBaseline(const Rgba8Image& image, const std::string& name) {
+  test::BaselineTolerance t;
+  t.channelTolerance = 2;
+  t.maxDifferingShare = 0.002;
+  t.minPsnrDb = 40.0;
+  auto r = test::compareWithBaseline(image.rgba.data(), image.width, image.height,
+                                     std::string(CORRIDOR_READING_BASELINES) + "/" + name, t);
+  EXPECT_TRUE(r.passed) << r.message;
+  std::printf("%s\n", r.message.c_str());
+}
+
+ViewerConfig readingConfig() {
+  ViewerConfig c;
+  c.mode = ViewMode::Exact;
+  c.synchronous = true;
+  c.freezeTimings = true;
+  c.renderScale = 0.5;
+  c.reading = true;
+  c.readingOptions.autosavePath.clear();
+  return c;
+}
+
+RunOptions window(const std::string& script = "") {
+  RunOptions r;
+  r.windowWidth = 720;
+  r.windowHeight = 420;
+  if (!script.empty()) r.script = parseEventScript(script);
+  return r;
+}
+
+std::unique_ptr<ViewerApp> run(const ViewerConfig& config, const RunOptions& options, Rgba8Image& image) {
+  auto app = std::make_unique<ViewerApp>(colonScene(), config);
+  image = runOffscreen(*app, options);
+  return app;
+}
+
+TEST(ReadingScreenshot, FourViewLayoutSharesTheWindow) {
+  Rgba8Image image;
+  auto app = run(readingConfig(), window(), image);
+  // The 3-D view lies between the panel and the slice column, not under either.
+  const WindowRect& area = app->viewArea();
+  EXPECT_EQ(area.x, 270);
+  EXPECT_GT(area.width, 200);
+  EXPECT_LT(area.x + area.width, 720 - 100);
+  ASSERT_TRUE(app->shown().image);
+  EXPECT_EQ(app->shown().image->width, area.width / 2);
+  expectMatchesBaseline(image, "reading_layout.png");
+}
+
+TEST(ReadingScreenshot, SlicesShowTheCameraMarkerAfterAScriptedFlight) {
+  Rgba8Image image;
+  const glm::dvec3 start = colonScene().startCamera.position;
+  auto app = run(readingConfig(), window("0.0 key_press SPACE\n1.5 key_press SPACE\n"), image);
+  EXPECT_GT(glm::length(app->pose().position - start), 10.0);  // the autopilot flew
+  ASSERT_TRUE(app->reading()->coverage());
+  EXPECT_GT(app->reading()->coverage()->seenShare(), 0.0);
+  expectMatchesBaseline(image, "reading_after_flight.png");
+}
+
+TEST(ReadingScreenshot, TwoClicksMeasureInThreeDAndOnTheSlices) {
+  Rgba8Image image;
+  auto app =
+      run(readingConfig(),
+          window("0.1 key_press M\n0.2 mouse_move 420 170\n0.3 click\n0.5 mouse_move 500 280\n0.6 click\n"),
+          image);
+  const reading::Measurement& m = app->reading()->measurement();
+  ASSERT_TRUE(m.complete());
+  EXPECT_GT(m.lengthMm(), 2.0);
+  EXPECT_LT(m.lengthMm(), 80.0);
+  ASSERT_TRUE(app->reading()->picked());
+  expectMatchesBaseline(image, "reading_measurement.png");
+}
+
+TEST(ReadingScreenshot, CoverageTintMarksUnseenWall) {
+  // Fly 1.5 s forward, then drag the view round by 180 degrees (0.005 rad per pixel): looking back,
+  // the far sides of the folds passed were never seen, and the tint marks them.
+  const std::string script =
+      "0.0 key_press SPACE\n1.5 key_press SPACE\n1.6 mouse_move 400 200\n1.7 mouse_down\n1.8 mouse_move 714 "
+      "200\n"
+      "1.9 mouse_move 1028 200\n2.0 mouse_up\n";
+  ViewerConfig tinted = readingConfig();
+  tinted.readingOptions.tintUnseen = true;
+  // One ViewerApp at a time: each owns the (global) ImGui context.
+  Rgba8Image image, plain;
+  auto app = run(tinted, window(script), image);
+  const WindowRect area = app->viewArea();
+  const double seen = app->reading()->coverage()->seenShare();
+  app.reset();
+  run(readingConfig(), window(script), plain);
+  ASSERT_EQ(image.rgba.size(), plain.rgba.size());
+  size_t differing = 0;
+  for (int y = area.y; y < area.y + area.height; ++y)
+    for (int x = area.x; x < area.x + area.width; ++x) {
+      const size_t p = (size_t(y) * size_t(image.width) + size_t(x)) * 4;
+      differing += image.rgba[p + 1] != plain.rgba[p + 1];
+    }
+  EXPECT_GT(differing, size_t(area.width * area.height / 50));
+  EXPECT_GT(seen, 0.0);
+  EXPECT_LT(seen, 0.5);
+  expectMatchesBaseline(image, "reading_coverage_tint.png");
+}
+
+TEST(ReadingScreenshot, HelpOverlayOpensWithF1AndClosesWithEscape) {
+  Rgba8Image image, closed;
+  auto app = run(readingConfig(), window("0.1 key_press F1\n"), image);
+  EXPECT_TRUE(app->reading()->helpVisible());
+  expectMatchesBaseline(image, "reading_help.png");
+  app.reset();  // one ViewerApp (ImGui context) at a time
+  auto again = run(readingConfig(), window("0.1 key_press F1\n0.3 key_press ESCAPE\n"), closed);
+  EXPECT_FALSE(again->reading()->helpVisible());
+}
+
+TEST(ReadingScreenshot, FindingsListComesBackFromTheSessionFile) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "corridor_reading_screenshot_session.json").string();
+  reading::ReadingSession s;
+  s.camera = colonScene().startCamera;
+  reading::Finding f;
+  f.positionMm = colonScene().path[20];
+  f.sizeMm = 6.2;
+  f.note = "sessile polyp";
+  f.camera = colonScene().startCamera;
+  s.addFinding(f);
+  f.sizeMm = 0;
+  f.note = "check on the slices";
+  s.addFinding(f);
+  s.bookmarks.push_back({"sigmoid", colonScene().startCamera});
+  reading::saveSession(path, s);
+  ViewerConfig config = readingConfig();
+  config.readingOptions.sessionPath = path;
+  Rgba8Image image;
+  auto app = run(config, window(), image);
+  EXPECT_EQ(app->reading()->session().findings, s.findings);
+  EXPECT_EQ(app->reading()->session().bookmarks, s.bookmarks);
+  std::filesystem::remove(path);
+  expectMatchesBaseline(image, "reading_findings.png");
+}
+
+}  // namespace
+}  // namespace corridor::ui
