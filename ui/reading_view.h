@@ -79,6 +79,7 @@ class ReadingView {
   // Set by the tools; the viewer applies and clears them.
   std::optional<Camera> takeCameraMove();
   bool quitRequested() const { return quitConfirmed_; }
+  bool quitPending() const { return quitAsked_ && !quitConfirmed_; }  // the "Quit?" question is open
 
   const std::vector<OverlayTexture>& textures() const { return textures_; }
   const reading::ReadingSession& session() const { return session_; }

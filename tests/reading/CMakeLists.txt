@@ -12,6 +12,12 @@ if(TARGET corridor)
   add_test(NAME reading.cli_coverage_bad_size COMMAND corridor coverage --phantom colon --dims 64x40x52 --size 0x4)
   set_tests_properties(reading.cli_coverage_bad_size PROPERTIES LABELS "reading;cli"
     PASS_REGULAR_EXPRESSION "^corridor: error: size '0x4': [^\n]*\n$")
+  # A session file of another version stops the viewer before it opens, with one line.
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/session_v7.json "{\"format\": \"corridor-reading-session\", \"version\": 7}\n")
+  add_test(NAME reading.cli_session_other_version COMMAND corridor screenshot --phantom colon --dims 64x40x52
+    --session ${CMAKE_CURRENT_BINARY_DIR}/session_v7.json --grab ${CMAKE_CURRENT_BINARY_DIR}/unused.png)
+  set_tests_properties(reading.cli_session_other_version PROPERTIES LABELS "reading;cli"
+    PASS_REGULAR_EXPRESSION "^corridor: error: session file '[^']*session_v7.json': session version 7 is not understood[^\n]*\n$")
 endif()
 
 # The reading layout in the viewer window through OSMesa, against tests/reading/baselines.

@@ -160,5 +160,41 @@ TEST(ReadingScreenshot, FindingsListComesBackFromTheSessionFile) {
   expectMatchesBaseline(image, "reading_findings.png");
 }
 
+TEST(ReadingViewer, CtrlQQuitsAtOnceWhenSavedAndAsksFirstWhenFindingsAreNot) {
+  Rgba8Image image;
+  auto app = run(readingConfig(), window("0.1 key_down CTRL\n0.2 key_press Q\n0.3 key_up CTRL\n"), image);
+  EXPECT_TRUE(app->quitRequested());
+  EXPECT_FALSE(app->reading()->quitPending());
+  app.reset();
+  // A click in the 3-D view picks a wall point, the panel's "Mark finding" button (at this window
+  // size, left column) records it; it is not in any session file, so Ctrl+Q asks instead of quitting.
+  app = run(readingConfig(),
+            window("0.1 mouse_move 420 170\n0.2 click\n0.4 mouse_move 55 145\n0.5 click\n"
+                   "0.7 key_down CTRL\n0.8 key_press Q\n0.9 key_up CTRL\n"),
+            image);
+  ASSERT_EQ(app->reading()->session().findings.size(), 1u);
+  EXPECT_EQ(app->reading()->session().findings[0].positionMm, *app->reading()->picked());
+  EXPECT_FALSE(app->quitRequested());
+  EXPECT_TRUE(app->reading()->quitPending());
+}
+
+TEST(ReadingViewer, AutosaveWritesTheSessionWhileFlying) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "corridor_reading_autosave_test.json").string();
+  std::filesystem::remove(path);
+  ViewerConfig config = readingConfig();
+  config.readingOptions.autosavePath = path;
+  Rgba8Image image;
+  auto app = run(config, window("0.0 key_press SPACE\n2.5 key_press SPACE\n"), image);
+  ASSERT_TRUE(std::filesystem::exists(path));
+  reading::ReadingSession saved;
+  reading::loadSession(path, saved);
+  // Written at 2 s of flight: the camera had left the start, and the coverage is in it.
+  EXPECT_GT(glm::length(saved.camera.position - colonScene().startCamera.position), 5.0);
+  EXPECT_FALSE(saved.coverage.seenRuns.empty());
+  EXPECT_EQ(saved.scanPath, colonScene().name);
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace corridor::ui
