@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -75,13 +76,24 @@ Camera ReadingView::currentCamera(const ReadingFrame& frame) const {
 
 void ReadingView::ensureCoverage(const ReadingFrame& frame) {
   if (!options_.trackCoverage || !frame.cells || !frame.scene || !frame.scene->volume) return;
-  if (frame.cells.get() == coverageCells_ && coverage_) return;
-  coverage_ = std::make_unique<reading::WallCoverage>(*frame.scene->volume, *frame.cells, frame.scene->path);
-  coverageCells_ = frame.cells.get();
-  if (pendingCoverage_) {
-    coverage_->restore(*pendingCoverage_);
-    pendingCoverage_.reset();
+  if (coverageBuild_.valid()) {
+    if (options_.synchronous) coverageBuild_.wait();
+    if (coverageBuild_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+    coverage_ = coverageBuild_.get();
+    if (pendingCoverage_) {
+      coverage_->restore(*pendingCoverage_);
+      pendingCoverage_.reset();
+    }
   }
+  if (frame.cells.get() == coverageCells_) return;
+  // New cells (a new scan or transfer function): the wall is another one, coverage starts again.
+  coverageCells_ = frame.cells.get();
+  coverage_.reset();
+  coverageBuild_ = std::async(std::launch::async,
+                              [volume = frame.scene->volume, cells = frame.cells, path = frame.scene->path] {
+                                return std::make_unique<reading::WallCoverage>(*volume, *cells, path);
+                              });
+  if (options_.synchronous) ensureCoverage(frame);  // adopt it now
 }
 
 void ReadingView::frameShown(FinishedFrame& frame) {
@@ -91,7 +103,7 @@ void ReadingView::frameShown(FinishedFrame& frame) {
   // frame that shows it and clears once a later frame has shown it too.
   std::vector<uint8_t> unseen;
   if (tint_ && coverage_) unseen = coverage_->unseenMask(cf, *frame.image);
-  if (coverage_) coverage_->addFrame(cf, *frame.image);
+  if (coverage_) coverage_->addFrame(cf, *frame.image, 2);
   if (!unseen.empty()) {
     auto tinted = std::make_shared<Image>(*frame.image);
     reading::applyTint(*tinted, unseen, kUnseenTint);
@@ -106,8 +118,12 @@ void ReadingView::draw(const ReadingFrame& frame) {
   if (!frame.scene || !frame.scene->volume) return;
   if (volume_ != frame.scene->volume) {  // a new scan: nothing of the old one applies
     volume_ = frame.scene->volume;
+    if (coverageBuild_.valid()) coverageBuild_.wait();  // it reads the old volume
+    coverageBuild_ = {};
     coverage_.reset();
     coverageCells_ = nullptr;
+    for (BaseSlice& b : baseSlices_) b.sliceIndex = -1;
+    for (SliceKey& k : sliceKeys_) k.sliceIndex = -1;
     picked_.reset();
     measurement_.clear();
     for (int& o : sliceOffset_) o = 0;
@@ -146,10 +162,26 @@ void ReadingView::drawSlice(int i, const ReadingFrame& frame, const WindowRect& 
   const reading::SliceGeometry g =
       reading::SliceGeometry::through(volume, kAxes[i], frame.pose.position, options_.patientFrame)
           .stepped(sliceOffset_[i]);
-  SliceKey key{g.sliceIndex, window_,           frame.pose.position, frame.pose.forward,
-               picked_,      measurement_.from, measurement_.to,     &volume};
+  // The marker moves a fraction of a pixel per UI frame while flying: redraw (and upload) the slice
+  // only when it has moved half a pixel or turned about a degree.
+  const double quantum = 0.5 * g.pixelMm;
+  SliceKey key{g.sliceIndex,
+               window_,
+               glm::round(frame.pose.position / quantum),
+               glm::round(frame.pose.forward * 50.0),
+               picked_,
+               measurement_.from,
+               measurement_.to,
+               &volume};
   if (!(key == sliceKeys_[i]) || !textures_[size_t(i)].image) {
-    auto image = std::make_shared<Image>(reading::renderSlice(volume, g, window_));
+    BaseSlice& base = baseSlices_[i];
+    if (base.sliceIndex != g.sliceIndex || !(base.window == window_) || base.volume != &volume) {
+      base.image = reading::renderSlice(volume, g, window_);
+      base.sliceIndex = g.sliceIndex;
+      base.window = window_;
+      base.volume = &volume;
+    }
+    auto image = std::make_shared<Image>(base.image);
     const double fov = frame.lens.projection == Projection::Perspective ? frame.lens.verticalFovDeg : 10.0;
     reading::drawCameraMarker(*image,
                               reading::cameraMarker(g, frame.pose.position, frame.pose.forward, fov, 25.0));

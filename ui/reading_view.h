@@ -4,6 +4,7 @@
 // tint, the help overlay, and the session file. The logic lives in corridor_reading (ui/reading/);
 // this class is its ImGui face. ViewerApp owns one when ViewerConfig::reading is set and calls it at
 // fixed points of its frame; it never makes a GL call (slice images go out as OverlayTextures).
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,7 +30,8 @@ struct ReadingOptions {
   std::string autosavePath = reading::defaultAutosavePath();  // "" = no autosave
   reading::PatientFrame patientFrame = reading::PatientFrame::LPS;
   bool trackCoverage = true;
-  bool tintUnseen = false;  // start with unseen wall tinted in the 3-D view
+  bool tintUnseen = false;   // start with unseen wall tinted in the 3-D view
+  bool synchronous = false;  // wait for the coverage build (headless runs stay deterministic)
 };
 
 // Window pixels, origin top-left.
@@ -123,6 +125,15 @@ class ReadingView {
     bool operator==(const SliceKey&) const = default;
   };
   SliceKey sliceKeys_[3];
+  // The windowed slice without overlays, redone only when the plane or the window changes (flying
+  // moves the marker every frame, the plane every voxel).
+  struct BaseSlice {
+    int sliceIndex = -1;
+    reading::WindowLevel window;
+    const Volume* volume = nullptr;
+    Image image;
+  };
+  BaseSlice baseSlices_[3];
   bool showSlices_ = true, showHelp_ = false, measuring_ = false, tint_ = false;
   bool quitAsked_ = false, quitConfirmed_ = false;
   reading::Measurement measurement_;
@@ -132,6 +143,8 @@ class ReadingView {
   std::shared_ptr<const Volume> volume_;  // the scene's, kept alive for the coverage and picking
   std::unique_ptr<reading::WallCoverage> coverage_;
   const CellGrid* coverageCells_ = nullptr;
+  // Built off the UI thread (a full-size scan takes a few hundred ms); adopted when ready.
+  std::future<std::unique_ptr<reading::WallCoverage>> coverageBuild_;
   std::optional<reading::CoverageRecord> pendingCoverage_;
   // The 3-D frame on screen, for picking: its camera frame and where it was drawn.
   std::shared_ptr<const Image> shownImage_;

@@ -69,7 +69,11 @@ ViewerApp::ViewerApp(ViewerScene scene, ViewerConfig config)
   autoSwitch_.delayS = config_.autoDelayS;
   placeAtSceneStart();
   autopilot_.setPlaying(config_.autopilotPlaying);
-  if (config_.reading) reading_ = std::make_unique<ReadingView>(config_.readingOptions);
+  if (config_.reading) {
+    ReadingOptions reading = config_.readingOptions;
+    reading.synchronous = reading.synchronous || config_.synchronous;
+    reading_ = std::make_unique<ReadingView>(reading);
+  }
 
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();

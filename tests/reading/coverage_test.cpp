@@ -156,5 +156,19 @@ TEST(WallCoverage, TintMaskMarksUnseenWallAndRecordRestoresTheSeenCells) {
   EXPECT_EQ(coverage.seenCells(), seen);
 }
 
+TEST(WallCoverage, EveryOtherPixelSeesMostOfTheWall) {
+  // Looking 100 mm down a 1 mm-voxel tube at 128x128, far cells are under two pixels wide, so
+  // every other pixel misses some of them (about 30 % here); close wall is seen all the same.
+  Tube a, b;
+  WallCoverage full(*a.volume, a.renderer.cells(), a.path), strided(*b.volume, b.renderer.cells(), b.path);
+  Camera view = Camera::lookAt({19.5, 19.5, 20}, {19.5, 19.5, 120}, {0, 1, 0});
+  const Image image = renderDepth(a.renderer, view, 128);
+  const size_t all = full.addFrame(CameraFrame(view, 128, 128), image);
+  const size_t half = strided.addFrame(CameraFrame(view, 128, 128), image, 2);
+  EXPECT_GT(all, 100u);
+  EXPECT_LE(half, all);
+  EXPECT_GT(double(half), 0.6 * double(all));
+}
+
 }  // namespace
 }  // namespace corridor::reading

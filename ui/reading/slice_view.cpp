@@ -4,6 +4,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <stdexcept>
+#include <vector>
 
 namespace corridor::reading {
 
@@ -134,27 +135,44 @@ Image renderSlice(const Volume& volume, const SliceGeometry& slice, const Window
   image.resize(slice.width, slice.height);
   const int ra = slice.rightAxis, da = slice.downAxis;
   const int nr = volume.dims[ra], nd = volume.dims[da];
-  glm::ivec3 voxel(0);
-  voxel[slice.normalAxis] = slice.sliceIndex;
-  auto sample = [&](int r, int d) {
-    voxel[ra] = r;
-    voxel[da] = d;
-    return double(volume.at(voxel.x, voxel.y, voxel.z));
+  // The mapping is separable: image x moves along one voxel axis, image y along the other, so the
+  // bilinear taps and weights are computed once per column and once per row.
+  struct Tap {
+    size_t offset0, offset1;  // sample offsets along the axis (index * stride)
+    double t;                 // weight of offset1
   };
-  for (int y = 0; y < slice.height; ++y)
-    for (int x = 0; x < slice.width; ++x) {
-      const glm::dvec3 v = volume.voxelOf(slice.toWorld({x + 0.5, y + 0.5}));
-      const double fr = std::clamp(v[ra], 0.0, double(nr - 1)), fd = std::clamp(v[da], 0.0, double(nd - 1));
-      const int r0 = std::min(int(fr), std::max(nr - 2, 0)), d0 = std::min(int(fd), std::max(nd - 2, 0));
-      const int r1 = std::min(r0 + 1, nr - 1), d1 = std::min(d0 + 1, nd - 1);
-      const double tr = fr - r0, td = fd - d0;
-      const double top = sample(r0, d0) * (1 - tr) + sample(r1, d0) * tr;
-      const double bottom = sample(r0, d1) * (1 - tr) + sample(r1, d1) * tr;
-      const uint8_t g = window.grey(top * (1 - td) + bottom * td);
-      uint8_t* px = &image.rgba[(size_t(y) * size_t(slice.width) + size_t(x)) * 4];
-      px[0] = px[1] = px[2] = g;
+  auto taps = [&](int count, int axis, int n, bool alongX) {
+    std::vector<Tap> out(static_cast<size_t>(count));
+    const size_t stride = axis == 0   ? 1
+                          : axis == 1 ? size_t(volume.dims.x)
+                                      : size_t(volume.dims.x) * size_t(volume.dims.y);
+    for (int i = 0; i < count; ++i) {
+      const glm::dvec2 pixel = alongX ? glm::dvec2(i + 0.5, 0.5) : glm::dvec2(0.5, i + 0.5);
+      const double f = std::clamp(volume.voxelOf(slice.toWorld(pixel))[axis], 0.0, double(n - 1));
+      const int i0 = std::min(int(f), std::max(n - 2, 0)), i1 = std::min(i0 + 1, n - 1);
+      out[size_t(i)] = {size_t(i0) * stride, size_t(i1) * stride, f - i0};
+    }
+    return out;
+  };
+  const std::vector<Tap> columns = taps(slice.width, ra, nr, true), rows = taps(slice.height, da, nd, false);
+  glm::ivec3 planeVoxel(0);
+  planeVoxel[slice.normalAxis] = slice.sliceIndex;
+  const int16_t* plane = volume.hu.data() + volume.index(planeVoxel.x, planeVoxel.y, planeVoxel.z);
+  const double lo = window.level - 0.5 * window.width, scale = 255.0 / window.width;
+  for (int y = 0; y < slice.height; ++y) {
+    const Tap& row = rows[size_t(y)];
+    const int16_t* top = plane + row.offset0;
+    const int16_t* bottom = plane + row.offset1;
+    uint8_t* px = &image.rgba[size_t(y) * size_t(slice.width) * 4];
+    for (int x = 0; x < slice.width; ++x, px += 4) {
+      const Tap& col = columns[size_t(x)];
+      const double t = top[col.offset0] * (1 - col.t) + top[col.offset1] * col.t;
+      const double b = bottom[col.offset0] * (1 - col.t) + bottom[col.offset1] * col.t;
+      const double g = std::clamp(((t * (1 - row.t) + b * row.t) - lo) * scale, 0.0, 255.0);
+      px[0] = px[1] = px[2] = uint8_t(g + 0.5);
       px[3] = 255;
     }
+  }
   return image;
 }
 

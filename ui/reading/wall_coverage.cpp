@@ -140,12 +140,13 @@ std::optional<size_t> WallCoverage::wallCellAt(const glm::dvec3& world) const {
   return best;
 }
 
-size_t WallCoverage::addFrame(const CameraFrame& frame, const Image& image) {
+size_t WallCoverage::addFrame(const CameraFrame& frame, const Image& image, int pixelStride) {
+  const int stride = std::max(1, pixelStride);
   if (image.depth.size() != image.pixelCount() || wall_.empty()) return 0;
   const double minCos = std::cos(settings_.maxViewAngleDeg * M_PI / 180.0);
   size_t added = 0;
-  for (int py = 0; py < image.height; ++py)
-    for (int px = 0; px < image.width; ++px) {
+  for (int py = 0; py < image.height; py += stride)
+    for (int px = 0; px < image.width; px += stride) {
       const float depth = image.depth[size_t(py) * size_t(image.width) + size_t(px)];
       if (!std::isfinite(depth)) continue;
       glm::dvec3 o, d;

@@ -41,9 +41,10 @@ class WallCoverage {
   WallCoverage(const Volume& volume, const CellGrid& cells, const std::vector<glm::dvec3>& lumenSeedsMm,
                const CoverageSettings& settings = {});
 
-  // Marks the wall cells seen by one shown frame (rendered with `frame`, any mode: its depth buffer).
-  // Returns how many wall cells were seen for the first time.
-  size_t addFrame(const CameraFrame& frame, const Image& image);
+  // Marks the wall cells seen by one shown frame (rendered with `frame`, any mode: its depth buffer),
+  // reading every pixelStride-th pixel of every pixelStride-th row (the viewer uses 2: a cell still
+  // spans several pixels at its frame sizes). Returns how many wall cells were seen for the first time.
+  size_t addFrame(const CameraFrame& frame, const Image& image, int pixelStride = 1);
 
   size_t wallCells() const { return wall_.size(); }
   size_t seenCells() const { return seenCount_; }
