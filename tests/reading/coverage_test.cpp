@@ -72,6 +72,15 @@ TEST(WallCoverage, WallAreaOfATubeIsItsAnalyticSurface) {
   // The tissue outside the tube is not wall: no lumen reaches it.
   EXPECT_FALSE(coverage.wallCellAt({2, 2, 60}));
   EXPECT_TRUE(coverage.wallCellAt({19.5, 19.5 + kRadius, 60}));
+  // Nothing seen: the whole tube is one unseen patch curving round the lumen; the view of it still
+  // faces the wall near its centre from inside the tube.
+  const std::vector<UnseenPatch> all = coverage.unseenPatches();
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_NEAR(all[0].areaMm2, coverage.wallAreaMm2(), 1e-6 * coverage.wallAreaMm2());
+  const std::optional<Camera> view = coverage.nextUnseenView();
+  ASSERT_TRUE(view);
+  EXPECT_LT(std::hypot(view->position.x - 19.5, view->position.y - 19.5), kRadius - 2.0);
+  EXPECT_GT(glm::dot(glm::normalize(all[0].centreMm - view->position), glm::normalize(view->forward)), 0.99);
 }
 
 TEST(WallCoverage, OneWayFlightWithA90DegreeViewMissesWallBothWaysSeesMore) {

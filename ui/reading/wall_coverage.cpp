@@ -199,12 +199,19 @@ std::vector<UnseenPatch> WallCoverage::unseenPatches(size_t maxCount) const {
       normal += glm::dvec3(normal_[slot]) * double(area_[slot]);
     }
     centroid /= std::max(p.areaMm2, 1e-12);
-    p.normal = glm::length(normal) > 0 ? glm::normalize(normal) : glm::dvec3(normal_[members[0]]);
     double best = INFINITY;
+    size_t centreSlot = members[0];
     for (size_t slot : members) {
       const double d = glm::length(cellCentre(wall_[slot]) - centroid);
-      if (d < best) best = d, p.centreMm = cellCentre(wall_[slot]);
+      if (d < best) best = d, p.centreMm = cellCentre(wall_[slot]), centreSlot = slot;
     }
+    // The wall's direction at the centre: a large patch curves round the lumen, so its overall mean
+    // normal says nothing; the mean over the patch within 5 mm of the centre does.
+    normal = glm::dvec3(0.0);
+    for (size_t slot : members)
+      if (glm::length(cellCentre(wall_[slot]) - p.centreMm) <= 5.0)
+        normal += glm::dvec3(normal_[slot]) * double(area_[slot]);
+    p.normal = glm::length(normal) > 1e-12 ? glm::normalize(normal) : glm::dvec3(normal_[centreSlot]);
     patches.push_back(p);
   }
   std::sort(patches.begin(), patches.end(),
@@ -214,9 +221,13 @@ std::vector<UnseenPatch> WallCoverage::unseenPatches(size_t maxCount) const {
 }
 
 std::optional<Camera> WallCoverage::nextUnseenView(double clearanceMm) const {
-  const std::vector<UnseenPatch> patches = unseenPatches(1);
-  if (patches.empty()) return std::nullopt;
-  const UnseenPatch& p = patches.front();
+  // The largest patch the camera can face from the lumen (the first few tried, largest first).
+  for (const UnseenPatch& p : unseenPatches(8))
+    if (std::optional<Camera> c = viewOf(p, clearanceMm)) return c;
+  return std::nullopt;
+}
+
+std::optional<Camera> WallCoverage::viewOf(const UnseenPatch& p, double clearanceMm) const {
   const double voxel = std::max({volume_->spacing.x, volume_->spacing.y, volume_->spacing.z});
   auto freeAt = [&](const glm::dvec3& w, double clearance) {
     if (!lumenAt(w)) return false;

@@ -31,7 +31,7 @@ struct CoverageSettings {
 struct UnseenPatch {
   double areaMm2 = 0;
   glm::dvec3 centreMm{0.0};  // the patch's wall cell nearest its area-weighted centroid
-  glm::dvec3 normal{0.0};    // area-weighted mean normal (into the lumen), unit
+  glm::dvec3 normal{0.0};    // mean normal (into the lumen) of the patch within 5 mm of centreMm, unit
   size_t cells = 0;
 };
 
@@ -58,10 +58,13 @@ class WallCoverage {
 
   // Connected (26-neighbour) unseen wall, largest area first, at most maxCount.
   std::vector<UnseenPatch> unseenPatches(size_t maxCount = 10) const;
-  // A camera in the lumen looking at the largest unseen patch: on the patch's normal, as far as 20 mm
-  // back while the way to the patch stays in lumen cells at least clearanceMm from the wall (falling
-  // back to no clearance in a narrow lumen). Empty when everything is seen or no lumen cell faces it.
+  // A camera in the lumen looking at the largest unseen patch it can face: on the patch's normal at
+  // its centre, as far as 20 mm back while the way to the patch stays in lumen cells at least
+  // clearanceMm from the wall (falling back to no clearance in a narrow lumen); the eight largest
+  // patches are tried in turn. Empty when everything is seen or none can be faced.
   std::optional<Camera> nextUnseenView(double clearanceMm = 2.5) const;
+  // The same for one patch.
+  std::optional<Camera> viewOf(const UnseenPatch& patch, double clearanceMm = 2.5) const;
 
   // Per pixel of a rendered frame: 1 where its first hit is an unseen wall cell (the tint mask).
   std::vector<uint8_t> unseenMask(const CameraFrame& frame, const Image& image) const;
