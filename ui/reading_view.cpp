@@ -212,6 +212,8 @@ void ReadingView::drawSlice(int i, const ReadingFrame& frame, const WindowRect& 
   ImGui::SetCursorPosX(ImGui::GetCursorPosX() + float(fit.x));
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   ImGui::Image(textures_[size_t(i)].marker, ImVec2(float(fit.width), float(fit.height)));
+  sliceRects_[i] = {int(origin.x), int(origin.y), fit.width, fit.height};
+  sliceGeometries_[i] = g;
   const ImGuiIO& io = ImGui::GetIO();
   if (ImGui::IsItemHovered()) {
     const glm::dvec2 pixel(double(io.MousePos.x - origin.x) * image.width / std::max(1, fit.width),

@@ -91,6 +91,11 @@ class ReadingView {
   bool helpVisible() const { return showHelp_; }
   bool slicesVisible() const { return showSlices_; }
   const std::string& message() const { return message_; }
+  // Where slice i (0 axial, 1 coronal, 2 sagittal) was drawn last frame, in window pixels, and its
+  // geometry: a click at rect.x + pixel.x * rect.width / geometry.width (likewise y) hits slice pixel
+  // `pixel`.
+  const WindowRect& sliceRect(int i) const { return sliceRects_[i]; }
+  const reading::SliceGeometry& sliceGeometry(int i) const { return sliceGeometries_[i]; }
 
  private:
   void ensureCoverage(const ReadingFrame& frame);
@@ -134,6 +139,8 @@ class ReadingView {
     Image image;
   };
   BaseSlice baseSlices_[3];
+  WindowRect sliceRects_[3];
+  reading::SliceGeometry sliceGeometries_[3];
   bool showSlices_ = true, showHelp_ = false, measuring_ = false, tint_ = false;
   bool quitAsked_ = false, quitConfirmed_ = false;
   reading::Measurement measurement_;

@@ -178,6 +178,33 @@ TEST(ReadingViewer, CtrlQQuitsAtOnceWhenSavedAndAsksFirstWhenFindingsAreNot) {
   EXPECT_TRUE(app->reading()->quitPending());
 }
 
+TEST(ReadingViewer, ClickingASliceMovesTheCameraThereInTheLumen) {
+  Rgba8Image image;
+  auto app = run(readingConfig(), window(), image);
+  // 6 mm toward the patient's left of the camera, on the axial slice: still inside the lumen (radius
+  // over 13 mm), so the camera goes exactly there.
+  const glm::dvec3 start = app->pose().position;
+  const reading::SliceGeometry g = app->reading()->sliceGeometry(0);
+  const WindowRect r = app->reading()->sliceRect(0);
+  ASSERT_GT(r.width, 0);
+  glm::dvec3 target = start;
+  target.x += 6.0;
+  const glm::dvec2 pixel = g.toPixel(target);
+  const double x = r.x + pixel.x * r.width / g.width, y = r.y + pixel.y * r.height / g.height;
+  app.reset();
+  char script[128];
+  std::snprintf(script, sizeof script, "0.1 mouse_move %.2f %.2f\n0.2 click\n", x, y);
+  app = run(readingConfig(), window(script), image);
+  const glm::dvec3 moved = app->pose().position;
+  EXPECT_NEAR(moved.x, target.x, 1.5 * g.pixelMm * g.width / r.width);  // within a screen pixel or so
+  EXPECT_NEAR(moved.y, target.y, 1.5 * g.pixelMm * g.height / r.height);
+  EXPECT_NEAR(moved.z, g.planeMm(), 1e-9);  // in the slice's plane
+  EXPECT_LT(colonScene().volume->at(int(std::lround(colonScene().volume->voxelOf(moved).x)),
+                                    int(std::lround(colonScene().volume->voxelOf(moved).y)),
+                                    int(std::lround(colonScene().volume->voxelOf(moved).z))),
+            -800);
+}
+
 TEST(ReadingViewer, AutosaveWritesTheSessionWhileFlying) {
   const std::string path =
       (std::filesystem::temp_directory_path() / "corridor_reading_autosave_test.json").string();
