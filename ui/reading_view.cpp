@@ -137,7 +137,7 @@ void ReadingView::draw(const ReadingFrame& frame) {
     for (int i = 0; i < 3; ++i)
       drawSlice(i, frame, {frame.windowW - column, i * h, column, i == 2 ? frame.windowH - 2 * h : h});
   }
-  draw3dOverlay(frame);
+  draw3dOverlay();
   if (showHelp_) drawHelp();
   if (quitAsked_) {
     ImGui::SetNextWindowPos(ImVec2(float(frame.windowW) * 0.5f, float(frame.windowH) * 0.5f),
@@ -238,9 +238,8 @@ void ReadingView::drawSlice(int i, const ReadingFrame& frame, const WindowRect& 
   ImGui::End();
 }
 
-void ReadingView::draw3dOverlay(const ReadingFrame& frame) {
+void ReadingView::draw3dOverlay() {
   if (!shownImage_ || shownRect_.width <= 0) return;
-  (void)frame;
   ImDrawList* draw = ImGui::GetBackgroundDrawList();
   const CameraFrame cf(shownCamera_, shownImage_->width, shownImage_->height);
   auto toWindow = [&](const glm::dvec3& world, ImVec2& out) {
@@ -485,15 +484,17 @@ bool ReadingView::key(int key, bool ctrl) {
     case keys::F1:
       showHelp_ = !showHelp_;
       return true;
-    case keys::Escape:
-      if (showHelp_)
+    case keys::Escape:  // closes the innermost thing open
+      if (showHelp_) {
         showHelp_ = false;
-      else if (quitAsked_)
+      } else if (quitAsked_) {
         quitAsked_ = false;
-      else if (measuring_)
+      } else if (measuring_) {
         measuring_ = false;
-      else
-        picked_.reset(), measurement_.clear();
+      } else {
+        picked_.reset();
+        measurement_.clear();
+      }
       return true;
     case 'M':
       measuring_ = !measuring_;

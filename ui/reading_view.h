@@ -100,7 +100,7 @@ class ReadingView {
  private:
   void ensureCoverage(const ReadingFrame& frame);
   void drawSlice(int index, const ReadingFrame& frame, const WindowRect& rect);
-  void draw3dOverlay(const ReadingFrame& frame);
+  void draw3dOverlay();
   void drawHelp();
   void pick3d(double x, double y);
   void moveToSlicePoint(const ReadingFrame& frame, const reading::SliceGeometry& slice,
