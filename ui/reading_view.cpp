@@ -52,6 +52,9 @@ ReadingView::ReadingView(ReadingOptions options) : options_(std::move(options)) 
     tint_ = session_.view.showCoverageTint;
     cameraMove_ = session_.camera;
     pendingCoverage_ = session_.coverage;
+    restoredPanel_ =
+        ViewerPanelSettings{session_.view.renderMode, session_.view.shading, session_.view.renderScale,
+                            session_.transfer.name, session_.transfer.shiftHu};
   }
   lastSaved_ = session_;
   if (!options_.autosavePath.empty())
@@ -513,6 +516,12 @@ bool ReadingView::character(unsigned codepoint) {
   return true;
 }
 
+std::optional<ViewerPanelSettings> ReadingView::takeRestoredPanel() {
+  std::optional<ViewerPanelSettings> restored = restoredPanel_;
+  restoredPanel_.reset();
+  return restored;
+}
+
 std::optional<Camera> ReadingView::takeCameraMove() {
   std::optional<Camera> move = cameraMove_;
   cameraMove_.reset();
@@ -522,8 +531,12 @@ std::optional<Camera> ReadingView::takeCameraMove() {
 void ReadingView::syncSession(const ReadingFrame& frame) {
   session_.scanPath = frame.scene->name;
   session_.camera = currentCamera(frame);
-  session_.transfer.name = "scene";
+  session_.transfer.name = frame.panel.transfer;
+  session_.transfer.shiftHu = frame.panel.shiftHu;
   session_.transfer.points = frame.scene->tf.points();
+  session_.view.renderMode = frame.panel.renderMode;
+  session_.view.shading = frame.panel.shading;
+  session_.view.renderScale = frame.panel.renderScale;
   session_.view.window = window_;
   session_.view.windowPreset =
       windowPreset_ < 0 ? "custom" : reading::windowPresets()[size_t(windowPreset_)].name;

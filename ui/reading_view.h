@@ -42,6 +42,15 @@ struct WindowRect {
   }
 };
 
+// The viewer's own panel settings a session keeps and restores.
+struct ViewerPanelSettings {
+  std::string renderMode = "auto";  // auto | preview | exact | basic
+  bool shading = true;
+  double renderScale = 0.5;
+  std::string transfer = "scene";  // scene | colon | bronchus
+  double shiftHu = 0;
+};
+
 // What the viewer hands the reading tools each UI frame.
 struct ReadingFrame {
   const ViewerScene* scene = nullptr;
@@ -53,6 +62,7 @@ struct ReadingFrame {
   int windowW = 0, windowH = 0;
   float panelWidth = 0;  // 0 when the panel is hidden
   double nowS = 0;       // UI clock, seconds
+  ViewerPanelSettings panel;
 };
 
 class ReadingView {
@@ -80,6 +90,8 @@ class ReadingView {
 
   // Set by the tools; the viewer applies and clears them.
   std::optional<Camera> takeCameraMove();
+  // Once, after a session file was restored: the panel settings it holds.
+  std::optional<ViewerPanelSettings> takeRestoredPanel();
   bool quitRequested() const { return quitConfirmed_; }
   bool quitPending() const { return quitAsked_ && !quitConfirmed_; }  // the "Quit?" question is open
 
@@ -147,6 +159,7 @@ class ReadingView {
   std::optional<glm::dvec3> picked_;
   char note_[256] = {};
   std::optional<Camera> cameraMove_;
+  std::optional<ViewerPanelSettings> restoredPanel_;
   std::shared_ptr<const Volume> volume_;  // the scene's, kept alive for the coverage and picking
   std::unique_ptr<reading::WallCoverage> coverage_;
   const CellGrid* coverageCells_ = nullptr;

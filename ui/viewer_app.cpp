@@ -129,6 +129,9 @@ ReadingFrame ViewerApp::readingFrame(double nowS) const {
   f.windowH = windowH_;
   f.panelWidth = panelWidth();
   f.nowS = nowS;
+  const char* modes[] = {"auto", "preview", "exact", "basic"};
+  const char* transfers[] = {"scene", "colon", "bronchus"};
+  f.panel = {modes[int(config_.mode)], config_.render.shading, config_.renderScale, transfers[tfChoice_], tfShiftHu_};
   return f;
 }
 
@@ -303,6 +306,16 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     if (std::optional<Camera> to = reading_->takeCameraMove()) {  // fly-to: a finding, a slice click
       camera_.setPose(to->position, to->forward, to->up);
       autopilot_.setPlaying(false);
+    }
+    if (std::optional<ViewerPanelSettings> restored = reading_->takeRestoredPanel()) {  // --session
+      const char* modes[] = {"auto", "preview", "exact", "basic"};
+      for (int m = 0; m < 4; ++m)
+        if (restored->renderMode == modes[m]) config_.mode = ViewMode(m);
+      config_.render.shading = restored->shading;
+      config_.renderScale = restored->renderScale;
+      config_.renderWidth = config_.renderHeight = 0;
+      tfChoice_ = restored->transfer == "colon" ? 1 : restored->transfer == "bronchus" ? 2 : 0;
+      tfShiftHu_ = float(restored->shiftHu);
     }
   }
 

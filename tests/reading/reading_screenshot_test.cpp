@@ -139,6 +139,7 @@ TEST(ReadingScreenshot, FindingsListComesBackFromTheSessionFile) {
       (std::filesystem::temp_directory_path() / "corridor_reading_screenshot_session.json").string();
   reading::ReadingSession s;
   s.camera = colonScene().startCamera;
+  s.view.renderMode = "exact";  // as readingConfig() has it, so only the list differs from the layout shot
   reading::Finding f;
   f.positionMm = colonScene().path[20];
   f.sizeMm = 6.2;
@@ -203,6 +204,39 @@ TEST(ReadingViewer, ClickingASliceMovesTheCameraThereInTheLumen) {
                                     int(std::lround(colonScene().volume->voxelOf(moved).y)),
                                     int(std::lround(colonScene().volume->voxelOf(moved).z))),
             -800);
+}
+
+TEST(ReadingViewer, SessionRestoresTheViewerPanelSettings) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "corridor_reading_panel_session.json").string();
+  reading::ReadingSession s;
+  s.camera = colonScene().startCamera;
+  s.camera.position += glm::dvec3(0, 0, 4);
+  s.view.renderMode = "preview";
+  s.view.shading = false;
+  s.view.renderScale = 0.25;
+  s.view.window = {1500, -600};
+  s.view.windowPreset = "lung";
+  s.transfer.name = "bronchus";
+  s.transfer.shiftHu = 25;
+  reading::saveSession(path, s);
+  ViewerConfig config = readingConfig();
+  config.readingOptions.sessionPath = path;
+  Rgba8Image image;
+  auto app = run(config, window(), image);
+  std::filesystem::remove(path);
+  EXPECT_EQ(app->mode(), ViewMode::Preview);
+  EXPECT_NEAR(glm::length(app->pose().position - s.camera.position), 0.0, 1e-9);
+  const FrameRequest r = app->currentRequest(10.0, app->viewArea().width, app->viewArea().height);
+  EXPECT_FALSE(r.settings.shading);
+  EXPECT_EQ(r.settings.width, int(std::lround(app->viewArea().width * 0.25)));
+  EXPECT_EQ(r.tf, TransferFunction::bronchoscopyPreset().shifted(25));
+  // And what the viewer now shows is what the session says again.
+  const reading::ReadingSession& now = app->reading()->session();
+  EXPECT_EQ(now.view.renderMode, "preview");
+  EXPECT_EQ(now.transfer.name, "bronchus");
+  EXPECT_EQ(now.view.windowPreset, "lung");
+  EXPECT_EQ(now.view.window, s.view.window);
 }
 
 TEST(ReadingViewer, AutosaveWritesTheSessionWhileFlying) {

@@ -38,8 +38,9 @@ struct CoverageRecord {
   bool operator==(const CoverageRecord&) const = default;
 };
 
-// The transfer function by name ("colon", "bronchus", "custom") with the ramp shift of the panel;
-// the control points are kept too, so a custom (--tf) function comes back as it was.
+// The transfer function by the viewer's choice ("scene": the scan's own, from --tf or the automatic
+// preset; "colon"; "bronchus") with the ramp shift of the panel; the scene's control points are kept
+// too, for the record.
 struct TransferSetting {
   std::string name = "colon";
   double shiftHu = 0;
@@ -50,7 +51,7 @@ struct TransferSetting {
 struct ViewSettings {
   std::string renderMode = "auto";  // auto | preview | exact | basic
   bool shading = true;
-  double renderScale = 1.0;
+  double renderScale = 0.5;  // the viewer's default
   WindowLevel window{2000, -600};
   std::string windowPreset = "colon";  // or "custom" after dragging
   bool showSlices = true;
