@@ -94,6 +94,12 @@ Pose Autopilot::update(double dt, const Pose& current) {
   glm::dvec3 target = glm::length(aim) > 1e-6 ? glm::normalize(aim) : current.forward;
   double follow = 1.0 - std::exp(-dt / settings.turnTimeS);
   glm::dvec3 f = current.forward + (target - current.forward) * follow;
+  // Facing (almost) exactly away from the target, that blend only shortens the view and never turns
+  // it (a straight path reversed with B): turn about the up vector by the same share of the angle.
+  if (glm::dot(current.forward, target) < -0.999) {
+    const double a = M_PI * follow;
+    f = current.forward * std::cos(a) + glm::cross(current.up, current.forward) * std::sin(a);
+  }
   next.forward = glm::length(f) > 1e-9 ? glm::normalize(f) : target;
   // Carry the previous up across (minimal twist) instead of recomputing it from a fixed axis.
   next.up = perpendicularUp(next.forward, current.up);

@@ -98,6 +98,24 @@ TEST(Autopilot, TurnsSmoothlyWithoutJitterOnBends) {
     }
 }
 
+TEST(Autopilot, TurnsRoundWhenReversedOnAStraightPath) {
+  // Facing exactly backward on a straight path (B pressed), the view must still turn round.
+  std::vector<glm::dvec3> line;
+  for (int i = 0; i <= 100; ++i) line.push_back({0, 0, double(i)});
+  Autopilot pilot{CenterlinePath(line)};
+  pilot.setArcLength(30);
+  pilot.setDirection(+1);
+  pilot.setPlaying(true);
+  Pose p;
+  p.position = {0, 0, 30};
+  p.forward = {0, 0, -1};
+  p.up = {0, 1, 0};
+  for (int i = 0; i < 60; ++i) p = pilot.update(1.0 / 30, p);
+  EXPECT_GT(p.forward.z, 0.95);
+  EXPECT_NEAR(glm::length(p.forward), 1.0, 1e-9);
+  EXPECT_NEAR(glm::dot(p.forward, p.up), 0.0, 1e-9);
+}
+
 TEST(Autopilot, ResumesSmoothlyAfterTheUserSteeredOffThePath) {
   Autopilot pilot{CenterlinePath(centerline())};
   pilot.setArcLength(100);

@@ -46,10 +46,8 @@ CoverageFlightResult flyForCoverage(Renderer& renderer, WallCoverage& coverage,
     autopilot.setDirection(leg == 0 ? +1 : -1);
     autopilot.setArcLength(leg == 0 ? 0.0 : centerline.length());
     autopilot.setPlaying(true);
-    // The return leg starts from the settled pose facing back: Autopilot::update turns the view by
-    // blending toward the look-ahead, which never turns a view that points exactly away from it
-    // (a straight path reversed).
-    if (leg > 0) pose = autopilot.poseAt(centerline.length(), -1, pose.up);
+    // The return leg starts where the first ended, still facing forward: the autopilot turns the view
+    // round over the first frames, as it does when the reader presses B.
     show();
     while (autopilot.playing()) {
       pose = autopilot.update(dt, pose);

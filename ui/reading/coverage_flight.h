@@ -17,7 +17,7 @@ struct CoverageFlightSettings {
   double fovDeg = 90;  // vertical field of view of the square (or WxH) frame
   int width = 128, height = 128;
   double frameSpacingMm = 2.0;  // one frame per this much travel (the viewer shows one per speed / fps)
-  bool bothDirections = false;  // forward to the end, then (turned round at the end) back to the start
+  bool bothDirections = false;  // forward to the end, then back to the start (turning round there)
   RenderMode mode = RenderMode::Exact;  // exact: the depth of the correct (basic) image, faster
   ui::AutopilotSettings autopilot;
   glm::dvec3 upHint{0, 0, 1};
