@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <glm/geometric.hpp>
 
+#include "io/png_image.h"
 #include "ui/input_events.h"
 #include "ui/reading/findings_report.h"
 #include "ui/reading/slice_overlay.h"
@@ -395,17 +396,7 @@ void ReadingView::drawPanelSection(const ReadingFrame& frame) {
   if (ImGui::Button("Save session")) saveSession();
   tooltip("Write findings, bookmarks, coverage, camera and view settings to the session file");
   ImGui::SameLine();
-  if (ImGui::Button("Export findings")) {
-    const std::string base = options_.sessionPath.empty()
-                                 ? std::string("corridor-reading")
-                                 : std::filesystem::path(options_.sessionPath).replace_extension().string();
-    try {
-      reading::exportFindingsReport(base + "-findings.md", session_);
-      message_ = "Wrote " + base + "-findings.md";
-    } catch (const std::exception& e) {
-      message_ = e.what();
-    }
-  }
+  if (ImGui::Button("Export findings")) exportFindings();
   tooltip("Write the findings list as a Markdown report next to the session file");
   if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
 }
@@ -421,6 +412,16 @@ void ReadingView::markFinding(const ReadingFrame& frame) {
   const reading::Finding& added = session_.addFinding(f);
   note_[0] = '\0';
   message_ = "Finding " + std::to_string(added.id) + " marked";
+  if (options_.findingScreenshots && shownImage_) {
+    const std::string path = reportBase() + "-finding-" + std::to_string(added.id) + ".png";
+    try {
+      writePng(path, *shownImage_);
+      findingShots_.emplace_back(added.id, path);
+      message_ += ", view saved to " + path;
+    } catch (const std::exception& e) {
+      message_ += "; " + std::string(e.what());
+    }
+  }
 }
 
 void ReadingView::moveToSlicePoint(const ReadingFrame& frame, const reading::SliceGeometry& slice,
@@ -550,6 +551,26 @@ void ReadingView::syncSession(const ReadingFrame& frame) {
   } catch (const std::exception& e) {
     message_ = e.what();
   }
+}
+
+void ReadingView::exportFindings() {
+  const std::string report = reportBase() + "-findings.md";
+  try {
+    reading::exportFindingsReport(report, session_, [&](const reading::Finding& f) {
+      for (const auto& [id, path] : findingShots_)
+        if (id == f.id) return std::filesystem::path(path).filename().string();  // next to the report
+      return std::string();
+    });
+    message_ = "Wrote " + report;
+  } catch (const std::exception& e) {
+    message_ = e.what();
+  }
+}
+
+std::string ReadingView::reportBase() const {
+  return options_.sessionPath.empty()
+             ? std::string("corridor-reading")
+             : std::filesystem::path(options_.sessionPath).replace_extension().string();
 }
 
 void ReadingView::saveSession() {

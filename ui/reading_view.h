@@ -32,6 +32,9 @@ struct ReadingOptions {
   bool trackCoverage = true;
   bool tintUnseen = false;   // start with unseen wall tinted in the 3-D view
   bool synchronous = false;  // wait for the coverage build (headless runs stay deterministic)
+  // "Mark finding" also writes the 3-D view on screen to <report base>-finding-<id>.png, which the
+  // exported report shows.
+  bool findingScreenshots = true;
 };
 
 // Window pixels, origin top-left.
@@ -88,6 +91,10 @@ class ReadingView {
   bool key(int key, bool ctrl);
   bool character(unsigned codepoint);
 
+  // Writes <report base>-findings.md (the "Export findings" button): the findings table and the
+  // screenshot taken when each was marked. The outcome goes to message().
+  void exportFindings();
+
   // Set by the tools; the viewer applies and clears them.
   std::optional<Camera> takeCameraMove();
   // Once, after a session file was restored: the panel settings it holds.
@@ -121,6 +128,7 @@ class ReadingView {
   void syncSession(const ReadingFrame& frame);
   Camera currentCamera(const ReadingFrame& frame) const;
   void saveSession();
+  std::string reportBase() const;  // the session path without its extension, or "corridor-reading"
 
   ReadingOptions options_;
   reading::ReadingSession session_;
@@ -160,6 +168,7 @@ class ReadingView {
   char note_[256] = {};
   std::optional<Camera> cameraMove_;
   std::optional<ViewerPanelSettings> restoredPanel_;
+  std::vector<std::pair<int, std::string>> findingShots_;  // finding id -> screenshot written at marking
   std::shared_ptr<const Volume> volume_;  // the scene's, kept alive for the coverage and picking
   std::unique_ptr<reading::WallCoverage> coverage_;
   const CellGrid* coverageCells_ = nullptr;

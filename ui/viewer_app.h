@@ -87,6 +87,7 @@ class ViewerApp {
   const WindowRect& viewArea() const { return viewArea_; }
   const std::vector<OverlayTexture>* overlayTextures() const { return reading_ ? &reading_->textures() : nullptr; }
   const ReadingView* reading() const { return reading_.get(); }
+  ReadingView* reading() { return reading_.get(); }
   bool quitRequested() const { return reading_ && reading_->quitRequested(); }
   // Screenshot button: true once per click; withPanel says whether to grab the composed window.
   bool takeScreenshotRequest(bool& withPanel);

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <glm/geometric.hpp>
 #include <memory>
+#include <sstream>
 
 #include "baseline_compare.h"
 #include "small_colon_scene.h"
@@ -41,6 +43,7 @@ ViewerConfig readingConfig() {
   c.renderScale = 0.5;
   c.reading = true;
   c.readingOptions.autosavePath.clear();
+  c.readingOptions.findingScreenshots = false;
   return c;
 }
 
@@ -237,6 +240,31 @@ TEST(ReadingViewer, SessionRestoresTheViewerPanelSettings) {
   EXPECT_EQ(now.transfer.name, "bronchus");
   EXPECT_EQ(now.view.windowPreset, "lung");
   EXPECT_EQ(now.view.window, s.view.window);
+}
+
+TEST(ReadingViewer, MarkingAFindingSavesItsViewAndTheReportShowsIt) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "corridor_reading_report_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  ViewerConfig config = readingConfig();
+  config.readingOptions.findingScreenshots = true;
+  config.readingOptions.sessionPath = (dir / "case.json").string();  // does not exist yet: a new reading
+  Rgba8Image image;
+  auto app =
+      run(config, window("0.1 mouse_move 420 170\n0.2 click\n0.4 mouse_move 55 145\n0.5 click\n"), image);
+  ASSERT_EQ(app->reading()->session().findings.size(), 1u);
+  const Rgba8Image shot = readPng((dir / "case-finding-1.png").string());
+  ASSERT_TRUE(app->shown().image);
+  EXPECT_EQ(shot.width, app->shown().image->width);
+  EXPECT_EQ(shot.height, app->shown().image->height);
+  app->reading()->exportFindings();
+  std::ifstream in(dir / "case-findings.md");
+  std::stringstream report;
+  report << in.rdbuf();
+  EXPECT_NE(report.str().find("| 1 |"), std::string::npos) << report.str();
+  EXPECT_NE(report.str().find("![finding 1](case-finding-1.png)"), std::string::npos) << report.str();
+  app.reset();
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ReadingViewer, AutosaveWritesTheSessionWhileFlying) {
