@@ -69,6 +69,11 @@ ViewerApp::ViewerApp(ViewerScene scene, ViewerConfig config)
   autoSwitch_.delayS = config_.autoDelayS;
   placeAtSceneStart();
   autopilot_.setPlaying(config_.autopilotPlaying);
+  if (config_.reading) {
+    ReadingOptions reading = config_.readingOptions;
+    reading.synchronous = reading.synchronous || config_.synchronous;
+    reading_ = std::make_unique<ReadingView>(reading);
+  }
 
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -108,6 +113,28 @@ std::string ViewerApp::nextScreenshotPath() {
   return config_.screenshotPrefix + "-" + std::to_string(++screenshotCount_) + ".png";
 }
 
+float ViewerApp::panelWidth() const {
+  return config_.showPanel ? std::min(270.0f, float(windowW_) * 0.6f) : 0.0f;
+}
+
+ReadingFrame ViewerApp::readingFrame(double nowS) const {
+  ReadingFrame f;
+  f.scene = &scene_;
+  f.shown = &shown_;
+  f.pose = camera_.pose();
+  f.lens = lens_;
+  f.guard = &guard_;
+  f.cells = guardCells_;
+  f.windowW = windowW_;
+  f.windowH = windowH_;
+  f.panelWidth = panelWidth();
+  f.nowS = nowS;
+  const char* modes[] = {"auto", "preview", "exact", "basic"};
+  const char* transfers[] = {"scene", "colon", "bronchus"};
+  f.panel = {modes[int(config_.mode)], config_.render.shading, config_.renderScale, transfers[tfChoice_], tfShiftHu_};
+  return f;
+}
+
 TransferFunction ViewerApp::currentTf() const {
   TransferFunction base = tfChoice_ == 1   ? TransferFunction::colonoscopyPreset()
                           : tfChoice_ == 2 ? TransferFunction::bronchoscopyPreset()
@@ -133,7 +160,7 @@ FrameRequest ViewerApp::currentRequest(double nowS, int windowW, int windowH) co
 
 bool ViewerApp::settled(double nowS) const {
   if (!shown_.image || loader_) return false;
-  FrameRequest now = currentRequest(nowS, windowW_, windowH_);
+  FrameRequest now = currentRequest(nowS, viewArea_.width, viewArea_.height);
   if (config_.mode == ViewMode::Auto && now.settings.mode != RenderMode::Exact) return false;
   return shown_.request.sameImageAs(now);
 }
@@ -179,11 +206,15 @@ void ViewerApp::handleEvent(const InputEvent& e) {
       break;
     case EventType::MouseDown:
       if (e.button >= 0 && e.button < 5) io.MouseDown[e.button] = true;
-      if (!io.WantCaptureMouse) navigator_.mouseDown(e.button, io.MousePos.x, io.MousePos.y);
+      if (!io.WantCaptureMouse) {
+        if (reading_) reading_->mouseDown(e.button, io.MousePos.x, io.MousePos.y);
+        navigator_.mouseDown(e.button, io.MousePos.x, io.MousePos.y);
+      }
       break;
     case EventType::MouseUp:
       if (e.button >= 0 && e.button < 5) io.MouseDown[e.button] = false;
       navigator_.mouseUp(e.button);  // always, so a drag never sticks
+      if (reading_ && !io.WantCaptureMouse) reading_->mouseUp(e.button, io.MousePos.x, io.MousePos.y);
       break;
     case EventType::Scroll:
       io.MouseWheel += float(e.scroll);
@@ -191,7 +222,7 @@ void ViewerApp::handleEvent(const InputEvent& e) {
       break;
     case EventType::KeyDown:
       if (e.key >= 0 && e.key < keys::Count) io.KeysDown[e.key] = true;
-      if (!io.WantCaptureKeyboard) {
+      if (!io.WantCaptureKeyboard && !(reading_ && reading_->key(e.key, io.KeyCtrl))) {
         navigator_.keyDown(e.key);
         handleViewerKey(e.key);
       }
@@ -201,6 +232,7 @@ void ViewerApp::handleEvent(const InputEvent& e) {
       navigator_.keyUp(e.key);
       break;
     case EventType::Character:
+      if (reading_ && !io.WantCaptureKeyboard && reading_->character(e.codepoint)) break;
       io.AddInputCharacter(e.codepoint);
       break;
   }
@@ -233,6 +265,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   lastNowS_ = nowS;
   windowW_ = windowW;
   windowH_ = windowH;
+  viewArea_ = reading_ ? reading_->viewArea(windowW, windowH, panelWidth()) : WindowRect{0, 0, windowW, windowH};
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2(float(windowW), float(windowH));
   io.DeltaTime = dt > 0 ? float(dt) : 1.0f / 60.0f;
@@ -269,12 +302,29 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     camera_.setPose(autopilot_.update(dt, camera_.pose()));
   }
   steeredLastFrame_ = steering;
+  if (reading_) {
+    if (std::optional<Camera> to = reading_->takeCameraMove()) {  // fly-to: a finding, a slice click
+      camera_.setPose(to->position, to->forward, to->up);
+      autopilot_.setPlaying(false);
+    }
+    if (std::optional<ViewerPanelSettings> restored = reading_->takeRestoredPanel()) {  // --session
+      const char* modes[] = {"auto", "preview", "exact", "basic"};
+      for (int m = 0; m < 4; ++m)
+        if (restored->renderMode == modes[m]) config_.mode = ViewMode(m);
+      config_.render.shading = restored->shading;
+      config_.renderScale = restored->renderScale;
+      config_.renderWidth = config_.renderHeight = 0;
+      tfChoice_ = restored->transfer == "colon" ? 1 : restored->transfer == "bronchus" ? 2 : 0;
+      tfShiftHu_ = float(restored->shiftHu);
+    }
+  }
 
   if (config_.showPanel) drawPanel();
+  if (reading_) reading_->draw(readingFrame(nowS));
   drawModeOverlay(windowW, windowH);
   ImGui::Render();
 
-  FrameRequest request = currentRequest(nowS, windowW, windowH);
+  FrameRequest request = currentRequest(nowS, viewArea_.width, viewArea_.height);
   FrameRequest look = request;
   look.settings.mode = RenderMode::Preview;
   bool moved = !lastLook_ || !lastLook_->sameImageAs(look);
@@ -337,6 +387,7 @@ void ViewerApp::requestLoad(const std::string& path) {
 }
 
 void ViewerApp::show(FinishedFrame frame) {
+  if (reading_) reading_->frameShown(frame);
   frame.serial = shown_.serial + 1;
   shown_ = std::move(frame);
 }
@@ -437,14 +488,16 @@ void ViewerApp::drawModeOverlay(int windowW, int windowH) {
   }
   ImDrawList* draw = ImGui::GetForegroundDrawList();
   ImVec2 size = ImGui::CalcTextSize(text.c_str());
-  ImVec2 at(float(windowW) - size.x - 8.0f, float(windowH) - size.y - 6.0f);
+  // Bottom right of the 3-D view (the whole window unless the reading layout shares it).
+  (void)windowW;
+  ImVec2 at(float(viewArea_.x + viewArea_.width) - size.x - 8.0f, float(windowH) - size.y - 6.0f);
   draw->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + size.x + 4, at.y + size.y + 2),
                       IM_COL32(0, 0, 0, 170));
   draw->AddText(at, IM_COL32(255, 255, 120, 255), text.c_str());
 }
 
 void ViewerApp::drawPanel() {
-  float width = std::min(270.0f, float(windowW_) * 0.6f);
+  float width = panelWidth();
   ImGui::SetNextWindowPos(ImVec2(0, 0), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(width, float(windowH_)), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.75f);
@@ -456,6 +509,7 @@ void ViewerApp::drawPanel() {
   RenderMode onScreen = shown_.request.settings.mode;
   WorkerProgress progress = worker_ ? worker_->progress() : WorkerProgress{};
   drawLoadState();
+  if (reading_) reading_->drawPanelSection(readingFrame(lastNowS_));  // the reader's tools first
   ImGui::TextColored(ImVec4(1, 1, 0.5f, 1), "On screen: %s", shown_.image ? toString(onScreen) : "-");
   int mode = int(config_.mode);
   if (ImGui::Combo("Mode", &mode, kModeNames, 4)) config_.mode = ViewMode(mode);

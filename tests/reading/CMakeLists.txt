@@ -1,0 +1,31 @@
+# Reading-a-scan units (no window): slices, picking and measuring, sessions, coverage.
+add_executable(corridor_reading_tests slice_view_test.cpp picking_test.cpp session_test.cpp coverage_test.cpp)
+target_link_libraries(corridor_reading_tests PRIVATE corridor_reading GTest::gtest_main corridor_warnings)
+gtest_discover_tests(corridor_reading_tests PROPERTIES LABELS "reading;unit" DISCOVERY_TIMEOUT 60)
+
+# `corridor coverage` end to end on a small phantom, and its refusal of a bad size.
+if(TARGET corridor)
+  add_test(NAME reading.cli_coverage COMMAND corridor coverage --phantom colon --dims 64x40x52 --both-directions
+    --size 48x48 --json ${CMAKE_CURRENT_BINARY_DIR}/coverage.json)
+  set_tests_properties(reading.cli_coverage PROPERTIES LABELS "reading;cli"
+    PASS_REGULAR_EXPRESSION "seen_pct [0-9.]+ \\(seen_pct_forward [0-9.]+\\).*unseen patch 1: [0-9.]+ mm2 at")
+  add_test(NAME reading.cli_coverage_bad_size COMMAND corridor coverage --phantom colon --dims 64x40x52 --size 0x4)
+  set_tests_properties(reading.cli_coverage_bad_size PROPERTIES LABELS "reading;cli"
+    PASS_REGULAR_EXPRESSION "^corridor: error: size '0x4': [^\n]*\n$")
+  # A session file of another version stops the viewer before it opens, with one line.
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/session_v7.json "{\"format\": \"corridor-reading-session\", \"version\": 7}\n")
+  add_test(NAME reading.cli_session_other_version COMMAND corridor screenshot --phantom colon --dims 64x40x52
+    --session ${CMAKE_CURRENT_BINARY_DIR}/session_v7.json --grab ${CMAKE_CURRENT_BINARY_DIR}/unused.png)
+  set_tests_properties(reading.cli_session_other_version PROPERTIES LABELS "reading;cli"
+    PASS_REGULAR_EXPRESSION "^corridor: error: session file '[^']*session_v7.json': session version 7 is not understood[^\n]*\n$")
+endif()
+
+# The reading layout in the viewer window through OSMesa, against tests/reading/baselines.
+add_executable(corridor_reading_screenshot_tests reading_screenshot_test.cpp)
+target_include_directories(corridor_reading_screenshot_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../viewer)
+target_link_libraries(corridor_reading_screenshot_tests PRIVATE corridor_ui corridor_test_support GTest::gtest_main
+  corridor_warnings)
+target_compile_definitions(corridor_reading_screenshot_tests PRIVATE
+  CORRIDOR_READING_BASELINES="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
+gtest_discover_tests(corridor_reading_screenshot_tests PROPERTIES LABELS "reading;screenshot" DISCOVERY_TIMEOUT 60
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,0 +1,289 @@
+// The reading layout in the viewer window, drawn through OSMesa and compared with baselines
+// (tests/reading/baselines; CORRIDOR_UPDATE_BASELINES=1 rewrites them): the four-view layout, the
+// slices' camera marker after a flight, a measurement, the coverage tint, the help overlay and the
+// findings list restored from a session file.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <glm/geometric.hpp>
+#include <memory>
+#include <sstream>
+
+#include "baseline_compare.h"
+#include "small_colon_scene.h"
+#include "ui/reading/session_file.h"
+#include "ui/viewer_app.h"
+#include "ui/viewer_run.h"
+
+namespace corridor::ui {
+namespace {
+
+const ViewerScene& colonScene() {
+  static const ViewerScene scene = makeSmallColonScene();
+  return scene;
+}
+
+void expectMatchesBaseline(const Rgba8Image& image, const std::string& name) {
+  test::BaselineTolerance t;
+  t.channelTolerance = 2;
+  t.maxDifferingShare = 0.002;
+  t.minPsnrDb = 40.0;
+  auto r = test::compareWithBaseline(image.rgba.data(), image.width, image.height,
+                                     std::string(CORRIDOR_READING_BASELINES) + "/" + name, t);
+  EXPECT_TRUE(r.passed) << r.message;
+  std::printf("%s\n", r.message.c_str());
+}
+
+ViewerConfig readingConfig() {
+  ViewerConfig c;
+  c.mode = ViewMode::Exact;
+  c.synchronous = true;
+  c.freezeTimings = true;
+  c.renderScale = 0.5;
+  c.reading = true;
+  c.readingOptions.autosavePath.clear();
+  c.readingOptions.findingScreenshots = false;
+  return c;
+}
+
+RunOptions window(const std::string& script = "") {
+  RunOptions r;
+  r.windowWidth = 720;
+  r.windowHeight = 420;
+  if (!script.empty()) r.script = parseEventScript(script);
+  return r;
+}
+
+std::unique_ptr<ViewerApp> run(const ViewerConfig& config, const RunOptions& options, Rgba8Image& image) {
+  auto app = std::make_unique<ViewerApp>(colonScene(), config);
+  image = runOffscreen(*app, options);
+  return app;
+}
+
+TEST(ReadingScreenshot, FourViewLayoutSharesTheWindow) {
+  Rgba8Image image;
+  auto app = run(readingConfig(), window(), image);
+  // The 3-D view lies between the panel and the slice column, not under either.
+  const WindowRect& area = app->viewArea();
+  EXPECT_EQ(area.x, 270);
+  EXPECT_GT(area.width, 200);
+  EXPECT_LT(area.x + area.width, 720 - 100);
+  ASSERT_TRUE(app->shown().image);
+  EXPECT_EQ(app->shown().image->width, area.width / 2);
+  expectMatchesBaseline(image, "reading_layout.png");
+}
+
+TEST(ReadingScreenshot, SlicesShowTheCameraMarkerAfterAScriptedFlight) {
+  Rgba8Image image;
+  const glm::dvec3 start = colonScene().startCamera.position;
+  auto app = run(readingConfig(), window("0.0 key_press SPACE\n1.5 key_press SPACE\n"), image);
+  EXPECT_GT(glm::length(app->pose().position - start), 10.0);  // the autopilot flew
+  ASSERT_TRUE(app->reading()->coverage());
+  EXPECT_GT(app->reading()->coverage()->seenShare(), 0.0);
+  expectMatchesBaseline(image, "reading_after_flight.png");
+}
+
+TEST(ReadingScreenshot, TwoClicksMeasureInThreeDAndOnTheSlices) {
+  Rgba8Image image;
+  auto app =
+      run(readingConfig(),
+          window("0.1 key_press M\n0.2 mouse_move 420 170\n0.3 click\n0.5 mouse_move 500 280\n0.6 click\n"),
+          image);
+  const reading::Measurement& m = app->reading()->measurement();
+  ASSERT_TRUE(m.complete());
+  EXPECT_GT(m.lengthMm(), 2.0);
+  EXPECT_LT(m.lengthMm(), 80.0);
+  ASSERT_TRUE(app->reading()->picked());
+  expectMatchesBaseline(image, "reading_measurement.png");
+}
+
+TEST(ReadingScreenshot, CoverageTintMarksUnseenWall) {
+  // Fly 1.5 s forward, then drag the view round by 180 degrees (0.005 rad per pixel): looking back,
+  // the far sides of the folds passed were never seen, and the tint marks them.
+  const std::string script =
+      "0.0 key_press SPACE\n1.5 key_press SPACE\n1.6 mouse_move 400 200\n1.7 mouse_down\n1.8 mouse_move 714 "
+      "200\n"
+      "1.9 mouse_move 1028 200\n2.0 mouse_up\n";
+  ViewerConfig tinted = readingConfig();
+  tinted.readingOptions.tintUnseen = true;
+  // One ViewerApp at a time: each owns the (global) ImGui context.
+  Rgba8Image image, plain;
+  auto app = run(tinted, window(script), image);
+  const WindowRect area = app->viewArea();
+  const double seen = app->reading()->coverage()->seenShare();
+  app.reset();
+  run(readingConfig(), window(script), plain);
+  ASSERT_EQ(image.rgba.size(), plain.rgba.size());
+  size_t differing = 0;
+  for (int y = area.y; y < area.y + area.height; ++y)
+    for (int x = area.x; x < area.x + area.width; ++x) {
+      const size_t p = (size_t(y) * size_t(image.width) + size_t(x)) * 4;
+      differing += image.rgba[p + 1] != plain.rgba[p + 1];
+    }
+  EXPECT_GT(differing, size_t(area.width * area.height / 50));
+  EXPECT_GT(seen, 0.0);
+  EXPECT_LT(seen, 0.5);
+  expectMatchesBaseline(image, "reading_coverage_tint.png");
+}
+
+TEST(ReadingScreenshot, HelpOverlayOpensWithF1AndClosesWithEscape) {
+  Rgba8Image image, closed;
+  auto app = run(readingConfig(), window("0.1 key_press F1\n"), image);
+  EXPECT_TRUE(app->reading()->helpVisible());
+  expectMatchesBaseline(image, "reading_help.png");
+  app.reset();  // one ViewerApp (ImGui context) at a time
+  auto again = run(readingConfig(), window("0.1 key_press F1\n0.3 key_press ESCAPE\n"), closed);
+  EXPECT_FALSE(again->reading()->helpVisible());
+}
+
+TEST(ReadingScreenshot, FindingsListComesBackFromTheSessionFile) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "corridor_reading_screenshot_session.json").string();
+  reading::ReadingSession s;
+  s.camera = colonScene().startCamera;
+  s.view.renderMode = "exact";  // as readingConfig() has it, so only the list differs from the layout shot
+  reading::Finding f;
+  f.positionMm = colonScene().path[20];
+  f.sizeMm = 6.2;
+  f.note = "sessile polyp";
+  f.camera = colonScene().startCamera;
+  s.addFinding(f);
+  f.sizeMm = 0;
+  f.note = "check on the slices";
+  s.addFinding(f);
+  s.bookmarks.push_back({"sigmoid", colonScene().startCamera});
+  reading::saveSession(path, s);
+  ViewerConfig config = readingConfig();
+  config.readingOptions.sessionPath = path;
+  Rgba8Image image;
+  auto app = run(config, window(), image);
+  EXPECT_EQ(app->reading()->session().findings, s.findings);
+  EXPECT_EQ(app->reading()->session().bookmarks, s.bookmarks);
+  std::filesystem::remove(path);
+  expectMatchesBaseline(image, "reading_findings.png");
+}
+
+TEST(ReadingViewer, CtrlQQuitsAtOnceWhenSavedAndAsksFirstWhenFindingsAreNot) {
+  Rgba8Image image;
+  auto app = run(readingConfig(), window("0.1 key_down CTRL\n0.2 key_press Q\n0.3 key_up CTRL\n"), image);
+  EXPECT_TRUE(app->quitRequested());
+  EXPECT_FALSE(app->reading()->quitPending());
+  app.reset();
+  // A click in the 3-D view picks a wall point, the panel's "Mark finding" button (at this window
+  // size, left column) records it; it is not in any session file, so Ctrl+Q asks instead of quitting.
+  app = run(readingConfig(),
+            window("0.1 mouse_move 420 170\n0.2 click\n0.4 mouse_move 55 145\n0.5 click\n"
+                   "0.7 key_down CTRL\n0.8 key_press Q\n0.9 key_up CTRL\n"),
+            image);
+  ASSERT_EQ(app->reading()->session().findings.size(), 1u);
+  EXPECT_EQ(app->reading()->session().findings[0].positionMm, *app->reading()->picked());
+  EXPECT_FALSE(app->quitRequested());
+  EXPECT_TRUE(app->reading()->quitPending());
+}
+
+TEST(ReadingViewer, ClickingASliceMovesTheCameraThereInTheLumen) {
+  Rgba8Image image;
+  auto app = run(readingConfig(), window(), image);
+  // 6 mm toward the patient's left of the camera, on the axial slice: still inside the lumen (radius
+  // over 13 mm), so the camera goes exactly there.
+  const glm::dvec3 start = app->pose().position;
+  const reading::SliceGeometry g = app->reading()->sliceGeometry(0);
+  const WindowRect r = app->reading()->sliceRect(0);
+  ASSERT_GT(r.width, 0);
+  glm::dvec3 target = start;
+  target.x += 6.0;
+  const glm::dvec2 pixel = g.toPixel(target);
+  const double x = r.x + pixel.x * r.width / g.width, y = r.y + pixel.y * r.height / g.height;
+  app.reset();
+  char script[128];
+  std::snprintf(script, sizeof script, "0.1 mouse_move %.2f %.2f\n0.2 click\n", x, y);
+  app = run(readingConfig(), window(script), image);
+  const glm::dvec3 moved = app->pose().position;
+  EXPECT_NEAR(moved.x, target.x, 1.5 * g.pixelMm * g.width / r.width);  // within a screen pixel or so
+  EXPECT_NEAR(moved.y, target.y, 1.5 * g.pixelMm * g.height / r.height);
+  EXPECT_NEAR(moved.z, g.planeMm(), 1e-9);  // in the slice's plane
+  EXPECT_LT(colonScene().volume->at(int(std::lround(colonScene().volume->voxelOf(moved).x)),
+                                    int(std::lround(colonScene().volume->voxelOf(moved).y)),
+                                    int(std::lround(colonScene().volume->voxelOf(moved).z))),
+            -800);
+}
+
+TEST(ReadingViewer, SessionRestoresTheViewerPanelSettings) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "corridor_reading_panel_session.json").string();
+  reading::ReadingSession s;
+  s.camera = colonScene().startCamera;
+  s.camera.position += glm::dvec3(0, 0, 4);
+  s.view.renderMode = "preview";
+  s.view.shading = false;
+  s.view.renderScale = 0.25;
+  s.view.window = {1500, -600};
+  s.view.windowPreset = "lung";
+  s.transfer.name = "bronchus";
+  s.transfer.shiftHu = 25;
+  reading::saveSession(path, s);
+  ViewerConfig config = readingConfig();
+  config.readingOptions.sessionPath = path;
+  Rgba8Image image;
+  auto app = run(config, window(), image);
+  std::filesystem::remove(path);
+  EXPECT_EQ(app->mode(), ViewMode::Preview);
+  EXPECT_NEAR(glm::length(app->pose().position - s.camera.position), 0.0, 1e-9);
+  const FrameRequest r = app->currentRequest(10.0, app->viewArea().width, app->viewArea().height);
+  EXPECT_FALSE(r.settings.shading);
+  EXPECT_EQ(r.settings.width, int(std::lround(app->viewArea().width * 0.25)));
+  EXPECT_EQ(r.tf, TransferFunction::bronchoscopyPreset().shifted(25));
+  // And what the viewer now shows is what the session says again.
+  const reading::ReadingSession& now = app->reading()->session();
+  EXPECT_EQ(now.view.renderMode, "preview");
+  EXPECT_EQ(now.transfer.name, "bronchus");
+  EXPECT_EQ(now.view.windowPreset, "lung");
+  EXPECT_EQ(now.view.window, s.view.window);
+}
+
+TEST(ReadingViewer, MarkingAFindingSavesItsViewAndTheReportShowsIt) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "corridor_reading_report_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  ViewerConfig config = readingConfig();
+  config.readingOptions.findingScreenshots = true;
+  config.readingOptions.sessionPath = (dir / "case.json").string();  // does not exist yet: a new reading
+  Rgba8Image image;
+  auto app =
+      run(config, window("0.1 mouse_move 420 170\n0.2 click\n0.4 mouse_move 55 145\n0.5 click\n"), image);
+  ASSERT_EQ(app->reading()->session().findings.size(), 1u);
+  const Rgba8Image shot = readPng((dir / "case-finding-1.png").string());
+  ASSERT_TRUE(app->shown().image);
+  EXPECT_EQ(shot.width, app->shown().image->width);
+  EXPECT_EQ(shot.height, app->shown().image->height);
+  app->reading()->exportFindings();
+  std::ifstream in(dir / "case-findings.md");
+  std::stringstream report;
+  report << in.rdbuf();
+  EXPECT_NE(report.str().find("| 1 |"), std::string::npos) << report.str();
+  EXPECT_NE(report.str().find("![finding 1](case-finding-1.png)"), std::string::npos) << report.str();
+  app.reset();
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ReadingViewer, AutosaveWritesTheSessionWhileFlying) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "corridor_reading_autosave_test.json").string();
+  std::filesystem::remove(path);
+  ViewerConfig config = readingConfig();
+  config.readingOptions.autosavePath = path;
+  Rgba8Image image;
+  auto app = run(config, window("0.0 key_press SPACE\n2.5 key_press SPACE\n"), image);
+  ASSERT_TRUE(std::filesystem::exists(path));
+  reading::ReadingSession saved;
+  reading::loadSession(path, saved);
+  // Written at 2 s of flight: the camera had left the start, and the coverage is in it.
+  EXPECT_GT(glm::length(saved.camera.position - colonScene().startCamera.position), 5.0);
+  EXPECT_FALSE(saved.coverage.seenRuns.empty());
+  EXPECT_EQ(saved.scanPath, colonScene().name);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace corridor::ui
