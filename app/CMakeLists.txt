@@ -1,5 +1,5 @@
 # The corridor executable: one binary, one subcommand per file.
-add_library(corridor_app_core STATIC scene.cpp frame_report.cpp command_render.cpp command_bench.cpp
+add_library(corridor_app_core STATIC cli_validators.cpp command_line.cpp scene.cpp frame_report.cpp command_render.cpp command_bench.cpp
   command_phantom.cpp command_flythrough.cpp command_centerline.cpp method_comparison.cpp
   command_report.cpp)
 target_include_directories(corridor_app_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -11,6 +11,7 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "app/cli_validators.h"
 #include "app/commands.h"
 #include "app/frame_report.h"
 #include "app/method_comparison.h"
@@ -34,8 +35,9 @@ void addBenchCommand(CLI::App& app) {
   addSceneOptions(*cmd, o->scene);
   addViewOptions(*cmd, o->view);
   cmd->add_option("--frames", o->frames, "Frames to render (each with every method)")->check(CLI::Range(1, 100000));
-  cmd->add_option("--advance", o->advanceMm, "mm the camera moves per frame with --camera/--look");
-  cmd->add_option("--threads", o->threads, "Worker threads (0 = all)");
+  cmd->add_option("--advance", o->advanceMm, "mm the camera moves per frame with --camera/--look")
+      ->check(finiteIn(-1000.0, 1000.0));
+  cmd->add_option("--threads", o->threads, "Worker threads (0 = all)")->check(threadCount());
   cmd->add_option("--json", o->jsonPath, "Write the results as JSON");
   cmd->add_flag("--vtk", o->vtk, "Also time VTK's CPU ray caster on the same views (needs X: xvfb-run -a)");
   cmd->callback([o] {
@@ -44,6 +46,7 @@ void addBenchCommand(CLI::App& app) {
     Renderer renderer;
     renderer.setVolume(scene.volume);
     renderer.setTransferFunction(scene.tf);
+    settings = boundFrameWork(settings, renderer, std::cerr);
     settings.threads = o->threads;
     double classifyMs = renderer.prepare(o->threads);
 

@@ -7,6 +7,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "app/cli_validators.h"
 #include "app/commands.h"
 #include "io/lumen_centerline.h"
 #include "io/path_file.h"
@@ -35,14 +36,14 @@ void addCenterlineCommand(CLI::App& app) {
   cmd->add_option("-o,--output", o->output, "Path file to write (x y z world mm per line)")->required();
   cmd->add_option("--series", o->series, "DICOM series UID (default: the largest in the directory)");
   auto* seed = cmd->add_option("--seed", o->seed, "Seed inside the lumen, world mm x,y,z (default: the largest air region inside the body)")
-                   ->delimiter(',')->expected(3);
+                   ->delimiter(',')->expected(3)->check(finiteCoordinate());
   cmd->add_option("--seed-voxel", o->seedVoxel, "Seed as voxel indices i,j,k instead of world mm")
-      ->delimiter(',')->expected(3)->excludes(seed);
+      ->delimiter(',')->expected(3)->check(finiteIn(-1e6, 1e6))->excludes(seed);
   cmd->add_option("--to", o->to, "End point, world mm x,y,z (default: the lumen point farthest from the start)")
-      ->delimiter(',')->expected(3);
-  cmd->add_option("--threshold", o->thresholdHu, "Lumen = voxels below this HU")->check(CLI::Range(-1100.0, 0.0));
-  cmd->add_option("--spacing", o->spacingMm, "mm between output points")->check(CLI::Range(0.05, 50.0));
-  cmd->add_option("--smooth", o->smoothingMm, "Gaussian smoothing sigma along the path, mm")->check(CLI::Range(0.0, 50.0));
+      ->delimiter(',')->expected(3)->check(finiteCoordinate());
+  cmd->add_option("--threshold", o->thresholdHu, "Lumen = voxels below this HU")->check(finiteIn(-1100.0, 0.0));
+  cmd->add_option("--spacing", o->spacingMm, "mm between output points")->check(finiteIn(0.05, 50.0));
+  cmd->add_option("--smooth", o->smoothingMm, "Gaussian smoothing sigma along the path, mm")->check(finiteIn(0.0, 50.0));
   cmd->callback([o] {
     using Clock = std::chrono::steady_clock;
     auto t0 = Clock::now();

@@ -33,7 +33,7 @@ void addFlythroughCommand(CLI::App& app) {
     Renderer renderer;
     renderer.setVolume(scene.volume);
     renderer.setTransferFunction(scene.tf);
-    RenderSettings settings = settingsFromOptions(o->view);
+    RenderSettings settings = boundFrameWork(settingsFromOptions(o->view), renderer, std::cerr);
     parseRenderMode(o->mode, settings.mode);
     Image image;
     FrameStats stats;

@@ -23,7 +23,7 @@ void addPhantomCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Noise seed");
   cmd->add_option("--path-out", o->pathOut, "Centerline file (default: OUTPUT without extension + .path.txt)");
   cmd->callback([o] {
-    auto d = parseSize(o->dims, 3, 1024);
+    auto d = parsePhantomDims(o->dims);
     ColonPhantomOptions po;
     po.dims = glm::ivec3(d[0], d[1], d[2]);
     po.seed = o->seed;

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "app/cli_validators.h"
 #include "app/commands.h"
 #include "app/frame_report.h"
 #include "app/scene.h"
@@ -26,7 +27,7 @@ void addRenderCommand(CLI::App& app) {
       ->check(CLI::IsMember({"basic", "exact", "preview", "oracle"}));
   cmd->add_option("-o,--output", o->output, "Output PNG")->required();
   cmd->add_option("--stats", o->statsPath, "Write the frame statistics as JSON");
-  cmd->add_option("--threads", o->threads, "Worker threads (0 = all)");
+  cmd->add_option("--threads", o->threads, "Worker threads (0 = all)")->check(threadCount());
   cmd->add_option("--repeat", o->repeat, "Render the frame this many times (for profiling); the last is reported")
       ->check(CLI::Range(1, 100000));
   cmd->callback([o] {
@@ -35,6 +36,7 @@ void addRenderCommand(CLI::App& app) {
     Renderer renderer;
     renderer.setVolume(scene.volume);
     renderer.setTransferFunction(scene.tf);
+    settings = boundFrameWork(settings, renderer, std::cerr);
     Camera camera = cameraFromOptions(o->view, scene);
     settings.threads = o->threads;
     parseRenderMode(o->mode, settings.mode);

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/cli_validators.h"
 #include "app/commands.h"
 #include "app/method_comparison.h"
 #include "app/scene.h"
@@ -66,10 +67,12 @@ void addReportCommand(CLI::App& app) {
   addSceneOptions(*cmd, o->scene);
   cmd->add_option("-o,--output", o->outDir, "Report folder");
   cmd->add_option("--views", o->views, "Views along the path per measurement point")->check(CLI::Range(1, 1000));
-  cmd->add_option("--enlargements", o->enlargements, "Enlargement factors to sweep")->delimiter(',');
+  cmd->add_option("--enlargements", o->enlargements, "Enlargement factors to sweep")
+      ->delimiter(',')
+      ->check(finiteIn(0.01, 100.0));
   cmd->add_option("--parallel-width", o->parallelWidthMm, "View width of the parallel sweep, mm")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--threads", o->threads, "Worker threads (0 = all)");
+      ->check(finiteIn(1e-3, 1e5));
+  cmd->add_option("--threads", o->threads, "Worker threads (0 = all)")->check(threadCount());
   cmd->add_flag("--quick", o->quick, "Small smoke run: 2 views, enlargements 1,4,7");
   cmd->callback([o] {
     if (o->quick) {

@@ -7,6 +7,8 @@
 
 #include <unistd.h>
 
+#include "app/cli_validators.h"
+#include "app/command_line.h"
 #include "app/commands.h"
 #include "app/scene.h"
 #include "ui/viewer_app.h"
@@ -40,7 +42,7 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
   cmd.add_option("--window", o.window, "Window size WxH in pixels");
   cmd.add_option("--render-scale", o.renderScale,
                  "Render size as a fraction of the window (--size overrides)")
-      ->check(CLI::Range(0.05, 2.0));
+      ->check(finiteIn(0.05, 2.0));
   cmd.add_option("--mode", o.mode, "auto | preview | exact | basic")
       ->check(CLI::IsMember({"auto", "preview", "exact", "basic"}));
   cmd.add_option("--delay-ms", o.delayMs, "Auto mode: stillness before the exact frame")
@@ -49,11 +51,11 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
   cmd.add_option("--seconds", o.seconds,
                  headless ? "Virtual seconds to run (default: the script's length)"
                           : "Close the window after this many seconds")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finiteIn(0.0, kMaxRunSeconds));
   cmd.add_option("--grab", o.grabPath, "Write the last window frame to this PNG");
   cmd.add_flag("--autopilot", o.autopilot, "Start with the autopilot playing");
   cmd.add_flag("--no-panel", o.noPanel, "Hide the ImGui panel (Tab toggles it)");
-  cmd.add_option("--threads", o.threads, "Render threads (0 = all)");
+  cmd.add_option("--threads", o.threads, "Render threads (0 = all)")->check(threadCount());
   if (headless) {
     cmd.add_flag("--image-only", o.imageOnly, "Write the rendered image instead of the composed window");
     cmd.add_flag("--freeze-timings", o.freezeTimings, "Panel shows no wall-clock numbers (stable baselines)");
@@ -164,6 +166,9 @@ void addViewCommand(CLI::App& app) {
     PreparedViewer p = prepare(*o, *cmd, false);
     ui::runWindow(*p.app, p.run);
     if (o->report) std::cout << p.app->report().summary();
+    // The scan named on the command line could not be opened: its error line is already on stderr
+    // (printed while the window was open); scripts see the failure in the exit status.
+    if (!p.app->scene().volume && !p.app->lastLoadError().empty()) throw ReportedFailure();
   });
 }
 

@@ -1,9 +1,8 @@
-// corridor: the command line. Errors print one line and exit with status 2.
-#include <exception>
+// corridor: the command line. Errors print one line and exit with status 2 (app/command_line.h).
+#include <CLI/CLI.hpp>
 #include <iostream>
 
-#include <CLI/CLI.hpp>
-
+#include "app/command_line.h"
 #include "app/commands.h"
 
 int main(int argc, char** argv) {
@@ -19,14 +18,5 @@ int main(int argc, char** argv) {
 #endif
   corridor::app::addFlythroughCommand(app);
   corridor::app::addReportCommand(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  } catch (const std::exception& e) {
-    std::cerr << "corridor: error: " << e.what() << "\n";
-    return 2;
-  }
-  return 0;
+  return corridor::app::runCommandLine(app, argc, argv, std::cerr);
 }

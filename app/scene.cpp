@@ -1,57 +1,82 @@
 #include "app/scene.h"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <glm/geometric.hpp>
 #include <iostream>
 #include <stdexcept>
 
-#include <glm/geometric.hpp>
-#include <unistd.h>
-
+#include "app/cli_validators.h"
+#include "io/dicom_series.h"
 #include "io/path_file.h"
 #include "io/phantom_colon.h"
-#include "io/dicom_series.h"
 #include "io/volume_io.h"
 
 namespace corridor::app {
 
 void addSceneOptions(CLI::App& cmd, SceneOptions& o, bool volumeRequired) {
-  auto* vol = cmd.add_option("volume", o.volumePath,
-                             "DICOM series directory or volume file (.mha .mhd .vti .nrrd .nhdr .nii .nii.gz .dcm)");
-  auto* ph = cmd.add_option("--phantom", o.phantom, "Built-in volume instead of a file")->check(CLI::IsMember({"colon"}));
+  auto* vol =
+      cmd.add_option("volume", o.volumePath,
+                     "DICOM series directory or volume file (.mha .mhd .vti .nrrd .nhdr .nii .nii.gz .dcm)");
+  auto* ph = cmd.add_option("--phantom", o.phantom, "Built-in volume instead of a file")
+                 ->check(CLI::IsMember({"colon"}));
   vol->excludes(ph);
   if (volumeRequired) cmd.require_option(1, 0);
   cmd.add_option("--dims", o.phantomDims, "Phantom size WxHxD (extent stays 175x105x200 mm)");
   cmd.add_option("--seed", o.seed, "Phantom noise seed");
   cmd.add_option("--tf", o.tfPath, "Transfer function file: lines of 'HU opacity r g b'");
-  cmd.add_option("--path", o.pathFile, "Path file: lines of 'x y z' world mm (default: the phantom's centerline)");
-  cmd.add_option("--series", o.seriesUid, "DICOM SeriesInstanceUID to load (default: the series with most slices)");
+  cmd.add_option("--path", o.pathFile,
+                 "Path file: lines of 'x y z' world mm (default: the phantom's centerline)");
+  cmd.add_option("--series", o.seriesUid,
+                 "DICOM SeriesInstanceUID to load (default: the series with most slices)");
   cmd.add_flag("--list-series", o.listSeries, "List the DICOM series in the volume directory and exit");
   cmd.add_option("--preset", o.preset, "Built-in transfer function when no --tf: colon (default) or bronchus")
       ->check(CLI::IsMember({"colon", "bronchus"}));
 }
 
 void addViewOptions(CLI::App& cmd, ViewOptions& v) {
-  cmd.add_option("--camera", v.camera, "Eye position x,y,z in world mm")->delimiter(',')->expected(3);
-  cmd.add_option("--look", v.look, "Point looked at x,y,z in world mm")->delimiter(',')->expected(3);
-  cmd.add_option("--up", v.up, "Up direction x,y,z")->delimiter(',')->expected(3);
-  auto* fov = cmd.add_option("--fov", v.fovDeg, "Perspective vertical field of view, degrees")->check(CLI::Range(0.01, 179.0));
-  auto* par = cmd.add_option("--parallel", v.parallelWidthMm, "Parallel projection with this view width in mm")
-                  ->check(CLI::PositiveNumber);
+  cmd.add_option("--camera", v.camera, "Eye position x,y,z in world mm")
+      ->delimiter(',')
+      ->expected(3)
+      ->check(finiteCoordinate());
+  cmd.add_option("--look", v.look, "Point looked at x,y,z in world mm")
+      ->delimiter(',')
+      ->expected(3)
+      ->check(finiteCoordinate());
+  cmd.add_option("--up", v.up, "Up direction x,y,z")->delimiter(',')->expected(3)->check(finiteCoordinate());
+  auto* fov = cmd.add_option("--fov", v.fovDeg, "Perspective vertical field of view, degrees")
+                  ->check(finiteIn(0.01, 179.0));
+  auto* par =
+      cmd.add_option("--parallel", v.parallelWidthMm, "Parallel projection with this view width in mm")
+          ->check(finiteIn(1e-3, 1e5));
   fov->excludes(par);
   cmd.add_option("--size", v.size, "Image size WxH");
   cmd.add_option("--step", v.stepMm, "Ray step in mm (default: half the smallest voxel spacing)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finiteIn(0.0, 1e4));
   cmd.add_option("--shade", v.shade, "Gradient shading on|off")->check(CLI::IsMember({"on", "off"}));
-  cmd.add_option("--tile", v.tileSize, "Image tile size in pixels (threads take tiles; footprints clip to them)")
+  cmd.add_option("--tile", v.tileSize,
+                 "Image tile size in pixels (threads take tiles; footprints clip to them)")
       ->check(CLI::Range(8, 4096));
-  cmd.add_option("--cutoff", v.opacityCutoff, "Early ray termination: stop once accumulated opacity reaches this")
-      ->check(CLI::Range(0.01, 1.0));
-  cmd.add_option("--block", v.blockCells, "Preview: edge in cells of the block projected per searching ray (1, 3, 5, 7)")
+  cmd.add_option("--cutoff", v.opacityCutoff,
+                 "Early ray termination: stop once accumulated opacity reaches this")
+      ->check(finiteIn(0.01, 1.0));
+  cmd.add_option("--block", v.blockCells,
+                 "Preview: edge in cells of the block projected per searching ray (1, 3, 5, 7)")
       ->check(CLI::IsMember({1, 3, 5, 7}));
-  cmd.add_option("--guard", v.guardVoxels, "Preview: footprint rays start this many voxels before their block")
-      ->check(CLI::Range(0.0, 8.0));
+  cmd.add_option("--guard", v.guardVoxels,
+                 "Preview: footprint rays start this many voxels before their block")
+      ->check(finiteIn(0.0, 8.0));
+}
+
+std::vector<int> parsePhantomDims(const std::string& text) {
+  std::vector<int> d = parseSize(text, 3, 1024);
+  if (int64_t(d[0]) * d[1] * d[2] > kMaxPhantomVoxels)
+    throw std::runtime_error("--dims '" + text + "': more than " + std::to_string(kMaxPhantomVoxels) +
+                             " voxels (512x512x512)");
+  return d;
 }
 
 std::vector<int> parseSize(const std::string& text, size_t parts, int maxEach) {
@@ -68,13 +93,14 @@ std::vector<int> parseSize(const std::string& text, size_t parts, int maxEach) {
       used = 0;
     }
     if (field.empty() || used != field.size() || v < 1 || v > maxEach)
-      throw std::runtime_error("size '" + text + "': each of " + std::to_string(parts) + " fields must be 1.." +
-                               std::to_string(maxEach));
+      throw std::runtime_error("size '" + text + "': each of " + std::to_string(parts) +
+                               " fields must be 1.." + std::to_string(maxEach));
     out.push_back(v);
     if (x == std::string::npos) break;
     pos = x + 1;
   }
-  if (out.size() != parts) throw std::runtime_error("size '" + text + "' needs " + std::to_string(parts) + " fields");
+  if (out.size() != parts)
+    throw std::runtime_error("size '" + text + "' needs " + std::to_string(parts) + " fields");
   return out;
 }
 
@@ -82,15 +108,15 @@ void printDicomSeries(const std::string& directory, std::ostream& out) {
   const std::vector<DicomSeriesInfo> series = listDicomSeries(directory);
   out << series.size() << " DICOM series in " << directory << " (largest first; choose with --series UID):\n";
   for (const DicomSeriesInfo& d : series)
-    out << "  " << (d.uid.empty() ? "(no SeriesInstanceUID)" : d.uid) << "  " << d.files.size() << " slices " << d.columns << "x" << d.rows << " "
-        << (d.modality.empty() ? "?" : d.modality) << (d.description.empty() ? "" : "  \"" + d.description + "\"")
-        << "\n";
+    out << "  " << (d.uid.empty() ? "(no SeriesInstanceUID)" : d.uid) << "  " << d.files.size() << " slices "
+        << d.columns << "x" << d.rows << " " << (d.modality.empty() ? "?" : d.modality)
+        << (d.description.empty() ? "" : "  \"" + d.description + "\"") << "\n";
 }
 
 Scene loadScene(const SceneOptions& o) {
   Scene s;
   if (!o.phantom.empty() || o.volumePath.empty()) {
-    auto d = parseSize(o.phantomDims, 3, 1024);
+    auto d = parsePhantomDims(o.phantomDims);
     ColonPhantomOptions po;
     po.dims = glm::ivec3(d[0], d[1], d[2]);
     po.seed = o.seed;
@@ -115,16 +141,19 @@ Scene loadScene(const SceneOptions& o) {
     s.volume = std::make_shared<Volume>(loadVolume(o.volumePath, &report, load));
     if (terminal) std::cerr << "\r\033[K";
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    for (const std::string& note : report.notes) std::cerr << "corridor: note: " << o.volumePath << ": " << note << "\n";
+    for (const std::string& note : report.notes)
+      std::cerr << "corridor: note: " << o.volumePath << ": " << note << "\n";
     if (seconds > 1.0 || report.format == "DICOM series")
-      std::cerr << "corridor: loaded " << o.volumePath << " (" << report.format << ", " << s.volume->dims.x << "x"
-                << s.volume->dims.y << "x" << s.volume->dims.z << ", " << s.volume->spacing.x << "x"
+      std::cerr << "corridor: loaded " << o.volumePath << " (" << report.format << ", " << s.volume->dims.x
+                << "x" << s.volume->dims.y << "x" << s.volume->dims.z << ", " << s.volume->spacing.x << "x"
                 << s.volume->spacing.y << "x" << s.volume->spacing.z << " mm) in " << seconds << " s\n";
     s.name = o.volumePath;
   }
   if (!o.pathFile.empty()) s.path = loadPath(o.pathFile);
-  if (!o.tfPath.empty()) s.tf = TransferFunction::load(o.tfPath);
-  else s.tf = TransferFunction::presetNamed(o.preset);
+  if (!o.tfPath.empty())
+    s.tf = TransferFunction::load(o.tfPath);
+  else
+    s.tf = TransferFunction::presetNamed(o.preset);
   return s;
 }
 
@@ -137,7 +166,11 @@ Camera cameraOnPath(const std::vector<glm::dvec3>& path, size_t i, glm::dvec3& u
     ahead += glm::length(path[j + 1] - path[j]);
     ++j;
   }
-  glm::dvec3 fwd = j != i ? path[j] - path[i] : (i > 0 ? path[i] - path[i - 1] : glm::dvec3(0, 0, 1));
+  // Repeated waypoints give no direction: look further back until two points differ.
+  glm::dvec3 fwd = path[j] - path[i];
+  for (size_t k = i; glm::length(fwd) == 0 && k > 0; --k) fwd = path[i] - path[k - 1];
+  if (glm::length(fwd) == 0)
+    throw std::runtime_error("path: all waypoints are at the same point (no view direction)");
   fwd = glm::normalize(fwd);
   glm::dvec3 u = up - glm::dot(up, fwd) * fwd;
   if (glm::length(u) < 1e-6) u = std::abs(fwd.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
@@ -147,7 +180,8 @@ Camera cameraOnPath(const std::vector<glm::dvec3>& path, size_t i, glm::dvec3& u
   return c;
 }
 
-std::vector<Camera> camerasAlongPath(const std::vector<glm::dvec3>& path, int frames, const ViewOptions& view) {
+std::vector<Camera> camerasAlongPath(const std::vector<glm::dvec3>& path, int frames,
+                                     const ViewOptions& view) {
   std::vector<Camera> cameras;
   if (path.size() < 2) return cameras;
   glm::dvec3 up = view.up.size() == 3 ? glm::dvec3(view.up[0], view.up[1], view.up[2]) : glm::dvec3(0, 0, 1);
@@ -162,7 +196,8 @@ std::vector<Camera> camerasAlongPath(const std::vector<glm::dvec3>& path, int fr
 Camera cameraFromOptions(const ViewOptions& v, const Scene& scene) {
   glm::dvec3 up = v.up.size() == 3 ? glm::dvec3(v.up[0], v.up[1], v.up[2]) : glm::dvec3(0, 0, 1);
   if (v.camera.size() != 3 || v.look.size() != 3) {
-    if (scene.path.size() < 2) throw std::runtime_error("--camera and --look are needed (no path to start on)");
+    if (scene.path.size() < 2)
+      throw std::runtime_error("--camera and --look are needed (no path to start on)");
     return cameraOnPath(scene.path, 0, up, v);
   }
   for (const std::vector<double>* vec : {&v.camera, &v.look, &v.up})
@@ -183,6 +218,23 @@ void applyLens(const ViewOptions& view, Camera& c) {
     c.projection = Projection::Perspective;
     c.verticalFovDeg = view.fovDeg;
   }
+}
+
+RenderSettings boundFrameWork(RenderSettings settings, const Renderer& renderer, std::ostream& notes) {
+  const Volume* vol = renderer.volume();
+  if (!vol) return settings;
+  const glm::dvec3 extent = glm::dvec3(glm::max(vol->dims - 1, glm::ivec3(1))) * vol->spacing;
+  const double longestRayMm = glm::length(extent);
+  const double step = renderer.effectiveStepMm(settings);
+  const double pixels = double(settings.width) * double(settings.height);
+  const double needed = std::max(longestRayMm / kMaxSamplesPerRay, longestRayMm * pixels / kMaxFrameSamples);
+  if (step >= needed) return settings;
+  settings.stepMm = needed;
+  notes << "corridor: note: ray step " << step << " mm coarsened to " << needed << " mm: rays up to "
+        << longestRayMm << " mm long over " << settings.width << "x" << settings.height
+        << " pixels would exceed the work bound (" << kMaxSamplesPerRay << " samples per ray, "
+        << kMaxFrameSamples << " per frame)\n";
+  return settings;
 }
 
 RenderSettings settingsFromOptions(const ViewOptions& v) {

@@ -1,17 +1,18 @@
 #pragma once
 // What every subcommand that renders needs: the volume (a file or the built-in phantom), its path,
 // the transfer function, and the camera options shared by render, bench and view.
+#include <CLI/CLI.hpp>
+#include <glm/vec3.hpp>
 #include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-#include <glm/vec3.hpp>
-
+#include "io/volume_header.h"
 #include "renderer/camera.h"
 #include "renderer/render_settings.h"
+#include "renderer/renderer.h"
 #include "renderer/transfer_function.h"
 #include "renderer/volume.h"
 
@@ -24,10 +25,10 @@ struct SceneOptions {
   uint64_t seed = 1;
   std::string tfPath;
   std::string pathFile;
-  std::string seriesUid;       // DICOM directory: series to load (default: the largest)
-  bool listSeries = false;     // print the directory's DICOM series and stop
-  std::string preset;          // "colon" | "bronchus": built-in transfer function when no --tf
-  bool showProgress = true;    // loading progress on stderr when it is a terminal
+  std::string seriesUid;     // DICOM directory: series to load (default: the largest)
+  bool listSeries = false;   // print the directory's DICOM series and stop
+  std::string preset;        // "colon" | "bronchus": built-in transfer function when no --tf
+  bool showProgress = true;  // loading progress on stderr when it is a terminal
 };
 
 struct Scene {
@@ -46,7 +47,7 @@ struct ViewOptions {
   std::string shade = "on";
   int tileSize = 64;
   double opacityCutoff = 0.98;
-  int blockCells = CorridorSettings{}.blockCells;     // preview: edge of the projected block, in cells
+  int blockCells = CorridorSettings{}.blockCells;       // preview: edge of the projected block, in cells
   double guardVoxels = CorridorSettings{}.guardVoxels;  // preview: footprint rays start this much earlier
 };
 
@@ -56,14 +57,27 @@ void addViewOptions(CLI::App& cmd, ViewOptions& options);
 // With listSeries set, prints the DICOM series and throws CLI::Success.
 Scene loadScene(const SceneOptions& options);
 void printDicomSeries(const std::string& directory, std::ostream& out);
+// Work bounds of one frame: a ray through the whole volume takes at most kMaxSamplesPerRay samples,
+// a frame at most kMaxFrameSamples (about a minute on two cores without early termination).
+inline constexpr double kMaxSamplesPerRay = kMaxRaySamples;
+inline constexpr double kMaxFrameSamples = 68719476736.0;  // 2^36
+// Largest built-in phantom (--dims), voxels.
+inline constexpr int64_t kMaxPhantomVoxels = int64_t(1) << 27;
+
 // Parses "WxH" or "WxHxD"; throws std::runtime_error on malformed or out-of-range sizes.
 std::vector<int> parseSize(const std::string& text, size_t parts, int maxEach);
+// --dims of the phantom: WxHxD, each 1..1024, at most kMaxPhantomVoxels in all.
+std::vector<int> parsePhantomDims(const std::string& text);
+// The settings with the step coarsened (and a note on `notes`) when the renderer's step for them
+// would take more samples than the work bounds above; unchanged otherwise.
+RenderSettings boundFrameWork(RenderSettings settings, const Renderer& renderer, std::ostream& notes);
 // Camera at path point i, looking ahead along the path; `up` is carried from frame to frame.
 Camera cameraOnPath(const std::vector<glm::dvec3>& path, size_t i, glm::dvec3& up, const ViewOptions& view);
 Camera cameraFromOptions(const ViewOptions& view, const Scene& scene);
 // `frames` cameras spread evenly along the path, stopping about 12 mm before its end so the last view
 // still looks down the lumen; the up vector is carried from frame to frame (from --up, else +z).
-std::vector<Camera> camerasAlongPath(const std::vector<glm::dvec3>& path, int frames, const ViewOptions& view);
+std::vector<Camera> camerasAlongPath(const std::vector<glm::dvec3>& path, int frames,
+                                     const ViewOptions& view);
 // Sets the projection and its field of view (or parallel width) from the options; the pose is untouched.
 void applyLens(const ViewOptions& view, Camera& camera);
 RenderSettings settingsFromOptions(const ViewOptions& view);

@@ -16,6 +16,7 @@ target_include_directories(corridor_volume_header PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(corridor_volume_header PUBLIC glm::glm PRIVATE corridor_warnings)
 
 add_library(corridor_io STATIC phantom_colon.cpp path_file.cpp png_image.cpp volume_io.cpp dicom_series.cpp
+  memory_budget.cpp stderr_capture.cpp
   axis_aligned_grid.cpp lumen_centerline.cpp)
 target_include_directories(corridor_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(corridor_io PUBLIC corridor_renderer corridor_volume_header

@@ -1,14 +1,48 @@
 #include "io/axis_aligned_grid.h"
 
+#include <algorithm>
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <sstream>
 #include <stdexcept>
 
+#include "io/volume_header.h"
+
 namespace corridor {
+
+void checkVolumeGeometry(const glm::ivec3& dims, const glm::dvec3& spacing, const glm::dvec3& origin) {
+  Volume vol;  // geometry only
+  vol.dims = dims;
+  vol.spacing = spacing;
+  vol.origin = origin;
+  std::ostringstream why;
+  for (int a = 0; a < 3; ++a) {
+    if (!(vol.spacing[a] >= kMinSpacingMm && vol.spacing[a] <= kMaxSpacingMm)) {
+      why << "spacing " << vol.spacing[a] << " mm along axis " << a << " is out of range (" << kMinSpacingMm
+          << " to " << kMaxSpacingMm << " mm)";
+      throw std::runtime_error(why.str());
+    }
+    if (!(std::fabs(vol.origin[a]) <= kMaxOriginMm)) {
+      why << "origin " << vol.origin[a] << " mm is not finite or absurd (at most " << kMaxOriginMm
+          << " mm from 0)";
+      throw std::runtime_error(why.str());
+    }
+  }
+  const double smallest = std::min({vol.spacing.x, vol.spacing.y, vol.spacing.z});
+  const double longestRayMm = glm::length(glm::dvec3(vol.dims - 1) * vol.spacing);
+  const double samples = longestRayMm / (0.5 * smallest);
+  if (samples > kMaxRaySamples) {
+    why << "spacing " << vol.spacing.x << " x " << vol.spacing.y << " x " << vol.spacing.z << " mm over "
+        << vol.dims.x << "x" << vol.dims.y << "x" << vol.dims.z << " voxels: a ray across it would take "
+        << samples << " samples at half the smallest spacing (at most " << kMaxRaySamples
+        << "); extreme anisotropy, resample the scan first";
+    throw std::runtime_error(why.str());
+  }
+}
 
 Volume volumeFromGrid(std::vector<int16_t> samples, const glm::ivec3& dims, const glm::dmat3& axes,
                       const glm::dvec3& origin) {
-  int worldOf[3];   // world axis each index axis runs along
+  int worldOf[3];  // world axis each index axis runs along
   bool reversed[3];
   bool taken[3] = {false, false, false};
   for (int a = 0; a < 3; ++a) {
@@ -20,11 +54,13 @@ Volume volumeFromGrid(std::vector<int16_t> samples, const glm::ivec3& dims, cons
     for (int k = 0; k < 3; ++k)
       if (k != w && std::fabs(c[k]) > 1e-3 * len) {
         std::ostringstream why;
-        why << "oblique orientation (index axis " << a << " runs along (" << c.x / len << ", " << c.y / len << ", "
-            << c.z / len << ")); only grids aligned with the world axes are supported, resample it first";
+        why << "oblique orientation (index axis " << a << " runs along (" << c.x / len << ", " << c.y / len
+            << ", " << c.z / len
+            << ")); only grids aligned with the world axes are supported, resample it first";
         throw std::runtime_error(why.str());
       }
-    if (taken[w]) throw std::runtime_error("degenerate orientation (two index axes along the same world axis)");
+    if (taken[w])
+      throw std::runtime_error("degenerate orientation (two index axes along the same world axis)");
     taken[w] = true;
     worldOf[a] = w;
     reversed[a] = c[w] < 0;
@@ -38,7 +74,9 @@ Volume volumeFromGrid(std::vector<int16_t> samples, const glm::ivec3& dims, cons
     if (reversed[a]) first += axes[a] * double(dims[a] - 1);
   }
   vol.origin = first;
-  bool identity = worldOf[0] == 0 && worldOf[1] == 1 && worldOf[2] == 2 && !reversed[0] && !reversed[1] && !reversed[2];
+  checkVolumeGeometry(vol.dims, vol.spacing, vol.origin);
+  bool identity =
+      worldOf[0] == 0 && worldOf[1] == 1 && worldOf[2] == 2 && !reversed[0] && !reversed[1] && !reversed[2];
   if (identity) {
     vol.hu = std::move(samples);
     return vol;

@@ -1,15 +1,5 @@
 #include "io/dicom_series.h"
 
-#include <algorithm>
-#include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <map>
-#include <sstream>
-#include <stdexcept>
-
 #include <gdcmDirectory.h>
 #include <gdcmImage.h>
 #include <gdcmImageReader.h>
@@ -17,9 +7,23 @@
 #include <gdcmScanner.h>
 #include <gdcmTag.h>
 #include <gdcmTrace.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <glm/geometric.hpp>
+#include <iterator>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
 
 #include "io/axis_aligned_grid.h"
+#include "io/memory_budget.h"
+#include "io/stderr_capture.h"
+#include "io/volume_header.h"
 
 namespace corridor {
 namespace {
@@ -27,7 +31,8 @@ namespace {
 const gdcm::Tag kSeriesUid(0x0020, 0x000e), kPosition(0x0020, 0x0032), kOrientation(0x0020, 0x0037),
     kRows(0x0028, 0x0010), kColumns(0x0028, 0x0011), kPixelSpacing(0x0028, 0x0030),
     kDescription(0x0008, 0x103e), kModality(0x0008, 0x0060), kFrames(0x0028, 0x0008),
-    kSamplesPerPixel(0x0028, 0x0002);
+    kSamplesPerPixel(0x0028, 0x0002), kBitsAllocated(0x0028, 0x0100), kBitsStored(0x0028, 0x0101),
+    kPixelRepresentation(0x0028, 0x0103), kRescaleIntercept(0x0028, 0x1052), kRescaleSlope(0x0028, 0x1053);
 
 std::vector<double> decimals(const char* value) {
   std::vector<double> out;
@@ -48,7 +53,47 @@ std::string trimmed(const char* value) {
   return s;
 }
 
-std::string name(const std::string& file) { return std::filesystem::path(file).filename().string(); }
+std::string name(const std::string& file) {
+  return std::filesystem::path(file).filename().string();
+}
+
+// BitsAllocated 8 or 16, BitsStored 1..BitsAllocated, PixelRepresentation 0 or 1, RescaleSlope
+// finite, non-zero and at most 1e4 in size, RescaleIntercept finite and at most 1e6: checked on the
+// scanned tags of a slice before GDCM reads its pixel data (GDCM asserts on BitsAllocated 1 or 12).
+template <class Value>
+void checkPixelModule(const std::string& f, const Value& value) {
+  auto one = [&](const gdcm::Tag& tag, const char* what, bool required) -> std::optional<double> {
+    const char* text = value(tag);
+    auto v = decimals(text);
+    if (v.empty()) {
+      if (required) throw std::runtime_error(f + ": " + what + " is missing");
+      if (text && !trimmed(text).empty())
+        throw std::runtime_error(f + ": " + what + " '" + trimmed(text) + "' is not a number");
+      return std::nullopt;
+    }
+    if (!std::isfinite(v[0])) throw std::runtime_error(f + ": " + what + " is not finite");
+    return v[0];
+  };
+  const double allocated = *one(kBitsAllocated, "BitsAllocated", true);
+  if (allocated != 8 && allocated != 16)
+    throw std::runtime_error(f + ": BitsAllocated " + trimmed(value(kBitsAllocated)) +
+                             " is not supported (8 or 16)");
+  if (auto stored = one(kBitsStored, "BitsStored", false); stored && !(*stored >= 1 && *stored <= allocated))
+    throw std::runtime_error(f + ": BitsStored " + trimmed(value(kBitsStored)) +
+                             " does not fit BitsAllocated " + trimmed(value(kBitsAllocated)));
+  if (auto rep = one(kPixelRepresentation, "PixelRepresentation", false); rep && *rep != 0 && *rep != 1)
+    throw std::runtime_error(f + ": PixelRepresentation " + trimmed(value(kPixelRepresentation)) +
+                             " is not 0 (unsigned) or 1 (signed)");
+  if (auto slope = one(kRescaleSlope, "RescaleSlope", false);
+      slope && (*slope == 0 || std::fabs(*slope) > 1e4))
+    throw std::runtime_error(
+        f + ": RescaleSlope " + trimmed(value(kRescaleSlope)) +
+        (*slope == 0 ? " is zero" : " is absurd (every voxel would leave the HU range; |slope| <= 1e4)"));
+  if (auto intercept = one(kRescaleIntercept, "RescaleIntercept", false);
+      intercept && std::fabs(*intercept) > 1e6)
+    throw std::runtime_error(f + ": RescaleIntercept " + trimmed(value(kRescaleIntercept)) +
+                             " is absurd (|intercept| <= 1e6)");
+}
 
 struct Scan {
   gdcm::Scanner scanner;
@@ -62,16 +107,18 @@ void scanDirectory(const std::string& directory, Scan& scan) {
   gdcm::Trace::ErrorOff();
   gdcm::Trace::DebugOff();
   std::error_code ec;
-  if (!std::filesystem::is_directory(directory, ec)) throw std::runtime_error(directory + ": not a directory");
+  if (!std::filesystem::is_directory(directory, ec))
+    throw std::runtime_error(directory + ": not a directory");
   std::vector<std::string> files;
-  for (auto it = std::filesystem::directory_iterator(directory, ec); !ec && it != std::filesystem::directory_iterator();
-       it.increment(ec))
+  for (auto it = std::filesystem::directory_iterator(directory, ec);
+       !ec && it != std::filesystem::directory_iterator(); it.increment(ec))
     if (it->is_regular_file(ec)) files.push_back(it->path().string());
   if (ec) throw std::runtime_error(directory + ": cannot read directory (" + ec.message() + ")");
   if (files.empty()) throw std::runtime_error(directory + ": empty directory (no DICOM files)");
   std::sort(files.begin(), files.end());
-  for (const gdcm::Tag& t : {kSeriesUid, kPosition, kOrientation, kRows, kColumns, kPixelSpacing, kDescription,
-                             kModality, kFrames, kSamplesPerPixel})
+  for (const gdcm::Tag& t : {kSeriesUid, kPosition, kOrientation, kRows, kColumns, kPixelSpacing,
+                             kDescription, kModality, kFrames, kSamplesPerPixel, kBitsAllocated, kBitsStored,
+                             kPixelRepresentation, kRescaleIntercept, kRescaleSlope})
     scan.scanner.AddTag(t);
   scan.scanner.Scan(files);
   std::map<std::string, size_t> byUid;
@@ -94,27 +141,69 @@ void scanDirectory(const std::string& directory, Scan& scan) {
     scan.series[it->second].files.push_back(f);
   }
   if (scan.series.empty())
-    throw std::runtime_error(directory + ": no DICOM image files among " + std::to_string(files.size()) + " files");
-  std::stable_sort(scan.series.begin(), scan.series.end(),
-                   [](const DicomSeriesInfo& a, const DicomSeriesInfo& b) { return a.files.size() > b.files.size(); });
+    throw std::runtime_error(directory + ": no DICOM image files among " + std::to_string(files.size()) +
+                             " files");
+  std::stable_sort(
+      scan.series.begin(), scan.series.end(),
+      [](const DicomSeriesInfo& a, const DicomSeriesInfo& b) { return a.files.size() > b.files.size(); });
 }
 
-// Bytes of uncompressed pixel data actually present after the (7FE0,0010) element header, found
-// by its little-endian tag bytes (implicit or explicit VR); -1 when the tag is not found.
-int64_t uncompressedPixelBytesInFile(const std::string& file) {
+// Where the (7FE0,0010) pixel data element of a file is, found by its little-endian tag bytes
+// (implicit or explicit VR): its value's start, its declared length, and the file size.
+struct PixelDataExtent {
+  bool found = false;
+  bool undefinedLength = false;  // encapsulated (compressed) pixel data
+  int64_t valueStart = 0, declaredBytes = 0, fileBytes = 0;
+  int64_t availableBytes() const { return std::max<int64_t>(0, fileBytes - valueStart); }
+};
+
+// Largest slice file read: 16384 x 16384 x 2 bytes and room for the header.
+constexpr int64_t kMaxSliceFileBytes = int64_t(600) << 20;
+
+PixelDataExtent pixelDataExtent(const std::string& file) {
+  PixelDataExtent e;
+  std::error_code ec;
+  e.fileBytes = int64_t(std::filesystem::file_size(file, ec));
+  if (ec) throw std::runtime_error(file + ": cannot read file size");
+  if (e.fileBytes > kMaxSliceFileBytes)
+    throw std::runtime_error(file + ": " + std::to_string(e.fileBytes >> 20) +
+                             " MiB is too large for one slice");
   std::ifstream in(file, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string tag("\xE0\x7F\x10\x00", 4);
   size_t at = bytes.find(tag, std::min<size_t>(bytes.size(), 132));
-  if (at == std::string::npos || at + 8 > bytes.size()) return -1;
+  if (at == std::string::npos || at + 8 > bytes.size()) return e;
+  e.found = true;
   const bool explicitVr = bytes.compare(at + 4, 2, "OW") == 0 || bytes.compare(at + 4, 2, "OB") == 0;
-  const size_t valueStart = at + (explicitVr ? 12 : 8);
-  if (valueStart > bytes.size()) return 0;
-  return int64_t(bytes.size() - valueStart);
+  const size_t lengthAt = at + (explicitVr ? 8 : 4);
+  e.valueStart = int64_t(lengthAt + 4);
+  if (lengthAt + 4 > bytes.size()) return e;
+  uint32_t length = 0;
+  for (int b = 3; b >= 0; --b)
+    length = length << 8 | uint32_t(static_cast<unsigned char>(bytes[lengthAt + size_t(b)]));
+  e.undefinedLength = length == 0xFFFFFFFFu;
+  e.declaredBytes = int64_t(length);
+  return e;
+}
+
+// The pixel data a slice must hold, checked on the file before GDCM reads it: GDCM allocates a
+// declared length that runs past the end of the file, and zero-fills a short one.
+void checkPixelDataLength(const std::string& file, int64_t needBytes) {
+  const PixelDataExtent e = pixelDataExtent(file);
+  if (!e.found || e.undefinedLength) return;  // no pixel data element found / compressed: GDCM decodes
+  if (e.declaredBytes > e.availableBytes())
+    throw std::runtime_error(file + ": pixel data length " + std::to_string(e.declaredBytes) +
+                             " runs past the end of the file (" + std::to_string(e.availableBytes()) +
+                             " bytes follow the element header)");
+  if (std::min(e.declaredBytes, e.availableBytes()) < needBytes)
+    throw std::runtime_error(file + ": truncated pixel data (" +
+                             std::to_string(std::min(e.declaredBytes, e.availableBytes())) + " of " +
+                             std::to_string(needBytes) + " bytes)");
 }
 
 // Stored values of one decoded slice -> HU, rows*columns samples appended as float.
-void appendHu(const std::string& file, const gdcm::Image& image, int rows, int columns, std::vector<float>& out) {
+void appendHu(const std::string& file, const gdcm::Image& image, int rows, int columns,
+              std::vector<float>& out) {
   const gdcm::PixelFormat& pf = image.GetPixelFormat();
   if (pf.GetSamplesPerPixel() != 1)
     throw std::runtime_error(file + ": unsupported pixel type (" + std::to_string(pf.GetSamplesPerPixel()) +
@@ -124,21 +213,24 @@ void appendHu(const std::string& file, const gdcm::Image& image, int rows, int c
   if (int(image.GetDimension(0)) != columns || int(image.GetDimension(1)) != rows)
     throw std::runtime_error(file + ": slice size differs from the rest of the series");
   const size_t n = size_t(rows) * size_t(columns);
-  // GDCM zero-fills a short uncompressed PixelData and only warns; a truncated slice must be
-  // refused, so the file has to hold the element header and every pixel after where it starts.
-  if (!image.GetTransferSyntax().IsEncapsulated()) {
-    const size_t need = n * size_t(pf.GetPixelSize());
-    const int64_t available = uncompressedPixelBytesInFile(file);
-    if (available >= 0 && size_t(available) < need)
-      throw std::runtime_error(file + ": truncated pixel data (" + std::to_string(available) + " of " +
-                               std::to_string(need) + " bytes)");
-  }
+  if (image.GetBufferLength() > n * 8)
+    throw std::runtime_error(file + ": pixel data is larger than the slice size");
   std::vector<char> buffer(image.GetBufferLength());
-  if (!image.GetBuffer(buffer.data())) throw std::runtime_error(file + ": cannot decode pixel data");
+  bool decoded = false;
+  std::string decoderSaid;
+  {
+    StderrCapture capture;  // OpenJPEG and GDCM's codecs print to stderr
+    decoded = image.GetBuffer(buffer.data());
+    decoderSaid = capture.lastLine();
+  }
+  if (!decoded)
+    throw std::runtime_error(file + ": cannot decode pixel data" +
+                             (decoderSaid.empty() ? "" : " (" + decoderSaid + ")"));
   const double slope = image.GetSlope() != 0 ? image.GetSlope() : 1.0, intercept = image.GetIntercept();
   auto convert = [&](auto sample) {
     using T = decltype(sample);
-    if (buffer.size() < n * sizeof(T)) throw std::runtime_error(file + ": pixel data is shorter than the slice size");
+    if (buffer.size() < n * sizeof(T))
+      throw std::runtime_error(file + ": pixel data is shorter than the slice size");
     const size_t start = out.size();
     out.resize(start + n);
     for (size_t i = 0; i < n; ++i) {
@@ -148,18 +240,35 @@ void appendHu(const std::string& file, const gdcm::Image& image, int rows, int c
     }
   };
   switch (pf.GetScalarType()) {
-    case gdcm::PixelFormat::UINT8: convert(uint8_t{}); break;
-    case gdcm::PixelFormat::INT8: convert(int8_t{}); break;
+    case gdcm::PixelFormat::UINT8:
+      convert(uint8_t{});
+      break;
+    case gdcm::PixelFormat::INT8:
+      convert(int8_t{});
+      break;
     case gdcm::PixelFormat::UINT12:
-    case gdcm::PixelFormat::UINT16: convert(uint16_t{}); break;
+    case gdcm::PixelFormat::UINT16:
+      convert(uint16_t{});
+      break;
     case gdcm::PixelFormat::INT12:
-    case gdcm::PixelFormat::INT16: convert(int16_t{}); break;
-    case gdcm::PixelFormat::UINT32: convert(uint32_t{}); break;
-    case gdcm::PixelFormat::INT32: convert(int32_t{}); break;
-    case gdcm::PixelFormat::FLOAT32: convert(float{}); break;
-    case gdcm::PixelFormat::FLOAT64: convert(double{}); break;
+    case gdcm::PixelFormat::INT16:
+      convert(int16_t{});
+      break;
+    case gdcm::PixelFormat::UINT32:
+      convert(uint32_t{});
+      break;
+    case gdcm::PixelFormat::INT32:
+      convert(int32_t{});
+      break;
+    case gdcm::PixelFormat::FLOAT32:
+      convert(float{});
+      break;
+    case gdcm::PixelFormat::FLOAT64:
+      convert(double{});
+      break;
     default:
-      throw std::runtime_error(file + ": unsupported pixel type (" + std::string(pf.GetScalarTypeAsString()) + ")");
+      throw std::runtime_error(file + ": unsupported pixel type (" + std::string(pf.GetScalarTypeAsString()) +
+                               ")");
   }
 }
 
@@ -181,7 +290,8 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
     auto it = std::find_if(scan.series.begin(), scan.series.end(),
                            [&](const DicomSeriesInfo& s) { return s.uid == seriesUid; });
     if (it == scan.series.end())
-      throw std::runtime_error(directory + ": no series " + seriesUid + " (" + std::to_string(scan.series.size()) +
+      throw std::runtime_error(directory + ": no series " + seriesUid + " (" +
+                               std::to_string(scan.series.size()) +
                                " series present; list them with --list-series)");
     chosen = &*it;
   }
@@ -190,8 +300,9 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
     report->seriesUid = chosen->uid;
     report->seriesInDirectory = int(scan.series.size());
     if (scan.series.size() > 1 && seriesUid.empty())
-      report->notes.push_back(std::to_string(scan.series.size()) + " series in the directory; loaded the largest, " +
-                              chosen->uid + " (" + std::to_string(chosen->files.size()) +
+      report->notes.push_back(std::to_string(scan.series.size()) +
+                              " series in the directory; loaded the largest, " + chosen->uid + " (" +
+                              std::to_string(chosen->files.size()) +
                               " slices); choose another with --series UID");
   }
   const std::string where = directory + ": series " + chosen->uid;
@@ -219,16 +330,28 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
     if (!spp.empty() && spp[0] != 1)
       throw std::runtime_error(f + ": unsupported pixel type (" + std::to_string(int(spp[0])) +
                                " samples per pixel, e.g. RGB; a greyscale CT is needed)");
-    auto pos = decimals(value(kPosition)), ori = decimals(value(kOrientation)), ps = decimals(value(kPixelSpacing));
+    auto pos = decimals(value(kPosition)), ori = decimals(value(kOrientation)),
+         ps = decimals(value(kPixelSpacing));
     auto rows = decimals(value(kRows)), cols = decimals(value(kColumns));
-    if (pos.size() != 3) throw std::runtime_error(f + ": no valid ImagePositionPatient (slice positions are needed)");
+    if (pos.size() != 3)
+      throw std::runtime_error(f + ": no valid ImagePositionPatient (slice positions are needed)");
     if (ori.size() != 6) throw std::runtime_error(f + ": no valid ImageOrientationPatient");
     if (ps.size() != 2 || !(ps[0] > 0 && ps[1] > 0) || !std::isfinite(ps[0]) || !std::isfinite(ps[1]))
       throw std::runtime_error(f + ": PixelSpacing is missing, zero or not finite");
     if (rows.empty() || cols.empty() || int(rows[0]) != chosen->rows || int(cols[0]) != chosen->columns)
       throw std::runtime_error(f + ": slice size differs from the rest of the series");
     for (double v : pos)
-      if (!std::isfinite(v)) throw std::runtime_error(f + ": ImagePositionPatient is not finite");
+      if (!std::isfinite(v) || std::fabs(v) > kMaxOriginMm)
+        throw std::runtime_error(f + ": ImagePositionPatient is not finite or absurd");
+    for (double v : ori)
+      if (!std::isfinite(v)) throw std::runtime_error(f + ": ImageOrientationPatient is not finite");
+    if (ps[0] < kMinSpacingMm || ps[0] > kMaxSpacingMm || ps[1] < kMinSpacingMm || ps[1] > kMaxSpacingMm) {
+      std::ostringstream why;
+      why << f << ": PixelSpacing " << ps[0] << "\\" << ps[1] << " mm is absurd (" << kMinSpacingMm << " to "
+          << kMaxSpacingMm << " mm is accepted)";
+      throw std::runtime_error(why.str());
+    }
+    checkPixelModule(f, value);
     if (orientation.empty()) {
       orientation = ori;
       pixelSpacing = ps;
@@ -244,8 +367,23 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
   if (chosen->rows < 2 || chosen->columns < 2 || chosen->rows > 16384 || chosen->columns > 16384)
     throw std::runtime_error(where + ": slice size " + std::to_string(chosen->columns) + "x" +
                              std::to_string(chosen->rows) + " is zero or absurd");
-  const glm::dvec3 rowDir(orientation[0], orientation[1], orientation[2]);  // direction of increasing column
-  const glm::dvec3 colDir(orientation[3], orientation[4], orientation[5]);  // direction of increasing row
+  glm::dvec3 rowDir(orientation[0], orientation[1], orientation[2]);  // direction of increasing column
+  glm::dvec3 colDir(orientation[3], orientation[4], orientation[5]);  // direction of increasing row
+  // Direction cosines are unit vectors (rounding within the tolerance is normalised away); longer
+  // ones are refused rather than allowed to scale the voxel size, as are non-orthogonal ones.
+  for (glm::dvec3* dir : {&rowDir, &colDir}) {
+    const double len = glm::length(*dir);
+    if (!(std::fabs(len - 1.0) <= kDirectionTolerance)) {
+      std::ostringstream why;
+      why << where << ": ImageOrientationPatient vector of length " << len
+          << " (direction cosines must be unit vectors; the size goes in PixelSpacing)";
+      throw std::runtime_error(why.str());
+    }
+    *dir /= len;
+  }
+  if (!(std::fabs(glm::dot(rowDir, colDir)) <= kDirectionTolerance))
+    throw std::runtime_error(where +
+                             ": ImageOrientationPatient row and column directions are not orthogonal");
   glm::dvec3 normal = glm::cross(rowDir, colDir);
   if (!(glm::length(normal) > 0.5))
     throw std::runtime_error(where + ": ImageOrientationPatient is degenerate");
@@ -261,14 +399,16 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
   for (size_t i = 0; i < gaps.size(); ++i)
     if (gaps[i] < 1e-3 * std::max(spacing, 1e-3))
       throw std::runtime_error(where + ": two slices at the same position (" + name(slices[i].file) + ", " +
-                               name(slices[i + 1].file) + "); several acquisitions in one series are not supported");
+                               name(slices[i + 1].file) +
+                               "); several acquisitions in one series are not supported");
   if (!(spacing > 1e-3)) throw std::runtime_error(where + ": slice spacing is zero");
   bool even = true;
   for (size_t i = 0; i < gaps.size(); ++i) {
     if (gaps[i] > 4.0 * spacing + 1e-3) {
       std::ostringstream why;
       why << where << ": " << gaps[i] << " mm gap between " << name(slices[i].file) << " and "
-          << name(slices[i + 1].file) << " (slices are " << spacing << " mm apart); refusing to interpolate over it";
+          << name(slices[i + 1].file) << " (slices are " << spacing
+          << " mm apart); refusing to interpolate over it";
       throw std::runtime_error(why.str());
     }
     if (std::fabs(gaps[i] - spacing) > 0.01 * spacing + 1e-3) even = false;
@@ -277,12 +417,35 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
   // Decode every slice (GDCM handles the transfer syntax), rescale to HU.
   const int rows = chosen->rows, columns = chosen->columns;
   const size_t perSlice = size_t(rows) * size_t(columns);
+  // Sizes before anything is reserved: the grid (resampling adds at most 4 slices per gap), the
+  // memory it takes (float HU, float resampled, int16 volume), and each slice file's pixel data.
+  const double extentSlices = (slices.back().along - slices.front().along) / spacing + 1.0;
+  const double voxels = double(perSlice) * std::max(double(slices.size()), extentSlices);
+  if (voxels > double(kMaxVoxels))
+    throw std::runtime_error(where + ": " + std::to_string(int64_t(voxels)) +
+                             " voxels exceed the limit of 2^30");
+  checkVolumeGeometry(glm::ivec3(columns, rows, int(std::max(double(slices.size()), extentSlices))),
+                      glm::dvec3(pixelSpacing[1], pixelSpacing[0], spacing), slices.front().position);
+  checkMemoryBudget(where, int64_t(voxels) * (even ? 6 : 10));
+  for (const Slice& slice : slices) {
+    const double bitsAllocated = decimals(scan.scanner.GetValue(slice.file.c_str(), kBitsAllocated))[0];
+    checkPixelDataLength(slice.file, int64_t(perSlice) * int64_t(bitsAllocated / 8));
+  }
   std::vector<float> hu;
   hu.reserve(perSlice * slices.size());
   for (size_t s = 0; s < slices.size(); ++s) {
     gdcm::ImageReader reader;
     reader.SetFileName(slices[s].file.c_str());
-    if (!reader.Read()) throw std::runtime_error(slices[s].file + ": cannot read DICOM image (truncated or corrupt)");
+    bool read = false;
+    std::string readerSaid;
+    {
+      StderrCapture capture;
+      read = reader.Read();
+      readerSaid = capture.lastLine();
+    }
+    if (!read)
+      throw std::runtime_error(slices[s].file + ": cannot read DICOM image (truncated or corrupt)" +
+                               (readerSaid.empty() ? "" : " (" + readerSaid + ")"));
     appendHu(slices[s].file, reader.GetImage(), rows, columns, hu);
     if (progress) progress(0.05 + 0.9 * double(s + 1) / double(slices.size()));
   }
@@ -298,7 +461,8 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
     for (int k = 0; k < depth; ++k) {
       double at = slices.front().along + k * spacing;
       while (below + 2 < slices.size() && slices[below + 1].along <= at) ++below;
-      double t = std::clamp((at - slices[below].along) / (slices[below + 1].along - slices[below].along), 0.0, 1.0);
+      double t =
+          std::clamp((at - slices[below].along) / (slices[below + 1].along - slices[below].along), 0.0, 1.0);
       const float* a = hu.data() + perSlice * below;
       const float* b = a + perSlice;
       float* out = even3d.data() + perSlice * size_t(k);
@@ -307,27 +471,33 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
     if (report) {
       std::ostringstream note;
       note << "uneven slice spacing (" << sortedGaps.front() << " to " << sortedGaps.back()
-           << " mm; missing slices?): resampled linearly to " << depth << " slices " << spacing << " mm apart";
+           << " mm; missing slices?): resampled linearly to " << depth << " slices " << spacing
+           << " mm apart";
       report->notes.push_back(note.str());
     }
     hu.swap(even3d);
   }
   std::vector<int16_t> samples(hu.size());
-  size_t clipped = 0;
+  size_t clipped = 0, nonFinite = 0;
   for (size_t i = 0; i < hu.size(); ++i) {
     double v = hu[i];
-    if (!std::isfinite(v)) v = -1024;
+    if (!std::isfinite(v)) v = -1024, ++nonFinite;
     if (v < -32768 || v > 32767) ++clipped;
     samples[i] = int16_t(std::lround(std::clamp(v, -32768.0, 32767.0)));
   }
   if (clipped && report)
-    report->notes.push_back(std::to_string(clipped) + " voxels outside the int16 range clipped to -32768..32767 HU");
+    report->notes.push_back(std::to_string(clipped) +
+                            " voxels outside the int16 range clipped to -32768..32767 HU");
+  if (nonFinite && report)
+    report->notes.push_back(std::to_string(nonFinite) +
+                            " voxels rescaled to a non-finite value set to -1024 HU (air)");
   glm::dmat3 axes;
   axes[0] = rowDir * pixelSpacing[1];
   axes[1] = colDir * pixelSpacing[0];
   axes[2] = normal * spacing;
   try {
-    Volume vol = volumeFromGrid(std::move(samples), glm::ivec3(columns, rows, depth), axes, slices.front().position);
+    Volume vol =
+        volumeFromGrid(std::move(samples), glm::ivec3(columns, rows, depth), axes, slices.front().position);
     if (progress) progress(1.0);
     return vol;
   } catch (const std::runtime_error& e) {

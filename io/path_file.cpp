@@ -1,5 +1,6 @@
 #include "io/path_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -34,6 +35,12 @@ std::vector<glm::dvec3> parsePath(const std::string& text) {
     if (points.size() > 10'000'000) throw std::runtime_error("more than 10 million waypoints");
   }
   if (points.empty()) throw std::runtime_error("no waypoints");
+  // A camera flying the path needs a direction: one point, or one point repeated, gives none.
+  const bool distinct =
+      std::any_of(points.begin(), points.end(), [&](const glm::dvec3& p) { return p != points[0]; });
+  if (!distinct)
+    throw std::runtime_error("needs at least 2 distinct waypoints (has " + std::to_string(points.size()) +
+                             (points.size() == 1 ? " waypoint)" : " copies of one waypoint)"));
   return points;
 }
 

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <glm/geometric.hpp>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -12,7 +13,9 @@
 namespace corridor {
 namespace {
 
-[[noreturn]] void fail(const std::string& why) { throw std::runtime_error(why); }
+[[noreturn]] void fail(const std::string& why) {
+  throw std::runtime_error(why);
+}
 
 std::string trim(std::string_view s) {
   size_t b = 0, e = s.size();
@@ -24,7 +27,8 @@ std::string trim(std::string_view s) {
 // The line that starts at `pos`, trimmed; `pos` moves past its newline (to the end if it has none).
 std::string nextLine(std::string_view text, size_t& pos) {
   const size_t nl = text.find('\n', pos);
-  const std::string_view line = text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
+  const std::string_view line =
+      text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
   pos = nl == std::string_view::npos ? text.size() : nl + 1;
   return trim(line);
 }
@@ -49,43 +53,91 @@ std::vector<double> numbers(const std::string& text, const std::string& what) {
   return out;
 }
 
+// A header number that must be a whole byte count (or offset) in [minimum, kMaxHeaderByteCount].
+int64_t byteCount(double v, const std::string& what, double minimum = 0) {
+  if (!(std::isfinite(v) && v == std::floor(v) && v >= minimum && v <= kMaxHeaderByteCount))
+    fail(what + " is not a byte count");
+  return int64_t(v);
+}
+
 void checkDims(const std::vector<double>& sizes, const char* what) {
   if (sizes.size() == 2) fail("2-D image (a 3-D CT volume is needed)");
-  if (sizes.size() != 3) fail(std::string(what) + " has " + std::to_string(sizes.size()) + " values, 3 are needed");
+  if (sizes.size() != 3)
+    fail(std::string(what) + " has " + std::to_string(sizes.size()) + " values, 3 are needed");
 }
 
 void setDims(VolumeHeader& h, const std::vector<double>& sizes) {
   double total = 1;
   for (int a = 0; a < 3; ++a) {
     double v = sizes[size_t(a)];
-    if (!(v == std::floor(v)) || v < 1) fail("dimension " + std::to_string(a) + " is zero, negative or not an integer");
+    if (!(v == std::floor(v)) || v < 1)
+      fail("dimension " + std::to_string(a) + " is zero, negative or not an integer");
     if (v > double(kMaxVoxelsPerAxis))
       fail("dimension " + std::to_string(a) + " is absurd (" + std::to_string(int64_t(std::min(v, 9e18))) +
            " > " + std::to_string(kMaxVoxelsPerAxis) + ")");
     h.dims[size_t(a)] = int64_t(v);
     total *= v;
   }
-  if (total > double(kMaxVoxels)) fail("volume of " + std::to_string(int64_t(total)) + " voxels exceeds the limit of 2^30");
-  if (h.dims[0] < 2 || h.dims[1] < 2 || h.dims[2] < 2) fail("2-D image (a dimension of size 1; a 3-D CT volume is needed)");
+  if (total > double(kMaxVoxels))
+    fail("volume of " + std::to_string(int64_t(total)) + " voxels exceeds the limit of 2^30");
+  if (h.dims[0] < 2 || h.dims[1] < 2 || h.dims[2] < 2)
+    fail("2-D image (a dimension of size 1; a 3-D CT volume is needed)");
 }
 
 void checkSpacing(const glm::dmat3& axes) {
   for (int a = 0; a < 3; ++a) {
     const glm::dvec3 c = axes[a];
-    if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z)) fail("spacing or direction is not finite");
+    if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z))
+      fail("spacing or direction is not finite");
     double len = std::sqrt(c.x * c.x + c.y * c.y + c.z * c.z);
-    if (!(len > 1e-6)) fail("spacing along axis " + std::to_string(a) + " is zero");
-    if (len > 1e5) fail("spacing along axis " + std::to_string(a) + " is absurd (" + std::to_string(len) + " mm)");
+    if (!(len > 1e-9)) fail("spacing along axis " + std::to_string(a) + " is zero");
+    if (len < kMinSpacingMm || len > kMaxSpacingMm) {
+      std::ostringstream why;
+      why << "spacing along axis " << a << " is absurd (" << len << " mm; " << kMinSpacingMm << " to "
+          << kMaxSpacingMm << " mm is accepted)";
+      fail(why.str());
+    }
+  }
+  for (int a = 0; a < 3; ++a)
+    for (int b = a + 1; b < 3; ++b) {
+      const double cosine = glm::dot(axes[a], axes[b]) / (glm::length(axes[a]) * glm::length(axes[b]));
+      if (!(std::fabs(cosine) <= kDirectionTolerance))
+        fail("index axes " + std::to_string(a) + " and " + std::to_string(b) + " are not orthogonal");
+    }
+}
+
+// Direction cosines `key` (columns of `direction`) made exact unit vectors; off by more than the
+// tolerance they are refused: scaling them would silently change the voxel size.
+void normaliseDirections(glm::dmat3& direction, const std::string& key) {
+  for (int a = 0; a < 3; ++a) {
+    const double len = glm::length(direction[a]);
+    if (!std::isfinite(len)) fail(key + " is not finite");
+    if (!(std::fabs(len - 1.0) <= kDirectionTolerance)) {
+      std::ostringstream why;
+      why << key << " direction of index axis " << a << " has length " << len
+          << " (direction cosines must be unit vectors; the spacing goes in ElementSpacing)";
+      fail(why.str());
+    }
+    direction[a] /= len;
   }
 }
 
 void checkOrigin(const glm::dvec3& o) {
   if (!std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.z)) fail("origin is not finite");
+  for (int a = 0; a < 3; ++a)
+    if (std::fabs(o[a]) > kMaxOriginMm) {
+      std::ostringstream why;
+      why << "origin " << o[a] << " mm is absurd (at most " << kMaxOriginMm << " mm from 0)";
+      fail(why.str());
+    }
 }
 
 }  // namespace
 
 VolumeHeader parseMetaImageHeader(std::string_view text) {
+  // A header reaching the read limit is parsed up to its last whole line only.
+  const bool atLimit = text.size() >= kMaxHeaderBytes;
+  if (atLimit) text = text.substr(0, text.rfind('\n') == std::string_view::npos ? 0 : text.rfind('\n') + 1);
   std::map<std::string, std::string> fields;
   size_t pos = 0;
   bool sawDataFile = false;
@@ -102,6 +154,9 @@ VolumeHeader parseMetaImageHeader(std::string_view text) {
       headerEnd = pos;
     }
   }
+  if (!sawDataFile && atLimit)
+    fail("MetaImage header is longer than " + std::to_string(kMaxHeaderBytes >> 10) +
+         " KiB (no ElementDataFile line in it)");
   if (!fields.count("ndims") && !fields.count("dimsize")) fail("not a MetaImage header (no NDims/DimSize)");
   if (!sawDataFile) fail("MetaImage header has no ElementDataFile line");
   VolumeHeader h;
@@ -122,9 +177,9 @@ VolumeHeader parseMetaImageHeader(std::string_view text) {
            " channels, e.g. RGB; a scalar CT volume is needed)");
   }
   static const std::map<std::string, std::pair<int, const char*>> kTypes = {
-      {"met_char", {1, "int8"}},     {"met_uchar", {1, "uint8"}},    {"met_short", {2, "int16"}},
-      {"met_ushort", {2, "uint16"}}, {"met_int", {4, "int32"}},      {"met_uint", {4, "uint32"}},
-      {"met_long", {4, "int32"}},    {"met_ulong", {4, "uint32"}},   {"met_long_long", {8, "int64"}},
+      {"met_char", {1, "int8"}},         {"met_uchar", {1, "uint8"}},   {"met_short", {2, "int16"}},
+      {"met_ushort", {2, "uint16"}},     {"met_int", {4, "int32"}},     {"met_uint", {4, "uint32"}},
+      {"met_long", {4, "int32"}},        {"met_ulong", {4, "uint32"}},  {"met_long_long", {8, "int64"}},
       {"met_ulong_long", {8, "uint64"}}, {"met_float", {4, "float32"}}, {"met_double", {8, "float64"}}};
   std::string type = lower(fields["elementtype"]);
   auto t = kTypes.find(type);
@@ -145,14 +200,17 @@ VolumeHeader parseMetaImageHeader(std::string_view text) {
     if (std::string(key) == "elementspacing") break;
   }
   for (int a = 0; a < 3; ++a)
-    if (!(std::isfinite(spacing[a]) && spacing[a] > 0)) fail("ElementSpacing is zero, negative or not finite");
+    if (!(std::isfinite(spacing[a]) && spacing[a] > 0))
+      fail("ElementSpacing is zero, negative or not finite");
   glm::dmat3 direction(1.0);
-  for (const char* key : {"transformmatrix", "rotation", "orientation"}) {
-    if (!fields.count(key)) continue;
-    auto m = numbers(fields[key], key);
+  for (const char* key : {"TransformMatrix", "Rotation", "Orientation"}) {
+    if (!fields.count(lower(key))) continue;
+    auto m = numbers(fields[lower(key)], key);
     if (m.size() != 9) fail(std::string(key) + " needs 9 values");
     // Stored axis by axis: the first three values are the world direction of index axis 0.
-    for (int a = 0; a < 3; ++a) direction[a] = glm::dvec3(m[size_t(3 * a)], m[size_t(3 * a + 1)], m[size_t(3 * a + 2)]);
+    for (int a = 0; a < 3; ++a)
+      direction[a] = glm::dvec3(m[size_t(3 * a)], m[size_t(3 * a + 1)], m[size_t(3 * a + 2)]);
+    normaliseDirections(direction, key);
     break;
   }
   for (int a = 0; a < 3; ++a) h.axes[a] = direction[a] * spacing[a];
@@ -169,8 +227,8 @@ VolumeHeader parseMetaImageHeader(std::string_view text) {
   h.compressed = compressed == "true" || compressed == "1";
   if (fields.count("compresseddatasize")) {
     auto c = numbers(fields["compresseddatasize"], "CompressedDataSize");
-    if (c.size() != 1 || c[0] < 0) fail("CompressedDataSize is not a byte count");
-    h.compressedBytes = int64_t(c[0]);
+    if (c.size() != 1) fail("CompressedDataSize is not a byte count");
+    h.compressedBytes = byteCount(c[0], "CompressedDataSize");
   }
   std::string dataFile = fields["elementdatafile"];
   std::string dataFileLower = lower(dataFile);
@@ -179,12 +237,13 @@ VolumeHeader parseMetaImageHeader(std::string_view text) {
   int64_t headerSize = -2;
   if (fields.count("headersize")) {
     auto hs = numbers(fields["headersize"], "HeaderSize");
-    if (hs.size() != 1 || hs[0] < -1) fail("HeaderSize must be -1 or a byte count");
-    headerSize = int64_t(hs[0]);
+    if (hs.size() != 1) fail("HeaderSize must be -1 or a byte count");
+    headerSize = byteCount(hs[0], "HeaderSize (-1 or a byte count)", -1);
   }
   if (dataFileLower == "local") {
     h.dataFile.clear();
     h.dataOffset = int64_t(headerEnd);
+    h.headerBytes = int64_t(headerEnd);
   } else {
     if (dataFile.empty()) fail("ElementDataFile is empty");
     h.dataFile = dataFile;
@@ -219,28 +278,50 @@ VolumeHeader parseNrrdHeader(std::string_view text) {
   if (!fields.count("type")) fail("NRRD header has no 'type'");
   auto sizes = numbers(fields["sizes"], "sizes");
   auto dimension = numbers(fields["dimension"], "dimension");
-  if (dimension.size() != 1 || double(sizes.size()) != dimension[0]) fail("'dimension' does not match 'sizes'");
-  if (sizes.size() == 4) fail("unsupported pixel type (4-D NRRD, e.g. RGB or vector; a scalar CT volume is needed)");
+  if (dimension.size() != 1 || double(sizes.size()) != dimension[0])
+    fail("'dimension' does not match 'sizes'");
+  if (sizes.size() == 4)
+    fail("unsupported pixel type (4-D NRRD, e.g. RGB or vector; a scalar CT volume is needed)");
   checkDims(sizes, "sizes");
   setDims(h, sizes);
   static const std::map<std::string, std::pair<int, const char*>> kTypes = {
-      {"signed char", {1, "int8"}},  {"int8", {1, "int8"}},     {"int8_t", {1, "int8"}},
-      {"uchar", {1, "uint8"}},       {"unsigned char", {1, "uint8"}}, {"uint8", {1, "uint8"}},
-      {"uint8_t", {1, "uint8"}},     {"short", {2, "int16"}},   {"short int", {2, "int16"}},
-      {"signed short", {2, "int16"}}, {"signed short int", {2, "int16"}}, {"int16", {2, "int16"}},
-      {"int16_t", {2, "int16"}},     {"ushort", {2, "uint16"}}, {"unsigned short", {2, "uint16"}},
-      {"unsigned short int", {2, "uint16"}}, {"uint16", {2, "uint16"}}, {"uint16_t", {2, "uint16"}},
-      {"int", {4, "int32"}},         {"signed int", {4, "int32"}}, {"int32", {4, "int32"}},
-      {"int32_t", {4, "int32"}},     {"uint", {4, "uint32"}},   {"unsigned int", {4, "uint32"}},
-      {"uint32", {4, "uint32"}},     {"uint32_t", {4, "uint32"}}, {"float", {4, "float32"}},
+      {"signed char", {1, "int8"}},
+      {"int8", {1, "int8"}},
+      {"int8_t", {1, "int8"}},
+      {"uchar", {1, "uint8"}},
+      {"unsigned char", {1, "uint8"}},
+      {"uint8", {1, "uint8"}},
+      {"uint8_t", {1, "uint8"}},
+      {"short", {2, "int16"}},
+      {"short int", {2, "int16"}},
+      {"signed short", {2, "int16"}},
+      {"signed short int", {2, "int16"}},
+      {"int16", {2, "int16"}},
+      {"int16_t", {2, "int16"}},
+      {"ushort", {2, "uint16"}},
+      {"unsigned short", {2, "uint16"}},
+      {"unsigned short int", {2, "uint16"}},
+      {"uint16", {2, "uint16"}},
+      {"uint16_t", {2, "uint16"}},
+      {"int", {4, "int32"}},
+      {"signed int", {4, "int32"}},
+      {"int32", {4, "int32"}},
+      {"int32_t", {4, "int32"}},
+      {"uint", {4, "uint32"}},
+      {"unsigned int", {4, "uint32"}},
+      {"uint32", {4, "uint32"}},
+      {"uint32_t", {4, "uint32"}},
+      {"float", {4, "float32"}},
       {"double", {8, "float64"}}};
   auto t = kTypes.find(lower(fields["type"]));
   if (t == kTypes.end()) fail("unsupported NRRD type '" + fields["type"] + "'");
   h.bytesPerSample = t->second.first;
   h.scalarType = t->second.second;
   std::string encoding = lower(fields.count("encoding") ? fields["encoding"] : "raw");
-  if (encoding == "gzip" || encoding == "gz") h.compressed = true;
-  else if (encoding != "raw") fail("unsupported NRRD encoding '" + encoding + "' (raw or gzip)");
+  if (encoding == "gzip" || encoding == "gz")
+    h.compressed = true;
+  else if (encoding != "raw")
+    fail("unsupported NRRD encoding '" + encoding + "' (raw or gzip)");
 
   if (fields.count("endian")) {
     std::string endian = lower(fields["endian"]);
@@ -268,7 +349,8 @@ VolumeHeader parseNrrdHeader(std::string_view text) {
     auto sp = numbers(fields["spacings"], "spacings");
     if (sp.size() != 3) fail("'spacings' needs 3 values");
     for (int a = 0; a < 3; ++a) {
-      if (!(std::isfinite(sp[size_t(a)]) && sp[size_t(a)] > 0)) fail("'spacings' is zero, negative or not finite");
+      if (!(std::isfinite(sp[size_t(a)]) && sp[size_t(a)] > 0))
+        fail("'spacings' is zero, negative or not finite");
       h.axes[a] = glm::dvec3(0.0);
       h.axes[a][a] = sp[size_t(a)];
     }
@@ -291,13 +373,20 @@ VolumeHeader parseNrrdHeader(std::string_view text) {
     h.dataFile = dataFile;
     h.dataOffset = 0;
   } else {
+    if (!ended && text.size() >= kMaxHeaderBytes)
+      fail("NRRD header is longer than " + std::to_string(kMaxHeaderBytes >> 10) +
+           " KiB (no blank line in it)");
     if (!ended) fail("NRRD header has no blank line before the data");
     h.dataOffset = int64_t(pos);
+    h.headerBytes = int64_t(pos);
   }
   if (fields.count("byte skip")) {
     auto bs = numbers(fields["byte skip"], "byte skip");
-    if (bs.size() != 1 || bs[0] < -1) fail("'byte skip' must be -1 or a byte count");
-    h.dataOffset = bs[0] == -1 ? -1 : h.dataOffset + int64_t(bs[0]);
+    if (bs.size() != 1) fail("'byte skip' must be -1 or a byte count");
+    const int64_t skip = byteCount(bs[0], "'byte skip' (-1 or a byte count)", -1);
+    // -1: the raw payload is the last bytes of the file (after the header); meaningless for gzip.
+    if (skip == -1 && h.compressed) fail("'byte skip: -1' is only allowed with raw encoding");
+    h.dataOffset = skip == -1 ? -1 : h.dataOffset + skip;
   }
   if (fields.count("line skip")) fail("NRRD 'line skip' is not supported");
   return h;
@@ -321,13 +410,17 @@ T readAt(std::string_view bytes, size_t offset, bool swap) {
 }  // namespace
 
 VolumeHeader parseNiftiHeader(std::string_view bytes) {
-  if (bytes.size() < 348) fail("NIfTI header is truncated (" + std::to_string(bytes.size()) + " of 348 bytes)");
+  if (bytes.size() < 348)
+    fail("NIfTI header is truncated (" + std::to_string(bytes.size()) + " of 348 bytes)");
   int32_t sizeofHdr = readAt<int32_t>(bytes, 0, false);
   bool swap = false;
   if (sizeofHdr != 348) {
-    if (readAt<int32_t>(bytes, 0, true) == 348) swap = true;
-    else if (sizeofHdr == 540 || readAt<int32_t>(bytes, 0, true) == 540) fail("NIfTI-2 files are not supported");
-    else fail("not a NIfTI-1 header (sizeof_hdr is not 348)");
+    if (readAt<int32_t>(bytes, 0, true) == 348)
+      swap = true;
+    else if (sizeofHdr == 540 || readAt<int32_t>(bytes, 0, true) == 540)
+      fail("NIfTI-2 files are not supported");
+    else
+      fail("not a NIfTI-1 header (sizeof_hdr is not 348)");
   }
   std::string_view magic = bytes.substr(344, 3);
   if (magic != "n+1" && magic != "ni1") fail("not a NIfTI-1 header (magic is not n+1 or ni1)");
@@ -337,34 +430,47 @@ VolumeHeader parseNiftiHeader(std::string_view bytes) {
   if (dim[0] == 2) fail("2-D image (a 3-D CT volume is needed)");
   if (dim[0] == 1) fail("1-D image (a 3-D CT volume is needed)");
   for (int i = 4; i <= dim[0]; ++i)
-    if (dim[i] != 1) fail("NIfTI image has more than 3 dimensions (dim[" + std::to_string(i) + "] = " + std::to_string(dim[i]) + ")");
+    if (dim[i] != 1)
+      fail("NIfTI image has more than 3 dimensions (dim[" + std::to_string(i) +
+           "] = " + std::to_string(dim[i]) + ")");
   VolumeHeader h;
   setDims(h, {double(dim[1]), double(dim[2]), double(dim[3])});
   int16_t datatype = readAt<int16_t>(bytes, 70, swap);
   int16_t bitpix = readAt<int16_t>(bytes, 72, swap);
   static const std::map<int, std::pair<int, const char*>> kTypes = {
-      {2, {1, "uint8"}},   {4, {2, "int16"}},   {8, {4, "int32"}},    {16, {4, "float32"}}, {64, {8, "float64"}},
-      {256, {1, "int8"}},  {512, {2, "uint16"}}, {768, {4, "uint32"}}, {1024, {8, "int64"}}, {1280, {8, "uint64"}}};
+      {2, {1, "uint8"}},    {4, {2, "int16"}},    {8, {4, "int32"}},    {16, {4, "float32"}},
+      {64, {8, "float64"}}, {256, {1, "int8"}},   {512, {2, "uint16"}}, {768, {4, "uint32"}},
+      {1024, {8, "int64"}}, {1280, {8, "uint64"}}};
   auto t = kTypes.find(datatype);
   if (t == kTypes.end()) {
     if (datatype == 128 || datatype == 2304 || datatype == 32 || datatype == 1792)
-      fail("unsupported pixel type (NIfTI datatype " + std::to_string(datatype) + ": RGB or complex; a scalar CT volume is needed)");
+      fail("unsupported pixel type (NIfTI datatype " + std::to_string(datatype) +
+           ": RGB or complex; a scalar CT volume is needed)");
     fail("unknown NIfTI datatype " + std::to_string(datatype));
   }
-  if (bitpix != 8 * t->second.first) fail("NIfTI bitpix " + std::to_string(bitpix) + " does not match the datatype");
+  if (bitpix != 8 * t->second.first)
+    fail("NIfTI bitpix " + std::to_string(bitpix) + " does not match the datatype");
   h.bytesPerSample = t->second.first;
   h.scalarType = t->second.second;
   float pixdim[8];
   for (int i = 0; i < 8; ++i) pixdim[i] = readAt<float>(bytes, size_t(76 + 4 * i), swap);
   for (int a = 1; a <= 3; ++a)
-    if (!(std::isfinite(pixdim[a]) && pixdim[a] > 0)) fail("pixdim[" + std::to_string(a) + "] is zero, negative or not finite");
+    if (!(std::isfinite(pixdim[a]) && pixdim[a] > 0))
+      fail("pixdim[" + std::to_string(a) + "] is zero, negative or not finite");
   float sclSlope = readAt<float>(bytes, 112, swap), sclInter = readAt<float>(bytes, 116, swap);
   if (std::isfinite(sclSlope) && sclSlope != 0 && std::isfinite(sclInter)) {
+    if (std::fabs(sclSlope) > 1e4 || std::fabs(sclInter) > 1e6) {
+      std::ostringstream why;
+      why << "scl_slope " << sclSlope << " / scl_inter " << sclInter
+          << " is absurd (every voxel would leave the HU range; |slope| <= 1e4, |intercept| <= 1e6 accepted)";
+      fail(why.str());
+    }
     h.rescaleSlope = sclSlope;
     h.rescaleIntercept = sclInter;
   }
   float voxOffset = readAt<float>(bytes, 108, swap);
-  if (!(std::isfinite(voxOffset) && voxOffset >= 0 && voxOffset < 1e9)) fail("vox_offset is not a byte offset");
+  if (!(std::isfinite(voxOffset) && voxOffset >= 0 && voxOffset < 1e9))
+    fail("vox_offset is not a byte offset");
   h.dataOffset = magic == "n+1" ? std::max<int64_t>(int64_t(voxOffset), 352) : int64_t(voxOffset);
   if (magic == "ni1") fail("NIfTI header/image pairs (.hdr/.img) are not supported; use a single .nii file");
   int16_t qformCode = readAt<int16_t>(bytes, 252, swap), sformCode = readAt<int16_t>(bytes, 254, swap);
@@ -376,7 +482,8 @@ VolumeHeader parseNiftiHeader(std::string_view bytes) {
     for (int a = 0; a < 3; ++a) h.axes[a] = glm::dvec3(srow[0][a], srow[1][a], srow[2][a]);
     h.origin = glm::dvec3(srow[0][3], srow[1][3], srow[2][3]);
   } else if (qformCode > 0) {
-    double b = readAt<float>(bytes, 256, swap), c = readAt<float>(bytes, 260, swap), d = readAt<float>(bytes, 264, swap);
+    double b = readAt<float>(bytes, 256, swap), c = readAt<float>(bytes, 260, swap),
+           d = readAt<float>(bytes, 264, swap);
     if (!std::isfinite(b) || !std::isfinite(c) || !std::isfinite(d)) fail("qform quaternion is not finite");
     double a2 = 1.0 - (b * b + c * c + d * d);
     double a = a2 > 1e-7 ? std::sqrt(a2) : 0.0;
@@ -393,7 +500,8 @@ VolumeHeader parseNiftiHeader(std::string_view bytes) {
     h.axes[0] = r[0] * spacing.x;
     h.axes[1] = r[1] * spacing.y;
     h.axes[2] = r[2] * spacing.z * qfac;
-    h.origin = glm::dvec3(readAt<float>(bytes, 268, swap), readAt<float>(bytes, 272, swap), readAt<float>(bytes, 276, swap));
+    h.origin = glm::dvec3(readAt<float>(bytes, 268, swap), readAt<float>(bytes, 272, swap),
+                          readAt<float>(bytes, 276, swap));
   } else {
     for (int a = 0; a < 3; ++a) {
       h.axes[a] = glm::dvec3(0.0);

@@ -4,17 +4,33 @@
 // Pure functions on bytes: no file access, no VTK (they are fuzzed directly).
 #include <array>
 #include <cstdint>
-#include <string>
-#include <string_view>
-
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
+#include <string>
+#include <string_view>
 
 namespace corridor {
 
 // Refusal limits: larger headers are treated as corrupt rather than allocated.
 inline constexpr int64_t kMaxVoxelsPerAxis = 16384;
 inline constexpr int64_t kMaxVoxels = int64_t(1) << 30;  // 2 GiB as int16
+// Voxel spacing (mm) accepted along any axis, and the largest origin coordinate (mm, 10 km): beyond
+// these a header is corrupt, and the renderer's sample positions would lose their precision.
+inline constexpr double kMinSpacingMm = 1e-4;
+inline constexpr double kMaxSpacingMm = 1e5;
+inline constexpr double kMaxOriginMm = 1e7;
+// Samples a ray through the whole volume may take at the default step (half the smallest spacing):
+// extreme anisotropy (1e-4 x 1e-4 x 10 mm) or a huge extent in tiny voxels is refused by the
+// loaders, since every frame would take that many samples per pixel.
+inline constexpr double kMaxRaySamples = 131072;
+// Direction cosines (MetaImage TransformMatrix, DICOM ImageOrientationPatient) are unit vectors to
+// within this; closer ones are normalised, farther ones refused, as are axes whose cosines' dot
+// product exceeds it (not orthogonal).
+inline constexpr double kDirectionTolerance = 1e-3;
+// Bytes of a text header the parsers look at (MetaImage, NRRD); longer headers are refused.
+inline constexpr size_t kMaxHeaderBytes = 65536;
+// Largest byte count or offset a header may state (1 PiB): larger ones are corrupt.
+inline constexpr double kMaxHeaderByteCount = 1125899906842624.0;
 
 struct VolumeHeader {
   std::array<int64_t, 3> dims{0, 0, 0};  // voxels along the file's index axes i, j, k
@@ -26,11 +42,12 @@ struct VolumeHeader {
   // LPS, NIfTI RAS).
   glm::dmat3 axes{1.0};
   glm::dvec3 origin{0.0};
-  bool compressed = false;   // gzip/zlib payload: decompressed size cannot be checked from the file size
-  int64_t dataOffset = -1;   // byte offset of the payload in dataFile; -1: payload ends the file
-  std::string dataFile;      // empty: the payload follows the header in the same file
+  bool compressed = false;       // gzip/zlib payload: decompressed size cannot be checked from the file size
+  int64_t dataOffset = -1;       // byte offset of the payload in dataFile; -1: payload ends the file
+  int64_t headerBytes = 0;       // bytes of header before the payload when it is in the same file
+  std::string dataFile;          // empty: the payload follows the header in the same file
   int64_t compressedBytes = -1;  // MetaImage CompressedDataSize, -1 when absent
-  bool bigEndian = false;    // NRRD 'endian: big' (the only format whose payload io/ decodes itself)
+  bool bigEndian = false;        // NRRD 'endian: big' (the only format whose payload io/ decodes itself)
   double rescaleSlope = 1.0, rescaleIntercept = 0.0;  // HU = stored * slope + intercept (NIfTI scl_*)
 
   int64_t voxelCount() const { return dims[0] * dims[1] * dims[2]; }
@@ -39,7 +56,8 @@ struct VolumeHeader {
 
 // Each throws std::runtime_error with a short reason (no file name; callers prefix it) when the
 // header is malformed, 2-D, multi-component (RGB), has a zero, negative or absurd size (see the
-// limits above), an unknown scalar type, or non-finite / non-positive spacing.
+// limits above), an unknown scalar type, spacing or origin out of the limits above, direction
+// cosines that are not unit vectors or not orthogonal, or a byte count that is not one.
 VolumeHeader parseMetaImageHeader(std::string_view text);
 VolumeHeader parseNrrdHeader(std::string_view text);
 // `bytes` is at least the first 348 bytes of a NIfTI-1 file (either byte order).

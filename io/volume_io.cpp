@@ -1,19 +1,14 @@
 #include "io/volume_io.h"
 
-#include "io/vtk_volume_image.h"
-
-#include <algorithm>
-#include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <stdexcept>
-
+#include <fcntl.h>
+#include <unistd.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
 #include <vtkImageReader2.h>
 #include <vtkInformation.h>
+#include <vtkMatrix3x3.h>
 #include <vtkMetaImageReader.h>
 #include <vtkMetaImageWriter.h>
 #include <vtkNIFTIImageReader.h>
@@ -23,13 +18,24 @@
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkType.h>
 #include <vtkXMLImageDataReader.h>
-#include <fcntl.h>
-#include <unistd.h>
 #include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <glm/geometric.hpp>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
 
 #include "io/axis_aligned_grid.h"
 #include "io/dicom_series.h"
+#include "io/memory_budget.h"
+#include "io/stderr_capture.h"
 #include "io/volume_header.h"
+#include "io/vtk_volume_image.h"
 
 namespace fs = std::filesystem;
 
@@ -38,7 +44,8 @@ namespace {
 
 std::string lowerExtension(const std::string& path) {
   std::string name = fs::path(path).filename().string();
-  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
   if (name.size() > 7 && name.substr(name.size() - 7) == ".nii.gz") return ".nii.gz";
   auto dot = name.rfind('.');
   return dot == std::string::npos ? "" : name.substr(dot);
@@ -86,33 +93,97 @@ std::string payloadPath(const std::string& path, const VolumeHeader& h) {
   return h.dataFile.empty() ? path : (fs::path(path).parent_path() / fs::path(h.dataFile)).string();
 }
 
+// Deflate (gzip, zlib) expands at most 1032:1; a stream claiming more is corrupt or hostile.
+constexpr int64_t kMaxDeflateRatio = 1032;
+
+void checkDeflateRatio(const std::string& path, int64_t streamBytes, int64_t claimed, const char* what) {
+  if (streamBytes >= 0 && claimed > streamBytes * kMaxDeflateRatio)
+    throw std::runtime_error(path + ": " + what + " of " + std::to_string(streamBytes) +
+                             " bytes cannot hold the " + std::to_string(claimed) +
+                             " bytes the header claims (deflate expands at most " +
+                             std::to_string(kMaxDeflateRatio) + ":1): truncated or corrupt");
+}
+
+// Inflates the whole zlib/gzip stream of a compressed MetaImage into a small scratch buffer, so a
+// corrupt or short stream is refused before VTK allocates (MetaIO would print "Uncompress failed"
+// and return zeros).
+void checkCompressedStream(const std::string& path, const std::string& dataPath, int64_t offset,
+                           int64_t streamBytes, int64_t need) {
+  std::ifstream in(dataPath, std::ios::binary);
+  in.seekg(std::streamoff(offset));
+  if (!in) throw std::runtime_error(path + ": compressed data offset lies beyond the end of the file");
+  z_stream z{};
+  if (inflateInit2(&z, 15 + 32) != Z_OK) throw std::runtime_error(path + ": cannot start zlib");
+  std::vector<unsigned char> input(size_t(1) << 16), output(size_t(1) << 18);
+  int64_t produced = 0, consumed = 0;
+  int rc = Z_OK;
+  while (rc != Z_STREAM_END && produced <= need) {
+    if (z.avail_in == 0) {
+      const int64_t left = streamBytes >= 0 ? streamBytes - consumed : int64_t(input.size());
+      in.read(reinterpret_cast<char*>(input.data()),
+              std::streamsize(std::min<int64_t>(left, int64_t(input.size()))));
+      const std::streamsize got = in.gcount();
+      if (got <= 0) break;
+      consumed += got;
+      z.next_in = input.data();
+      z.avail_in = unsigned(got);
+    }
+    z.next_out = output.data();
+    z.avail_out = unsigned(output.size());
+    rc = inflate(&z, Z_NO_FLUSH);
+    produced += int64_t(output.size() - z.avail_out);
+    if (rc != Z_OK && rc != Z_STREAM_END) {
+      const std::string why = z.msg ? z.msg : "error " + std::to_string(rc);
+      inflateEnd(&z);
+      throw std::runtime_error(path + ": corrupt compressed data (zlib: " + why + ")");
+    }
+  }
+  inflateEnd(&z);
+  if (produced < need)
+    throw std::runtime_error(path + ": compressed data holds " + std::to_string(produced) + " of the " +
+                             std::to_string(need) + " bytes the header claims (truncated or corrupt)");
+}
+
 // The voxel payload the header promises must be in the file before VTK allocates for it.
 void checkPayload(const std::string& path, const VolumeHeader& h, bool payloadGzipped) {
   const std::string dataPath = payloadPath(path, h);
   const int64_t size = fileSize(dataPath);
   if (size < 0) throw std::runtime_error(path + ": data file " + dataPath + " is missing or unreadable");
   const int64_t need = h.payloadBytes();
-  const std::string dims = std::to_string(h.dims[0]) + "x" + std::to_string(h.dims[1]) + "x" + std::to_string(h.dims[2]);
+  const std::string dims =
+      std::to_string(h.dims[0]) + "x" + std::to_string(h.dims[1]) + "x" + std::to_string(h.dims[2]);
+  // The payload is read whole (by VTK or here) and converted to int16: both must fit in memory.
+  checkMemoryBudget(path, need + 2 * h.voxelCount());
   if (payloadGzipped) {
+    checkDeflateRatio(path, h.dataOffset > 0 ? size - h.dataOffset : size, need, "a gzip stream");
     // The stated size counts the whole decompressed file (header included for .nii.gz).
     int64_t stated = gzipStatedSize(dataPath);
     int64_t expected = need + (h.dataFile.empty() && lowerExtension(path) == ".nii.gz" ? h.dataOffset : 0);
     if (stated >= 0 && expected < (int64_t(1) << 32) && stated < expected)
-      throw std::runtime_error(path + ": truncated or size mismatch: header says " + dims + " " + h.scalarType + " (" +
-                               std::to_string(expected) + " bytes decompressed), the gzip stream holds " +
-                               std::to_string(stated));
+      throw std::runtime_error(path + ": truncated or size mismatch: header says " + dims + " " +
+                               h.scalarType + " (" + std::to_string(expected) +
+                               " bytes decompressed), the gzip stream holds " + std::to_string(stated));
     return;
   }
   if (h.compressed) {
+    if (h.dataOffset > size)
+      throw std::runtime_error(path + ": compressed data offset lies beyond the end of the file");
     if (h.compressedBytes >= 0 && h.dataOffset >= 0 && size - h.dataOffset < h.compressedBytes)
-      throw std::runtime_error(path + ": truncated: CompressedDataSize is " + std::to_string(h.compressedBytes) +
-                               " bytes, the file holds " + std::to_string(std::max<int64_t>(0, size - h.dataOffset)));
+      throw std::runtime_error(path + ": truncated: CompressedDataSize is " +
+                               std::to_string(h.compressedBytes) + " bytes, the file holds " +
+                               std::to_string(std::max<int64_t>(0, size - h.dataOffset)));
+    const int64_t stream =
+        h.compressedBytes >= 0 ? h.compressedBytes : size - std::max<int64_t>(h.dataOffset, 0);
+    checkDeflateRatio(path, stream, need, "a compressed stream");
+    if (h.dataOffset >= 0) checkCompressedStream(path, dataPath, h.dataOffset, h.compressedBytes, need);
     return;
   }
-  const int64_t available = h.dataOffset < 0 ? size : size - h.dataOffset;
+  // Payload at the end of the file ("byte skip: -1", "HeaderSize = -1"): it still follows the header.
+  const int64_t available =
+      h.dataOffset < 0 ? size - (h.dataFile.empty() ? h.headerBytes : 0) : size - h.dataOffset;
   if (available < need)
-    throw std::runtime_error(path + ": truncated or size mismatch: header says " + dims + " " + h.scalarType + " = " +
-                             std::to_string(need) + " bytes of voxels, the file holds " +
+    throw std::runtime_error(path + ": truncated or size mismatch: header says " + dims + " " + h.scalarType +
+                             " = " + std::to_string(need) + " bytes of voxels, the file holds " +
                              std::to_string(std::max<int64_t>(0, available)));
 }
 
@@ -141,8 +212,8 @@ struct VtkErrors {
 };
 
 template <typename T>
-void convertSamples(const T* in, size_t n, double slope, double intercept, std::vector<int16_t>& out,
-                    size_t& clippedLow, size_t& clippedHigh, size_t& nonFinite) {
+void convertSamples(const T* in, size_t n, double slope, double intercept, int16_t* out, size_t& clippedLow,
+                    size_t& clippedHigh, size_t& nonFinite) {
   for (size_t i = 0; i < n; ++i) {
     double v = double(in[i]) * slope + intercept;
     if (!std::isfinite(v)) {
@@ -163,22 +234,26 @@ void addConversionNotes(LoadReport* report, size_t low, size_t high, size_t nonF
   if (!report) return;
   if (low) report->notes.push_back(std::to_string(low) + " voxels below -32768 HU clipped to -32768");
   if (high) report->notes.push_back(std::to_string(high) + " voxels above 32767 HU clipped to 32767");
-  if (nonFinite) report->notes.push_back(std::to_string(nonFinite) + " NaN/infinite voxels set to -1024 HU (air)");
+  if (nonFinite)
+    report->notes.push_back(std::to_string(nonFinite) + " NaN/infinite voxels set to -1024 HU (air)");
 }
 
 // A VTK image's scalars (non-null) in VTK's index order -> HU int16, with notes on what was changed.
 std::vector<int16_t> huSamples(vtkDataArray* scalars, const std::string& path, double slope, double intercept,
                                LoadReport* report) {
   if (scalars->GetNumberOfComponents() != 1)
-    throw std::runtime_error(path + ": unsupported pixel type (" + std::to_string(scalars->GetNumberOfComponents()) +
+    throw std::runtime_error(path + ": unsupported pixel type (" +
+                             std::to_string(scalars->GetNumberOfComponents()) +
                              " components, e.g. RGB; a scalar CT volume is needed)");
   const size_t n = size_t(scalars->GetNumberOfTuples());
   std::vector<int16_t> out(n);
   size_t low = 0, high = 0, nonFinite = 0;
   void* data = scalars->GetVoidPointer(0);
   switch (scalars->GetDataType()) {
-#define CORRIDOR_CONVERT(VTK_T, C_T) \
-  case VTK_T: convertSamples(static_cast<const C_T*>(data), n, slope, intercept, out, low, high, nonFinite); break;
+#define CORRIDOR_CONVERT(VTK_T, C_T)                                                                      \
+  case VTK_T:                                                                                             \
+    convertSamples(static_cast<const C_T*>(data), n, slope, intercept, out.data(), low, high, nonFinite); \
+    break;
     CORRIDOR_CONVERT(VTK_CHAR, char)
     CORRIDOR_CONVERT(VTK_SIGNED_CHAR, signed char)
     CORRIDOR_CONVERT(VTK_UNSIGNED_CHAR, unsigned char)
@@ -194,14 +269,15 @@ std::vector<int16_t> huSamples(vtkDataArray* scalars, const std::string& path, d
     CORRIDOR_CONVERT(VTK_DOUBLE, double)
 #undef CORRIDOR_CONVERT
     default:
-      throw std::runtime_error(path + ": unsupported scalar type " + std::string(scalars->GetDataTypeAsString()));
+      throw std::runtime_error(path + ": unsupported scalar type " +
+                               std::string(scalars->GetDataTypeAsString()));
   }
   addConversionNotes(report, low, high, nonFinite);
   return out;
 }
 
-Volume finish(std::vector<int16_t> samples, const glm::ivec3& dims, const glm::dmat3& axes, const glm::dvec3& origin,
-              const std::string& path) {
+Volume finish(std::vector<int16_t> samples, const glm::ivec3& dims, const glm::dmat3& axes,
+              const glm::dvec3& origin, const std::string& path) {
   try {
     Volume vol = volumeFromGrid(std::move(samples), dims, axes, origin);
     vol.validate();
@@ -211,9 +287,13 @@ Volume finish(std::vector<int16_t> samples, const glm::ivec3& dims, const glm::d
   }
 }
 
-// Exactly `bytes` bytes of the payload into `dst`, raw or gunzipped.
-void readNrrdPayload(const std::string& path, const VolumeHeader& h, char* dst, size_t bytes) {
+// The payload, raw or gunzipped, through `chunk` (`chunkBytes`, a multiple of the sample size):
+// consume(n) is called after each fill of n bytes. Throws when the file holds fewer than `bytes`.
+// Streaming keeps the peak memory at the int16 volume itself whatever the file's sample type.
+void readNrrdPayload(const std::string& path, const VolumeHeader& h, size_t bytes, char* chunk,
+                     size_t chunkBytes, const std::function<void(size_t)>& consume) {
   const std::string dataPath = payloadPath(path, h);
+  size_t got = 0;
   if (h.compressed) {
     int fd = ::open(dataPath.c_str(), O_RDONLY);
     if (fd < 0) throw std::runtime_error(path + ": cannot open data file " + dataPath);
@@ -226,50 +306,79 @@ void readNrrdPayload(const std::string& path, const VolumeHeader& h, char* dst, 
       ::close(fd);
       throw std::runtime_error(path + ": cannot read gzip data");
     }
-    size_t got = 0;
     while (got < bytes) {
-      const unsigned chunk = unsigned(std::min<size_t>(bytes - got, size_t(1) << 30));
-      int n = gzread(gz, dst + got, chunk);
-      if (n <= 0) break;
-      got += size_t(n);
+      const size_t want = std::min(bytes - got, chunkBytes);
+      size_t filled = 0;
+      while (filled < want) {
+        const int n = gzread(gz, chunk + filled, unsigned(want - filled));
+        if (n <= 0) break;
+        filled += size_t(n);
+      }
+      if (filled < want) {
+        int code = Z_OK;
+        const char* why = gzerror(gz, &code);
+        const std::string reason =
+            code != Z_OK && code != Z_STREAM_END && why && *why ? std::string(why) : "";
+        gzclose(gz);
+        throw std::runtime_error(path + ": " + (reason.empty() ? "truncated" : "corrupt (" + reason + ")") +
+                                 " gzip data (" + std::to_string(got + filled) + " of " +
+                                 std::to_string(bytes) + " bytes)");
+      }
+      consume(filled);
+      got += filled;
     }
     gzclose(gz);
-    if (got < bytes)
-      throw std::runtime_error(path + ": truncated gzip data (" + std::to_string(got) + " of " + std::to_string(bytes) +
-                               " bytes)");
-  } else {
-    std::ifstream in(dataPath, std::ios::binary);
-    const int64_t size = fileSize(dataPath);
-    in.seekg(h.dataOffset < 0 ? std::streamoff(size - int64_t(bytes)) : std::streamoff(h.dataOffset));
-    in.read(dst, std::streamsize(bytes));
-    if (size_t(in.gcount()) != bytes) throw std::runtime_error(path + ": truncated voxel data");
+    return;
   }
+  std::ifstream in(dataPath, std::ios::binary);
+  const int64_t size = fileSize(dataPath);
+  in.seekg(h.dataOffset < 0 ? std::streamoff(size - int64_t(bytes)) : std::streamoff(h.dataOffset));
+  while (got < bytes && in) {
+    const size_t want = std::min(bytes - got, chunkBytes);
+    in.read(chunk, std::streamsize(want));
+    if (size_t(in.gcount()) != want) break;
+    consume(want);
+    got += want;
+  }
+  if (got < bytes) throw std::runtime_error(path + ": truncated voxel data");
 }
 
 std::vector<int16_t> nrrdSamples(const std::string& path, const VolumeHeader& h, LoadReport* report) {
   const size_t n = size_t(h.voxelCount());
   std::vector<int16_t> out(n);
   size_t low = 0, high = 0, nonFinite = 0;
-  // Read straight into samples of the file's type: one payload-sized buffer, no extra copy of it.
   auto convert = [&](auto sample) {
     using T = decltype(sample);
-    std::vector<T> typed(n);
+    std::vector<T> typed(size_t(1) << 18);
     char* bytes = reinterpret_cast<char*>(typed.data());
-    readNrrdPayload(path, h, bytes, n * sizeof(T));
-    if (h.bigEndian && sizeof(T) > 1)
-      for (size_t i = 0; i < n; ++i) std::reverse(bytes + i * sizeof(T), bytes + (i + 1) * sizeof(T));
-    convertSamples(typed.data(), n, 1.0, 0.0, out, low, high, nonFinite);
+    size_t done = 0;
+    readNrrdPayload(path, h, n * sizeof(T), bytes, typed.size() * sizeof(T), [&](size_t filled) {
+      const size_t count = filled / sizeof(T);
+      if (h.bigEndian && sizeof(T) > 1)
+        for (size_t i = 0; i < count; ++i) std::reverse(bytes + i * sizeof(T), bytes + (i + 1) * sizeof(T));
+      convertSamples(typed.data(), count, 1.0, 0.0, out.data() + done, low, high, nonFinite);
+      done += count;
+    });
   };
   const std::string& t = h.scalarType;
-  if (t == "int8") convert(int8_t{});
-  else if (t == "uint8") convert(uint8_t{});
-  else if (t == "int16") convert(int16_t{});
-  else if (t == "uint16") convert(uint16_t{});
-  else if (t == "int32") convert(int32_t{});
-  else if (t == "uint32") convert(uint32_t{});
-  else if (t == "float32") convert(float{});
-  else if (t == "float64") convert(double{});
-  else throw std::runtime_error(path + ": unsupported NRRD type " + t);
+  if (t == "int8")
+    convert(int8_t{});
+  else if (t == "uint8")
+    convert(uint8_t{});
+  else if (t == "int16")
+    convert(int16_t{});
+  else if (t == "uint16")
+    convert(uint16_t{});
+  else if (t == "int32")
+    convert(int32_t{});
+  else if (t == "uint32")
+    convert(uint32_t{});
+  else if (t == "float32")
+    convert(float{});
+  else if (t == "float64")
+    convert(double{});
+  else
+    throw std::runtime_error(path + ": unsupported NRRD type " + t);
   addConversionNotes(report, low, high, nonFinite);
   return out;
 }
@@ -292,9 +401,49 @@ Volume loadDicomFileSeries(const std::string& path, const LoadOptions& options, 
   return loadDicomSeries(dir, uid, report, options.progress);
 }
 
-}  // namespace
+// The numbers of a VTK XML image's Spacing or Origin attribute as written: VTK's parser leaves
+// its default (1 1 1, 0 0 0) in place when they are not numbers, so "nan" would load silently.
+void checkVtiAttribute(const std::string& path, const std::string& head, const std::string& name,
+                       bool positive) {
+  const size_t element = head.find("<ImageData");
+  if (element == std::string::npos) return;  // VTK reports the missing element itself
+  const size_t close = head.find('>', element);
+  const std::string tag =
+      head.substr(element, close == std::string::npos ? std::string::npos : close - element);
+  const size_t at = tag.find(" " + name + "=\"");
+  if (at == std::string::npos) return;
+  const size_t start = at + name.size() + 3, end = tag.find('"', start);
+  std::istringstream values(tag.substr(start, end == std::string::npos ? std::string::npos : end - start));
+  std::string field;
+  int count = 0;
+  while (values >> field) {
+    char* stop = nullptr;
+    const double v = std::strtod(field.c_str(), &stop);
+    if (stop == field.c_str() || *stop != '\0' || !std::isfinite(v) || (positive && !(v > 0)))
+      throw std::runtime_error(path + ": " + name + " value '" + field + "' is not a " +
+                               (positive ? "positive " : "") + "finite number");
+    ++count;
+  }
+  if (count != 3) throw std::runtime_error(path + ": " + name + " needs 3 values");
+}
 
-Volume loadVolume(const std::string& path, LoadReport* report, const LoadOptions& options) {
+// The grid limits checked on the header, before any voxel is read.
+void checkHeaderGeometry(const VolumeHeader& h) {
+  const glm::ivec3 dims(int(h.dims[0]), int(h.dims[1]), int(h.dims[2]));
+  checkVolumeGeometry(dims,
+                      glm::dvec3(glm::length(h.axes[0]), glm::length(h.axes[1]), glm::length(h.axes[2])),
+                      glm::dvec3(0.0));
+}
+
+// Text a third-party reader wrote to stderr that says it failed.
+bool reportsFailure(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  return text.find("error") != std::string::npos || text.find("fail") != std::string::npos;
+}
+
+Volume loadVolumeFile(const std::string& path, LoadReport* report, const LoadOptions& options,
+                      int64_t& claimedBytes) {
   std::error_code ec;
   if (path.empty()) throw std::runtime_error("no volume path given");
   if (!fs::exists(path, ec)) throw std::runtime_error(path + ": no such file or directory");
@@ -316,14 +465,18 @@ Volume loadVolume(const std::string& path, LoadReport* report, const LoadOptions
   try {
     if (ext == ".mha" || ext == ".mhd") {
       report->format = "MetaImage";
-      header = parseMetaImageHeader(readPrefix(path, 65536));
+      header = parseMetaImageHeader(readPrefix(path, kMaxHeaderBytes));
+      claimedBytes = header.payloadBytes() + 2 * header.voxelCount();
+      checkHeaderGeometry(header);
       checkPayload(path, header, false);
       auto r = vtkSmartPointer<vtkMetaImageReader>::New();
       r->SetFileName(path.c_str());
       reader = r;
     } else if (ext == ".nrrd" || ext == ".nhdr") {
       report->format = "NRRD";
-      header = parseNrrdHeader(readPrefix(path, 65536));
+      header = parseNrrdHeader(readPrefix(path, kMaxHeaderBytes));
+      claimedBytes = 2 * header.voxelCount();
+      checkHeaderGeometry(header);
       checkPayload(path, header, header.compressed);
       // VTK 9.1's vtkNrrdReader drops the last sample along every axis (sizes 4 3 2 come out
       // 3x2x1), so NRRD payloads (raw or gzip) are decoded here.
@@ -336,6 +489,8 @@ Volume loadVolume(const std::string& path, LoadReport* report, const LoadOptions
     } else if (ext == ".nii" || ext == ".nii.gz") {
       report->format = "NIfTI";
       header = parseNiftiHeader(ext == ".nii" ? readPrefix(path, 348) : gunzipPrefix(path, 348));
+      claimedBytes = header.payloadBytes() + 2 * header.voxelCount();
+      checkHeaderGeometry(header);
       checkPayload(path, header, ext == ".nii.gz");
       slope = header.rescaleSlope;
       intercept = header.rescaleIntercept;
@@ -345,6 +500,9 @@ Volume loadVolume(const std::string& path, LoadReport* report, const LoadOptions
     } else if (ext == ".vti") {
       report->format = "VTK XML image";
       haveHeader = false;
+      const std::string head = readPrefix(path, kMaxHeaderBytes);
+      checkVtiAttribute(path, head, "Spacing", true);
+      checkVtiAttribute(path, head, "Origin", false);
       auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
       r->SetFileName(path.c_str());
       reader = r;
@@ -363,9 +521,17 @@ Volume loadVolume(const std::string& path, LoadReport* report, const LoadOptions
   VtkErrors errors;
   errors.watch(reader);
   // Extent and type from VTK's own information pass must agree with our header before data is read.
-  reader->UpdateInformation();
-  if (reader->GetErrorCode() != 0 || !errors.last.empty())
-    throw std::runtime_error(path + ": cannot read header" + errors.brief());
+  // VTK's output window and MetaIO print to stderr: captured, and summarised in our message.
+  std::string thirdParty;
+  {
+    StderrCapture capture;
+    reader->UpdateInformation();
+    thirdParty = capture.lastLine();
+  }
+  if (reader->GetErrorCode() != 0 || !errors.last.empty() || reportsFailure(thirdParty))
+    throw std::runtime_error(
+        path + ": cannot read header" +
+        (errors.last.empty() && !thirdParty.empty() ? " (" + thirdParty + ")" : errors.brief()));
   vtkInformation* info = reader->GetOutputInformation(0);
   int extent[6] = {0, -1, 0, -1, 0, -1};
   if (info && info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
@@ -385,15 +551,31 @@ Volume loadVolume(const std::string& path, LoadReport* report, const LoadOptions
   } else {
     for (int a = 0; a < 3; ++a) {
       if (vtkDims[a] < 1) throw std::runtime_error(path + ": zero or negative dimensions in WholeExtent");
-      if (vtkDims[a] > kMaxVoxelsPerAxis) throw std::runtime_error(path + ": absurd dimensions in WholeExtent");
+      if (vtkDims[a] > kMaxVoxelsPerAxis)
+        throw std::runtime_error(path + ": absurd dimensions in WholeExtent");
       if (vtkDims[a] < 2) throw std::runtime_error(path + ": 2-D image (a 3-D CT volume is needed)");
     }
-    if (vtkVoxels > double(kMaxVoxels)) throw std::runtime_error(path + ": volume exceeds the 2^30-voxel limit");
+    if (vtkVoxels > double(kMaxVoxels))
+      throw std::runtime_error(path + ": volume exceeds the 2^30-voxel limit");
+    // Up to 8 bytes a sample as read, 2 as int16; compressed VTK XML data expands at most ~8000:1.
+    claimedBytes = int64_t(vtkVoxels) * 10;
+    checkMemoryBudget(path, claimedBytes);
+    if (vtkVoxels > 8192.0 * double(fileSize(path)))
+      throw std::runtime_error(path + ": WholeExtent claims " + std::to_string(int64_t(vtkVoxels)) +
+                               " voxels, more than a file of " + std::to_string(fileSize(path)) +
+                               " bytes can hold (truncated or corrupt)");
   }
   if (progress) progress(0.1);
-  reader->Update();
-  if (reader->GetErrorCode() != 0 || !errors.last.empty())
-    throw std::runtime_error(path + ": reader failed (truncated or corrupt data?)" + errors.brief());
+  {
+    StderrCapture capture;
+    reader->Update();
+    thirdParty = capture.lastLine();
+  }
+  if (reader->GetErrorCode() != 0 || !errors.last.empty() || reportsFailure(thirdParty))
+    throw std::runtime_error(
+        path + ": reader failed (truncated or corrupt data?)" +
+        (errors.last.empty() && !thirdParty.empty() ? " (" + thirdParty + ")" : errors.brief()));
+  if (!thirdParty.empty()) report->notes.push_back("the reader warned: " + thirdParty);
   vtkImageData* image = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
   if (!image) throw std::runtime_error(path + ": reader produced no image");
   int dims[3];
@@ -424,17 +606,31 @@ Volume loadVolume(const std::string& path, LoadReport* report, const LoadOptions
     double sp[3], org[3];
     image->GetSpacing(sp);
     image->GetOrigin(org);
+    const double* direction = image->GetDirectionMatrix()->GetData();  // row-major index -> world
     for (int a = 0; a < 3; ++a) {
       if (!(std::isfinite(sp[a]) && sp[a] != 0))
         throw std::runtime_error(path + ": spacing is zero or not finite");
-      axes[a] = glm::dvec3(0.0);
-      axes[a][a] = sp[a];
+      const glm::dvec3 column(direction[a], direction[3 + a], direction[6 + a]);
+      if (!(std::fabs(glm::length(column) - 1.0) <= kDirectionTolerance))
+        throw std::runtime_error(path + ": Direction is not made of unit vectors");
+      axes[a] = column / glm::length(column) * sp[a];
     }
     origin = glm::dvec3(org[0], org[1], org[2]);
   }
   Volume vol = finish(std::move(samples), d, axes, origin, path);
   if (progress) progress(1.0);
   return vol;
+}
+
+}  // namespace
+
+Volume loadVolume(const std::string& path, LoadReport* report, const LoadOptions& options) {
+  int64_t claimedBytes = 0;
+  try {
+    return loadVolumeFile(path, report, options, claimedBytes);
+  } catch (const std::bad_alloc&) {
+    throw std::runtime_error(tooLargeForMemory(path, claimedBytes));
+  }
 }
 
 void saveVolumeMha(const std::string& path, const Volume& volume) {

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
+#include <stdexcept>
 
 namespace corridor {
 
@@ -15,8 +15,23 @@ Camera Camera::lookAt(const glm::dvec3& eye, const glm::dvec3& target, const glm
   return c;
 }
 
+namespace {
+
+bool finite(const glm::dvec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+}  // namespace
+
 CameraFrame::CameraFrame(const Camera& camera, int w, int h)
     : eye(camera.position), projection(camera.projection), width(w), height(h) {
+  // Last line of defence for the kernels: a non-finite camera would give non-finite rays, which no
+  // clamp turns into valid voxel indices. Refused here, never clamped.
+  const bool lensFinite = camera.projection == Projection::Perspective
+                              ? std::isfinite(camera.verticalFovDeg)
+                              : std::isfinite(camera.viewWidthMm) && camera.viewWidthMm > 0;
+  if (!finite(camera.position) || !finite(camera.forward) || !finite(camera.up) || !lensFinite)
+    throw std::invalid_argument("camera: position, direction, up or field of view is not a finite number");
   forward = glm::length(camera.forward) > 0 ? glm::normalize(camera.forward) : glm::dvec3(0, 0, 1);
   glm::dvec3 r = glm::cross(forward, camera.up);
   if (glm::length(r) < 1e-12) {
@@ -34,6 +49,9 @@ CameraFrame::CameraFrame(const Camera& camera, int w, int h)
   halfHeightMm = halfWidthMm / aspect;
   ndcPerPixelX = 2.0 / (w > 0 ? w : 1);
   ndcPerPixelY = 2.0 / (h > 0 ? h : 1);
+  if (!finite(forward) || !finite(right) || !finite(up) || !std::isfinite(tanHalfX) ||
+      !std::isfinite(halfHeightMm))
+    throw std::invalid_argument("camera: its view frame is not finite (direction or lens out of range)");
 }
 
 bool CameraFrame::project(const glm::dvec3& world, glm::dvec2& pixel) const {

@@ -32,6 +32,8 @@ struct CameraFrame {
   double halfWidthMm = 1, halfHeightMm = 1;  // parallel
   double ndcPerPixelX = 1, ndcPerPixelY = 1;  // 2 / width, 2 / height: ray() multiplies, once per pixel
 
+  // Throws std::invalid_argument when the camera (position, forward, up, lens) or the frame built
+  // from it is not finite: the renderer refuses such a camera instead of casting non-finite rays.
   CameraFrame(const Camera& camera, int width, int height);
   // World ray through an image point (pixel units); direction is unit length. Inline: the renderer
   // calls it once per pixel.

@@ -7,8 +7,11 @@
 
 namespace corridor {
 
-// Throws std::runtime_error "<path>: cannot open <what>" or "<path>: <what> over N MiB".
-std::string readTextFile(const std::string& path, const std::string& what, size_t maxBytes = size_t(16) << 20);
+// Regular files only: a directory, FIFO or device is refused by name without blocking (checked on the
+// opened descriptor, opened non-blocking). Throws std::runtime_error "<path>: cannot open <what> (why)",
+// "<path>: <what> is a directory" / "is not a regular file ..." or "<path>: <what> over N MiB".
+std::string readTextFile(const std::string& path, const std::string& what,
+                         size_t maxBytes = size_t(16) << 20);
 
 template <class Parse>
 auto parseTextFile(const std::string& path, const std::string& what, Parse&& parse) {
