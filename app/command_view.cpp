@@ -1,11 +1,11 @@
 // corridor view [VOLUME]: the interactive viewer (GLFW window). corridor screenshot: the same window
 // frame drawn offscreen through OSMesa, with no display, for tests and documentation.
+#include <unistd.h>
+
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <mutex>
-
-#include <unistd.h>
 
 #include "app/cli_validators.h"
 #include "app/command_line.h"
@@ -86,7 +86,8 @@ std::function<void(const ui::LoadProgressState&)> terminalLoadProgress() {
     int percent = int(100 * p.fraction);
     if (percent == *last) return;
     *last = percent;
-    std::fprintf(stderr, "\rcorridor: loading: %-11s %3d%%%s", p.stage.c_str(), percent, percent >= 100 ? "\n" : "");
+    std::fprintf(stderr, "\rcorridor: loading: %-11s %3d%%%s", p.stage.c_str(), percent,
+                 percent >= 100 ? "\n" : "");
     std::fflush(stderr);
   };
 }

@@ -1,6 +1,8 @@
-# libFuzzer targets for the parsers the project writes itself (transfer function, path file, volume
-# headers). Built with clang and -DCORRIDOR_FUZZ=ON; scripts/ci-fuzz.sh runs each for a bounded time.
-set(CORRIDOR_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+# libFuzzer targets: the parsers the project writes itself (transfer function, path file, volume
+# headers), the whole volume loader on in-memory files of each format, and the command-line parser.
+# Built with clang and -DCORRIDOR_FUZZ=ON; scripts/ci-fuzz.sh runs each for a bounded time.
+set(CORRIDOR_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined,float-cast-overflow -fno-omit-frame-pointer
+  -fno-sanitize-recover=undefined,float-cast-overflow)
 function(corridor_fuzz_target name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
@@ -14,3 +16,20 @@ corridor_fuzz_target(fuzz_transfer_function fuzz_transfer_function.cpp ${PROJECT
 corridor_fuzz_target(fuzz_path_file fuzz_path_file.cpp ${PROJECT_SOURCE_DIR}/io/path_file.cpp
   ${PROJECT_SOURCE_DIR}/renderer/text_file.cpp)
 corridor_fuzz_target(fuzz_volume_header fuzz_volume_header.cpp ${PROJECT_SOURCE_DIR}/io/volume_header.cpp)
+
+# The loader: our io sources instrumented, VTK and GDCM (not instrumented) linked as usual.
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOImage IOXML)
+find_package(ZLIB REQUIRED)
+set(CORRIDOR_FUZZ_GDCM ${gdcmMSFF_LIBRARY} ${gdcmDSED_LIBRARY} ${gdcmCommon_LIBRARY})
+set(CORRIDOR_IO_DIR ${PROJECT_SOURCE_DIR}/io)
+corridor_fuzz_target(fuzz_load_volume fuzz_load_volume.cpp ${CORRIDOR_IO_DIR}/volume_io.cpp
+  ${CORRIDOR_IO_DIR}/dicom_series.cpp ${CORRIDOR_IO_DIR}/axis_aligned_grid.cpp ${CORRIDOR_IO_DIR}/volume_header.cpp
+  ${CORRIDOR_IO_DIR}/memory_budget.cpp ${CORRIDOR_IO_DIR}/stderr_capture.cpp)
+target_include_directories(fuzz_load_volume SYSTEM PRIVATE ${GDCM_INCLUDE_DIR})
+target_link_libraries(fuzz_load_volume PRIVATE corridor_renderer ${VTK_LIBRARIES} ${CORRIDOR_FUZZ_GDCM} ZLIB::ZLIB)
+vtk_module_autoinit(TARGETS fuzz_load_volume MODULES ${VTK_LIBRARIES})
+
+# The command line: our validators and error path instrumented, the commands' code as built.
+corridor_fuzz_target(fuzz_command_line fuzz_command_line.cpp ${PROJECT_SOURCE_DIR}/app/cli_validators.cpp
+  ${PROJECT_SOURCE_DIR}/app/command_line.cpp)
+target_link_libraries(fuzz_command_line PRIVATE corridor_app_core)

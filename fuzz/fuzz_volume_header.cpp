@@ -13,7 +13,8 @@ namespace {
 void checkAccepted(const corridor::VolumeHeader& h) {
   for (int64_t d : h.dims)
     if (d < 2 || d > corridor::kMaxVoxelsPerAxis) std::abort();
-  if (h.voxelCount() > corridor::kMaxVoxels || h.bytesPerSample < 1 || h.bytesPerSample > 8 || h.components != 1)
+  if (h.voxelCount() > corridor::kMaxVoxels || h.bytesPerSample < 1 || h.bytesPerSample > 8 ||
+      h.components != 1)
     std::abort();
 }
 
@@ -22,7 +23,8 @@ void checkAccepted(const corridor::VolumeHeader& h) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   using Parser = corridor::VolumeHeader (*)(std::string_view);
-  for (Parser parse : {&corridor::parseMetaImageHeader, &corridor::parseNrrdHeader, &corridor::parseNiftiHeader}) {
+  for (Parser parse :
+       {&corridor::parseMetaImageHeader, &corridor::parseNrrdHeader, &corridor::parseNiftiHeader}) {
     try {
       checkAccepted(parse(bytes));
     } catch (const std::runtime_error&) {

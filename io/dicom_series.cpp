@@ -7,9 +7,12 @@
 #include <gdcmScanner.h>
 #include <gdcmTag.h>
 #include <gdcmTrace.h>
+#include <gdcmTransferSyntax.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +20,7 @@
 #include <iterator>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -95,9 +99,210 @@ void checkPixelModule(const std::string& f, const Value& value) {
                              " is absurd (|intercept| <= 1e6)");
 }
 
+// Largest slice file read: 16384 x 16384 x 2 bytes and room for the header.
+constexpr int64_t kMaxSliceFileBytes = int64_t(600) << 20;
+
+// Where a file's top-level (7FE0,0010) pixel data element is.
+struct PixelDataExtent {
+  bool found = false;
+  bool undefinedLength = false;  // encapsulated (compressed) pixel data
+  int64_t valueStart = 0, declaredBytes = 0, fileBytes = 0;
+  int64_t availableBytes() const { return std::max<int64_t>(0, fileBytes - valueStart); }
+};
+
+// Walks every data element of a DICOM file (file meta group, then the data set in its transfer
+// syntax, into sequences and items) before GDCM reads it: GDCM asserts (aborts the process) on some
+// malformed meta groups and on unknown transfer syntaxes, and allocates whatever length an element
+// declares, before noticing that the file is far shorter. Throws naming the file and the element.
+class DicomWalk {
+ public:
+  DicomWalk(std::string file, const std::string& bytes) : file_(std::move(file)), b_(bytes) {}
+
+  // Returns false when the file has no "DICM" marker and does not parse as implicit VR little
+  // endian either (not DICOM: the caller skips it). Throws for a "DICM" file that is malformed.
+  bool run(PixelDataExtent& pixels) {
+    pixels.fileBytes = int64_t(b_.size());
+    const bool marked = b_.size() >= 132 && b_.compare(128, 4, "DICM") == 0;
+    size_t at = 0;
+    if (marked) {
+      at = walkMeta();
+    } else {
+      explicit_ = false;  // a bare data set: GDCM tries implicit VR little endian
+    }
+    try {
+      walkDataSet(at, b_.size(), false, 0, &pixels);
+    } catch (const std::runtime_error&) {
+      if (marked) throw;
+      return false;
+    }
+    return true;
+  }
+
+ private:
+  [[noreturn]] void bad(const std::string& why) const {
+    throw std::runtime_error(file_ + ": malformed DICOM file (" + why + ")");
+  }
+  unsigned u16(size_t at) const {
+    const unsigned lo = static_cast<unsigned char>(b_[at]), hi = static_cast<unsigned char>(b_[at + 1]);
+    return bigEndian_ ? (lo << 8 | hi) : (hi << 8 | lo);
+  }
+  uint32_t u32(size_t at) const {
+    const uint32_t a = u16(at), c = u16(at + 2);
+    return bigEndian_ ? (a << 16 | c) : (c << 16 | a);
+  }
+  static std::string tagName(unsigned group, unsigned element) {
+    char text[16];
+    std::snprintf(text, sizeof text, "(%04X,%04X)", group, element);
+    return text;
+  }
+  static bool longVr(const std::string& vr) {
+    static const std::set<std::string> kLong = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ",
+                                                "SV", "UC", "UN", "UR", "UT", "UV"};
+    return kLong.count(vr) != 0;
+  }
+
+  // Group 0002, explicit VR little endian; sets the data set's encoding from its transfer syntax.
+  size_t walkMeta() {
+    size_t at = 132;
+    std::string uid;
+    bool sawUid = false;
+    while (at + 8 <= b_.size() && u16(at) == 0x0002) {
+      const unsigned element = u16(at + 2);
+      const std::string vr = b_.substr(at + 4, 2);
+      if (!std::isupper(static_cast<unsigned char>(vr[0])) ||
+          !std::isupper(static_cast<unsigned char>(vr[1])))
+        bad("meta element " + tagName(2, element) + " has no explicit VR");
+      if (vr == "SQ") bad("a sequence in the file meta group");
+      size_t length = 0, value = 0;
+      if (longVr(vr)) {
+        if (at + 12 > b_.size()) bad("the file ends in its file meta information");
+        length = u32(at + 8);
+        value = at + 12;
+      } else {
+        length = u16(at + 6);
+        value = at + 8;
+      }
+      if (value + length > b_.size())
+        bad("meta element " + tagName(2, element) + " runs past the end of the file");
+      if (element == 0x0010) {
+        uid = b_.substr(value, length);
+        while (!uid.empty() && (uid.back() == '\0' || uid.back() == ' ')) uid.pop_back();
+        sawUid = true;
+      }
+      at = value + length;
+    }
+    // GDCM asserts when the file ends inside (or right after) the group instead of failing.
+    if (at + 8 > b_.size()) bad("the file ends in its file meta information");
+    if (!sawUid) bad("no TransferSyntaxUID");
+    const gdcm::TransferSyntax::TSType ts = gdcm::TransferSyntax::GetTSType(uid.c_str());
+    if (ts == gdcm::TransferSyntax::TS_END)
+      throw std::runtime_error(file_ + ": unknown DICOM transfer syntax '" + uid.substr(0, 64) + "'");
+    const gdcm::TransferSyntax syntax(ts);
+    explicit_ = syntax.IsExplicit();
+    bigEndian_ = syntax.GetSwapCode() == gdcm::SwapCode::BigEndian;
+    deflated_ = ts == gdcm::TransferSyntax::DeflatedExplicitVRLittleEndian;
+    return at;
+  }
+
+  // Elements from `at` to `end`; in an item of undefined length, up to its delimiter.
+  size_t walkDataSet(size_t at, size_t end, bool inItem, int depth, PixelDataExtent* pixels) {
+    if (deflated_) return end;  // the data set is deflated: GDCM inflates it, nothing to walk here
+    if (depth > 16) bad("sequences nested more than 16 deep");
+    while (at + 8 <= end) {
+      const unsigned group = u16(at), element = u16(at + 2);
+      if (group == 0xFFFE) {
+        if (inItem && element == 0xE00D) return at + 8;
+        bad("unexpected item tag " + tagName(group, element));
+      }
+      size_t length = 0, value = 0;
+      bool sequence = false;
+      if (explicit_) {
+        const std::string vr = b_.substr(at + 4, 2);
+        if (!std::isupper(static_cast<unsigned char>(vr[0])) ||
+            !std::isupper(static_cast<unsigned char>(vr[1])))
+          bad("element " + tagName(group, element) + " has no valid VR");
+        sequence = vr == "SQ" || vr == "UN";
+        if (longVr(vr)) {
+          if (at + 12 > end) bad("element " + tagName(group, element) + " is cut off");
+          length = u32(at + 8);
+          value = at + 12;
+        } else {
+          length = u16(at + 6);
+          value = at + 8;
+        }
+      } else {
+        length = u32(at + 4);
+        value = at + 8;
+        sequence = true;  // an undefined length in implicit VR is a sequence
+      }
+      const bool undefined = length == 0xFFFFFFFFu;
+      if (pixels && depth == 0 && group == 0x7FE0 && element == 0x0010) {
+        pixels->found = true;
+        pixels->undefinedLength = undefined;
+        pixels->valueStart = int64_t(value);
+        pixels->declaredBytes = undefined ? 0 : int64_t(length);
+      }
+      if (undefined) {
+        if (!sequence && !(group == 0x7FE0 && element == 0x0010))
+          bad("element " + tagName(group, element) + " has an undefined length");
+        at = walkItems(value, end, depth);
+        continue;
+      }
+      if (value + length > end)
+        bad((group == 0x7FE0 && element == 0x0010 ? "pixel data " : "element ") + tagName(group, element) +
+            " length " + std::to_string(length) + " runs past the end of the file (" +
+            std::to_string(end - value) + " bytes left)");
+      at = value + length;
+    }
+    if (inItem) bad("an item has no delimiter");
+    return end;
+  }
+
+  // Items of a sequence (or fragments of encapsulated pixel data) up to the sequence delimiter.
+  size_t walkItems(size_t at, size_t end, int depth) {
+    while (at + 8 <= end) {
+      const unsigned group = u16(at), element = u16(at + 2);
+      const uint32_t length = u32(at + 4);
+      if (group != 0xFFFE) bad("a sequence holds " + tagName(group, element) + " instead of an item");
+      if (element == 0xE0DD) return at + 8;
+      if (element != 0xE000) bad("unexpected item tag " + tagName(group, element));
+      if (length == 0xFFFFFFFFu) {
+        at = walkDataSet(at + 8, end, true, depth + 1, nullptr);
+      } else {
+        if (at + 8 + length > end)
+          bad("an item of " + std::to_string(length) + " bytes runs past the end of the file");
+        at += 8 + length;
+      }
+    }
+    bad("a sequence has no delimiter");
+  }
+
+  std::string file_;
+  const std::string& b_;
+  bool explicit_ = true, bigEndian_ = false, deflated_ = false;
+};
+
+// Reads and walks one file of a series directory; false when it is not DICOM.
+bool walkDicomFile(const std::string& file, PixelDataExtent& pixels) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(file, ec);
+  if (ec) throw std::runtime_error(file + ": cannot read file size");
+  std::ifstream in(file, std::ios::binary);
+  if (int64_t(size) > kMaxSliceFileBytes) {
+    char marker[4] = {0, 0, 0, 0};
+    in.seekg(128);
+    in.read(marker, 4);
+    if (std::string(marker, 4) != "DICM") return false;  // a large file that is not DICOM: skipped
+    throw std::runtime_error(file + ": " + std::to_string(size >> 20) + " MiB is too large for one slice");
+  }
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return DicomWalk(file, bytes).run(pixels);
+}
+
 struct Scan {
   gdcm::Scanner scanner;
   std::vector<DicomSeriesInfo> series;
+  std::map<std::string, PixelDataExtent> pixels;  // per file, from its walk
 };
 
 void scanDirectory(const std::string& directory, Scan& scan) {
@@ -115,6 +320,19 @@ void scanDirectory(const std::string& directory, Scan& scan) {
     if (it->is_regular_file(ec)) files.push_back(it->path().string());
   if (ec) throw std::runtime_error(directory + ": cannot read directory (" + ec.message() + ")");
   if (files.empty()) throw std::runtime_error(directory + ": empty directory (no DICOM files)");
+  // Only files that walk as DICOM reach GDCM (its scanner would abort or allocate on the others).
+  std::vector<std::string> walked;
+  for (const std::string& f : files) {
+    PixelDataExtent pixels;
+    if (walkDicomFile(f, pixels)) {
+      walked.push_back(f);
+      scan.pixels[f] = pixels;
+    }
+  }
+  if (walked.empty())
+    throw std::runtime_error(directory + ": no DICOM image files among " + std::to_string(files.size()) +
+                             " files");
+  files.swap(walked);
   std::sort(files.begin(), files.end());
   for (const gdcm::Tag& t : {kSeriesUid, kPosition, kOrientation, kRows, kColumns, kPixelSpacing,
                              kDescription, kModality, kFrames, kSamplesPerPixel, kBitsAllocated, kBitsStored,
@@ -148,48 +366,9 @@ void scanDirectory(const std::string& directory, Scan& scan) {
       [](const DicomSeriesInfo& a, const DicomSeriesInfo& b) { return a.files.size() > b.files.size(); });
 }
 
-// Where the (7FE0,0010) pixel data element of a file is, found by its little-endian tag bytes
-// (implicit or explicit VR): its value's start, its declared length, and the file size.
-struct PixelDataExtent {
-  bool found = false;
-  bool undefinedLength = false;  // encapsulated (compressed) pixel data
-  int64_t valueStart = 0, declaredBytes = 0, fileBytes = 0;
-  int64_t availableBytes() const { return std::max<int64_t>(0, fileBytes - valueStart); }
-};
-
-// Largest slice file read: 16384 x 16384 x 2 bytes and room for the header.
-constexpr int64_t kMaxSliceFileBytes = int64_t(600) << 20;
-
-PixelDataExtent pixelDataExtent(const std::string& file) {
-  PixelDataExtent e;
-  std::error_code ec;
-  e.fileBytes = int64_t(std::filesystem::file_size(file, ec));
-  if (ec) throw std::runtime_error(file + ": cannot read file size");
-  if (e.fileBytes > kMaxSliceFileBytes)
-    throw std::runtime_error(file + ": " + std::to_string(e.fileBytes >> 20) +
-                             " MiB is too large for one slice");
-  std::ifstream in(file, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string tag("\xE0\x7F\x10\x00", 4);
-  size_t at = bytes.find(tag, std::min<size_t>(bytes.size(), 132));
-  if (at == std::string::npos || at + 8 > bytes.size()) return e;
-  e.found = true;
-  const bool explicitVr = bytes.compare(at + 4, 2, "OW") == 0 || bytes.compare(at + 4, 2, "OB") == 0;
-  const size_t lengthAt = at + (explicitVr ? 8 : 4);
-  e.valueStart = int64_t(lengthAt + 4);
-  if (lengthAt + 4 > bytes.size()) return e;
-  uint32_t length = 0;
-  for (int b = 3; b >= 0; --b)
-    length = length << 8 | uint32_t(static_cast<unsigned char>(bytes[lengthAt + size_t(b)]));
-  e.undefinedLength = length == 0xFFFFFFFFu;
-  e.declaredBytes = int64_t(length);
-  return e;
-}
-
 // The pixel data a slice must hold, checked on the file before GDCM reads it: GDCM allocates a
 // declared length that runs past the end of the file, and zero-fills a short one.
-void checkPixelDataLength(const std::string& file, int64_t needBytes) {
-  const PixelDataExtent e = pixelDataExtent(file);
+void checkPixelDataLength(const std::string& file, const PixelDataExtent& e, int64_t needBytes) {
   if (!e.found || e.undefinedLength) return;  // no pixel data element found / compressed: GDCM decodes
   if (e.declaredBytes > e.availableBytes())
     throw std::runtime_error(file + ": pixel data length " + std::to_string(e.declaredBytes) +
@@ -429,7 +608,7 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
   checkMemoryBudget(where, int64_t(voxels) * (even ? 6 : 10));
   for (const Slice& slice : slices) {
     const double bitsAllocated = decimals(scan.scanner.GetValue(slice.file.c_str(), kBitsAllocated))[0];
-    checkPixelDataLength(slice.file, int64_t(perSlice) * int64_t(bitsAllocated / 8));
+    checkPixelDataLength(slice.file, scan.pixels[slice.file], int64_t(perSlice) * int64_t(bitsAllocated / 8));
   }
   std::vector<float> hu;
   hu.reserve(perSlice * slices.size());

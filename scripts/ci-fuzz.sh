@@ -1,19 +1,23 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang (ASan + UBSan) and runs each for a bounded time, starting
-# from the seed corpus in fuzz/corpus/. Fails on the first crash, leak or UB report; the crashing
-# input is left in $BUILD/crashes/.
+# Builds the libFuzzer targets with clang (ASan + UBSan incl. float-cast-overflow) and runs each for
+# a bounded time, starting from the seed corpus in fuzz/corpus/. Fails on the first crash, leak, UB
+# report, timeout or allocation over the RSS limit; the crashing input is left in $BUILD/crashes/.
+# Targets: the transfer-function, path and volume-header parsers, the whole volume loader on
+# in-memory files of every format (DICOM through a temporary directory), and the command line.
 # Usage: scripts/ci-fuzz.sh [seconds-per-target (default 25)]   env: BUILD (default build-fuzz), JOBS (2)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 SECONDS_EACH=${1:-25}
 BUILD=${BUILD:-$ROOT/build-fuzz}
 JOBS=${JOBS:-2}
-TARGETS=(fuzz_transfer_function fuzz_path_file fuzz_volume_header)
+TARGETS=(fuzz_transfer_function fuzz_path_file fuzz_volume_header fuzz_load_volume fuzz_command_line)
 CXX=clang++ cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCORRIDOR_FUZZ=ON \
   -DCORRIDOR_BUILD_VIEWER=OFF -DCORRIDOR_BUILD_TESTS=OFF > "$BUILD.configure.log" 2>&1 ||
   { cat "$BUILD.configure.log"; exit 1; }
 ninja -C "$BUILD" -j "$JOBS" "${TARGETS[@]}"
 mkdir -p "$BUILD/crashes"
+# VTK and GDCM are not instrumented; their one-time allocations are not ours to report as leaks.
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$ROOT/scripts/lsan-suppressions.txt}
 status=0
 for target in "${TARGETS[@]}"; do
   corpus="$BUILD/corpus/${target#fuzz_}"

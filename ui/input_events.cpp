@@ -64,7 +64,8 @@ std::vector<ScriptedEvent> parseEventScript(const std::string& text) {
       fail("time '" + first + "' is not a number");
     }
     // NaN would pass the ordering check and inf or 1e9 would run (and grow) for ever: bounded here.
-    if (!(std::isfinite(t) && t >= 0 && t <= 3600)) fail("time '" + first + "' is not a finite number of seconds in 0..3600");
+    if (!(std::isfinite(t) && t >= 0 && t <= 3600))
+      fail("time '" + first + "' is not a finite number of seconds in 0..3600");
     if (t < lastTime) fail("times must not decrease");
     lastTime = t;
     std::string verb;

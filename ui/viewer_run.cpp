@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "ui/frame_presenter.h"
+#include "ui/gl_loader.h"
 #include "ui/offscreen_session.h"
 #include "ui/window_session.h"
 
@@ -51,6 +52,9 @@ Rgba8Image runOffscreen(ViewerApp& app, const RunOptions& options) {
     app.frame(t, w, h);
     presenter.draw(app.shown().image.get(), app.shown().serial, w, h, app.panelVisible());
     handleScreenshotButton(app, presenter, w, h);
+    // OSMesa has no swap to end a frame: without this, the buffers ImGui's backend re-specifies
+    // every frame pile up inside Mesa (memory grew ~3 MB per virtual second with the panel).
+    glExtra.finish();
   };
   // A scan loading on its thread: draw (at virtual time 0, real time passing) until it is in, so
   // the loading path is exercised and the scripted run starts on the loaded scene.
@@ -58,7 +62,8 @@ Rgba8Image runOffscreen(ViewerApp& app, const RunOptions& options) {
     drawFrame(0.0);
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  if (!app.scene().volume) throw std::runtime_error(app.lastLoadError().empty() ? "no volume to show" : app.lastLoadError());
+  if (!app.scene().volume)
+    throw std::runtime_error(app.lastLoadError().empty() ? "no volume to show" : app.lastLoadError());
   int frame = 0;
   double t = 0;
   for (; t <= end + 1e-9; t = ++frame * dt) drawFrame(t);

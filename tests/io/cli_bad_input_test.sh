@@ -224,9 +224,11 @@ if "$corridor" screenshot --help > /dev/null 2>&1; then
   check --seconds "not a finite number" screenshot "${phantom[@]}" --seconds 1e9 --grab "$dir/g.png"
   check nosuch.mha "no such file" screenshot "$dir/nosuch.mha" --seconds 1 --grab "$dir/g.png"
   if command -v xvfb-run > /dev/null; then
-    xvfb-run -a "$corridor" view "$dir/nosuch.mha" --seconds 3 > "$dir/out" 2> "$dir/err" < /dev/null
-    status=$?
-    if [ "$status" -ne 2 ] || ! grep -q '^corridor: error: .*nosuch.mha' "$dir/err"; then
+    # The status of corridor itself (xvfb-run's own can be non-zero when its cleanup races).
+    xvfb-run -a sh -c '"$0" view "$1" --seconds 3; echo $? > "$2"' "$corridor" "$dir/nosuch.mha" "$dir/status" \
+      > "$dir/out" 2> "$dir/err" < /dev/null
+    status=$(cat "$dir/status" 2> /dev/null || echo none)
+    if [ "$status" != 2 ] || ! grep -q '^corridor: error: .*nosuch.mha' "$dir/err"; then
       echo "FAIL: corridor view nosuch.mha --seconds 3 -> status $status:"; cat "$dir/err"; fail=1
     else
       echo "ok: view of a missing scan exits 2: $(grep '^corridor: error:' "$dir/err")"

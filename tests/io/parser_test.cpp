@@ -14,7 +14,8 @@ namespace {
 
 TEST(Parsers, MetaImageHeaderFields) {
   VolumeHeader h = parseMetaImageHeader(
-      "ObjectType = Image\nNDims = 3\nDimSize = 512 512 141\nElementType = MET_SHORT\nElementSpacing = 0.7 0.7 2\n"
+      "ObjectType = Image\nNDims = 3\nDimSize = 512 512 141\nElementType = MET_SHORT\nElementSpacing = 0.7 "
+      "0.7 2\n"
       "Offset = 1 2 3\nCompressedData = True\nCompressedDataSize = 1000\nElementDataFile = LOCAL\nrest");
   EXPECT_EQ(h.dims[2], 141);
   EXPECT_EQ(h.bytesPerSample, 2);
@@ -22,20 +23,30 @@ TEST(Parsers, MetaImageHeaderFields) {
   EXPECT_EQ(h.compressedBytes, 1000);
   EXPECT_DOUBLE_EQ(h.axes[2][2], 2.0);
   EXPECT_EQ(h.origin, glm::dvec3(1, 2, 3));
-  EXPECT_EQ(h.dataOffset, int64_t(std::string_view("ObjectType = Image\nNDims = 3\nDimSize = 512 512 141\nElementType = "
-                                                    "MET_SHORT\nElementSpacing = 0.7 0.7 2\nOffset = 1 2 3\nCompressedData "
-                                                    "= True\nCompressedDataSize = 1000\nElementDataFile = LOCAL\n").size()));
+  EXPECT_EQ(h.dataOffset,
+            int64_t(std::string_view("ObjectType = Image\nNDims = 3\nDimSize = 512 512 141\nElementType = "
+                                     "MET_SHORT\nElementSpacing = 0.7 0.7 2\nOffset = 1 2 3\nCompressedData "
+                                     "= True\nCompressedDataSize = 1000\nElementDataFile = LOCAL\n")
+                        .size()));
 }
 
 TEST(Parsers, MalformedHeadersThrowNotCrash) {
-  const char* metas[] = {"", "=", "NDims = 3\n", "DimSize = 1 2 3\nElementDataFile = LOCAL\n",
-                         "NDims = 3\nDimSize = a b c\nElementType = MET_SHORT\nElementDataFile = LOCAL\n",
-                         "NDims = 3\nDimSize = 4 4 4\nElementType = MET_SHORT\nElementSpacing = 1 1\nElementDataFile = LOCAL\n",
-                         "NDims = 3\nDimSize = 4 4 4\nElementType = MET_SHORT\nElementDataFile = LIST\n"};
+  const char* metas[] = {
+      "",
+      "=",
+      "NDims = 3\n",
+      "DimSize = 1 2 3\nElementDataFile = LOCAL\n",
+      "NDims = 3\nDimSize = a b c\nElementType = MET_SHORT\nElementDataFile = LOCAL\n",
+      "NDims = 3\nDimSize = 4 4 4\nElementType = MET_SHORT\nElementSpacing = 1 1\nElementDataFile = LOCAL\n",
+      "NDims = 3\nDimSize = 4 4 4\nElementType = MET_SHORT\nElementDataFile = LIST\n"};
   for (const char* m : metas) EXPECT_THROW(parseMetaImageHeader(m), std::runtime_error) << m;
-  const char* nrrds[] = {"", "NRRD", "NRRD0004\n", "NRRD0004\ntype: short\ndimension: 3\nsizes: 2 2\n\n",
-                         "NRRD0004\ntype: short\ndimension: 3\nsizes: 2 2 2\nspace directions: (1,0,0 (0,1,0)\n\n",
-                         "NRRD0004\ntype: short\ndimension: 3\nsizes: 2 2 2\nencoding: bzip2\n\n"};
+  const char* nrrds[] = {
+      "",
+      "NRRD",
+      "NRRD0004\n",
+      "NRRD0004\ntype: short\ndimension: 3\nsizes: 2 2\n\n",
+      "NRRD0004\ntype: short\ndimension: 3\nsizes: 2 2 2\nspace directions: (1,0,0 (0,1,0)\n\n",
+      "NRRD0004\ntype: short\ndimension: 3\nsizes: 2 2 2\nencoding: bzip2\n\n"};
   for (const char* n : nrrds) EXPECT_THROW(parseNrrdHeader(n), std::runtime_error) << n;
   EXPECT_THROW(parseNiftiHeader(std::string(348, '\0')), std::runtime_error);
   EXPECT_THROW(parseNiftiHeader("short"), std::runtime_error);
@@ -45,7 +56,9 @@ TEST(Parsers, NiftiByteSwappedHeaderIsRead) {
   testing::NiftiFixture nii;
   std::string h = nii.header();
   // Swap every field this parser reads to big endian.
-  auto swapAt = [&](size_t at, size_t width) { std::reverse(h.begin() + std::ptrdiff_t(at), h.begin() + std::ptrdiff_t(at + width)); };
+  auto swapAt = [&](size_t at, size_t width) {
+    std::reverse(h.begin() + std::ptrdiff_t(at), h.begin() + std::ptrdiff_t(at + width));
+  };
   swapAt(0, 4);
   for (size_t i = 0; i < 8; ++i) swapAt(40 + 2 * i, 2);
   swapAt(70, 2);
@@ -65,6 +78,83 @@ TEST(Parsers, PathAndTransferFunctionRejectGarbage) {
   EXPECT_EQ(parsePath("# c\n1 2 3 # tail\n\n4 5 6\n").size(), 2u);
   EXPECT_THROW(TransferFunction::parse("-1000 2 0 0 0\n"), std::exception);
   EXPECT_THROW(TransferFunction::parse("x"), std::exception);
+}
+
+// Issue 13: numbers in headers are checked finite, whole and in range before use (these were
+// float-to-integer overflows under UBSan, or silently wrong geometry).
+TEST(Parsers, HeaderByteCountsMustBeWholeAndBounded) {
+  const std::string base = "NDims = 3\nDimSize = 4 3 2\nElementType = MET_SHORT\n";
+  for (const char* field : {"CompressedDataSize = 1e300\n", "CompressedDataSize = 2.5\n",
+                            "HeaderSize = 1e300\n", "HeaderSize = -7\n", "CompressedDataSize = nan\n"}) {
+    try {
+      parseMetaImageHeader(base + field + "ElementDataFile = LOCAL\n");
+      ADD_FAILURE() << field << " was accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("byte count"), std::string::npos) << e.what();
+    }
+  }
+  const std::string nrrd = "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\n";
+  EXPECT_THROW(parseNrrdHeader(nrrd + "byte skip: 1e300\n\n"), std::runtime_error);
+  EXPECT_THROW(parseNrrdHeader(nrrd + "byte skip: -2\n\n"), std::runtime_error);
+  EXPECT_THROW(parseNrrdHeader(nrrd + "encoding: gzip\nbyte skip: -1\n\n"), std::runtime_error);
+  const VolumeHeader tail = parseNrrdHeader(nrrd + "byte skip: -1\n\nDATA");
+  EXPECT_EQ(tail.dataOffset, -1);
+  EXPECT_EQ(tail.headerBytes, int64_t(nrrd.size() + std::string("byte skip: -1\n\n").size()));
+}
+
+TEST(Parsers, DirectionCosinesAreUnitAndOrthogonal) {
+  const std::string base =
+      "NDims = 3\nDimSize = 4 3 2\nElementType = MET_SHORT\nElementSpacing = 0.5 0.5 2\n";
+  EXPECT_THROW(parseMetaImageHeader(base + "TransformMatrix = 2 0 0 0 1 0 0 0 1\nElementDataFile = LOCAL\n"),
+               std::runtime_error);
+  EXPECT_THROW(
+      parseMetaImageHeader(base + "TransformMatrix = 1 0 0 0.6 0.8 0 0 0 1\nElementDataFile = LOCAL\n"),
+      std::runtime_error);
+  // Rounding in the file is normalised away: the spacing stays what ElementSpacing says.
+  const VolumeHeader h =
+      parseMetaImageHeader(base + "TransformMatrix = 1.0004 0 0 0 1 0 0 0 -1\nElementDataFile = LOCAL\n");
+  EXPECT_DOUBLE_EQ(h.axes[0][0], 0.5);
+  EXPECT_DOUBLE_EQ(h.axes[2][2], -2.0);
+  EXPECT_THROW(parseNrrdHeader("NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\n"
+                               "space directions: (1,0,0) (1,1,0) (0,0,1)\n\n"),
+               std::runtime_error);
+}
+
+TEST(Parsers, OriginSpacingAndRescaleLimits) {
+  const std::string base = "NDims = 3\nDimSize = 4 3 2\nElementType = MET_SHORT\n";
+  EXPECT_THROW(parseMetaImageHeader(base + "Offset = 1e300 0 0\nElementDataFile = LOCAL\n"),
+               std::runtime_error);
+  EXPECT_THROW(parseMetaImageHeader(base + "ElementSpacing = 1e-5 1 1\nElementDataFile = LOCAL\n"),
+               std::runtime_error);
+  EXPECT_THROW(parseMetaImageHeader(base + "ElementSpacing = 1 1 1e6\nElementDataFile = LOCAL\n"),
+               std::runtime_error);
+  testing::NiftiFixture nifti;
+  nifti.sclSlope = 1e30f;
+  EXPECT_THROW(parseNiftiHeader(nifti.header()), std::runtime_error);
+}
+
+TEST(Parsers, OverlongHeadersAreNamedAsSuch) {
+  std::string text;
+  while (text.size() < kMaxHeaderBytes + 100) text += "Comment = padding padding padding\n";
+  text.resize(kMaxHeaderBytes);  // what the loader reads of the file
+  try {
+    parseMetaImageHeader(text);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("longer than 64 KiB"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Parsers, PathNeedsTwoDistinctWaypoints) {
+  for (const char* text : {"1 2 3\n", "1 2 3\n1 2 3\n1 2 3\n"}) {
+    try {
+      parsePath(text);
+      ADD_FAILURE() << text;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("2 distinct waypoints"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(parsePath("1 2 3\n1 2 3\n1 2 4\n").size(), 3u);
 }
 
 }  // namespace
