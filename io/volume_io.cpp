@@ -155,7 +155,9 @@ void checkPayload(const std::string& path, const VolumeHeader& h, bool payloadGz
   // The payload is read whole (by VTK or here) and converted to int16: both must fit in memory.
   checkMemoryBudget(path, need + 2 * h.voxelCount());
   if (payloadGzipped) {
-    checkDeflateRatio(path, h.dataOffset > 0 ? size - h.dataOffset : size, need, "a gzip stream");
+    // .nii.gz: the whole file is the stream (vox_offset counts decompressed bytes); NRRD: after the header.
+    const bool wholeFile = lowerExtension(path) == ".nii.gz" || h.dataOffset <= 0;
+    checkDeflateRatio(path, wholeFile ? size : size - h.dataOffset, need, "a gzip stream");
     // The stated size counts the whole decompressed file (header included for .nii.gz).
     int64_t stated = gzipStatedSize(dataPath);
     int64_t expected = need + (h.dataFile.empty() && lowerExtension(path) == ".nii.gz" ? h.dataOffset : 0);

@@ -10,9 +10,12 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <limits>
+#include <memory>
 
 #include "io/path_file.h"
 #include "io/volume_io.h"
+#include "renderer/renderer.h"
 #include "renderer/transfer_function.h"
 #include "tests/io/io_test_support.h"
 #include "tests/io/nifti_fixture.h"
@@ -322,6 +325,9 @@ TEST(HostileInput, CompressedPayloadsAreCheckedBeforeInflating) {
                       "NRRD0004\ntype: double\ndimension: 3\nsizes: 1024 1024 1024\nencoding: gzip\n\n" +
                           testing::readBytes(dir.file("payload.gz")));
   expectRefused(dir.file("bomb.nrrd"), "cannot hold the 8589934592 bytes");
+  // Small valid compressed files still load: the ratio bound counts the whole .nii.gz stream.
+  testing::writeGzip(dir.file("small.nii.gz"), testing::NiftiFixture{}.header() + std::string(48, '\1'));
+  EXPECT_EQ(loadVolume(dir.file("small.nii.gz")).dims, glm::ivec3(4, 3, 2));
 }
 
 TEST(HostileInput, NrrdByteSkipMinusOneNeedsTheWholePayloadAfterTheHeader) {
@@ -365,6 +371,31 @@ TEST(HostileInput, SilentlyWrongGeometryIsRefused) {
   fine.replace(fine.find("nan 1 1"), 7, "0.5 1 2");
   testing::writeBytes(dir.file("fine.vti"), fine);
   EXPECT_EQ(loadVolume(dir.file("fine.vti")).spacing, glm::dvec3(0.5, 1, 2));
+}
+
+TEST(HostileInput, RendererRefusesNonFiniteCameras) {
+  // The last line of defence behind the command line's checks: a non-finite camera never reaches
+  // the ray kernels (NaN passes every clamp and becomes an out-of-bounds voxel index there).
+  auto volume = std::make_shared<Volume>();
+  volume->dims = glm::ivec3(4, 4, 4);
+  volume->hu.assign(64, -1000);
+  Renderer renderer;
+  renderer.setVolume(volume);
+  RenderSettings settings;
+  settings.width = settings.height = 8;
+  Image image;
+  FrameStats stats;
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  std::vector<Camera> cameras(5, Camera::lookAt({-5, 1, 1}, {1, 1, 1}, {0, 0, 1}));
+  cameras[0].position.x = nan;
+  cameras[1].forward = glm::dvec3(-inf, 0, 0);  // what --camera 1e308,.. --look -1e308,.. gave
+  cameras[2].up.z = inf;
+  cameras[3].verticalFovDeg = nan;
+  cameras[4].projection = Projection::Parallel;
+  cameras[4].viewWidthMm = nan;
+  for (const Camera& c : cameras)
+    EXPECT_THROW(renderer.render(c, settings, image, stats), std::invalid_argument);
+  EXPECT_NO_THROW(renderer.render(Camera::lookAt({-5, 1, 1}, {1, 1, 1}, {0, 0, 1}), settings, image, stats));
 }
 
 TEST(HostileInput, TextInputsMustBeRegularFiles) {

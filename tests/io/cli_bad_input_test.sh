@@ -208,6 +208,14 @@ check "subcommand" "required"
 check longheader.mha "longer than 64 KiB" render "$dir/longheader.mha" "${view[@]}" -o "$dir/x.png"
 check one_point.txt "distinct waypoints" bench "${phantom[@]}" --path "$dir/one_point.txt" --frames 1
 
+# 4. A step far below the voxel size is coarsened to the work bound, with a note, and the frame renders.
+if "$corridor" render --phantom colon --step 1e-9 --size 16x16 --mode basic "${view[@]}" -o "$dir/step.png" \
+    > "$dir/out" 2> "$dir/err" && grep -q '^corridor: note: ray step .* coarsened to' "$dir/err"; then
+  echo "ok: $(cat "$dir/err")"
+else
+  echo "FAIL: --step 1e-9 was not coarsened with a note:"; cat "$dir/err"; fail=1
+fi
+
 # The hand-written DICOM series itself loads (so the refusals above are about the one bad field).
 if ! "$corridor" render "$dir/dcm_ok" --camera 2,2,-5 --look 2,2,1 --size 8x8 -o "$dir/ok.png" > "$dir/out" 2> "$dir/err"; then
   echo "FAIL: the valid hand-written DICOM series does not load:"; cat "$dir/err"; fail=1
@@ -216,7 +224,7 @@ else
 fi
 
 # 4 and 7: the viewer commands (built with the viewer only).
-if "$corridor" screenshot --help > /dev/null 2>&1; then
+if "$corridor" --help 2> /dev/null | grep -q "^  screenshot"; then
   check fifo.events "not a regular file" screenshot "${phantom[@]}" --script "$dir/fifo.events" --grab "$dir/g.png"
   check long.events "time" screenshot "${phantom[@]}" --script "$dir/long.events" --grab "$dir/g.png"
   check inf.events "time" screenshot "${phantom[@]}" --script "$dir/inf.events" --grab "$dir/g.png"
