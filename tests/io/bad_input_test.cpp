@@ -7,13 +7,16 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <iostream>
 #include <limits>
 #include <memory>
 
 #include "io/path_file.h"
+#include "io/stderr_capture.h"
 #include "io/volume_io.h"
 #include "renderer/renderer.h"
 #include "renderer/transfer_function.h"
@@ -396,6 +399,22 @@ TEST(HostileInput, RendererRefusesNonFiniteCameras) {
   for (const Camera& c : cameras)
     EXPECT_THROW(renderer.render(c, settings, image, stats), std::invalid_argument);
   EXPECT_NO_THROW(renderer.render(Camera::lookAt({-5, 1, 1}, {1, 1, 1}, {0, 0, 1}), settings, image, stats));
+}
+
+TEST(HostileInput, ThirdPartyStderrIsCapturedAndRestored) {
+  std::string text, last;
+  {
+    StderrCapture capture;
+    std::fprintf(stderr, "ERROR: In vtkSomething.cxx, line 1\n");
+    std::cerr << "Uncompress failed\n";
+    text = capture.text();
+    last = capture.lastLine();
+  }
+  EXPECT_NE(text.find("vtkSomething"), std::string::npos) << text;
+  EXPECT_EQ(last, "Uncompress failed");
+  // stderr is back on its original descriptor: a new capture starts empty.
+  StderrCapture again;
+  EXPECT_EQ(again.text(), "");
 }
 
 TEST(HostileInput, TextInputsMustBeRegularFiles) {

@@ -102,6 +102,9 @@ printf '\377\377\377\377' | dd of="$dir/faketrailer.nrrd" bs=1 seek=$(($(stat -c
   printf '<PointData Scalars="s"><DataArray type="Int16" Name="s" format="ascii">'
   for i in $(seq 24); do printf '0 '; done
   printf '</DataArray></PointData>\n</Piece>\n</ImageData>\n</VTKFile>\n'; } > "$dir/nan.vti"
+# A VTK XML file cut off in its data: VTK's reader errors are summarised in the line, not dumped.
+printf '<?xml version="1.0"?>\n<VTKFile type="ImageData" version="0.1">\n<ImageData WholeExtent="0 3 0 2 0 1" Origin="0 0 0" Spacing="1 1 1">\n<Piece Extent="0 3 0 2 0 1">\n<PointData Scalars="s"><DataArray type="Int16" Name="s" format="ascii">1 2 3' \
+  > "$dir/cut.vti"
 dicom_series "$dir/dcm_ok"
 dicom_series "$dir/dcm_bits1" bits=1 stored=1 pixel_bytes=6
 dicom_series "$dir/dcm_bits12" bits=12 stored=12 pixel_bytes=72
@@ -205,6 +208,7 @@ check --size "required" render "${phantom[@]}" --size
 check --mode "not in" render "${phantom[@]}" --mode fast -o "$dir/x.png"
 check "--nonsense" "not expected" render "${phantom[@]}" --nonsense -o "$dir/x.png"
 check "subcommand" "required" 
+check cut.vti "cannot read header" render "$dir/cut.vti" "${view[@]}" -o "$dir/x.png"
 check longheader.mha "longer than 64 KiB" render "$dir/longheader.mha" "${view[@]}" -o "$dir/x.png"
 check one_point.txt "distinct waypoints" bench "${phantom[@]}" --path "$dir/one_point.txt" --frames 1
 
