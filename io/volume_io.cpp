@@ -147,6 +147,9 @@ void checkCompressedStream(const std::string& path, const std::string& dataPath,
 // The voxel payload the header promises must be in the file before VTK allocates for it.
 void checkPayload(const std::string& path, const VolumeHeader& h, bool payloadGzipped) {
   const std::string dataPath = payloadPath(path, h);
+  std::error_code ec;
+  if (fs::exists(dataPath, ec) && !fs::is_regular_file(dataPath, ec))  // a FIFO would block the reader
+    throw std::runtime_error(path + ": data file " + dataPath + " is not a regular file");
   const int64_t size = fileSize(dataPath);
   if (size < 0) throw std::runtime_error(path + ": data file " + dataPath + " is missing or unreadable");
   const int64_t need = h.payloadBytes();

@@ -71,7 +71,8 @@ printf -- '-1000 0 0 0 0\n-500 0.5 x 1 1\n' > "$dir/bad.tf"
 printf '1 2 3\n4 5\n' > "$dir/bad_path.txt"
 printf '10 20 30\n10 20 30\n10 20 30\n' > "$dir/same_points.txt"
 printf '10 20 30\n' > "$dir/one_point.txt"
-mkfifo "$dir/fifo.tf" "$dir/fifo_path.txt" "$dir/fifo.events"
+mkfifo "$dir/fifo.tf" "$dir/fifo_path.txt" "$dir/fifo.events" "$dir/fifo.raw"
+printf 'NDims = 3\nDimSize = 4 3 2\nElementType = MET_SHORT\nElementDataFile = fifo.raw\n' > "$dir/detached.mhd"
 printf '0 key_down w\n1e9 key_up w\n' > "$dir/long.events"
 printf '0 key_down w\ninf key_up w\n' > "$dir/inf.events"
 printf '0 key_down w\nnan key_up w\n' > "$dir/nan.events"
@@ -181,6 +182,7 @@ check s0.dcm "RescaleSlope 0 is zero" render "$dir/dcm_slope0" "${view[@]}" -o "
 # 3. Special files: refused by name, never blocking.
 check fifo.tf "not a regular file" render "${phantom[@]}" --tf "$dir/fifo.tf" "${view[@]}" -o "$dir/x.png"
 check fifo_path.txt "not a regular file" bench "${phantom[@]}" --path "$dir/fifo_path.txt" --frames 1
+check detached.mhd "fifo.raw is not a regular file" render "$dir/detached.mhd" "${view[@]}" -o "$dir/x.png"
 check tfdir "is a directory" render "${phantom[@]}" --tf "$dir/tfdir" "${view[@]}" -o "$dir/x.png"
 
 # 4. Bounded work.
