@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "io/memory_budget.h"
 #include "io/path_file.h"
 #include "io/volume_header.h"
 #include "renderer/transfer_function.h"
@@ -143,6 +144,20 @@ TEST(Parsers, OverlongHeadersAreNamedAsSuch) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("longer than 64 KiB"), std::string::npos) << e.what();
   }
+}
+
+TEST(Parsers, MemoryBudgetNamesTheClaim) {
+  // A claim beyond this machine's memory is refused with the file and the size, before allocating.
+  const int64_t petabyte = int64_t(1) << 50;
+  try {
+    checkMemoryBudget("huge.mha", petabyte);
+    FAIL() << "a petabyte fit the budget";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("huge.mha: too large for memory (1.13e+06 GB claimed", 0), 0u) << what;
+  }
+  EXPECT_NO_THROW(checkMemoryBudget("small.mha", int64_t(1) << 20));
+  EXPECT_GT(physicalMemoryBytes(), int64_t(1) << 20);
 }
 
 TEST(Parsers, PathNeedsTwoDistinctWaypoints) {
