@@ -1,12 +1,14 @@
 // corridor view [VOLUME]: the interactive viewer (GLFW window). corridor screenshot: the same window
 // frame drawn offscreen through OSMesa, with no display, for tests and documentation.
+#include <unistd.h>
+
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <mutex>
 
-#include <unistd.h>
-
+#include "app/cli_validators.h"
+#include "app/command_line.h"
 #include "app/commands.h"
 #include "app/scene.h"
 #include "ui/viewer_app.h"
@@ -42,7 +44,7 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
   cmd.add_option("--window", o.window, "Window size WxH in pixels");
   cmd.add_option("--render-scale", o.renderScale,
                  "Render size as a fraction of the window (--size overrides)")
-      ->check(CLI::Range(0.05, 2.0));
+      ->check(finiteIn(0.05, 2.0));
   cmd.add_option("--mode", o.mode, "auto | preview | exact | basic")
       ->check(CLI::IsMember({"auto", "preview", "exact", "basic"}));
   cmd.add_option("--delay-ms", o.delayMs, "Auto mode: stillness before the exact frame")
@@ -51,11 +53,11 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
   cmd.add_option("--seconds", o.seconds,
                  headless ? "Virtual seconds to run (default: the script's length)"
                           : "Close the window after this many seconds")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finiteIn(0.0, kMaxRunSeconds));
   cmd.add_option("--grab", o.grabPath, "Write the last window frame to this PNG");
   cmd.add_flag("--autopilot", o.autopilot, "Start with the autopilot playing");
   cmd.add_flag("--no-panel", o.noPanel, "Hide the ImGui panel (Tab toggles it)");
-  cmd.add_option("--threads", o.threads, "Render threads (0 = all)");
+  cmd.add_option("--threads", o.threads, "Render threads (0 = all)")->check(threadCount());
   cmd.add_flag("--reading", o.reading, "Reading layout: slices beside the 3-D view, picking, findings, coverage");
   cmd.add_option("--session", o.sessionPath,
                  "Reading session JSON: restored when it exists, written by Save (implies --reading)");
@@ -89,7 +91,8 @@ std::function<void(const ui::LoadProgressState&)> terminalLoadProgress() {
     int percent = int(100 * p.fraction);
     if (percent == *last) return;
     *last = percent;
-    std::fprintf(stderr, "\rcorridor: loading: %-11s %3d%%%s", p.stage.c_str(), percent, percent >= 100 ? "\n" : "");
+    std::fprintf(stderr, "\rcorridor: loading: %-11s %3d%%%s", p.stage.c_str(), percent,
+                 percent >= 100 ? "\n" : "");
     std::fflush(stderr);
   };
 }
@@ -176,6 +179,9 @@ void addViewCommand(CLI::App& app) {
     PreparedViewer p = prepare(*o, *cmd, false);
     ui::runWindow(*p.app, p.run);
     if (o->report) std::cout << p.app->report().summary();
+    // The scan named on the command line could not be opened: its error line is already on stderr
+    // (printed while the window was open); scripts see the failure in the exit status.
+    if (!p.app->scene().volume && !p.app->lastLoadError().empty()) throw ReportedFailure();
   });
 }
 
