@@ -1,7 +1,13 @@
 # The corridor executable: one binary, one subcommand per file.
+
+# The report's gnuplot script is the checked-in template report_plots.gp.in, compiled into the binary.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS report_plots.gp.in)
+file(READ report_plots.gp.in CORRIDOR_REPORT_PLOTS_GP)
+configure_file(report_plots_template.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/report_plots_template.cpp @ONLY)
+
 add_library(corridor_app_core STATIC scene.cpp frame_report.cpp command_render.cpp command_bench.cpp
   command_phantom.cpp command_flythrough.cpp command_centerline.cpp command_segments.cpp method_comparison.cpp
-  command_report.cpp)
+  command_report.cpp report_sweep.cpp report_writers.cpp ${CMAKE_CURRENT_BINARY_DIR}/report_plots_template.cpp)
 target_include_directories(corridor_app_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(corridor_app_core PUBLIC corridor_renderer corridor_io corridor_vtk_reference CLI11::CLI11
   nlohmann_json::nlohmann_json PRIVATE corridor_warnings)
