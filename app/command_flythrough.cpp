@@ -1,4 +1,9 @@
 // corridor flythrough: the headless main job. Flies the path and writes one PNG per frame.
+// Where the viewer is built, the flight is the viewer's own: its autopilot (ui/autopilot.h) follows
+// the centerline by arc length at --speed mm/s, aiming at the mean of the next 20 mm of path and
+// turning with the same time constants, sampled at --frames instants evenly spread over the flight.
+// Without the viewer (CORRIDOR_BUILD_VIEWER=OFF) the frames sit on evenly spaced waypoints
+// (camerasAlongPath), as before.
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -9,14 +14,66 @@
 #include "app/scene.h"
 #include "io/png_image.h"
 #include "renderer/renderer.h"
+#ifdef CORRIDOR_HAS_AUTOPILOT
+#include "ui/autopilot.h"
+#endif
 
 namespace corridor::app {
+namespace {
+
+struct FlightFrame {
+  Camera camera;
+  double arcMm = -1;  // arc length along the path, mm; < 0 where unknown (no autopilot)
+};
+
+#ifdef CORRIDOR_HAS_AUTOPILOT
+constexpr double kDefaultSpeedMmPerS = ui::AutopilotSettings{}.speedMmPerS;
+
+// The autopilot's flight over the whole path, forward from its start, at `speedMmPerS`: frame 0 is the
+// settled pose at the start, then the frames follow at equal time steps until the path's end.
+std::vector<FlightFrame> flight(const std::vector<glm::dvec3>& path, int frames, double speedMmPerS,
+                                const ViewOptions& view) {
+  ui::Autopilot pilot{ui::CenterlinePath(path)};
+  if (pilot.path().empty()) throw std::runtime_error("flythrough needs a path of non-zero length");
+  pilot.settings.speedMmPerS = speedMmPerS;
+  const glm::dvec3 upHint =
+      view.up.size() == 3 ? glm::dvec3(view.up[0], view.up[1], view.up[2]) : glm::dvec3(0, 0, 1);
+  const double dt = frames > 1 ? pilot.path().length() / speedMmPerS / double(frames - 1) : 0.0;
+  Camera lens;
+  applyLens(view, lens);
+  std::vector<FlightFrame> out;
+  ui::Pose pose = pilot.poseAt(0.0, +1, upHint);
+  pilot.setArcLength(0.0);
+  pilot.setPlaying(true);
+  for (int f = 0; f < frames; ++f) {
+    if (f > 0) pose = pilot.update(dt, pose);
+    Camera c = lens;
+    c.position = pose.position;
+    c.forward = pose.forward;
+    c.up = pose.up;
+    out.push_back({c, pilot.arcLength()});
+  }
+  return out;
+}
+#else
+constexpr double kDefaultSpeedMmPerS = 15.0;  // unused without the autopilot
+
+std::vector<FlightFrame> flight(const std::vector<glm::dvec3>& path, int frames, double /*speedMmPerS*/,
+                                const ViewOptions& view) {
+  std::vector<FlightFrame> out;
+  for (const Camera& c : camerasAlongPath(path, frames, view)) out.push_back({c, -1.0});
+  return out;
+}
+#endif
+
+}  // namespace
 
 void addFlythroughCommand(CLI::App& app) {
   struct Options {
     SceneOptions scene;
     ViewOptions view;
     int frames = 24;
+    double speedMmPerS = kDefaultSpeedMmPerS;
     std::string mode = "preview", outDir = "out/flythrough";
   };
   auto o = std::make_shared<Options>();
@@ -24,11 +81,16 @@ void addFlythroughCommand(CLI::App& app) {
   addSceneOptions(*cmd, o->scene);
   addViewOptions(*cmd, o->view);
   cmd->add_option("--frames", o->frames, "Frames along the whole path")->check(CLI::Range(1, 100000));
-  cmd->add_option("--mode", o->mode, "basic | exact | preview")->check(CLI::IsMember({"basic", "exact", "preview"}));
+  cmd->add_option("--speed", o->speedMmPerS,
+                  "Autopilot speed, mm/s, as in the viewer: sets how far the view lags on bends")
+      ->check(CLI::Range(0.01, 10000.0));
+  cmd->add_option("--mode", o->mode, "basic | exact | preview")
+      ->check(CLI::IsMember({"basic", "exact", "preview"}));
   cmd->add_option("-o,--output", o->outDir, "Output folder");
   cmd->callback([o] {
     Scene scene = loadScene(o->scene);
     if (scene.path.size() < 2) throw std::runtime_error("flythrough needs a path (--path FILE)");
+    const std::vector<FlightFrame> frames = flight(scene.path, o->frames, o->speedMmPerS, o->view);
     std::filesystem::create_directories(o->outDir);
     Renderer renderer;
     renderer.setVolume(scene.volume);
@@ -37,14 +99,15 @@ void addFlythroughCommand(CLI::App& app) {
     parseRenderMode(o->mode, settings.mode);
     Image image;
     FrameStats stats;
-    const std::vector<Camera> cameras = camerasAlongPath(scene.path, o->frames, o->view);
-    for (int f = 0; f < o->frames; ++f) {
-      renderer.render(cameras[size_t(f)], settings, image, stats);
+    for (size_t f = 0; f < frames.size(); ++f) {
+      renderer.render(frames[f].camera, settings, image, stats);
       std::ostringstream name;
       name << o->outDir << "/frame_" << std::setw(4) << std::setfill('0') << f << ".png";
       writePng(name.str(), image);
       std::cout << name.str() << ": " << std::fixed << std::setprecision(1) << stats.ms << " ms, "
-                << 100.0 * stats.spaceTraversalShare() << "% rays traversed space\n";
+                << 100.0 * stats.spaceTraversalShare() << "% rays traversed space";
+      if (frames[f].arcMm >= 0) std::cout << ", " << frames[f].arcMm << " mm along the path";
+      std::cout << '\n';
     }
   });
 }

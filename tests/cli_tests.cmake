@@ -16,6 +16,15 @@ set_tests_properties(cli.bench PROPERTIES LABELS "cli"
 add_test(NAME cli.report_quick COMMAND ${CORRIDOR_EXE} report --phantom colon --dims 64x40x52 --quick
   -o ${CLI_OUT}/report)
 set_tests_properties(cli.report_quick PROPERTIES LABELS "cli;report" PASS_REGULAR_EXPRESSION "report written to")
+# flythrough: three frames from the path's start to its end; `sh -c` so the exit status is checked too.
+# With the viewer built the autopilot flies, and each frame reports its arc length along the path.
+if(CORRIDOR_BUILD_VIEWER)
+  set(FLIGHT_ARC ", 0.0 mm along the path\n.*frame_0001.png: .*, [1-9][0-9.]* mm along the path\n")
+endif()
+add_test(NAME cli.flythrough COMMAND sh -c "\"$0\" \"$@\" && echo 'flythrough exit 0'" ${CORRIDOR_EXE} flythrough
+  --phantom colon --dims 64x40x52 --frames 3 --size 48x48 -o ${CLI_OUT}/flythrough)
+set_tests_properties(cli.flythrough PROPERTIES LABELS "cli"
+  PASS_REGULAR_EXPRESSION "frame_0000.png: [0-9.]+ ms[^\n]*${FLIGHT_ARC}.*frame_0002.png: .*flythrough exit 0")
 add_test(NAME cli.bad_size COMMAND ${CORRIDOR_EXE} render --phantom colon --dims 64x40x52 --size 0x10 -o ${CLI_OUT}/x.png)
 set_tests_properties(cli.bad_size PROPERTIES LABELS "cli" WILL_FAIL TRUE)
 add_test(NAME cli.bad_tf COMMAND ${CORRIDOR_EXE} render --phantom colon --dims 64x40x52 --tf ${CLI_OUT}/missing_tf.txt
