@@ -15,7 +15,11 @@ set_tests_properties(cli.bench PROPERTIES LABELS "cli"
   PASS_REGULAR_EXPRESSION "exact .* 0\n.*preview.*oracle")
 add_test(NAME cli.report_quick COMMAND ${CORRIDOR_EXE} report --phantom colon --dims 64x40x52 --quick
   -o ${CLI_OUT}/report)
-set_tests_properties(cli.report_quick PROPERTIES LABELS "cli;report" PASS_REGULAR_EXPRESSION "report written to")
+set_tests_properties(cli.report_quick PROPERTIES LABELS "cli;report" PASS_REGULAR_EXPRESSION "report written to"
+  FIXTURES_SETUP report_folder)
+add_test(NAME cli.report_folder COMMAND ${CMAKE_COMMAND} -DDIR=${CLI_OUT}/report
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_report_folder.cmake)
+set_tests_properties(cli.report_folder PROPERTIES LABELS "cli;report" FIXTURES_REQUIRED report_folder)
 # flythrough: three frames from the path's start to its end; `sh -c` so the exit status is checked too.
 # With the viewer built the autopilot flies, and each frame reports its arc length along the path.
 if(CORRIDOR_BUILD_VIEWER)
