@@ -4,6 +4,8 @@
 // turning with the same time constants, sampled at --frames instants evenly spread over the flight.
 // Without the viewer (CORRIDOR_BUILD_VIEWER=OFF) the frames sit on evenly spaced waypoints
 // (camerasAlongPath), as before.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -28,9 +30,12 @@ struct FlightFrame {
 
 #ifdef CORRIDOR_HAS_AUTOPILOT
 constexpr double kDefaultSpeedMmPerS = ui::AutopilotSettings{}.speedMmPerS;
+constexpr double kViewerFrameS = 1.0 / 60.0;  // the pilot's update interval, as in a 60 Hz viewer
 
 // The autopilot's flight over the whole path, forward from its start, at `speedMmPerS`: frame 0 is the
-// settled pose at the start, then the frames follow at equal time steps until the path's end.
+// settled pose at the start, then the frames follow at equal time steps until the path's end. Between
+// frames the pilot is updated at 60 Hz, so frame k is the viewer's pose k * dt seconds into the flight
+// whatever --frames is.
 std::vector<FlightFrame> flight(const std::vector<glm::dvec3>& path, int frames, double speedMmPerS,
                                 const ViewOptions& view) {
   ui::Autopilot pilot{ui::CenterlinePath(path)};
@@ -39,6 +44,7 @@ std::vector<FlightFrame> flight(const std::vector<glm::dvec3>& path, int frames,
   const glm::dvec3 upHint =
       view.up.size() == 3 ? glm::dvec3(view.up[0], view.up[1], view.up[2]) : glm::dvec3(0, 0, 1);
   const double dt = frames > 1 ? pilot.path().length() / speedMmPerS / double(frames - 1) : 0.0;
+  const int substeps = std::max(1, int(std::ceil(dt / kViewerFrameS)));
   Camera lens;
   applyLens(view, lens);
   std::vector<FlightFrame> out;
@@ -46,7 +52,8 @@ std::vector<FlightFrame> flight(const std::vector<glm::dvec3>& path, int frames,
   pilot.setArcLength(0.0);
   pilot.setPlaying(true);
   for (int f = 0; f < frames; ++f) {
-    if (f > 0) pose = pilot.update(dt, pose);
+    if (f > 0)  // the viewer's pilot advances once per displayed frame: integrate at that rate
+      for (int k = 0; k < substeps; ++k) pose = pilot.update(dt / substeps, pose);
     Camera c = lens;
     c.position = pose.position;
     c.forward = pose.forward;
@@ -83,7 +90,7 @@ void addFlythroughCommand(CLI::App& app) {
   cmd->add_option("--frames", o->frames, "Frames along the whole path")->check(CLI::Range(1, 100000));
   cmd->add_option("--speed", o->speedMmPerS,
                   "Autopilot speed, mm/s, as in the viewer: sets how far the view lags on bends")
-      ->check(CLI::Range(0.01, 10000.0));
+      ->check(CLI::Range(0.1, 10000.0));
   cmd->add_option("--mode", o->mode, "basic | exact | preview")
       ->check(CLI::IsMember({"basic", "exact", "preview"}));
   cmd->add_option("-o,--output", o->outDir, "Output folder");
