@@ -1,11 +1,12 @@
 // corridor view [VOLUME]: the interactive viewer (GLFW window). corridor screenshot: the same window
 // frame drawn offscreen through OSMesa, with no display, for tests and documentation.
+#include <unistd.h>
+
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
-
-#include <unistd.h>
 
 #include "app/commands.h"
 #include "app/scene.h"
@@ -20,13 +21,16 @@ struct ViewerCommandOptions {
   SceneOptions scene;
   ViewOptions view;
   std::string window = "1024x768";
-  double renderScale = 0.5;
+  double renderScale = 1.0;
+  double movingScale = 0;
+  double targetPicturesPerS = 30;
   std::string mode = "auto";
-  int delayMs = 150;
+  int delayMs = 50;
   std::string scriptPath;
   double seconds = 0;
   std::string grabPath;
   bool report = false;
+  std::string jsonPath;
   bool autopilot = false;
   bool noPanel = false;
   bool imageOnly = false;
@@ -39,11 +43,17 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
   addViewOptions(cmd, o.view);
   cmd.add_option("--window", o.window, "Window size WxH in pixels");
   cmd.add_option("--render-scale", o.renderScale,
-                 "Render size as a fraction of the window (--size overrides)")
+                 "Still frame size as a fraction of the window (--size overrides)")
       ->check(CLI::Range(0.05, 2.0));
+  cmd.add_option("--moving-scale", o.movingScale,
+                 "Flight frames at this fraction of the still's size (default: the frame budget chooses)")
+      ->check(CLI::Range(0.05, 1.0));
+  cmd.add_option("--pictures-per-s", o.targetPicturesPerS,
+                 "Frame budget: new pictures per second while flying")
+      ->check(CLI::Range(1.0, 240.0));
   cmd.add_option("--mode", o.mode, "auto | preview | exact | basic")
       ->check(CLI::IsMember({"auto", "preview", "exact", "basic"}));
-  cmd.add_option("--delay-ms", o.delayMs, "Auto mode: stillness before the exact frame")
+  cmd.add_option("--delay-ms", o.delayMs, "Stillness before the full-resolution still frame")
       ->check(CLI::Range(0, 10000));
   cmd.add_option("--script", o.scriptPath, "Replay key/mouse events from this file (see docs/viewer.md)");
   cmd.add_option("--seconds", o.seconds,
@@ -58,7 +68,9 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
     cmd.add_flag("--image-only", o.imageOnly, "Write the rendered image instead of the composed window");
     cmd.add_flag("--freeze-timings", o.freezeTimings, "Panel shows no wall-clock numbers (stable baselines)");
   } else {
-    cmd.add_flag("--report", o.report, "Print UI frame rates and stop-to-exact latency at exit");
+    cmd.add_flag("--report", o.report,
+                 "Print pictures/s, UI fps, render times and stop-to-sharp latency at exit");
+    cmd.add_option("--json", o.jsonPath, "With --report: also write the numbers to this JSON file");
   }
 }
 
@@ -84,7 +96,8 @@ std::function<void(const ui::LoadProgressState&)> terminalLoadProgress() {
     int percent = int(100 * p.fraction);
     if (percent == *last) return;
     *last = percent;
-    std::fprintf(stderr, "\rcorridor: loading: %-11s %3d%%%s", p.stage.c_str(), percent, percent >= 100 ? "\n" : "");
+    std::fprintf(stderr, "\rcorridor: loading: %-11s %3d%%%s", p.stage.c_str(), percent,
+                 percent >= 100 ? "\n" : "");
     std::fflush(stderr);
   };
 }
@@ -139,6 +152,8 @@ PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headle
   config.mode = parseViewMode(o.mode);
   config.autoDelayS = o.delayMs / 1000.0;
   config.renderScale = o.renderScale;
+  config.movingScale = o.movingScale;
+  config.budget.targetPicturesPerS = o.targetPicturesPerS;
   config.render = settingsFromOptions(o.view);
   config.render.threads = o.threads;
   if (cmd.count("--size")) {
@@ -161,9 +176,15 @@ void addViewCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("view", "Fly through a volume (default: the built-in synthetic colon)");
   addViewerOptions(*cmd, *o, false);
   cmd->callback([o, cmd] {
+    if (!o->jsonPath.empty() && !o->report) throw std::runtime_error("--json: needs --report");
     PreparedViewer p = prepare(*o, *cmd, false);
     ui::runWindow(*p.app, p.run);
     if (o->report) std::cout << p.app->report().summary();
+    if (!o->jsonPath.empty()) {
+      std::ofstream json(o->jsonPath);
+      json << p.app->report().json();
+      if (!json) throw std::runtime_error(o->jsonPath + ": cannot write the report");
+    }
   });
 }
 

@@ -412,6 +412,11 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
       std::lock_guard<std::mutex> lock(statsMutex);
       stats.addCounters(local);
     }
+    if (control.onTileDone) {
+      const int tx = tile % fc.tilesX, ty = tile / fc.tilesX;
+      control.onTileDone(TileRect{tx * tileSize, ty * tileSize, std::min(w, (tx + 1) * tileSize),
+                                  std::min(h, (ty + 1) * tileSize)});
+    }
     int n = ++done;
     if (control.onTile) control.onTile(n, tiles);
   };

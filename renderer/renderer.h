@@ -15,11 +15,18 @@
 
 namespace corridor {
 
-// Optional hooks for interactive use: a cancel flag checked between tiles, and a callback after each
-// tile (called from worker threads) so a viewer can show a frame progressively.
+// Pixel rectangle of one finished image tile: columns [x0, x1), rows [y0, y1), row 0 at the top.
+struct TileRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+// Optional hooks for interactive use: a cancel flag checked between tiles, and callbacks after each
+// tile (called from worker threads) so a viewer can show a frame progressively. When onTileDone runs,
+// every pixel of `rect` in the output image is final for this frame; other tiles may still be written.
 struct RenderControl {
   const std::atomic<bool>* cancel = nullptr;
   std::function<void(int tilesDone, int tilesTotal)> onTile;
+  std::function<void(const TileRect& rect)> onTileDone;
 };
 
 class Renderer {

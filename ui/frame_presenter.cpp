@@ -55,13 +55,16 @@ FramePresenter::FramePresenter(GlProcLookup lookup) {
   glGetProgramiv(program_, GL_LINK_STATUS, &ok);
   if (!ok) throw std::runtime_error("blit shaders do not link");
   samplerLocation_ = glGetUniformLocation(program_, "frame");
+  keepAlphaLocation_ = glGetUniformLocation(program_, "keepAlpha");
   glGenVertexArrays(1, &vertexArray_);
-  glGenTextures(1, &texture_);
-  glBindTexture(GL_TEXTURE_2D, texture_);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  for (unsigned* t : {&texture_, &sheetTexture_}) {
+    glGenTextures(1, t);
+    glBindTexture(GL_TEXTURE_2D, *t);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
   if (!ImGui_ImplOpenGL3_Init("#version 330 core")) throw std::runtime_error("ImGui OpenGL3 backend failed");
   // Builds the font atlas now: ImGui::NewFrame (in ViewerApp::frame) requires it to exist.
   ImGui_ImplOpenGL3_NewFrame();
@@ -70,37 +73,79 @@ FramePresenter::FramePresenter(GlProcLookup lookup) {
 FramePresenter::~FramePresenter() {
   ImGui_ImplOpenGL3_Shutdown();
   glDeleteTextures(1, &texture_);
+  glDeleteTextures(1, &sheetTexture_);
   glDeleteVertexArrays(1, &vertexArray_);
   glDeleteProgram(program_);
 }
 
-void FramePresenter::draw(const Image* image, uint64_t imageSerial, int framebufferW, int framebufferH,
-                          bool withPanel) {
+void FramePresenter::blit(unsigned texture, bool keepAlpha, int imageW, int imageH, int framebufferW,
+                          int framebufferH) {
+  ViewportRect r = fitKeepingAspect(imageW, imageH, framebufferW, framebufferH);
+  glViewport(r.x, r.y, r.width, r.height);
+  glDisable(GL_SCISSOR_TEST);
+  if (keepAlpha) {
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ZERO);
+  } else {
+    glDisable(GL_BLEND);
+  }
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glUseProgram(program_);
+  glUniform1i(samplerLocation_, 0);
+  glUniform1i(keepAlphaLocation_, keepAlpha ? 1 : 0);
+  glBindVertexArray(vertexArray_);
+  glExtra.drawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glDisable(GL_BLEND);
+  glViewport(0, 0, framebufferW, framebufferH);
+}
+
+void FramePresenter::uploadTiles(const TileUpdate& tiles) {
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, sheetTexture_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  if (tiles.frameId != sheetFrameId_) {
+    // A new progressive frame: every texel transparent until its tile arrives.
+    std::vector<uint8_t> clear(size_t(tiles.width) * size_t(tiles.height) * 4, 0);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, tiles.width, tiles.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 clear.data());
+    sheetFrameId_ = tiles.frameId;
+    sheetW_ = tiles.width;
+    sheetH_ = tiles.height;
+  }
+  for (const TileUpdate::Tile& tile : tiles.tiles)
+    glExtra.texSubImage2D(GL_TEXTURE_2D, 0, tile.rect.x0, tile.rect.y0, tile.rect.x1 - tile.rect.x0,
+                          tile.rect.y1 - tile.rect.y0, GL_RGBA, GL_UNSIGNED_BYTE, tile.rgba.data());
+}
+
+void FramePresenter::draw(const Screen& screen, int framebufferW, int framebufferH, bool withPanel) {
   glViewport(0, 0, framebufferW, framebufferH);
   glClearColor(0.05f, 0.05f, 0.06f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);
+  const Image* image = screen.image;
   if (image && image->width > 0 && image->height > 0) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, texture_);
-    if (imageSerial != uploadedSerial_) {
+    if (screen.serial != uploadedSerial_) {
       // Row 0 of the image (its top) becomes texture row v = 0; blit.vert flips v accordingly.
       glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
       glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
       glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image->width, image->height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
                    image->rgba.data());
-      uploadedSerial_ = imageSerial;
+      uploadedSerial_ = screen.serial;
     }
-    ViewportRect r = fitKeepingAspect(image->width, image->height, framebufferW, framebufferH);
-    glViewport(r.x, r.y, r.width, r.height);
-    glDisable(GL_BLEND);
-    glDisable(GL_SCISSOR_TEST);
-    glUseProgram(program_);
-    glUniform1i(samplerLocation_, 0);
-    glBindVertexArray(vertexArray_);
-    glExtra.drawArrays(GL_TRIANGLES, 0, 3);
-    glBindVertexArray(0);
-    glViewport(0, 0, framebufferW, framebufferH);
+    GLint filter = screen.smooth ? GL_LINEAR : GL_NEAREST;
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+    blit(texture_, false, image->width, image->height, framebufferW, framebufferH);
   }
+  if (screen.tiles && screen.tiles->frameId != 0 &&
+      (screen.tiles->frameId != sheetFrameId_ || !screen.tiles->tiles.empty()))
+    uploadTiles(*screen.tiles);
+  if (screen.showTiles && sheetFrameId_ != 0 && sheetW_ > 0 && sheetH_ > 0)
+    blit(sheetTexture_, true, sheetW_, sheetH_, framebufferW, framebufferH);
   if (withPanel) {
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   }

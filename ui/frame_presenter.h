@@ -1,12 +1,15 @@
 #pragma once
-// Draws one window frame with OpenGL 3.3 core: the renderer's image uploaded to a GL_NEAREST texture
-// and blitted by a full-screen triangle (shaders/blit.vert, blit.frag), letterboxed to keep its
-// aspect ratio, then the ImGui panel on top. Used unchanged by the GLFW window and by OSMesa.
+// Draws one window frame with OpenGL 3.3 core: the renderer's image uploaded to a texture and blitted
+// by a full-screen triangle (shaders/blit.vert, blit.frag), letterboxed to keep its aspect ratio; then,
+// while a progressive still renders, its finished tiles over it (a second texture whose alpha is 0
+// where no tile has finished); then the ImGui panel on top. Used unchanged by the GLFW window and by
+// OSMesa. Full-resolution frames are sampled GL_NEAREST; a reduced flight frame may ask for GL_LINEAR.
 #include <cstdint>
 #include <vector>
 
 #include "renderer/image.h"
 #include "ui/gl_loader.h"
+#include "ui/render_worker.h"
 
 namespace corridor::ui {
 
@@ -25,17 +28,30 @@ class FramePresenter {
   FramePresenter(const FramePresenter&) = delete;
   FramePresenter& operator=(const FramePresenter&) = delete;
 
-  // image may be null (nothing rendered yet: the window is cleared); it is uploaded again only when
-  // imageSerial changes. withPanel draws ImGui's last ImGui::Render() output.
-  void draw(const Image* image, uint64_t imageSerial, int framebufferW, int framebufferH, bool withPanel);
+  struct Screen {
+    const Image* image = nullptr;  // null: nothing rendered yet, the window is cleared
+    uint64_t serial = 0;           // the image is uploaded again only when this changes
+    bool smooth = false;           // GL_LINEAR upsampling (reduced flight frames); else GL_NEAREST
+    // The progressive frame's tiles that are new since the last draw (uploaded into the tile sheet
+    // texture, which is cleared when tiles->frameId changes); may be null.
+    const TileUpdate* tiles = nullptr;
+    bool showTiles = false;  // draw the tile sheet over the image
+  };
+  // withPanel draws ImGui's last ImGui::Render() output.
+  void draw(const Screen& screen, int framebufferW, int framebufferH, bool withPanel);
   // The framebuffer as RGBA rows top-down (glReadPixels is bottom-up), alpha forced to 255 because
   // ImGui's blending leaves it below 1.
   void readPixels(int width, int height, std::vector<uint8_t>& rgba) const;
 
  private:
-  unsigned program_ = 0, texture_ = 0, vertexArray_ = 0;
-  int samplerLocation_ = -1;
+  void blit(unsigned texture, bool keepAlpha, int imageW, int imageH, int framebufferW, int framebufferH);
+  void uploadTiles(const TileUpdate& tiles);
+
+  unsigned program_ = 0, texture_ = 0, sheetTexture_ = 0, vertexArray_ = 0;
+  int samplerLocation_ = -1, keepAlphaLocation_ = -1;
   uint64_t uploadedSerial_ = ~uint64_t(0);
+  uint64_t sheetFrameId_ = 0;
+  int sheetW_ = 0, sheetH_ = 0;
 };
 
 }  // namespace corridor::ui

@@ -16,8 +16,9 @@ bool loadGlFunctions(GlProcLookup lookup, std::string& error) {
     }
   glExtra.drawArrays = reinterpret_cast<decltype(glExtra.drawArrays)>(lookup("glDrawArrays"));
   glExtra.finish = reinterpret_cast<decltype(glExtra.finish)>(lookup("glFinish"));
-  if (!glExtra.drawArrays || !glExtra.finish) {
-    error = "OpenGL functions glDrawArrays/glFinish are not available";
+  glExtra.texSubImage2D = reinterpret_cast<decltype(glExtra.texSubImage2D)>(lookup("glTexSubImage2D"));
+  if (!glExtra.drawArrays || !glExtra.finish || !glExtra.texSubImage2D) {
+    error = "OpenGL functions glDrawArrays/glFinish/glTexSubImage2D are not available";
     return false;
   }
   if (status != GL3W_OK || !imgl3wIsSupported(3, 3)) {

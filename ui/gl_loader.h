@@ -25,6 +25,12 @@
 #ifndef GL_UNPACK_ALIGNMENT
 #define GL_UNPACK_ALIGNMENT 0x0CF5
 #endif
+#ifndef GL_ZERO
+#define GL_ZERO 0
+#endif
+#ifndef GL_ONE
+#define GL_ONE 1
+#endif
 #ifndef GL_RENDERER
 #define GL_RENDERER 0x1F01
 #endif
@@ -35,6 +41,8 @@ namespace corridor::ui {
 struct GlExtraFunctions {
   void (*drawArrays)(GLenum mode, GLint first, GLsizei count) = nullptr;
   void (*finish)() = nullptr;
+  void (*texSubImage2D)(GLenum target, GLint level, GLint x, GLint y, GLsizei width, GLsizei height,
+                        GLenum format, GLenum type, const void* pixels) = nullptr;
 };
 extern GlExtraFunctions glExtra;
 

@@ -1,5 +1,7 @@
 #include "ui/render_worker.h"
 
+#include <algorithm>
+
 #include "renderer/renderer.h"
 
 namespace corridor::ui {
@@ -35,13 +37,19 @@ void RenderWorker::submit(const FrameRequest& request) {
   std::lock_guard lock(mutex_);
   if (pending_ && pending_->sameImageAs(request)) return;
   if (!pending_ && inProgress_ && inProgress_->sameImageAs(request)) return;
-  if (!pending_ && !inProgress_ && latest_.image && latest_.request.sameImageAs(request)) return;
+  if (!pending_ && !inProgress_ && latest_.image && latest_.request.sameImageAs(request)) {
+    // A flight frame that happened to be at the still's size is that still: publish it as such.
+    if (latest_.request.moving && !request.moving) {
+      latest_.request = request;
+      ++latest_.serial;
+    }
+    return;
+  }
   // A preview in progress is finished when another preview follows (so flying keeps showing images);
   // anything else no longer wanted is cancelled: an exact frame after a move, or the preview in the
   // way of the exact frame once the camera stops.
-  bool previewAfterPreview = inProgress_ && inProgress_->settings.mode == RenderMode::Preview &&
-                             request.settings.mode == RenderMode::Preview;
-  if (inProgress_ && !inProgress_->sameImageAs(request) && !previewAfterPreview) cancel_ = true;
+  bool movingAfterMoving = inProgress_ && inProgress_->moving && request.moving;
+  if (inProgress_ && !inProgress_->sameImageAs(request) && !movingAfterMoving) cancel_ = true;
   pending_ = request;
   wake_.notify_all();
 }
@@ -66,6 +74,37 @@ void RenderWorker::waitIdle() {
   idle_.wait(lock, [this] { return !pending_ && !inProgress_; });
 }
 
+void RenderWorker::setOnChange(std::function<void()> onChange) {
+  std::lock_guard lock(mutex_);
+  onChange_ = std::move(onChange);
+}
+
+bool RenderWorker::collectTiles(TileUpdate& update) {
+  std::lock_guard lock(mutex_);
+  update.tiles.clear();
+  if (sheet_.frameId == 0) return false;
+  bool newFrame = update.frameId != sheet_.frameId;
+  if (newFrame) {
+    update.frameId = sheet_.frameId;
+    update.request = sheet_.request;
+    update.width = sheet_.width;
+    update.height = sheet_.height;
+  }
+  update.tilesDone = tilesDone_;
+  update.tilesTotal = tilesTotal_;
+  for (const TileRect& r : sheet_.fresh) {
+    TileUpdate::Tile tile{r, {}};
+    const size_t rowBytes = size_t(r.x1 - r.x0) * 4;
+    tile.rgba.resize(rowBytes * size_t(r.y1 - r.y0));
+    for (int y = r.y0; y < r.y1; ++y)
+      std::copy_n(sheet_.rgba.data() + (size_t(y) * size_t(sheet_.width) + size_t(r.x0)) * 4, rowBytes,
+                  tile.rgba.data() + size_t(y - r.y0) * rowBytes);
+    update.tiles.push_back(std::move(tile));
+  }
+  sheet_.fresh.clear();
+  return newFrame || !update.tiles.empty();
+}
+
 std::shared_ptr<const CellGrid> RenderWorker::cells() const {
   std::lock_guard lock(mutex_);
   return cells_;
@@ -84,6 +123,15 @@ void RenderWorker::run() {
     cancel_ = false;
     tilesDone_ = 0;
     tilesTotal_ = 0;
+    std::function<void()> onChange = onChange_;
+    if (request.progressive) {
+      ++sheet_.frameId;
+      sheet_.request = request;
+      sheet_.width = request.settings.width;
+      sheet_.height = request.settings.height;
+      sheet_.rgba.assign(size_t(sheet_.width) * size_t(sheet_.height) * 4, 0);
+      sheet_.fresh.clear();
+    }
     lock.unlock();
 
     renderer.setTransferFunction(request.tf);
@@ -95,6 +143,25 @@ void RenderWorker::run() {
       tilesDone_ = done;
       tilesTotal_ = total;
     };
+    const int tileLimit = tileLimit_;
+    std::atomic<int> tilesFinished{0};
+    if (request.progressive) {
+      Image* rendering = image.get();
+      control.onTileDone = [this, rendering, tileLimit, &tilesFinished, &onChange](const TileRect& r) {
+        {
+          // The renderer wrote this rectangle for the last time; copy it into the second buffer.
+          std::lock_guard sheetLock(mutex_);
+          const size_t rowBytes = size_t(r.x1 - r.x0) * 4;
+          for (int y = r.y0; y < r.y1; ++y) {
+            size_t at = (size_t(y) * size_t(rendering->width) + size_t(r.x0)) * 4;
+            std::copy_n(rendering->rgba.data() + at, rowBytes, sheet_.rgba.data() + at);
+          }
+          sheet_.fresh.push_back(r);
+        }
+        if (tileLimit > 0 && ++tilesFinished >= tileLimit) cancel_ = true;
+        if (onChange) onChange();
+      };
+    }
     bool complete = renderer.render(request.camera, request.settings, *image, stats, nullptr, control);
     std::shared_ptr<const CellGrid> newCells;
     uint64_t hash = request.tf.opacityHash();
@@ -113,6 +180,11 @@ void RenderWorker::run() {
     }
     inProgress_.reset();
     if (!pending_) idle_.notify_all();
+    if (complete && onChange) {
+      lock.unlock();
+      onChange();
+      lock.lock();
+    }
   }
 }
 

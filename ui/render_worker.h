@@ -1,23 +1,30 @@
 #pragma once
 // The render thread: owns a corridor::Renderer and renders the latest requested frame while the UI
 // thread keeps drawing. A new request that differs from the frame in progress cancels it
-// (RenderControl::cancel), so a camera move never waits for an exact frame, except that a preview
-// followed by another preview finishes (otherwise continuous flight would never show a frame).
-// Only the newest pending request is kept. The UI only hands over
-// parameter structs and reads back finished images; it never touches the renderer.
+// (RenderControl::cancel), so a camera move never waits for a still frame, except that a moving frame
+// followed by another moving frame finishes (otherwise continuous flight would never show a frame).
+// Only the newest pending request is kept. The UI only hands over parameter structs and reads back
+// finished images; it never touches the renderer.
+//
+// Progressive frames (the sharp still): each tile is copied, as the renderer reports it finished, from
+// the image being rendered into a second buffer, the tile sheet; the UI collects the tiles that are new
+// since its last look from that sheet (collectTiles), never from the image still being written.
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "renderer/camera.h"
 #include "renderer/cell_grid.h"
 #include "renderer/frame_stats.h"
 #include "renderer/image.h"
 #include "renderer/render_settings.h"
+#include "renderer/renderer.h"
 #include "renderer/transfer_function.h"
 #include "renderer/volume.h"
 
@@ -27,7 +34,24 @@ struct FrameRequest {
   Camera camera;
   RenderSettings settings;
   TransferFunction tf;
+  bool moving = false;       // a flight frame: finishes even when the next flight frame is requested
+  bool progressive = false;  // publish finished tiles to the tile sheet while it renders
+  double scale = 1.0;        // settings' size as a share of the window's (for the presenter and reports)
+  // Same camera, settings and transfer function (moving, progressive and scale do not change pixels).
   bool sameImageAs(const FrameRequest& other) const;
+};
+
+// Finished tiles of the progressive frame in progress, copied out of the tile sheet.
+struct TileUpdate {
+  struct Tile {
+    TileRect rect;
+    std::vector<uint8_t> rgba;  // rect's pixels, rows top-down
+  };
+  uint64_t frameId = 0;  // changes with every progressive frame; 0: none yet
+  FrameRequest request;  // what the frame shows
+  int width = 0, height = 0;
+  int tilesDone = 0, tilesTotal = 0;
+  std::vector<Tile> tiles;  // new since the previous collectTiles (all of them when frameId changed)
 };
 
 struct FinishedFrame {
@@ -58,6 +82,16 @@ class RenderWorker {
   // Newest finished frame (cancelled frames are never published).
   FinishedFrame latest() const;
   WorkerProgress progress() const;
+  // Moves the tiles finished since the last call into `update` (replacing its tiles); when a new
+  // progressive frame started, update.frameId changes and its tiles are the ones of that frame so far.
+  // Returns true when there is anything new.
+  bool collectTiles(TileUpdate& update);
+  // Tests: stop every progressive frame after this many tiles (0 = no limit), so a screenshot can show
+  // a frame in progress deterministically (with one render thread, tiles finish in order).
+  void setProgressiveTileLimitForTests(int tiles) { tileLimit_ = tiles; }
+  // Called (on the render thread) after each finished frame and progressive tile, e.g. to wake a UI
+  // loop that sleeps while nothing changes. Takes effect from the next frame.
+  void setOnChange(std::function<void()> onChange);
   // Blocks until nothing is pending or rendering (headless runs use this to be deterministic).
   void waitIdle();
   // Space classification of the current transfer function, copied out after each reclassification.
@@ -74,6 +108,15 @@ class RenderWorker {
   std::shared_ptr<const CellGrid> cells_;
   std::atomic<bool> cancel_{false};
   std::atomic<int> tilesDone_{0}, tilesTotal_{0};
+  std::atomic<int> tileLimit_{0};
+  std::function<void()> onChange_;
+  struct TileSheet {
+    uint64_t frameId = 0;
+    FrameRequest request;
+    int width = 0, height = 0;
+    std::vector<uint8_t> rgba;    // the second buffer: only finished tiles are ever copied in
+    std::vector<TileRect> fresh;  // finished since the last collectTiles
+  } sheet_;
   bool stop_ = false;
   std::thread thread_;
   struct RendererBox;

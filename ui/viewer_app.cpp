@@ -14,16 +14,6 @@ namespace corridor::ui {
 
 namespace {
 
-double mean(const std::vector<double>& v) {
-  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, size_t(q * double(v.size() - 1) + 0.5))];
-}
-
 bool isButtonOrKey(const InputEvent& e) {
   return e.type == EventType::MouseDown || e.type == EventType::MouseUp || e.type == EventType::KeyDown ||
          e.type == EventType::KeyUp;
@@ -34,39 +24,12 @@ const char* kTfNames[] = {"Scene", "Colonoscopy preset", "Bronchoscopy preset"};
 
 }  // namespace
 
-std::string ViewerReport::summary() const {
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(1);
-  auto fps = [](const std::vector<double>& frames) {
-    double m = mean(frames);
-    return m > 0 ? 1.0 / m : 0.0;
-  };
-  out << "UI fps while flying (preview): " << fps(flyingFrameS) << " (" << flyingFrameS.size()
-      << " frames, slowest " << 1000.0 * percentile(flyingFrameS, 1.0) << " ms)\n";
-  out << "UI fps while an exact frame renders: " << fps(exactBusyFrameS) << " (" << exactBusyFrameS.size()
-      << " frames, slowest " << 1000.0 * percentile(exactBusyFrameS, 1.0) << " ms)\n";
-  out << "preview render: " << mean(previewRenderMs) << " ms mean over " << previewRenderMs.size()
-      << " frames\n";
-  out << "exact render: " << mean(exactRenderMs) << " ms mean over " << exactRenderMs.size() << " frames\n";
-  if (!loadingFrameS.empty())
-    out << "UI fps while loading: " << fps(loadingFrameS) << " (" << loadingFrameS.size() << " frames, slowest "
-        << 1000.0 * percentile(loadingFrameS, 1.0) << " ms)\n";
-  for (size_t i = 0; i < sceneReadyAtS.size(); ++i) {
-    out << "scan loaded (read + centerline + classify) " << (i < loaderS.size() ? loaderS[i] : 0.0)
-        << " s, swapped in at " << sceneReadyAtS[i] << " s";
-    if (i < firstImageAtS.size()) out << ", first image on screen at " << firstImageAtS[i] << " s";
-    out << " (UI clock)\n";
-  }
-  out << "camera stopped -> complete exact frame on screen: " << 1000.0 * mean(stopToExactS) << " ms mean, "
-      << 1000.0 * percentile(stopToExactS, 1.0) << " ms max over " << stopToExactS.size() << " stops\n";
-  return out.str();
-}
-
 ViewerApp::ViewerApp(ViewerScene scene, ViewerConfig config)
     : scene_(std::move(scene)), config_(std::move(config)), autopilot_(CenterlinePath(scene_.path)) {
-  if (scene_.volume) worker_ = std::make_unique<RenderWorker>(scene_.volume, scene_.tf);
+  if (scene_.volume) adoptWorker(std::make_unique<RenderWorker>(scene_.volume, scene_.tf));
+  if (scene_.volume) report_.readDoneAtS = 0.0;  // there before the window opened
   autoSwitch_.delayS = config_.autoDelayS;
+  budget_.settings = config_.budget;
   placeAtSceneStart();
   autopilot_.setPlaying(config_.autopilotPlaying);
 
@@ -115,7 +78,7 @@ TransferFunction ViewerApp::currentTf() const {
   return tfShiftHu_ != 0 ? base.shifted(tfShiftHu_) : base;
 }
 
-FrameRequest ViewerApp::currentRequest(double nowS, int windowW, int windowH) const {
+FrameRequest ViewerApp::stillRequest(int windowW, int windowH) const {
   FrameRequest r;
   r.camera = camera_.toCamera(lens_);
   r.settings = config_.render;
@@ -126,16 +89,52 @@ FrameRequest ViewerApp::currentRequest(double nowS, int windowW, int windowH) co
     r.settings.width = std::max(16, int(std::lround(windowW * config_.renderScale)));
     r.settings.height = std::max(16, int(std::lround(windowH * config_.renderScale)));
   }
-  r.settings.mode = autoSwitch_.modeFor(config_.mode, nowS);
+  r.settings.mode = autoSwitch_.modeFor(config_.mode, 1e30);  // the mode once still
   r.tf = currentTf();
+  r.progressive = r.settings.mode != RenderMode::Preview;
+  return r;
+}
+
+FrameRequest ViewerApp::currentRequest(double nowS, int windowW, int windowH) const {
+  FrameRequest r = stillRequest(windowW, windowH);
+  if (autoSwitch_.stillEnough(nowS)) return r;
+  // Flying: a reduced frame of the chosen mode (Auto: the preview), sized by the frame budget.
+  double scale = config_.movingScale > 0 ? std::min(1.0, config_.movingScale) : budget_.scale();
+  r.settings.mode = autoSwitch_.modeFor(config_.mode, nowS);
+  r.settings.width = std::max(16, int(std::lround(r.settings.width * scale)));
+  r.settings.height = std::max(16, int(std::lround(r.settings.height * scale)));
+  r.moving = true;
+  r.progressive = false;
+  r.scale = scale;
   return r;
 }
 
 bool ViewerApp::settled(double nowS) const {
   if (!shown_.image || loader_) return false;
+  if (!autoSwitch_.stillEnough(nowS)) return false;
   FrameRequest now = currentRequest(nowS, windowW_, windowH_);
-  if (config_.mode == ViewMode::Auto && now.settings.mode != RenderMode::Exact) return false;
-  return shown_.request.sameImageAs(now);
+  return !shown_.request.moving && shown_.request.sameImageAs(now);
+}
+
+bool ViewerApp::wantsRedraw(double nowS) const {
+  if (!queued_.empty() || framesAfterInput_ > 0 || loader_) return true;
+  if (navigator_.steering() || autopilot_.playing()) return true;
+  if (!worker_) return false;
+  if (worker_->progress().busy || worker_->latest().serial != workerSerial_) return true;
+  return !settled(nowS);
+}
+
+void ViewerApp::setWake(std::function<void()> wake) {
+  wake_ = std::move(wake);
+  if (worker_) worker_->setOnChange(wake_);
+}
+
+void ViewerApp::adoptWorker(std::unique_ptr<RenderWorker> worker) {
+  worker_ = std::move(worker);
+  if (!worker_) return;
+  worker_->setProgressiveTileLimitForTests(config_.progressiveTileLimitForTests);
+  worker_->setOnChange(wake_);
+  tiles_ = TileUpdate{};
 }
 
 void ViewerApp::handleViewerKey(int key) {
@@ -236,6 +235,11 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2(float(windowW), float(windowH));
   io.DeltaTime = dt > 0 ? float(dt) : 1.0f / 60.0f;
+  // ImGui shows the effect of an event (hover, click) a frame or two later: keep drawing that long.
+  if (!queued_.empty())
+    framesAfterInput_ = 3;
+  else if (framesAfterInput_ > 0)
+    --framesAfterInput_;
   applyInput();
   bool wasLoading = loader_ != nullptr;
   pollLoader(nowS);
@@ -274,50 +278,79 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   drawModeOverlay(windowW, windowH);
   ImGui::Render();
 
-  FrameRequest request = currentRequest(nowS, windowW, windowH);
-  FrameRequest look = request;
+  // Anything that changes the image (camera, lens, transfer function, settings) restarts the stillness
+  // delay; the look is the still frame's request with the mode ignored.
+  FrameRequest look = stillRequest(windowW, windowH);
   look.settings.mode = RenderMode::Preview;
   bool moved = !lastLook_ || !lastLook_->sameImageAs(look);
   if (moved) {
     autoSwitch_.noteChange(nowS);
-    if (lastLook_) awaitingExactAfterStop_ = config_.mode == ViewMode::Auto;
+    if (lastLook_) awaitingSharp_ = true;
+    if (autopilot_.playing() && !steering && !report_.autopilotAtS) report_.autopilotAtS = nowS;
     lastLook_ = look;
   }
-  // The change just noted restarts Auto's stillness delay.
-  request.settings.mode = autoSwitch_.modeFor(config_.mode, nowS);
+  bool flying = !autoSwitch_.stillEnough(nowS);
+  if (!flying && !stillPhase_) budget_.noteStopped();
+  stillPhase_ = !flying;
+  FrameRequest request = currentRequest(nowS, windowW, windowH);
   WorkerProgress before = worker_->progress();
   worker_->submit(request);
   if (config_.synchronous) worker_->waitIdle();
 
   if (dt > 0) {
-    if (moved) report_.flyingFrameS.push_back(dt);
+    if (flying) report_.flyingFrameS.push_back(dt);
     if (before.busy && before.mode == RenderMode::Exact) report_.exactBusyFrameS.push_back(dt);
+    if (settledLastFrame_) {
+      ++report_.idleFrames;
+      report_.idleS += dt;
+    }
   }
 
+  bool newTiles = worker_->collectTiles(tiles_);
   FinishedFrame latest = worker_->latest();
-  if (latest.serial != workerSerial_) {
+  bool newFrame = latest.serial != workerSerial_;
+  if (newFrame) {
     workerSerial_ = latest.serial;
     show(std::move(latest));
-    if (awaitingFirstImage_) {
-      report_.firstImageAtS.push_back(nowS);
-      awaitingFirstImage_ = false;
-    }
-    double ms = shown_.stats.ms;
-    if (shown_.request.settings.mode == RenderMode::Exact) {
-      lastExactMs_ = ms;
-      report_.exactRenderMs.push_back(ms);
-    } else if (shown_.request.settings.mode == RenderMode::Preview) {
-      lastPreviewMs_ = ms;
-      report_.previewRenderMs.push_back(ms);
-    }
-    frameMsHistory_.push_back(float(ms));
-    if (frameMsHistory_.size() > 120) frameMsHistory_.pop_front();
-    if (awaitingExactAfterStop_ && shown_.request.settings.mode == RenderMode::Exact &&
-        shown_.request.sameImageAs(request)) {
-      report_.stopToExactS.push_back(nowS - autoSwitch_.lastChangeS());
-      awaitingExactAfterStop_ = false;
+    notePictureShown(nowS, flying);
+  }
+  // The tile sheet goes over the image while it belongs to the still frame of this view and that
+  // frame is not on screen complete yet.
+  showTiles_ = !flying && tiles_.frameId != 0 && tiles_.request.sameImageAs(request) &&
+               !(shown_.image && !shown_.request.moving && shown_.request.sameImageAs(request));
+  if (awaitingSharp_ && !flying) {
+    report_.stillUpdateS += dt;
+    if (newFrame || (newTiles && showTiles_)) ++report_.stillPictures;
+    if (newFrame && !shown_.request.moving && shown_.request.sameImageAs(request)) {
+      report_.stopToSharpS.push_back(nowS - autoSwitch_.lastChangeS());
+      awaitingSharp_ = false;
     }
   }
+  settledLastFrame_ = queued_.empty() && !moved && settled(nowS) && !autopilot_.playing();
+}
+
+void ViewerApp::notePictureShown(double nowS, bool flying) {
+  if (awaitingFirstImage_) {
+    report_.firstImageAtS = report_.firstImageAtS.value_or(nowS);
+    awaitingFirstImage_ = false;
+  }
+  const FrameRequest& r = shown_.request;
+  double ms = shown_.stats.ms;
+  report_
+      .renderMs[std::string(toString(r.settings.mode)) + " " + std::to_string(r.settings.width) + "x" +
+                std::to_string(r.settings.height)]
+      .push_back(ms);
+  lastRender_[int(r.settings.mode) & 3] = LastRender{ms, r.settings.width, r.settings.height};
+  frameMsHistory_.push_back(float(ms));
+  if (frameMsHistory_.size() > 120) frameMsHistory_.pop_front();
+  if (r.moving) {
+    if (config_.movingScale <= 0) budget_.notePicture(r.scale, ms);
+    if (flying) {
+      ++report_.flyingPictures;
+      report_.flyingScales.push_back(r.scale);
+    }
+  }
+  (void)nowS;
 }
 
 void ViewerApp::startLoading(SceneLoadRequest request) {
@@ -358,14 +391,14 @@ void ViewerApp::pollLoader(double nowS) {
     if (config_.loadFinished) config_.loadFinished("error: " + error);
     return;
   }
-  report_.loaderS.push_back(seconds);
+  (void)seconds;
   adoptScene(std::move(*loaded), nowS);
 }
 
 void ViewerApp::adoptScene(LoadedScene loaded, double nowS) {
   worker_.reset();  // stops the old render thread before its volume goes
   scene_ = std::move(loaded.scene);
-  worker_ = std::move(loaded.worker);
+  adoptWorker(std::move(loaded.worker));
   guardCells_.reset();
   guard_ = LumenGuard();
   AutopilotSettings pilotSettings = autopilot_.settings;
@@ -374,15 +407,16 @@ void ViewerApp::adoptScene(LoadedScene loaded, double nowS) {
   placeAtSceneStart();
   autopilot_.setPlaying(loadedSceneAutopilot_ && !autopilot_.path().empty());
   navigator_.releaseAll();
-  show(FinishedFrame{});  // a blank frame: the old scan's image must not linger
+  show(FinishedFrame{});                     // a blank frame: the old scan's image must not linger
   workerSerial_ = worker_->latest().serial;  // the loader's warm-up frame is not for the screen
   lastLook_.reset();
-  awaitingExactAfterStop_ = false;
+  awaitingSharp_ = false;
   awaitingFirstImage_ = true;
   tfChoice_ = 0;
   tfShiftHu_ = 0;
   frameMsHistory_.clear();
   report_.sceneReadyAtS.push_back(nowS);
+  report_.loaderLines.push_back(loaded.summary);
   status_ = loaded.summary;
   for (const std::string& note : loaded.notes) status_ += "\nnote: " + note;
   if (config_.loadFinished) {
@@ -420,20 +454,33 @@ void ViewerApp::drawLoadState() {
   ImGui::Separator();
 }
 
+std::string ViewerApp::onScreenLabel() const {
+  if (!shown_.image && !showTiles_) return "no frame yet";
+  char text[160] = "";
+  const FrameRequest& r = shown_.request;
+  if (shown_.image) {
+    if (r.moving)
+      std::snprintf(text, sizeof text, "%s %dx%d (flying, %.2fx)", toString(r.settings.mode),
+                    r.settings.width, r.settings.height, r.scale);
+    else
+      std::snprintf(text, sizeof text, "%s %dx%d - complete", toString(r.settings.mode), r.settings.width,
+                    r.settings.height);
+  }
+  std::string label = text;
+  if (showTiles_ && tiles_.tilesTotal > 0) {
+    char tiles[96];
+    std::snprintf(tiles, sizeof tiles, "%s %dx%d: %d/%d tiles", toString(tiles_.request.settings.mode),
+                  tiles_.width, tiles_.height, tiles_.tilesDone, tiles_.tilesTotal);
+    label = shown_.image ? std::string(tiles) + " over " + label : std::string(tiles);
+  }
+  return label;
+}
+
 void ViewerApp::drawModeOverlay(int windowW, int windowH) {
-  std::string text = "no frame yet";
-  WorkerProgress p = worker_ ? worker_->progress() : WorkerProgress{};
+  std::string text = onScreenLabel();
   if (loader_) {
     LoadProgressState lp = loader_->progress();
     text = "Loading " + std::to_string(int(100 * lp.fraction)) + "% (" + lp.stage + ")";
-  } else if (shown_.image) {
-    text = toString(shown_.request.settings.mode);
-    if (shown_.request.settings.mode == RenderMode::Exact ||
-        shown_.request.settings.mode == RenderMode::Basic)
-      text += " - complete";
-    if (p.busy && p.mode != RenderMode::Preview && p.tilesTotal > 0)
-      text += "  (" + std::string(toString(p.mode)) + " rendering " +
-              std::to_string(100 * p.tilesDone / p.tilesTotal) + "%)";
   }
   ImDrawList* draw = ImGui::GetForegroundDrawList();
   ImVec2 size = ImGui::CalcTextSize(text.c_str());
@@ -453,34 +500,37 @@ void ViewerApp::drawPanel() {
   ImGui::PushItemWidth(width * 0.5f);
 
   const FrameStats& st = shown_.stats;
-  RenderMode onScreen = shown_.request.settings.mode;
-  WorkerProgress progress = worker_ ? worker_->progress() : WorkerProgress{};
   drawLoadState();
-  ImGui::TextColored(ImVec4(1, 1, 0.5f, 1), "On screen: %s", shown_.image ? toString(onScreen) : "-");
+  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 1, 0.5f, 1));
+  ImGui::TextWrapped("On screen: %s", onScreenLabel().c_str());
+  ImGui::PopStyleColor();
   int mode = int(config_.mode);
   if (ImGui::Combo("Mode", &mode, kModeNames, 4)) config_.mode = ViewMode(mode);
-  if (config_.mode == ViewMode::Auto) {
-    int delayMs = int(std::lround(autoSwitch_.delayS * 1000));
-    if (ImGui::SliderInt("Exact after ms", &delayMs, 0, 1000)) autoSwitch_.delayS = delayMs / 1000.0;
+  int delayMs = int(std::lround(autoSwitch_.delayS * 1000));
+  if (ImGui::SliderInt("Still after ms", &delayMs, 0, 1000)) autoSwitch_.delayS = delayMs / 1000.0;
+  if (config_.movingScale <= 0) {
+    int target = int(std::lround(budget_.settings.targetPicturesPerS));
+    if (ImGui::SliderInt("Pictures/s", &target, 5, 60)) budget_.settings.targetPicturesPerS = target;
   }
-  if (progress.busy && progress.mode != RenderMode::Preview && progress.tilesTotal > 0) {
+  if (showTiles_ && tiles_.tilesTotal > 0) {
     char label[64];
-    std::snprintf(label, sizeof label, "%s %d/%d tiles", toString(progress.mode), progress.tilesDone,
-                  progress.tilesTotal);
-    ImGui::ProgressBar(float(progress.tilesDone) / float(progress.tilesTotal), ImVec2(-1, 0), label);
-  } else if (shown_.image && onScreen != RenderMode::Preview) {
-    ImGui::Text("%s frame complete", toString(onScreen));
-  } else {
-    ImGui::Text("Preview (corridor)");
+    std::snprintf(label, sizeof label, "%s %d/%d tiles", toString(tiles_.request.settings.mode),
+                  tiles_.tilesDone, tiles_.tilesTotal);
+    ImGui::ProgressBar(float(tiles_.tilesDone) / float(tiles_.tilesTotal), ImVec2(-1, 0), label);
   }
 
   ImGui::Separator();
   if (config_.freezeTimings) {
-    ImGui::Text("Preview -- ms  Exact -- ms");
-    ImGui::Text("UI -- fps");
+    ImGui::Text("Flying -- pictures/s  UI -- fps");
+    ImGui::Text("Stop to sharp -- ms  Render -- ms");
   } else {
-    ImGui::Text("Preview %.1f ms  Exact %.1f ms", lastPreviewMs_, lastExactMs_);
-    ImGui::Text("UI %.0f fps", fps_);
+    ImGui::Text("Flying %.1f pictures/s  UI %.0f fps", budget_.picturesPerS(), fps_);
+    ImGui::Text("Stop to sharp %.0f ms (last)",
+                report_.stopToSharpS.empty() ? 0.0 : 1000.0 * report_.stopToSharpS.back());
+    for (RenderMode m : {RenderMode::Preview, RenderMode::Exact, RenderMode::Basic}) {
+      const LastRender& r = lastRender_[int(m) & 3];
+      if (r.width > 0) ImGui::Text("%s %.1f ms at %dx%d", toString(m), r.ms, r.width, r.height);
+    }
   }
   ImGui::Text("Rays through space %.1f%%", 100.0 * st.spaceTraversalShare());
   ImGui::Text("Cells projected %llu", static_cast<unsigned long long>(st.cellsProjected));
@@ -507,11 +557,10 @@ void ViewerApp::drawPanel() {
       if (ImGui::SliderFloat("Field of view", &fov, 20.0f, 140.0f, "%.0f deg")) lens_.verticalFovDeg = fov;
     }
     float scale = float(config_.renderScale);
-    if (ImGui::SliderFloat("Render scale", &scale, 0.1f, 1.0f, "%.2f")) {
+    if (ImGui::SliderFloat("Still scale", &scale, 0.1f, 1.0f, "%.2f")) {
       config_.renderScale = scale;
       config_.renderWidth = config_.renderHeight = 0;
     }
-    if (shown_.image) ImGui::Text("Render %dx%d", shown_.image->width, shown_.image->height);
     float step = float(config_.render.stepMm);
     if (ImGui::SliderFloat("Step mm", &step, 0.0f, 2.0f, step <= 0 ? "auto" : "%.2f"))
       config_.render.stepMm = step;

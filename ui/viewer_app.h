@@ -18,45 +18,39 @@
 #include "ui/auto_mode.h"
 #include "ui/autopilot.h"
 #include "ui/fly_camera.h"
+#include "ui/frame_budget.h"
 #include "ui/input_events.h"
 #include "ui/lumen_guard.h"
 #include "ui/navigator.h"
 #include "ui/render_worker.h"
 #include "ui/scene_loader.h"
+#include "ui/viewer_report.h"
 #include "ui/viewer_scene.h"
 
 namespace corridor::ui {
 
 struct ViewerConfig {
   ViewMode mode = ViewMode::Auto;
-  double autoDelayS = 0.150;
-  double renderScale = 0.5;               // render size = window size * scale ...
+  double autoDelayS = 0.050;              // stillness before the still frame is cast
+  double renderScale = 1.0;               // still frame size = window size * scale ...
   int renderWidth = 0, renderHeight = 0;  // ... unless both are > 0
-  RenderSettings render;                  // step, shading, threads; mode and size are set per frame
+  // Flight frames: this share of the still's width and height when > 0; 0: the frame budget chooses
+  // it per frame to hold budget.targetPicturesPerS.
+  double movingScale = 0;
+  FrameBudgetSettings budget;
+  RenderSettings render;  // step, shading, threads; mode and size are set per frame
   bool showPanel = true;
   bool synchronous = false;    // wait for each requested frame (headless: deterministic images)
   bool freezeTimings = false;  // panel shows no wall-clock numbers (stable screenshot baselines)
   bool autopilotPlaying = false;
+  int progressiveTileLimitForTests = 0;  // see RenderWorker::setProgressiveTileLimitForTests
   std::string screenshotPrefix = "corridor-screenshot";
   double wallClearanceMm = LumenGuard::kDefaultClearanceMm;  // lumen guard, world mm
   // Loads started from the panel or by dropping a file: this request with the new path (lens,
   // clearance; preset and path file left to the automatic choice unless set here).
   SceneLoadRequest loadDefaults;
-  std::function<void(const LoadProgressState&)> loadEcho;  // e.g. terminal progress; loading thread
+  std::function<void(const LoadProgressState&)> loadEcho;     // e.g. terminal progress; loading thread
   std::function<void(const std::string& line)> loadFinished;  // summary or error line; UI thread
-};
-
-// UI frame-rate and latency numbers gathered during a run (view --report).
-struct ViewerReport {
-  std::vector<double> flyingFrameS;     // UI frame durations while the camera moved
-  std::vector<double> exactBusyFrameS;  // UI frame durations while an exact frame was being cast
-  std::vector<double> stopToExactS;     // camera stopped -> complete exact frame of that view on screen
-  std::vector<double> exactRenderMs, previewRenderMs;
-  std::vector<double> loadingFrameS;  // UI frame durations while a scan was loading
-  // On the UI clock of frame(nowS): when each loaded scene was swapped in, and when its first image
-  // reached the screen; with the loader's own time for reading, centerline and classification.
-  std::vector<double> sceneReadyAtS, firstImageAtS, loaderS;
-  std::string summary() const;
 };
 
 class ViewerApp {
@@ -75,6 +69,19 @@ class ViewerApp {
 
   // The finished render to show (image null before the first one).
   const FinishedFrame& shown() const { return shown_; }
+  // The progressive still's tiles collected this frame, and whether to draw them over shown().
+  const TileUpdate& tiles() const { return tiles_; }
+  bool showTiles() const { return showTiles_; }
+  // shown() is a reduced flight frame: upsample it smoothly.
+  bool smoothUpsampling() const {
+    return shown_.image && shown_.request.moving && shown_.request.scale < 1.0;
+  }
+  // Whether the next frame() would draw anything new: input is queued or held, the camera flies, a
+  // render or a load is in progress, or Auto mode's still frame is due. The window loop sleeps
+  // otherwise (until an event, a wake-up from the render worker, or the timeout).
+  bool wantsRedraw(double nowS) const;
+  // Called from the render worker's thread whenever a frame or tile finishes (e.g. glfwPostEmptyEvent).
+  void setWake(std::function<void()> wake);
   // Whether the presenter draws ImGui's output of the last frame() over the image.
   bool panelVisible() const { return config_.showPanel; }
   // Screenshot button: true once per click; withPanel says whether to grab the composed window.
@@ -104,6 +111,8 @@ class ViewerApp {
   // The image on screen is the final one for the current view: it matches the request at nowS and,
   // in Auto mode, is the exact frame.
   bool settled(double nowS) const;
+  // The still frame for the current view, whatever the phase.
+  FrameRequest stillRequest(int windowW, int windowH) const;
 
  private:
   void applyInput();
@@ -115,6 +124,9 @@ class ViewerApp {
   void handleViewerKey(int key);
   void drawPanel();
   void drawModeOverlay(int windowW, int windowH);
+  std::string onScreenLabel() const;
+  void notePictureShown(double nowS, bool flying);
+  void adoptWorker(std::unique_ptr<RenderWorker> worker);
   // Camera and lens at scene_.startCamera, the autopilot at the nearest point of the path.
   void placeAtSceneStart();
   // Puts frame on screen under the next serial.
@@ -135,12 +147,24 @@ class ViewerApp {
   Navigator navigator_;
   Autopilot autopilot_;
   AutoModeSwitch autoSwitch_;
+  FrameBudget budget_;
+  TileUpdate tiles_;
+  bool showTiles_ = false;
+  bool stillPhase_ = false;
+  std::function<void()> wake_;
+  int framesAfterInput_ = 0;
+  bool settledLastFrame_ = false;
+  struct LastRender {
+    double ms = 0;
+    int width = 0, height = 0;
+  };
+  LastRender lastRender_[4];  // by RenderMode
   LumenGuard guard_;
   std::shared_ptr<const CellGrid> guardCells_;
   std::deque<InputEvent> queued_;
   FinishedFrame shown_;  // its serial counts frames shown (across render workers), for the presenter
   uint64_t workerSerial_ = 0;
-  bool awaitingFirstImage_ = false;
+  bool awaitingFirstImage_ = true;
   std::optional<FrameRequest> lastLook_;  // last request with its mode ignored: detects changes for Auto
   ViewerReport report_;
 
@@ -148,14 +172,13 @@ class ViewerApp {
   float tfShiftHu_ = 0;
   double lastNowS_ = -1;
   bool steeredLastFrame_ = false;
-  bool awaitingExactAfterStop_ = false;
+  bool awaitingSharp_ = false;
   bool screenshotRequested_ = false, screenshotWithPanel_ = true;
   int screenshotCount_ = 0;
   std::string status_;
   std::deque<float> frameMsHistory_;
   double fpsAccumS_ = 0, fps_ = 0;
   int fpsFrames_ = 0;
-  double lastPreviewMs_ = 0, lastExactMs_ = 0;
   int windowW_ = 0, windowH_ = 0;
 };
 

@@ -35,6 +35,16 @@ void handleScreenshotButton(ViewerApp& app, FramePresenter& presenter, int w, in
   }
 }
 
+FramePresenter::Screen screenOf(const ViewerApp& app) {
+  FramePresenter::Screen screen;
+  screen.image = app.shown().image.get();
+  screen.serial = app.shown().serial;
+  screen.smooth = app.smoothUpsampling();
+  screen.tiles = &app.tiles();
+  screen.showTiles = app.showTiles();
+  return screen;
+}
+
 }  // namespace
 
 Rgba8Image runOffscreen(ViewerApp& app, const RunOptions& options) {
@@ -49,7 +59,7 @@ Rgba8Image runOffscreen(ViewerApp& app, const RunOptions& options) {
     while (next < options.script.size() && options.script[next].timeS <= t + 1e-9)
       app.pushEvent(options.script[next++].event);
     app.frame(t, w, h);
-    presenter.draw(app.shown().image.get(), app.shown().serial, w, h, app.panelVisible());
+    presenter.draw(screenOf(app), w, h, app.panelVisible());
     handleScreenshotButton(app, presenter, w, h);
   };
   // A scan loading on its thread: draw (at virtual time 0, real time passing) until it is in, so
@@ -58,7 +68,8 @@ Rgba8Image runOffscreen(ViewerApp& app, const RunOptions& options) {
     drawFrame(0.0);
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  if (!app.scene().volume) throw std::runtime_error(app.lastLoadError().empty() ? "no volume to show" : app.lastLoadError());
+  if (!app.scene().volume)
+    throw std::runtime_error(app.lastLoadError().empty() ? "no volume to show" : app.lastLoadError());
   int frame = 0;
   double t = 0;
   for (; t <= end + 1e-9; t = ++frame * dt) drawFrame(t);
@@ -87,15 +98,37 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
                     [&](const InputEvent& e) { app.pushEvent(e); });
   FramePresenter presenter(GlfwWindow::procLookup());
   window.onFileDrop([&](const std::string& path) { app.requestLoad(path); });
+  app.setWake([] { GlfwWindow::wakeUp(); });
+  struct Unwake {
+    ViewerApp& app;
+    ~Unwake() { app.setWake({}); }
+  } unwake{app};
   size_t next = 0;
   double start = window.timeS();
   auto period = std::chrono::duration<double>(1.0 / options.maxUiFps);
   auto frameStart = std::chrono::steady_clock::now();
+  bool draw = true;
   while (!window.shouldClose()) {
-    window.pollEvents();
     double t = window.timeS() - start;
+    if (!draw) {
+      // Nothing changed: sleep until an event, a wake-up from the render worker, the next scripted
+      // event, the end of the run or the timeout (which keeps a loading bar moving).
+      double timeout = app.loading() ? 0.1 : 0.5;
+      if (next < options.script.size()) timeout = std::min(timeout, options.script[next].timeS - t);
+      if (options.seconds > 0) timeout = std::min(timeout, options.seconds - t);
+      if (timeout > 0)
+        window.waitEvents(timeout);
+      else
+        window.pollEvents();
+    } else {
+      window.pollEvents();
+    }
+    t = window.timeS() - start;
     while (next < options.script.size() && options.script[next].timeS <= t)
       app.pushEvent(options.script[next++].event);
+    bool last = options.seconds > 0 && t >= options.seconds;
+    draw = last || app.wantsRedraw(t);
+    if (!draw) continue;
     int w = 0, h = 0;
     window.framebufferSize(w, h);
     if (w <= 0 || h <= 0) {  // minimised
@@ -103,9 +136,8 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
       continue;
     }
     app.frame(t, w, h);
-    presenter.draw(app.shown().image.get(), app.shown().serial, w, h, app.panelVisible());
+    presenter.draw(screenOf(app), w, h, app.panelVisible());
     handleScreenshotButton(app, presenter, w, h);
-    bool last = options.seconds > 0 && t >= options.seconds;
     if (last && !options.grabPath.empty()) writeWindowPng(presenter, w, h, options.grabPath);
     window.swapBuffers();
     if (last) break;

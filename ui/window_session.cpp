@@ -93,6 +93,12 @@ bool GlfwWindow::shouldClose() const {
 void GlfwWindow::pollEvents() {
   glfwPollEvents();
 }
+void GlfwWindow::waitEvents(double timeoutS) {
+  glfwWaitEventsTimeout(timeoutS);
+}
+void GlfwWindow::wakeUp() {
+  glfwPostEmptyEvent();
+}
 void GlfwWindow::swapBuffers() {
   glfwSwapBuffers(window_);
 }

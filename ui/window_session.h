@@ -22,6 +22,10 @@ class GlfwWindow {
   static GlProcLookup procLookup();
   bool shouldClose() const;
   void pollEvents();
+  // Sleeps until an event arrives, wakeUp() is called or timeoutS pass, then handles the events.
+  void waitEvents(double timeoutS);
+  // Thread-safe: ends a waitEvents in progress (glfwPostEmptyEvent).
+  static void wakeUp();
   void swapBuffers();
   void framebufferSize(int& width, int& height) const;
   double timeS() const;  // glfwGetTime

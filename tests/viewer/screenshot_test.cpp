@@ -3,13 +3,13 @@
 // Runs are on a virtual clock with synchronous rendering, so every frame is deterministic.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <glm/geometric.hpp>
 #include <memory>
 
-#include <glm/geometric.hpp>
-
-#include "small_colon_scene.h"
 #include "baseline_compare.h"
 #include "io/phantom_colon.h"
+#include "small_colon_scene.h"
 #include "ui/viewer_app.h"
 #include "ui/viewer_run.h"
 
@@ -32,8 +32,9 @@ test::BaselineTolerance screenshotTolerance() {
 }
 
 void expectMatchesBaseline(const Rgba8Image& image, const std::string& name) {
-  auto r = test::compareWithBaseline(image.rgba.data(), image.width, image.height,
-                                     std::string(CORRIDOR_VIEWER_BASELINES) + "/" + name, screenshotTolerance());
+  auto r =
+      test::compareWithBaseline(image.rgba.data(), image.width, image.height,
+                                std::string(CORRIDOR_VIEWER_BASELINES) + "/" + name, screenshotTolerance());
   EXPECT_TRUE(r.passed) << r.message;
   std::printf("%s\n", r.message.c_str());
 }
@@ -110,7 +111,8 @@ TEST_P(PanelInMode, MatchesBaseline) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllModes, PanelInMode,
-                         ::testing::Values(ViewMode::Auto, ViewMode::Preview, ViewMode::Exact, ViewMode::Basic),
+                         ::testing::Values(ViewMode::Auto, ViewMode::Preview, ViewMode::Exact,
+                                           ViewMode::Basic),
                          [](const auto& param) { return std::string(toString(param.param)); });
 
 // Keys and mouse through the same event path as the window: fly forward, drag to look, scroll,
@@ -126,7 +128,7 @@ TEST(ViewerScreenshot, AfterScriptedKeyAndMouseEvents) {
       "0.80 mouse_move 330 190\n"
       "0.90 mouse_up left\n"
       "1.00 scroll 2\n"
-      "1.10 mouse_move 16 314\n"  // the Shading checkbox
+      "1.10 mouse_move 16 333\n"  // the Shading checkbox
       "1.10 click left\n");
   std::unique_ptr<ViewerApp> app;
   Rgba8Image image = take(s, &app);
@@ -134,10 +136,108 @@ TEST(ViewerScreenshot, AfterScriptedKeyAndMouseEvents) {
   glm::dvec3 moved = app->pose().position - scene.startCamera.position;
   EXPECT_GT(glm::length(moved), 5.0);  // W for 0.5 s at 20 mm/s, unless a fold stopped it
   EXPECT_GT(glm::dot(moved, glm::normalize(scene.startCamera.forward)), 0.0);
-  EXPECT_LT(glm::dot(app->pose().forward, glm::normalize(scene.startCamera.forward)), 0.999);  // looked around
-  EXPECT_GT(app->navigator().settings.speedMmPerS, 20.0);                                       // scrolled
-  EXPECT_FALSE(app->shown().request.settings.shading);                                          // clicked
+  EXPECT_LT(glm::dot(app->pose().forward, glm::normalize(scene.startCamera.forward)),
+            0.999);                                        // looked around
+  EXPECT_GT(app->navigator().settings.speedMmPerS, 20.0);  // scrolled
+  EXPECT_FALSE(app->shown().request.settings.shading);     // clicked
   expectMatchesBaseline(image, "scripted_events.png");
+}
+
+// The sharp still arriving progressively: with one render thread tiles finish in order, and the
+// worker stops the full-resolution exact frame after 7 of its 20 tiles; the screenshot shows those
+// tiles exact over the reduced flight frame, through the tile sheet.
+TEST(ViewerScreenshot, ProgressiveStillShowsFinishedTilesOverTheFlightFrame) {
+  const Rgba8Image exact = take(smallWindow(ViewMode::Exact));  // the complete still, for comparison
+  Shot s = smallWindow(ViewMode::Exact);
+  s.config.render.threads = 1;
+  s.config.render.tileSize = 32;  // 5 x 4 tiles at 160x120
+  s.config.movingScale = 0.25;
+  s.config.progressiveTileLimitForTests = 7;
+  s.run.seconds = 0.5;
+  s.run.settle = false;
+  std::unique_ptr<ViewerApp> app;
+  Rgba8Image image = take(s, &app);
+  ASSERT_TRUE(app->showTiles());
+  EXPECT_EQ(app->tiles().tilesTotal, 20);
+  EXPECT_EQ(app->tiles().tilesDone, 7);
+  EXPECT_EQ(app->tiles().width, 160);
+  EXPECT_TRUE(app->shown().request.moving);  // underneath: the reduced flight frame
+  EXPECT_EQ(app->shown().image->width, 40);
+
+  // The finished tiles (the top row and two of the second) equal the complete exact frame there; the
+  // rest still shows the reduced frame, so it differs from it.
+  auto rowDiffers = [&](int y0, int y1, int x0, int x1) {
+    size_t differing = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x)
+        for (int c = 0; c < 3; ++c) {
+          size_t i = (size_t(y) * 160 + size_t(x)) * 4 + size_t(c);
+          differing += std::abs(int(image.rgba[i]) - int(exact.rgba[i])) > 2;
+        }
+    return double(differing) / double((y1 - y0) * (x1 - x0) * 3);
+  };
+  EXPECT_LT(rowDiffers(0, 32, 0, 160), 0.001);   // tiles 0..4
+  EXPECT_LT(rowDiffers(32, 64, 0, 64), 0.001);   // tiles 5, 6
+  EXPECT_GT(rowDiffers(64, 120, 0, 160), 0.05);  // not yet: the 40x30 frame, upsampled
+  expectMatchesBaseline(image, "progressive_still.png");
+}
+
+// The frame budget's reduced flight frame: at a fixed flight scale of 0.25 while W is held, the
+// 40x30 preview is upsampled to the 160x120 window with GL_LINEAR (smooth, not 4x4 blocks).
+TEST(ViewerScreenshot, ReducedFlightFrameIsUpsampledSmoothly) {
+  Shot s = smallWindow(ViewMode::Auto);
+  s.config.movingScale = 0.25;
+  s.run.script = parseEventScript("0.05 key_down W\n");
+  s.run.seconds = 0.4;
+  s.run.settle = false;
+  std::unique_ptr<ViewerApp> app;
+  Rgba8Image image = take(s, &app);
+  ASSERT_TRUE(app->shown().image);
+  EXPECT_TRUE(app->shown().request.moving);
+  EXPECT_EQ(app->shown().request.settings.mode, RenderMode::Preview);
+  EXPECT_EQ(app->shown().image->width, 40);
+  EXPECT_TRUE(app->smoothUpsampling());
+  // Nearest filtering would repeat each rendered pixel over 4x4 window pixels; linear filtering makes
+  // most horizontally neighbouring window pixels inside a block differ.
+  size_t steps = 0, pairs = 0;
+  for (int y = 0; y < 120; ++y)
+    for (int x = 0; x + 1 < 160; ++x) {
+      if ((x + 1) % 4 == 0) continue;  // block edges differ under either filter
+      const uint8_t* a = &image.rgba[(size_t(y) * 160 + size_t(x)) * 4];
+      ++pairs;
+      steps += a[0] != a[4] || a[1] != a[5] || a[2] != a[6];
+    }
+  EXPECT_GT(double(steps) / double(pairs), 0.3);
+  expectMatchesBaseline(image, "budget_reduced_preview.png");
+}
+
+// The UI loop sleeps when nothing changes: once the still is on screen and no input is pending,
+// wantsRedraw() is false (runWindow then waits in glfwWaitEventsTimeout); an event or the autopilot
+// makes it draw again.
+TEST(ViewerIdle, NoRedrawWhenNothingChanges) {
+  std::unique_ptr<ViewerApp> app;
+  take(smallWindow(ViewMode::Auto), &app);
+  double t = 10.0;
+  for (int i = 0; i < 5; ++i, t += 0.1) app->frame(t, 160, 120);  // let ImGui settle after the run
+  EXPECT_TRUE(app->settled(t));
+  EXPECT_FALSE(app->wantsRedraw(t));
+  EXPECT_FALSE(app->wantsRedraw(t + 100.0));  // nor later: there is no timer running
+  InputEvent move;
+  move.type = EventType::MouseMove;
+  move.x = 50;
+  move.y = 50;
+  app->pushEvent(move);
+  EXPECT_TRUE(app->wantsRedraw(t));
+  for (int i = 0; i < 5; ++i, t += 0.1) app->frame(t, 160, 120);
+  EXPECT_FALSE(app->wantsRedraw(t));
+  InputEvent space;
+  space.type = EventType::KeyDown;
+  space.key = keys::Space;
+  app->pushEvent(space);
+  app->frame(t, 160, 120);
+  t += 0.1;
+  EXPECT_TRUE(app->autopilot().playing());
+  EXPECT_TRUE(app->wantsRedraw(t));
 }
 
 }  // namespace

@@ -1,0 +1,133 @@
+#include "ui/viewer_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <numeric>
+#include <sstream>
+
+namespace corridor::ui {
+
+namespace {
+
+double sum(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0);
+}
+
+double fpsOf(const std::vector<double>& frames) {
+  double s = sum(frames);
+  return s > 0 ? double(frames.size()) / s : 0.0;
+}
+
+std::string number(double v, int decimals = 3) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(decimals);
+  out << v;
+  return out.str();
+}
+
+std::string optionalNumber(const std::optional<double>& v) {
+  return v ? number(*v) : "null";
+}
+
+std::string quoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+double medianOf(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+double maxOf(const std::vector<double>& values) {
+  return values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
+}
+
+double ViewerReport::flyingPicturesPerS() const {
+  double s = sum(flyingFrameS);
+  return s > 0 ? flyingPictures / s : 0.0;
+}
+
+double ViewerReport::flyingUiFps() const {
+  return fpsOf(flyingFrameS);
+}
+
+std::string ViewerReport::summary() const {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(1);
+  out << "flying: " << flyingPicturesPerS() << " new pictures/s, UI " << flyingUiFps() << " fps ("
+      << flyingFrameS.size() << " frames over " << sum(flyingFrameS) << " s, slowest "
+      << 1000.0 * maxOf(flyingFrameS) << " ms), median preview scale " << std::setprecision(2)
+      << medianOf(flyingScales) << std::setprecision(1) << "\n";
+  out << "still: camera stopped -> complete full-resolution frame on screen "
+      << 1000.0 * medianOf(stopToSharpS) << " ms median, " << 1000.0 * maxOf(stopToSharpS) << " ms max over "
+      << stopToSharpS.size() << " stops; " << (stillUpdateS > 0 ? stillPictures / stillUpdateS : 0.0)
+      << " screen updates/s while it renders\n";
+  out << "UI fps while an exact frame renders: " << fpsOf(exactBusyFrameS) << " (" << exactBusyFrameS.size()
+      << " frames)\n";
+  out << "idle: " << (idleS > 0 ? idleFrames / idleS : 0.0) << " UI frames/s while nothing changed ("
+      << idleFrames << " frames over " << idleS << " s)\n";
+  for (const auto& [key, ms] : renderMs)
+    out << "render " << key << ": " << medianOf(ms) << " ms median over " << ms.size() << " frames\n";
+  if (!loadingFrameS.empty())
+    out << "UI fps while loading: " << fpsOf(loadingFrameS) << " (" << loadingFrameS.size()
+        << " frames, slowest " << 1000.0 * maxOf(loadingFrameS) << " ms)\n";
+  for (const std::string& line : loaderLines) out << "loader: " << line << "\n";
+  auto at = [](const std::optional<double>& t) {
+    return t ? number(*t, 2) + " s" : std::string("not reached");
+  };
+  out << "open (UI clock): volume read " << at(readDoneAtS) << ", first image " << at(firstImageAtS)
+      << ", autopilot flying " << at(autopilotAtS) << "\n";
+  return out.str();
+}
+
+std::string ViewerReport::json() const {
+  std::ostringstream out;
+  out << "{\n  \"flying\": {\"pictures_per_s\": " << number(flyingPicturesPerS())
+      << ", \"ui_fps\": " << number(flyingUiFps())
+      << ", \"preview_scale_median\": " << (flyingScales.empty() ? "null" : number(medianOf(flyingScales)))
+      << ", \"frames\": " << flyingFrameS.size() << ", \"pictures\": " << flyingPictures
+      << ", \"seconds\": " << number(sum(flyingFrameS)) << "},\n";
+  out << "  \"still\": {\"stop_to_sharp_ms_median\": "
+      << (stopToSharpS.empty() ? "null" : number(1000.0 * medianOf(stopToSharpS)))
+      << ", \"stop_to_sharp_ms_max\": "
+      << (stopToSharpS.empty() ? "null" : number(1000.0 * maxOf(stopToSharpS)))
+      << ", \"stops\": " << stopToSharpS.size()
+      << ", \"pictures_per_s\": " << number(stillUpdateS > 0 ? stillPictures / stillUpdateS : 0.0)
+      << ", \"ui_fps_while_exact_renders\": " << number(fpsOf(exactBusyFrameS)) << "},\n";
+  out << "  \"idle\": {\"ui_fps\": " << number(idleS > 0 ? idleFrames / idleS : 0.0)
+      << ", \"frames\": " << idleFrames << ", \"seconds\": " << number(idleS) << "},\n";
+  out << "  \"render_ms\": {";
+  bool first = true;
+  for (const auto& [key, ms] : renderMs) {
+    out << (first ? "\n" : ",\n") << "    " << quoted(key) << ": {\"median\": " << number(medianOf(ms))
+        << ", \"frames\": " << ms.size() << "}";
+    first = false;
+  }
+  out << (first ? "},\n" : "\n  },\n");
+  out << "  \"open\": {\"read_s\": " << optionalNumber(readDoneAtS)
+      << ", \"first_image_s\": " << optionalNumber(firstImageAtS)
+      << ", \"autopilot_s\": " << optionalNumber(autopilotAtS)
+      << ", \"loading_ui_fps\": " << number(fpsOf(loadingFrameS)) << ", \"loader\": [";
+  for (size_t i = 0; i < loaderLines.size(); ++i) out << (i ? ", " : "") << quoted(loaderLines[i]);
+  out << "]}\n}\n";
+  return out.str();
+}
+
+}  // namespace corridor::ui

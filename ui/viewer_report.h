@@ -1,0 +1,44 @@
+#pragma once
+// What a viewer run measured (corridor view --report, --json): how often new pictures reached the
+// screen while flying and while still, the UI frame rate, render times per mode and resolution, stop
+// to sharp latency and when a scan opened. Times are seconds on the UI clock of ViewerApp::frame
+// (0 when the window loop starts) unless named ms.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace corridor::ui {
+
+struct ViewerReport {
+  // Flying: UI frames in which the camera (or anything else in the image) changed.
+  std::vector<double> flyingFrameS;  // their durations
+  std::vector<double> flyingScales;  // scale of each new flight picture shown while flying
+  int flyingPictures = 0;            // new pictures shown in those frames
+  // Still: from the camera stopping to the complete still frame of that view on screen.
+  std::vector<double> stopToSharpS;
+  int stillPictures = 0;                // screen updates (new tiles or frames) during those intervals
+  double stillUpdateS = 0;              // the intervals' total length
+  std::vector<double> exactBusyFrameS;  // UI frame durations while an exact frame was being cast
+  std::vector<double> loadingFrameS;    // UI frame durations while a scan was loading
+  // Idle: UI frames drawn after a frame at which everything was settled, and the time they covered.
+  int idleFrames = 0;
+  double idleS = 0;
+  // Render ms per "mode WxH" of every finished frame shown.
+  std::map<std::string, std::vector<double>> renderMs;
+  // Opening (UI clock): the volume read, its first image on screen, the autopilot flying. Unset when it
+  // did not happen in the run.
+  std::optional<double> readDoneAtS, firstImageAtS, autopilotAtS;
+  std::vector<double> sceneReadyAtS;     // each loaded scene swapped in
+  std::vector<std::string> loaderLines;  // the loader's summary per scan
+
+  double flyingPicturesPerS() const;
+  double flyingUiFps() const;
+  std::string summary() const;  // human-readable, several lines
+  std::string json() const;     // one JSON object (see docs/viewer.md)
+};
+
+double medianOf(std::vector<double> values);  // 0 for none
+double maxOf(const std::vector<double>& values);
+
+}  // namespace corridor::ui
