@@ -9,7 +9,7 @@ find_package(Threads REQUIRED)
 
 add_library(corridor_ui_core STATIC
   input_events.cpp fly_camera.cpp lumen_guard.cpp autopilot.cpp auto_mode.cpp render_worker.cpp
-  navigator.cpp scene_loader.cpp frame_budget.cpp viewer_report.cpp)
+  navigator.cpp scene_loader.cpp frame_budget.cpp viewer_report.cpp scan_start.cpp)
 target_include_directories(corridor_ui_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(corridor_ui_core PUBLIC corridor_renderer corridor_io Threads::Threads
   PRIVATE corridor_warnings)

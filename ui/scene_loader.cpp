@@ -2,16 +2,16 @@
 
 #include <chrono>
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <sstream>
 #include <stdexcept>
-
-#include <glm/geometric.hpp>
 
 #include "io/lumen_centerline.h"
 #include "io/path_file.h"
 #include "io/volume_io.h"
 #include "ui/autopilot.h"
 #include "ui/lumen_guard.h"
+#include "ui/scan_start.h"
 
 namespace corridor::ui {
 
@@ -63,6 +63,19 @@ std::vector<glm::dvec3> trimEnds(const std::vector<glm::dvec3>& path, Keep keep)
   return std::vector<glm::dvec3>(path.begin() + std::ptrdiff_t(first), path.begin() + std::ptrdiff_t(last));
 }
 
+std::string knownAbout(const Volume& v, const LoadReport& report) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(2);
+  out << report.format << " " << v.dims.x << "x" << v.dims.y << "x" << v.dims.z << ", " << v.spacing.x
+      << " x " << v.spacing.y << " x " << v.spacing.z << " mm";
+  if (!report.seriesUid.empty()) {
+    out << ", series " << report.seriesUid;
+    if (report.seriesInDirectory > 1) out << " (of " << report.seriesInDirectory << ")";
+  }
+  return out.str();
+}
+
 }  // namespace
 
 std::string choosePreset(const Volume& volume, const std::vector<glm::dvec3>& path, std::string* why) {
@@ -90,7 +103,7 @@ LoadedScene loadViewerScene(const SceneLoadRequest& request,
                             const std::atomic<bool>* cancel) {
   auto report = [&](const char* stage, double fraction) {
     if (cancel && *cancel) throw LoadCancelled{};
-    if (progress) progress(LoadProgressState{stage, fraction});
+    if (progress) progress(LoadProgressState{stage, fraction, {}});
   };
   if (request.volumePath.empty()) throw std::runtime_error("no volume path given");
   LoadedScene out;
@@ -133,8 +146,10 @@ LoadedScene loadViewerScene(const SceneLoadRequest& request,
     scene.tfNote = "transfer function from " + request.tfPath;
   } else {
     std::string preset = request.preset;
-    if (preset.empty()) preset = choosePreset(*volume, scene.path, &scene.tfNote);
-    else scene.tfNote = preset + " preset (chosen by the user)";
+    if (preset.empty())
+      preset = choosePreset(*volume, scene.path, &scene.tfNote);
+    else
+      scene.tfNote = preset + " preset (chosen by the user)";
     scene.tf = TransferFunction::presetNamed(preset);
   }
 
@@ -148,31 +163,157 @@ LoadedScene loadViewerScene(const SceneLoadRequest& request,
   if (scene.path.size() >= 2)
     scene.path = trimToFreeSpace(scene.path, LumenGuard(volume, out.worker->cells(), 0.0));
   double flownLengthMm = CenterlinePath(scene.path).length();
-  if (request.startCamera) scene.startCamera = *request.startCamera;
-  else if (scene.path.size() >= 2) scene.startCamera = cameraAtPathStart(scene.path, request.lens);
-  else scene.startCamera = cameraAtVolumeCentre(*volume, request.lens);
+  if (request.startCamera)
+    scene.startCamera = *request.startCamera;
+  else if (scene.path.size() >= 2)
+    scene.startCamera = cameraAtPathStart(scene.path, request.lens);
+  else
+    scene.startCamera = cameraAtVolumeCentre(*volume, request.lens);
   report("classifying", 1.0);
 
   std::ostringstream line;
   line.setf(std::ios::fixed);
   line.precision(1);
-  line << "Loaded " << loadReport.format << " " << volume->dims.x << "x" << volume->dims.y << "x" << volume->dims.z
-       << " (" << out.readS << " s), centerline ";
-  if (scene.path.size() >= 2) line << fullLengthMm << " mm, " << flownLengthMm << " mm of it flown ";
-  else line << "none ";
+  line << "Loaded " << loadReport.format << " " << volume->dims.x << "x" << volume->dims.y << "x"
+       << volume->dims.z << " (" << out.readS << " s), centerline ";
+  if (scene.path.size() >= 2)
+    line << fullLengthMm << " mm, " << flownLengthMm << " mm of it flown ";
+  else
+    line << "none ";
   line << "(" << out.centerlineS << " s), classified (" << out.classifyS << " s)";
   out.summary = line.str();
   return out;
 }
 
+namespace {
+
+// SceneLoader's job: the scene handed to `publish` as soon as it renders, then the centerline.
+std::unique_ptr<LoadedPath> loadProgressively(
+    const SceneLoadRequest& request, const std::function<void(const LoadProgressState&)>& progress,
+    const std::atomic<bool>* cancel, const std::function<void(std::unique_ptr<LoadedScene>)>& publish) {
+  // Shares of the overall fraction: reading, classification and gradients, then the centerline.
+  constexpr double kRead = 0.5, kClassified = 0.65;
+  std::string known;
+  auto report = [&](const char* stage, double fraction) {
+    if (cancel && *cancel) throw LoadCancelled{};
+    if (progress) progress(LoadProgressState{stage, fraction, known});
+  };
+  if (request.volumePath.empty()) throw std::runtime_error("no volume path given");
+  auto scene = std::make_unique<LoadedScene>();
+  ViewerScene& vs = scene->scene;
+  vs.name = request.volumePath;
+
+  auto start = Clock::now();
+  report("reading", 0.0);
+  LoadReport loadReport;
+  LoadOptions load;
+  load.seriesUid = request.seriesUid;
+  load.progress = [&](double f) { report("reading", kRead * f); };
+  auto volume = std::make_shared<Volume>(loadVolume(request.volumePath, &loadReport, load));
+  scene->readS = secondsSince(start);
+  for (const std::string& note : loadReport.notes) scene->notes.push_back(request.volumePath + ": " + note);
+  vs.volume = volume;
+  known = knownAbout(*volume, loadReport);
+  report("classifying", kRead);
+
+  start = Clock::now();
+  const bool userTf = !request.tfPath.empty() || !request.preset.empty();
+  ScanStart gas;
+  if (!request.pathFile.empty()) {
+    vs.path = loadPath(request.pathFile);
+  } else {
+    gas = findScanStart(*volume);
+  }
+  if (!request.tfPath.empty()) {
+    vs.tf = TransferFunction::load(request.tfPath);
+    vs.tfNote = "transfer function from " + request.tfPath;
+  } else if (!request.preset.empty()) {
+    vs.tf = TransferFunction::presetNamed(request.preset);
+    vs.tfNote = request.preset + " preset (chosen by the user)";
+  } else if (!vs.path.empty()) {
+    vs.tf = TransferFunction::presetNamed(choosePreset(*volume, vs.path, &vs.tfNote));
+  } else {
+    // Until the centerline is in: the same airway rule on the largest gas region.
+    bool airway = gas.found && gas.touchesTop;
+    vs.tf = TransferFunction::presetNamed(airway ? "bronchus" : "colon");
+    vs.tfNote = airway ? "bronchoscopy preset: the largest gas region leaves the top of the scan (an airway)"
+                       : "colonoscopy preset: the largest gas region is closed inside the scan";
+  }
+  scene->worker = std::make_unique<RenderWorker>(volume, vs.tf);
+  std::shared_ptr<const CellGrid> cells = scene->worker->cells();
+  scene->classifyS = secondsSince(start);
+  if (vs.path.size() >= 2) vs.path = trimToFreeSpace(vs.path, LumenGuard(volume, cells, 0.0));
+  if (request.startCamera) {
+    vs.startCamera = *request.startCamera;
+  } else if (vs.path.size() >= 2) {
+    vs.startCamera = cameraAtPathStart(vs.path, request.lens);
+  } else if (gas.found) {
+    vs.startCamera = request.lens;
+    vs.startCamera.position = gas.position;
+    vs.startCamera.forward = gas.forward;
+    vs.startCamera.up = gas.up;
+  } else {
+    vs.startCamera = cameraAtVolumeCentre(*volume, request.lens);
+  }
+  const bool findCenterline = request.pathFile.empty();
+  scene->centerlinePending = findCenterline;
+  std::ostringstream line;
+  line.setf(std::ios::fixed);
+  line.precision(1);
+  line << "Loaded " << known << " (read " << scene->readS << " s, classified " << scene->classifyS << " s)";
+  if (!findCenterline)
+    line << ", path " << CenterlinePath(vs.path).length() << " mm from " << request.pathFile;
+  else if (gas.found)
+    line << ", camera in the largest gas region (" << gas.regionMl << " ml)";
+  scene->summary = line.str();
+  report(findCenterline ? "centerline" : "classifying", findCenterline ? kClassified : 1.0);
+  publish(std::move(scene));
+  if (!findCenterline) return nullptr;
+
+  auto out = std::make_unique<LoadedPath>();
+  start = Clock::now();
+  CenterlineOptions options;
+  options.progress = [&](double f) { report("centerline", kClassified + (1.0 - kClassified) * f); };
+  double fullLengthMm = 0;
+  try {
+    Centerline found = findLumenCenterline(*volume, options);
+    fullLengthMm = found.lengthMm;
+    out->path = trimToWallDistance(found, request.wallClearanceMm);
+    if (out->path.size() >= 2) out->path = trimToFreeSpace(out->path, LumenGuard(volume, cells, 0.0));
+  } catch (const std::runtime_error& e) {
+    out->notes.push_back(std::string("no centerline: ") + e.what());
+    out->path.clear();
+  }
+  out->centerlineS = secondsSince(start);
+  if (out->path.size() >= 2) {
+    out->startCamera =
+        request.startCamera ? *request.startCamera : cameraAtPathStart(out->path, request.lens);
+    if (!userTf) out->preset = choosePreset(*volume, out->path, &out->tfNote);
+  }
+  std::ostringstream summary;
+  summary.setf(std::ios::fixed);
+  summary.precision(1);
+  summary << "centerline ";
+  if (out->path.size() >= 2)
+    summary << fullLengthMm << " mm, " << CenterlinePath(out->path).length() << " mm of it flown";
+  else
+    summary << "none";
+  summary << " (" << out->centerlineS << " s, in the background)";
+  out->summary = summary.str();
+  report("centerline", 1.0);
+  return out;
+}
+
+}  // namespace
+
 SceneLoader::SceneLoader(SceneLoadRequest request, std::function<void(const LoadProgressState&)> echo)
     : request_(std::move(request)), echo_(std::move(echo)), startS_(nowS()) {
   progress_.stage = "reading";
   thread_ = std::thread([this] {
-    std::unique_ptr<LoadedScene> scene;
+    std::unique_ptr<LoadedPath> path;
     std::string error;
     try {
-      scene = std::make_unique<LoadedScene>(loadViewerScene(
+      path = loadProgressively(
           request_,
           [this](const LoadProgressState& p) {
             {
@@ -181,7 +322,12 @@ SceneLoader::SceneLoader(SceneLoadRequest request, std::function<void(const Load
             }
             if (echo_) echo_(p);
           },
-          &cancel_));
+          &cancel_,
+          [this](std::unique_ptr<LoadedScene> scene) {
+            std::lock_guard lock(mutex_);
+            scene_ = std::move(scene);
+            sceneReady_ = true;
+          });
     } catch (const LoadCancelled&) {
       error = request_.volumePath + ": loading cancelled";
     } catch (const std::exception& e) {
@@ -190,7 +336,7 @@ SceneLoader::SceneLoader(SceneLoadRequest request, std::function<void(const Load
       error = request_.volumePath + ": unknown error while loading";
     }
     std::lock_guard lock(mutex_);
-    scene_ = std::move(scene);
+    path_ = std::move(path);
     error_ = std::move(error);
     endS_ = nowS();
     finished_ = true;
@@ -207,9 +353,19 @@ LoadProgressState SceneLoader::progress() const {
   return progress_;
 }
 
+bool SceneLoader::sceneReady() const {
+  std::lock_guard lock(mutex_);
+  return sceneReady_ && scene_;
+}
+
 std::unique_ptr<LoadedScene> SceneLoader::takeScene() {
   std::lock_guard lock(mutex_);
   return std::move(scene_);
+}
+
+std::unique_ptr<LoadedPath> SceneLoader::takePath() {
+  std::lock_guard lock(mutex_);
+  return std::move(path_);
 }
 
 std::string SceneLoader::error() const {

@@ -1,9 +1,10 @@
 #pragma once
-// Opening a scan for the viewer off the UI thread: read the volume (io/loadVolume), find its lumen
-// centerline when no path file is given (io/findLumenCenterline, automatic seed), choose the
-// transfer function, and build the render worker (classification) for it. The window keeps drawing
-// meanwhile and swaps the finished scene in at once, so the old volume stays usable until then and
-// stays loaded when the new one fails.
+// Opening a scan for the viewer off the UI thread: read the volume (io/loadVolume), choose the
+// transfer function, build the render worker (classification) for it, and find its lumen centerline
+// when no path file is given (io/findLumenCenterline, automatic seed). The window keeps drawing
+// meanwhile; the old volume stays usable until the new one is ready and stays loaded when it fails.
+// SceneLoader hands the scene over as soon as the volume can be rendered, flyable by hand from the
+// centre of its largest gas region (ui/scan_start), and the centerline later, when it is found.
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -22,12 +23,12 @@
 namespace corridor::ui {
 
 struct SceneLoadRequest {
-  std::string volumePath;  // DICOM directory or volume file (see io/volume_io.h)
-  std::string seriesUid;   // DICOM: series to load; empty: the largest
-  std::string tfPath;      // transfer-function file; empty: a preset
-  std::string preset;      // "colon" | "bronchus"; empty: chosen by choosePreset()
-  std::string pathFile;    // centerline file (world mm); empty: computed with an automatic seed
-  Camera lens;             // projection and field of view of the start camera
+  std::string volumePath;             // DICOM directory or volume file (see io/volume_io.h)
+  std::string seriesUid;              // DICOM: series to load; empty: the largest
+  std::string tfPath;                 // transfer-function file; empty: a preset
+  std::string preset;                 // "colon" | "bronchus"; empty: chosen by choosePreset()
+  std::string pathFile;               // centerline file (world mm); empty: computed with an automatic seed
+  Camera lens;                        // projection and field of view of the start camera
   std::optional<Camera> startCamera;  // user's --camera/--look; none: at the start of the centerline
   // The autopilot path is trimmed to where the camera keeps this clearance.
   double wallClearanceMm = LumenGuard::kDefaultClearanceMm;
@@ -35,23 +36,26 @@ struct SceneLoadRequest {
 
 // The stages and their share of the overall fraction.
 struct LoadProgressState {
-  std::string stage;  // "reading", "centerline", "classifying"
+  std::string stage;    // "reading", "classifying", "centerline"
   double fraction = 0;  // overall, 0..1
+  std::string known;    // what is known about the scan so far (format, size, spacing, series); may be empty
 };
 
 struct LoadedScene {
   ViewerScene scene;
-  std::unique_ptr<RenderWorker> worker;  // classified for scene.tf, ready to render
-  std::vector<std::string> notes;        // from the loader; why there is no centerline
+  bool centerlinePending = false;                    // SceneLoader: the centerline follows (takePath)
+  std::unique_ptr<RenderWorker> worker;              // classified for scene.tf, ready to render
+  std::vector<std::string> notes;                    // from the loader; why there is no centerline
   double readS = 0, centerlineS = 0, classifyS = 0;  // wall-clock seconds per stage
-  std::string summary;                   // one line: what was loaded, size, times
+  std::string summary;                               // one line: what was loaded, size, times
 };
 
 // Which preset a scan gets when the user chose none. The airway rule: a lumen whose centerline ends
 // within 5 mm of the superior face of the scan (largest world z; +z is superior in both DICOM LPS
 // and NIfTI RAS) is the trachea leaving the chest toward the neck, so "bronchus"; a colon is closed
 // inside the abdomen, so everything else is "colon". `why` gets one line for the panel.
-std::string choosePreset(const Volume& volume, const std::vector<glm::dvec3>& path, std::string* why = nullptr);
+std::string choosePreset(const Volume& volume, const std::vector<glm::dvec3>& path,
+                         std::string* why = nullptr);
 
 // The autopilot flies only where the camera keeps its wall clearance: a computed centerline loses the
 // ends whose distance to the lumen wall (the centerline's own distance transform, true mm) is below
@@ -70,8 +74,21 @@ LoadedScene loadViewerScene(const SceneLoadRequest& request,
                             const std::function<void(const LoadProgressState&)>& progress = {},
                             const std::atomic<bool>* cancel = nullptr);
 
-// loadViewerScene on its own thread. The UI polls progress() every frame and takes the result once
-// finished(). echo (may be empty) also gets every progress report, on the loading thread.
+// The centerline found after the scene was handed over.
+struct LoadedPath {
+  std::vector<glm::dvec3> path;    // trimmed as in loadViewerScene; empty when none was found
+  Camera startCamera;              // at the start of the path (the lens of the request)
+  std::string preset, tfNote;      // choosePreset on the path; empty when the user chose the function
+  std::vector<std::string> notes;  // e.g. why there is no centerline
+  double centerlineS = 0;
+  std::string summary;  // one line
+};
+
+// The job on its own thread, in two steps: the scene (takeScene) as soon as the volume is read and
+// classified, with the camera at the centre of the largest gas region (or the user's camera, or the
+// start of a path file) and a preset guessed from that region (an airway reaches the top face); then,
+// with no path file, the centerline (takePath once finished()). The UI polls progress() every frame.
+// echo (may be empty) also gets every progress report, on the loading thread.
 class SceneLoader {
  public:
   SceneLoader(SceneLoadRequest request, std::function<void(const LoadProgressState&)> echo = {});
@@ -82,8 +99,12 @@ class SceneLoader {
   const std::string& path() const { return request_.volumePath; }
   LoadProgressState progress() const;
   bool finished() const { return finished_; }
-  // After finished(): the scene, or null with error() set. The scene can be taken once.
+  // The scene can be taken (before or after finished()); once.
+  bool sceneReady() const;
+  // The scene, or null (not ready yet, taken already, or failed: error() set after finished()).
   std::unique_ptr<LoadedScene> takeScene();
+  // After finished(): the centerline of a scene handed over with centerlinePending; once.
+  std::unique_ptr<LoadedPath> takePath();
   std::string error() const;
   double elapsedS() const;  // since the loader started (until finished)
 
@@ -93,6 +114,8 @@ class SceneLoader {
   mutable std::mutex mutex_;
   LoadProgressState progress_;
   std::unique_ptr<LoadedScene> scene_;
+  std::unique_ptr<LoadedPath> path_;
+  bool sceneReady_ = false;
   std::string error_;
   std::atomic<bool> cancel_{false}, finished_{false};
   double startS_ = 0, endS_ = 0;

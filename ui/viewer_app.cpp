@@ -110,14 +110,15 @@ FrameRequest ViewerApp::currentRequest(double nowS, int windowW, int windowH) co
 }
 
 bool ViewerApp::settled(double nowS) const {
-  if (!shown_.image || loader_) return false;
+  if (!shown_.image || (loader_ && !loaderSceneAdopted_)) return false;
   if (!autoSwitch_.stillEnough(nowS)) return false;
   FrameRequest now = currentRequest(nowS, windowW_, windowH_);
   return !shown_.request.moving && shown_.request.sameImageAs(now);
 }
 
 bool ViewerApp::wantsRedraw(double nowS) const {
-  if (!queued_.empty() || framesAfterInput_ > 0 || loader_) return true;
+  if (!queued_.empty() || framesAfterInput_ > 0) return true;
+  if (loader_ && nowS - lastNowS_ >= 0.1) return true;  // the loading bar moves at 10 Hz
   if (navigator_.steering() || autopilot_.playing()) return true;
   if (!worker_) return false;
   if (worker_->progress().busy || worker_->latest().serial != workerSerial_) return true;
@@ -355,6 +356,7 @@ void ViewerApp::notePictureShown(double nowS, bool flying) {
 
 void ViewerApp::startLoading(SceneLoadRequest request) {
   loader_.reset();  // cancels and joins a load in progress
+  loaderSceneAdopted_ = false;
   loadError_.clear();
   loadedSceneAutopilot_ = config_.autopilotPlaying || (request.pathFile.empty() && !request.startCamera);
   std::snprintf(loadPathInput_, sizeof loadPathInput_, "%s", request.volumePath.c_str());
@@ -379,20 +381,53 @@ LoadProgressState ViewerApp::loadProgress() const {
 }
 
 void ViewerApp::pollLoader(double nowS) {
-  if (!loader_ || !loader_->finished()) return;
-  std::unique_ptr<LoadedScene> loaded = loader_->takeScene();
-  double seconds = loader_->elapsedS();
+  if (!loader_) return;
+  if (!report_.readDoneAtS && loader_->progress().stage != "reading") report_.readDoneAtS = nowS;
+  if (loader_->sceneReady()) {
+    std::unique_ptr<LoadedScene> scene = loader_->takeScene();
+    loaderSceneAdopted_ = true;
+    adoptScene(std::move(*scene), nowS);
+  }
+  if (!loader_->finished()) return;
+  std::unique_ptr<LoadedPath> path = loader_->takePath();
   std::string error = loader_->error();
   loader_.reset();
-  if (!loaded) {
+  if (!error.empty() && !loaderSceneAdopted_) {
     // The current scene stays exactly as it was; only the panel says what went wrong.
     loadError_ = error;
     status_.clear();
     if (config_.loadFinished) config_.loadFinished("error: " + error);
     return;
   }
-  (void)seconds;
-  adoptScene(std::move(*loaded), nowS);
+  if (path) adoptPath(std::move(*path));
+}
+
+void ViewerApp::adoptPath(LoadedPath loaded) {
+  scene_.path = loaded.path;
+  if (!loaded.preset.empty()) {
+    TransferFunction tf = TransferFunction::presetNamed(loaded.preset);
+    if (!(tf == scene_.tf)) scene_.tf = tf;  // the worker reclassifies with the next frame
+    scene_.tfNote = loaded.tfNote;
+  }
+  bool untouched = camera_.pose().position == adoptedPose_.position &&
+                   camera_.pose().forward == adoptedPose_.forward && camera_.pose().up == adoptedPose_.up;
+  if (scene_.path.size() >= 2) scene_.startCamera = loaded.startCamera;
+  AutopilotSettings pilotSettings = autopilot_.settings;
+  autopilot_ = Autopilot(CenterlinePath(scene_.path));
+  autopilot_.settings = pilotSettings;
+  // Nobody flew yet: start where the path starts, as if it had been there from the beginning;
+  // otherwise carry on from the nearest point of the path.
+  if (untouched)
+    placeAtSceneStart();
+  else
+    autopilot_.resumeFrom(camera_.pose().position);
+  autopilot_.setPlaying(loadedSceneAutopilot_ && !autopilot_.path().empty());
+  status_ += "\n" + loaded.summary;
+  for (const std::string& note : loaded.notes) status_ += "\nnote: " + note;
+  if (config_.loadFinished) {
+    config_.loadFinished(scene_.name + ": " + loaded.summary + "; " + scene_.tfNote);
+    for (const std::string& note : loaded.notes) config_.loadFinished("note: " + note);
+  }
 }
 
 void ViewerApp::adoptScene(LoadedScene loaded, double nowS) {
@@ -405,7 +440,8 @@ void ViewerApp::adoptScene(LoadedScene loaded, double nowS) {
   autopilot_ = Autopilot(CenterlinePath(scene_.path));
   autopilot_.settings = pilotSettings;
   placeAtSceneStart();
-  autopilot_.setPlaying(loadedSceneAutopilot_ && !autopilot_.path().empty());
+  autopilot_.setPlaying(loadedSceneAutopilot_ && !autopilot_.path().empty() && !loaded.centerlinePending);
+  adoptedPose_ = camera_.pose();
   navigator_.releaseAll();
   show(FinishedFrame{});                     // a blank frame: the old scan's image must not linger
   workerSerial_ = worker_->latest().serial;  // the loader's warm-up frame is not for the screen
@@ -444,6 +480,10 @@ void ViewerApp::drawLoadState() {
     char label[96];
     std::snprintf(label, sizeof label, "%s %.0f%%", lp.stage.c_str(), 100.0 * lp.fraction);
     ImGui::ProgressBar(float(lp.fraction), ImVec2(-1, 0), label);
+    ImGui::TextWrapped("%s", loader_->path().c_str());
+    if (!lp.known.empty()) ImGui::TextWrapped("%s", lp.known.c_str());
+    if (worker_ && loaderSceneAdopted_)
+      ImGui::TextWrapped("Fly by hand; the autopilot starts with the centerline");
   } else if (!loadError_.empty()) {
     ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
     ImGui::TextWrapped("%s", loadError_.c_str());
@@ -480,7 +520,8 @@ void ViewerApp::drawModeOverlay(int windowW, int windowH) {
   std::string text = onScreenLabel();
   if (loader_) {
     LoadProgressState lp = loader_->progress();
-    text = "Loading " + std::to_string(int(100 * lp.fraction)) + "% (" + lp.stage + ")";
+    std::string loading = "Loading " + std::to_string(int(100 * lp.fraction)) + "% (" + lp.stage + ")";
+    text = worker_ && loaderSceneAdopted_ ? text + "  |  " + loading : loading;
   }
   ImDrawList* draw = ImGui::GetForegroundDrawList();
   ImVec2 size = ImGui::CalcTextSize(text.c_str());

@@ -118,6 +118,7 @@ class ViewerApp {
   void applyInput();
   void pollLoader(double nowS);
   void adoptScene(LoadedScene loaded, double nowS);
+  void adoptPath(LoadedPath loaded);
   void drawVolumeSection();
   void drawLoadState();
   void handleEvent(const InputEvent& e);
@@ -140,6 +141,9 @@ class ViewerApp {
   std::unique_ptr<RenderWorker> worker_;  // null until the first scene is loaded
   std::unique_ptr<SceneLoader> loader_;   // the load in progress, if any
   bool loadedSceneAutopilot_ = false;     // the scene being loaded flies its centerline at once
+  bool loaderSceneAdopted_ = false;
+  Pose adoptedPose_;  // the camera when the loader's scene came in (has anyone flown since?)       // the
+                      // loader's scene is on screen; its centerline may follow
   std::string loadError_;
   char loadPathInput_[1024] = {};
   FlyCamera camera_;

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -108,13 +109,15 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
   auto period = std::chrono::duration<double>(1.0 / options.maxUiFps);
   auto frameStart = std::chrono::steady_clock::now();
   bool draw = true;
+  std::optional<double> scriptStart;
   while (!window.shouldClose()) {
     double t = window.timeS() - start;
     if (!draw) {
       // Nothing changed: sleep until an event, a wake-up from the render worker, the next scripted
       // event, the end of the run or the timeout (which keeps a loading bar moving).
       double timeout = app.loading() ? 0.1 : 0.5;
-      if (next < options.script.size()) timeout = std::min(timeout, options.script[next].timeS - t);
+      if (scriptStart && next < options.script.size())
+        timeout = std::min(timeout, options.script[next].timeS + *scriptStart - t);
       if (options.seconds > 0) timeout = std::min(timeout, options.seconds - t);
       if (timeout > 0)
         window.waitEvents(timeout);
@@ -124,7 +127,9 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
       window.pollEvents();
     }
     t = window.timeS() - start;
-    while (next < options.script.size() && options.script[next].timeS <= t)
+    // Script times count from the first image of the scan on screen (at once for the phantom).
+    if (!scriptStart && app.report().firstImageAtS) scriptStart = *app.report().firstImageAtS;
+    while (scriptStart && next < options.script.size() && options.script[next].timeS + *scriptStart <= t)
       app.pushEvent(options.script[next++].event);
     bool last = options.seconds > 0 && t >= options.seconds;
     draw = last || app.wantsRedraw(t);

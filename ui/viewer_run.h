@@ -13,9 +13,9 @@ namespace corridor::ui {
 
 struct RunOptions {
   int windowWidth = 1024, windowHeight = 768;
-  std::vector<ScriptedEvent> script;
-  double seconds = 0;    // window: 0 = until closed; offscreen: 0 = until the script ends
-  std::string grabPath;  // PNG of the composed window at the end
+  std::vector<ScriptedEvent> script;  // window: times count from the first image of the scan on screen
+  double seconds = 0;                 // window: 0 = until closed; offscreen: 0 = until the script ends
+  std::string grabPath;               // PNG of the composed window at the end
   bool grabWithPanel = true;
   double offscreenFps = 30;  // virtual frame rate of offscreen runs
   bool settle = true;        // offscreen: keep drawing (no input) until the image stops changing

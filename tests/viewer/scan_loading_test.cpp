@@ -9,16 +9,17 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
 #include <memory>
 #include <thread>
 
-#include <glm/geometric.hpp>
-#include <glm/vector_relational.hpp>
-
 #include "air_box.h"
-#include "small_colon_scene.h"
 #include "io/phantom_colon.h"
+#include "io/volume_io.h"
+#include "small_colon_scene.h"
 #include "ui/lumen_guard.h"
+#include "ui/scan_start.h"
 #include "ui/scene_loader.h"
 #include "ui/viewer_app.h"
 #include "ui/viewer_run.h"
@@ -107,7 +108,8 @@ TEST(ViewerLoad, ATruncatedFileShowsItsErrorAndKeepsTheCurrentScan) {
 }
 
 TEST(ViewerLoad, ATruncatedDicomSliceShowsItsErrorAndKeepsTheCurrentScan) {
-  if (!fs::exists(kChestCt)) GTEST_SKIP() << "shared data absent: " << kChestCt << " (skipping the DICOM case)";
+  if (!fs::exists(kChestCt))
+    GTEST_SKIP() << "shared data absent: " << kChestCt << " (skipping the DICOM case)";
   fs::path dir = tempDir() / "truncated-dicom";
   fs::create_directories(dir);
   fs::path slice = kChestCt + "/00-slice000.dcm";
@@ -162,6 +164,60 @@ TEST(ViewerLoad, ACameraNearerTheWallThanTheClearanceStillCannotEnterIt) {
   EXPECT_EQ(guard.move(from, glm::dvec3(30, 12, 12)), glm::dvec3(30, 12, 12));  // back out is fine
 }
 
+// Opening fast: the loader hands the scene over once the volume renders, with the camera in the
+// colon's gas (its largest gas region's centre) and no path yet; the centerline follows.
+TEST(ViewerLoad, TheSceneComesBeforeItsCenterline) {
+  fs::path file = tempDir() / "small-colon.mha";
+  saveVolumeMha(file.string(), *makeSmallColonScene().volume);
+  SceneLoadRequest request;
+  request.volumePath = file.string();
+  SceneLoader loader(request);
+  while (!loader.sceneReady() && !loader.finished())
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_TRUE(loader.error().empty()) << loader.error();
+  std::unique_ptr<LoadedScene> scene = loader.takeScene();
+  ASSERT_TRUE(scene);
+  EXPECT_TRUE(scene->centerlinePending);
+  EXPECT_TRUE(scene->scene.path.empty());
+  ASSERT_TRUE(scene->worker);
+  const Volume& v = *scene->scene.volume;
+  glm::dvec3 voxel = v.voxelOf(scene->scene.startCamera.position);
+  glm::ivec3 c(std::lround(voxel.x), std::lround(voxel.y), std::lround(voxel.z));
+  ASSERT_TRUE(glm::all(glm::greaterThanEqual(c, glm::ivec3(0))) && glm::all(glm::lessThan(c, v.dims)));
+  EXPECT_LT(v.at(c.x, c.y, c.z), -800) << "the start camera is not in the gas";
+  EXPECT_NE(scene->scene.tfNote.find("colonoscopy"), std::string::npos) << scene->scene.tfNote;
+
+  while (!loader.finished()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  std::unique_ptr<LoadedPath> path = loader.takePath();
+  ASSERT_TRUE(path);
+  EXPECT_GE(path->path.size(), 50u);
+  EXPECT_EQ(path->preset, "colon");
+}
+
+TEST(ViewerLoad, ScanStartIsTheDeepestPointOfTheLargestEnclosedGasRegion) {
+  // Tissue (40 HU) with two gas boxes inside and air along one x face (outside the body).
+  Volume v;
+  v.dims = {60, 40, 40};
+  v.hu.assign(v.voxelCount(), 40);
+  auto fill = [&](glm::ivec3 lo, glm::ivec3 hi, int16_t hu) {
+    for (int z = lo.z; z < hi.z; ++z)
+      for (int y = lo.y; y < hi.y; ++y)
+        for (int x = lo.x; x < hi.x; ++x) v.hu[v.index(x, y, z)] = hu;
+  };
+  fill({0, 0, 0}, {3, 40, 40}, -1000);      // outside air: touches the x face, never chosen
+  fill({10, 10, 10}, {16, 16, 16}, -1000);  // small pocket
+  fill({25, 12, 12}, {55, 28, 28}, -1000);  // the largest: 30 x 16 x 16, long along x
+  ScanStart start = findScanStart(v);
+  ASSERT_TRUE(start.found);
+  EXPECT_GT(start.position.x, 30.0);
+  EXPECT_LT(start.position.x, 50.0);
+  EXPECT_NEAR(start.position.y, 19.5, 2.0);
+  EXPECT_NEAR(start.position.z, 19.5, 2.0);
+  EXPECT_GT(std::abs(start.forward.x), 0.7);  // looking down its length
+  EXPECT_FALSE(start.touchesTop);
+  EXPECT_NEAR(start.regionMl, 30.0 * 16 * 16 / 1000.0, 0.01);
+}
+
 TEST(ViewerLoad, ChestCtOpensFliesInAirAndRenders) {
   if (!fs::exists(kChestCt)) GTEST_SKIP() << "shared data absent: " << kChestCt;
   ViewerConfig config = headlessConfig();
@@ -195,7 +251,8 @@ TEST(ViewerLoad, ChestCtOpensFliesInAirAndRenders) {
           sum += v.at(c.x + dx, c.y + dy, c.z + dz);
         }
     ASSERT_LT(sum / 27.0, -900.0) << "path point " << p.x << "," << p.y << "," << p.z << " not in air";
-    ASSERT_LT(v.at(c.x, c.y, c.z), -800) << "path point " << p.x << "," << p.y << "," << p.z << " outside the lumen";
+    ASSERT_LT(v.at(c.x, c.y, c.z), -800)
+        << "path point " << p.x << "," << p.y << "," << p.z << " outside the lumen";
   }
   // Down the trachea (head to foot: z falls by more than 80 mm) with the autopilot flying.
   EXPECT_GT(path.front().z - path.back().z, 80.0);
