@@ -34,7 +34,8 @@ FrameBudget::FrameBudget(Clock clock) : clock_(std::move(clock)) {
 }
 
 double FrameBudget::scale() const {
-  double start = haveModel_ ? scale_ : 0.5 * settings.maxScale;
+  // Before any measurement: a quarter of the still's size, so the first picture comes quickly.
+  double start = haveModel_ ? scale_ : 0.25 * settings.maxScale;
   return std::clamp(start, settings.minScale, settings.maxScale);
 }
 

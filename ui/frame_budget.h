@@ -27,7 +27,7 @@ class FrameBudget {
 
   FrameBudgetSettings settings;
 
-  // Scale for the next moving frame, in [minScale, maxScale]; starts at half the maximum.
+  // Scale for the next moving frame, in [minScale, maxScale]; starts at a quarter of the maximum.
   double scale() const;
   // A new moving picture reached the screen now (clock): rendered at `scale` in renderMs. Updates the
   // cost model and the next scale.

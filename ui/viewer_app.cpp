@@ -125,6 +125,13 @@ bool ViewerApp::wantsRedraw(double nowS) const {
   return !settled(nowS);
 }
 
+void ViewerApp::notePresented(double nowS, int windowW, int windowH) {
+  lastPresentS_ = nowS;
+  presentedW_ = windowW;
+  presentedH_ = windowH;
+  if (lastFlying_) ++report_.flyingPresents;
+}
+
 void ViewerApp::setWake(std::function<void()> wake) {
   wake_ = std::move(wake);
   if (worker_) worker_->setOnChange(wake_);
@@ -256,6 +263,12 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     }
   }
 
+  // Presenting (the GL draw and the buffer swap) costs the UI thread far more than a frame's logic, so
+  // the window presents only what changed: a new picture or tiles (below), input and its aftermath,
+  // a panel refresh at 4 Hz, the loading bar at 10 Hz.
+  bool inputThisFrame = framesAfterInput_ > 0;
+  presentDue_ = inputThisFrame || lastPresentS_ < 0 || nowS - lastPresentS_ >= (loader_ ? 0.1 : 0.25) ||
+                windowW != presentedW_ || windowH != presentedH_;
   if (!worker_) {  // the first scan is still loading: only the panel and the overlay
     if (config_.showPanel) drawPanel();
     drawModeOverlay(windowW, windowH);
@@ -291,6 +304,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     lastLook_ = look;
   }
   bool flying = !autoSwitch_.stillEnough(nowS);
+  lastFlying_ = flying;
   if (!flying && !stillPhase_) budget_.noteStopped();
   stillPhase_ = !flying;
   FrameRequest request = currentRequest(nowS, windowW, windowH);
@@ -327,6 +341,9 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
       awaitingSharp_ = false;
     }
   }
+  bool wasShowingTiles = showTilesBefore_;
+  showTilesBefore_ = showTiles_;
+  presentDue_ = presentDue_ || newFrame || (newTiles && showTiles_) || wasShowingTiles != showTiles_;
   settledLastFrame_ = queued_.empty() && !moved && settled(nowS) && !autopilot_.playing();
 }
 

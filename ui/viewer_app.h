@@ -82,6 +82,10 @@ class ViewerApp {
   bool wantsRedraw(double nowS) const;
   // Called from the render worker's thread whenever a frame or tile finishes (e.g. glfwPostEmptyEvent).
   void setWake(std::function<void()> wake);
+  // After frame(): whether the window needs to draw and swap (something on screen changed, or the
+  // panel is due a refresh); the window calls notePresented when it did. Offscreen runs draw always.
+  bool presentDue() const { return presentDue_; }
+  void notePresented(double nowS, int windowW, int windowH);
   // Whether the presenter draws ImGui's output of the last frame() over the image.
   bool panelVisible() const { return config_.showPanel; }
   // Screenshot button: true once per click; withPanel says whether to grab the composed window.
@@ -158,6 +162,9 @@ class ViewerApp {
   std::function<void()> wake_;
   int framesAfterInput_ = 0;
   bool settledLastFrame_ = false;
+  bool presentDue_ = true, showTilesBefore_ = false, lastFlying_ = false;
+  double lastPresentS_ = -1;
+  int presentedW_ = 0, presentedH_ = 0;
   struct LastRender {
     double ms = 0;
     int width = 0, height = 0;

@@ -71,10 +71,11 @@ std::string ViewerReport::summary() const {
   std::ostringstream out;
   out.setf(std::ios::fixed);
   out.precision(1);
+  double flyingS = sum(flyingFrameS);
   out << "flying: " << flyingPicturesPerS() << " new pictures/s, UI " << flyingUiFps() << " fps ("
-      << flyingFrameS.size() << " frames over " << sum(flyingFrameS) << " s, slowest "
-      << 1000.0 * maxOf(flyingFrameS) << " ms), median preview scale " << std::setprecision(2)
-      << medianOf(flyingScales) << std::setprecision(1) << "\n";
+      << flyingFrameS.size() << " frames over " << flyingS << " s, slowest " << 1000.0 * maxOf(flyingFrameS)
+      << " ms; " << (flyingS > 0 ? flyingPresents / flyingS : 0.0) << " presented/s), median preview scale "
+      << std::setprecision(2) << medianOf(flyingScales) << std::setprecision(1) << "\n";
   out << "still: camera stopped -> complete full-resolution frame on screen "
       << 1000.0 * medianOf(stopToSharpS) << " ms median, " << 1000.0 * maxOf(stopToSharpS) << " ms max over "
       << stopToSharpS.size() << " stops; " << (stillUpdateS > 0 ? stillPictures / stillUpdateS : 0.0)
@@ -102,8 +103,9 @@ std::string ViewerReport::json() const {
   out << "{\n  \"flying\": {\"pictures_per_s\": " << number(flyingPicturesPerS())
       << ", \"ui_fps\": " << number(flyingUiFps())
       << ", \"preview_scale_median\": " << (flyingScales.empty() ? "null" : number(medianOf(flyingScales)))
-      << ", \"frames\": " << flyingFrameS.size() << ", \"pictures\": " << flyingPictures
-      << ", \"seconds\": " << number(sum(flyingFrameS)) << "},\n";
+      << ", \"frames\": " << flyingFrameS.size()
+      << ", \"presents_per_s\": " << number(sum(flyingFrameS) > 0 ? flyingPresents / sum(flyingFrameS) : 0.0)
+      << ", \"pictures\": " << flyingPictures << ", \"seconds\": " << number(sum(flyingFrameS)) << "},\n";
   out << "  \"still\": {\"stop_to_sharp_ms_median\": "
       << (stopToSharpS.empty() ? "null" : number(1000.0 * medianOf(stopToSharpS)))
       << ", \"stop_to_sharp_ms_max\": "

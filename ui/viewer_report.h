@@ -15,6 +15,7 @@ struct ViewerReport {
   std::vector<double> flyingFrameS;  // their durations
   std::vector<double> flyingScales;  // scale of each new flight picture shown while flying
   int flyingPictures = 0;            // new pictures shown in those frames
+  int flyingPresents = 0;            // window draws + swaps in those frames (the other frames only ticked)
   // Still: from the camera stopping to the complete still frame of that view on screen.
   std::vector<double> stopToSharpS;
   int stillPictures = 0;                // screen updates (new tiles or frames) during those intervals

@@ -141,10 +141,13 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
       continue;
     }
     app.frame(t, w, h);
-    presenter.draw(screenOf(app), w, h, app.panelVisible());
-    handleScreenshotButton(app, presenter, w, h);
-    if (last && !options.grabPath.empty()) writeWindowPng(presenter, w, h, options.grabPath);
-    window.swapBuffers();
+    if (app.presentDue() || last) {
+      presenter.draw(screenOf(app), w, h, app.panelVisible());
+      handleScreenshotButton(app, presenter, w, h);
+      if (last && !options.grabPath.empty()) writeWindowPng(presenter, w, h, options.grabPath);
+      window.swapBuffers();
+      app.notePresented(t, w, h);
+    }
     if (last) break;
     std::this_thread::sleep_until(frameStart + period);
     frameStart = std::chrono::steady_clock::now();

@@ -120,6 +120,9 @@ INSTANTIATE_TEST_SUITE_P(AllModes, PanelInMode,
 TEST(ViewerScreenshot, AfterScriptedKeyAndMouseEvents) {
   Shot s = panelWindow(ViewMode::Auto);
   s.run.windowHeight = 400;
+  // Flight frames at a fixed scale: the frame budget's choice depends on the wall clock, and so would
+  // the label's wrapping and what the panel looks like during the flight.
+  s.config.movingScale = 0.5;
   s.run.script = parseEventScript(
       "0.10 key_down W\n"
       "0.60 key_up W\n"
@@ -128,12 +131,14 @@ TEST(ViewerScreenshot, AfterScriptedKeyAndMouseEvents) {
       "0.80 mouse_move 330 190\n"
       "0.90 mouse_up left\n"
       "1.00 scroll 2\n"
-      "1.10 mouse_move 16 333\n"  // the Shading checkbox
+      "1.10 mouse_move 16 310\n"  // the Shading checkbox
       "1.10 click left\n");
   std::unique_ptr<ViewerApp> app;
   Rgba8Image image = take(s, &app);
   const ViewerScene& scene = colonScene();
   glm::dvec3 moved = app->pose().position - scene.startCamera.position;
+  std::printf("pose %.9f %.9f %.9f fwd %.9f %.9f %.9f\n", app->pose().position.x, app->pose().position.y,
+              app->pose().position.z, app->pose().forward.x, app->pose().forward.y, app->pose().forward.z);
   EXPECT_GT(glm::length(moved), 5.0);  // W for 0.5 s at 20 mm/s, unless a fold stopped it
   EXPECT_GT(glm::dot(moved, glm::normalize(scene.startCamera.forward)), 0.0);
   EXPECT_LT(glm::dot(app->pose().forward, glm::normalize(scene.startCamera.forward)),
