@@ -48,8 +48,10 @@ void RenderWorker::submit(const FrameRequest& request) {
   // A preview in progress is finished when another preview follows (so flying keeps showing images);
   // anything else no longer wanted is cancelled: an exact frame after a move, or the preview in the
   // way of the exact frame once the camera stops.
-  bool movingAfterMoving = inProgress_ && inProgress_->moving && request.moving;
-  if (inProgress_ && !inProgress_->sameImageAs(request) && !movingAfterMoving) cancel_ = true;
+  // A flight frame in progress also finishes when nothing is on screen yet: the first picture of a
+  // scene comes from the quick reduced frame, not from the full-resolution still behind it.
+  bool keepMoving = inProgress_ && inProgress_->moving && (request.moving || !latest_.image);
+  if (inProgress_ && !inProgress_->sameImageAs(request) && !keepMoving) cancel_ = true;
   pending_ = request;
   wake_.notify_all();
 }
