@@ -14,11 +14,13 @@ struct RenderWorker::RendererBox {
   Renderer renderer;
 };
 
-RenderWorker::RenderWorker(std::shared_ptr<const Volume> volume, const TransferFunction& tf)
+RenderWorker::RenderWorker(std::shared_ptr<const Volume> volume, const TransferFunction& tf,
+                           bool deferGradients)
     : volume_(std::move(volume)), box_(std::make_unique<RendererBox>()) {
   box_->renderer.setVolume(volume_);
   box_->renderer.setTransferFunction(tf);
-  box_->renderer.prepare(0, /*shading=*/true);  // classification and gradients off the UI path
+  box_->renderer.prepare(0, /*shading=*/!deferGradients);  // classification (and gradients) off the UI path
+  gradientsReady_ = !deferGradients;
   cells_ = std::make_shared<CellGrid>(box_->renderer.cells());
   thread_ = std::thread([this] { run(); });
 }
@@ -164,7 +166,10 @@ void RenderWorker::run() {
         if (onChange) onChange();
       };
     }
-    bool complete = renderer.render(request.camera, request.settings, *image, stats, nullptr, control);
+    RenderSettings settings = request.settings;
+    const bool unshadedStandIn = settings.shading && !gradientsReady_;
+    if (unshadedStandIn) settings.shading = false;
+    bool complete = renderer.render(request.camera, settings, *image, stats, nullptr, control);
     std::shared_ptr<const CellGrid> newCells;
     uint64_t hash = request.tf.opacityHash();
     if (hash != classifiedFor) {
@@ -179,6 +184,16 @@ void RenderWorker::run() {
       latest_.stats = stats;
       latest_.request = std::move(request);
       ++latest_.serial;
+    }
+    if (unshadedStandIn && complete) {
+      // The unshaded stand-in is published; build the gradients (seconds on a large scan) with the
+      // frame still marked in progress, then render the newest view again, shaded.
+      lock.unlock();
+      if (onChange) onChange();
+      renderer.prepare(request.settings.threads, /*shading=*/true);
+      gradientsReady_ = true;
+      lock.lock();
+      if (!pending_) pending_ = latest_.request;
     }
     inProgress_.reset();
     if (!pending_) idle_.notify_all();

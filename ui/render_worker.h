@@ -70,8 +70,11 @@ struct WorkerProgress {
 
 class RenderWorker {
  public:
-  // Classifies the volume for tf before returning, so cells() is ready for the lumen guard.
-  RenderWorker(std::shared_ptr<const Volume> volume, const TransferFunction& tf);
+  // Classifies the volume for tf before returning, so cells() is ready for the lumen guard. The
+  // shading gradients are built here too, unless deferGradients: then (a large scan opening) the first
+  // frame is rendered unshaded, the gradients are built right after it, and that view is rendered
+  // again shaded, so a picture appears seconds earlier.
+  RenderWorker(std::shared_ptr<const Volume> volume, const TransferFunction& tf, bool deferGradients = false);
   ~RenderWorker();
   RenderWorker(const RenderWorker&) = delete;
   RenderWorker& operator=(const RenderWorker&) = delete;
@@ -109,6 +112,7 @@ class RenderWorker {
   std::atomic<bool> cancel_{false};
   std::atomic<int> tilesDone_{0}, tilesTotal_{0};
   std::atomic<int> tileLimit_{0};
+  bool gradientsReady_ = true;  // render thread only
   std::function<void()> onChange_;
   struct TileSheet {
     uint64_t frameId = 0;

@@ -239,7 +239,7 @@ std::unique_ptr<LoadedPath> loadProgressively(
     vs.tfNote = airway ? "bronchoscopy preset: the largest gas region leaves the top of the scan (an airway)"
                        : "colonoscopy preset: the largest gas region is closed inside the scan";
   }
-  scene->worker = std::make_unique<RenderWorker>(volume, vs.tf);
+  scene->worker = std::make_unique<RenderWorker>(volume, vs.tf, /*deferGradients=*/true);
   std::shared_ptr<const CellGrid> cells = scene->worker->cells();
   scene->classifyS = secondsSince(start);
   if (vs.path.size() >= 2) vs.path = trimToFreeSpace(vs.path, LumenGuard(volume, cells, 0.0));
