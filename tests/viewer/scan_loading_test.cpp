@@ -60,9 +60,10 @@ double frameUntilLoaded(ViewerApp& app, double timeoutS = 60) {
     auto before = std::chrono::steady_clock::now();
     app.frame(t, 160, 120);
     double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - before).count();
-    // The frame that swaps the scan in renders it synchronously here (headless); it is not a
-    // loading frame.
-    if (app.loading()) slowest = std::max(slowest, took);
+    // Once the scan is in, headless frames render it synchronously (while its centerline is still
+    // being found); those frames wait for the renderer, not the loader, so only the frames before
+    // count.
+    if (app.loading() && !app.scene().volume) slowest = std::max(slowest, took);
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
