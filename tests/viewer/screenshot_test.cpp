@@ -166,7 +166,8 @@ TEST(ViewerScreenshot, ProgressiveStillShowsFinishedTilesOverTheFlightFrame) {
   EXPECT_EQ(app->tiles().tilesTotal, 20);
   EXPECT_EQ(app->tiles().tilesDone, 7);
   EXPECT_EQ(app->tiles().width, 160);
-  EXPECT_TRUE(app->shown().request.moving);  // underneath: the reduced flight frame
+  EXPECT_TRUE(app->shown().request.moving);  // underneath: the reduced flight frame, of the chosen mode
+  EXPECT_EQ(app->shown().request.settings.mode, RenderMode::Exact);
   EXPECT_EQ(app->shown().image->width, 40);
 
   // The finished tiles (the top row and two of the second) equal the complete exact frame there; the
