@@ -16,6 +16,10 @@ const char* toString(ViewMode mode) {
   return "?";
 }
 
+RenderMode AutoModeSwitch::stillMode(ViewMode mode) {
+  return mode == ViewMode::Auto ? RenderMode::Exact : AutoModeSwitch().modeFor(mode, 0.0);
+}
+
 RenderMode AutoModeSwitch::modeFor(ViewMode mode, double nowS) const {
   switch (mode) {
     case ViewMode::Auto:

@@ -16,6 +16,8 @@ class AutoModeSwitch {
   void noteChange(double nowS) { lastChangeS_ = nowS; }
   // The renderer mode to request at nowS.
   RenderMode modeFor(ViewMode mode, double nowS) const;
+  // The mode of the still, once the camera has been still for the delay.
+  static RenderMode stillMode(ViewMode mode);
   bool stillEnough(double nowS) const { return nowS - lastChangeS_ >= delayS; }
   double lastChangeS() const { return lastChangeS_; }
 

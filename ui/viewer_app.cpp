@@ -89,7 +89,7 @@ FrameRequest ViewerApp::stillRequest(int windowW, int windowH) const {
     r.settings.width = std::max(16, int(std::lround(windowW * config_.renderScale)));
     r.settings.height = std::max(16, int(std::lround(windowH * config_.renderScale)));
   }
-  r.settings.mode = autoSwitch_.modeFor(config_.mode, 1e30);  // the mode once still
+  r.settings.mode = AutoModeSwitch::stillMode(config_.mode);
   r.tf = currentTf();
   r.progressive = r.settings.mode != RenderMode::Preview;
   return r;

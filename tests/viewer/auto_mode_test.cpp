@@ -30,6 +30,9 @@ TEST(AutoMode, DelayIsAdjustableAndFixedModesIgnoreMotion) {
   EXPECT_EQ(s.modeFor(ViewMode::Preview, 9.0), RenderMode::Preview);
   EXPECT_EQ(s.modeFor(ViewMode::Exact, 1.0), RenderMode::Exact);
   EXPECT_EQ(s.modeFor(ViewMode::Basic, 1.0), RenderMode::Basic);
+  EXPECT_EQ(AutoModeSwitch::stillMode(ViewMode::Auto), RenderMode::Exact);
+  EXPECT_EQ(AutoModeSwitch::stillMode(ViewMode::Preview), RenderMode::Preview);
+  EXPECT_EQ(AutoModeSwitch::stillMode(ViewMode::Basic), RenderMode::Basic);
 }
 
 }  // namespace
