@@ -298,6 +298,8 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   look.settings.mode = RenderMode::Preview;
   bool moved = !lastLook_ || !lastLook_->sameImageAs(look);
   if (moved) {
+    // Moving again before the still of the last stop was complete on screen.
+    if (awaitingSharp_ && stillPhase_) ++report_.stopsLeftUnsharp;
     autoSwitch_.noteChange(nowS);
     if (lastLook_) awaitingSharp_ = true;
     if (autopilot_.playing() && !steering && !report_.autopilotAtS) report_.autopilotAtS = nowS;

@@ -18,8 +18,9 @@ struct ViewerReport {
   int flyingPresents = 0;            // window draws + swaps in those frames (the other frames only ticked)
   // Still: from the camera stopping to the complete still frame of that view on screen.
   std::vector<double> stopToSharpS;
-  int stillPictures = 0;                // screen updates (new tiles or frames) during those intervals
-  double stillUpdateS = 0;              // the intervals' total length
+  int stopsLeftUnsharp = 0;  // stops the camera left before their still was complete (not in stopToSharpS)
+  int stillPictures = 0;     // screen updates (new tiles or frames) during those intervals
+  double stillUpdateS = 0;   // the intervals' total length
   std::vector<double> exactBusyFrameS;  // UI frame durations while an exact frame was being cast
   std::vector<double> loadingFrameS;    // UI frame durations while a scan was loading
   // Idle: UI frames drawn after a frame at which everything was settled, and the time they covered.
