@@ -78,8 +78,8 @@ std::string ViewerReport::summary() const {
       << std::setprecision(2) << medianOf(flyingScales) << std::setprecision(1) << "\n";
   out << "still: camera stopped -> complete full-resolution frame on screen "
       << 1000.0 * medianOf(stopToSharpS) << " ms median, " << 1000.0 * maxOf(stopToSharpS) << " ms max over "
-      << stopToSharpS.size() << " stops; " << (stillUpdateS > 0 ? stillPictures / stillUpdateS : 0.0)
-      << " screen updates/s while it renders\n";
+      << stopToSharpS.size() << " stops (" << stopsLeftUnsharp << " more left before sharp); "
+      << (stillUpdateS > 0 ? stillPictures / stillUpdateS : 0.0) << " screen updates/s while it renders\n";
   out << "UI fps while an exact frame renders: " << fpsOf(exactBusyFrameS) << " (" << exactBusyFrameS.size()
       << " frames)\n";
   out << "idle: " << (idleS > 0 ? idleFrames / idleS : 0.0) << " UI frames/s while nothing changed ("
@@ -110,7 +110,7 @@ std::string ViewerReport::json() const {
       << (stopToSharpS.empty() ? "null" : number(1000.0 * medianOf(stopToSharpS)))
       << ", \"stop_to_sharp_ms_max\": "
       << (stopToSharpS.empty() ? "null" : number(1000.0 * maxOf(stopToSharpS)))
-      << ", \"stops\": " << stopToSharpS.size()
+      << ", \"stops\": " << stopToSharpS.size() << ", \"stops_left_unsharp\": " << stopsLeftUnsharp
       << ", \"pictures_per_s\": " << number(stillUpdateS > 0 ? stillPictures / stillUpdateS : 0.0)
       << ", \"ui_fps_while_exact_renders\": " << number(fpsOf(exactBusyFrameS)) << "},\n";
   out << "  \"idle\": {\"ui_fps\": " << number(idleS > 0 ? idleFrames / idleS : 0.0)
