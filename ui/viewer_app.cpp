@@ -499,8 +499,14 @@ void ViewerApp::drawLoadState() {
   // their place otherwise.
   if (loader_) {
     LoadProgressState lp = loader_->progress();
+    if (lp.stage != loadStage_) {
+      loadStage_ = lp.stage;
+      loadStageStartS_ = lastNowS_;
+    }
+    // The stage's own clock keeps the bar moving through stages that report no fractions (classifying).
     char label[96];
-    std::snprintf(label, sizeof label, "%s %.0f%%", lp.stage.c_str(), 100.0 * lp.fraction);
+    std::snprintf(label, sizeof label, "%s %.0f%%  %.1f s", lp.stage.c_str(), 100.0 * lp.fraction,
+                  config_.freezeTimings ? 0.0 : std::max(0.0, lastNowS_ - loadStageStartS_));
     ImGui::ProgressBar(float(lp.fraction), ImVec2(-1, 0), label);
     ImGui::TextWrapped("%s", loader_->path().c_str());
     if (!lp.known.empty()) ImGui::TextWrapped("%s", lp.known.c_str());

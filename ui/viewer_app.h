@@ -149,6 +149,8 @@ class ViewerApp {
   Pose adoptedPose_;  // the camera when the loader's scene came in (has anyone flown since?)       // the
                       // loader's scene is on screen; its centerline may follow
   std::string loadError_;
+  std::string loadStage_;  // the loader's stage, and when (UI clock) it began
+  double loadStageStartS_ = 0;
   char loadPathInput_[1024] = {};
   FlyCamera camera_;
   Camera lens_;
