@@ -345,9 +345,10 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   }
   bool wasShowingTiles = showTilesBefore_;
   showTilesBefore_ = showTiles_;
-  // New tiles are presented at most 20 times a second: each present takes CPU from the tiles still
+  // New tiles are presented at most 10 times a second: each present (about 9 ms of CPU at 1024x1024 in
+  // llvmpipe) takes CPU from the tiles still
   // being cast. A complete frame is presented at once.
-  bool tilesDue = newTiles && showTiles_ && (lastPresentS_ < 0 || nowS - lastPresentS_ >= 0.05);
+  bool tilesDue = newTiles && showTiles_ && (lastPresentS_ < 0 || nowS - lastPresentS_ >= 0.1);
   presentDue_ = presentDue_ || newFrame || tilesDue || wasShowingTiles != showTiles_;
   settledLastFrame_ = queued_.empty() && !moved && settled(nowS) && !autopilot_.playing();
 }
