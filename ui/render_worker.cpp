@@ -85,10 +85,12 @@ void RenderWorker::setOnChange(std::function<void()> onChange) {
 
 bool RenderWorker::collectTiles(TileUpdate& update) {
   std::lock_guard lock(mutex_);
-  update.tiles.clear();
   if (sheet_.frameId == 0) return false;
   bool newFrame = update.frameId != sheet_.frameId;
+  size_t before = update.tiles.size();
   if (newFrame) {
+    update.tiles.clear();
+    before = 0;
     update.frameId = sheet_.frameId;
     update.request = sheet_.request;
     update.width = sheet_.width;
@@ -106,7 +108,7 @@ bool RenderWorker::collectTiles(TileUpdate& update) {
     update.tiles.push_back(std::move(tile));
   }
   sheet_.fresh.clear();
-  return newFrame || !update.tiles.empty();
+  return newFrame || update.tiles.size() > before;
 }
 
 std::shared_ptr<const CellGrid> RenderWorker::cells() const {

@@ -51,7 +51,7 @@ struct TileUpdate {
   FrameRequest request;  // what the frame shows
   int width = 0, height = 0;
   int tilesDone = 0, tilesTotal = 0;
-  std::vector<Tile> tiles;  // new since the previous collectTiles (all of them when frameId changed)
+  std::vector<Tile> tiles;  // not drawn yet (all of the frame's so far when frameId changed)
 };
 
 struct FinishedFrame {
@@ -85,9 +85,9 @@ class RenderWorker {
   // Newest finished frame (cancelled frames are never published).
   FinishedFrame latest() const;
   WorkerProgress progress() const;
-  // Moves the tiles finished since the last call into `update` (replacing its tiles); when a new
-  // progressive frame started, update.frameId changes and its tiles are the ones of that frame so far.
-  // Returns true when there is anything new.
+  // Appends the tiles finished since the last call to update.tiles (the caller clears them once it has
+  // drawn them); when a new progressive frame started, update.frameId changes and its tiles are the
+  // ones of that frame so far. Returns true when there is anything new.
   bool collectTiles(TileUpdate& update);
   // Tests: stop every progressive frame after this many tiles (0 = no limit), so a screenshot can show
   // a frame in progress deterministically (with one render thread, tiles finish in order).

@@ -126,6 +126,7 @@ bool ViewerApp::wantsRedraw(double nowS) const {
 }
 
 void ViewerApp::notePresented(double nowS, int windowW, int windowH) {
+  tiles_.tiles.clear();  // uploaded into the tile sheet texture
   lastPresentS_ = nowS;
   presentedW_ = windowW;
   presentedH_ = windowH;

@@ -83,7 +83,8 @@ class ViewerApp {
   // Called from the render worker's thread whenever a frame or tile finishes (e.g. glfwPostEmptyEvent).
   void setWake(std::function<void()> wake);
   // After frame(): whether the window needs to draw and swap (something on screen changed, or the
-  // panel is due a refresh); the window calls notePresented when it did. Offscreen runs draw always.
+  // panel is due a refresh). Whoever draws calls notePresented afterwards (the drawn tiles are then
+  // dropped from tiles()); offscreen runs draw every frame.
   bool presentDue() const { return presentDue_; }
   void notePresented(double nowS, int windowW, int windowH);
   // Whether the presenter draws ImGui's output of the last frame() over the image.

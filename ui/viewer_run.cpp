@@ -61,6 +61,7 @@ Rgba8Image runOffscreen(ViewerApp& app, const RunOptions& options) {
       app.pushEvent(options.script[next++].event);
     app.frame(t, w, h);
     presenter.draw(screenOf(app), w, h, app.panelVisible());
+    app.notePresented(t, w, h);
     handleScreenshotButton(app, presenter, w, h);
   };
   // A scan loading on its thread: draw (at virtual time 0, real time passing) until it is in, so
