@@ -223,6 +223,7 @@ TEST(ViewerLoad, ChestCtOpensFliesInAirAndRenders) {
   if (!fs::exists(kChestCt)) GTEST_SKIP() << "shared data absent: " << kChestCt;
   ViewerConfig config = headlessConfig();
   config.showPanel = true;
+  config.movingScale = 1.0;  // flight frames at the full 48x48 (not the frame budget's wall-clock choice)
   ViewerApp app(ViewerScene{}, config);
   SceneLoadRequest request;
   request.volumePath = kChestCt;
