@@ -153,6 +153,9 @@ PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headle
   config.autoDelayS = o.delayMs / 1000.0;
   config.renderScale = o.renderScale;
   config.movingScale = o.movingScale;
+  // Headless screenshots are deterministic: flight frames at a fixed half scale unless given, since
+  // the frame budget's choice follows the wall clock.
+  if (headless && !cmd.count("--moving-scale")) config.movingScale = 0.5;
   config.budget.targetPicturesPerS = o.targetPicturesPerS;
   config.render = settingsFromOptions(o.view);
   config.render.threads = o.threads;
