@@ -356,7 +356,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
 
 void ViewerApp::notePictureShown(double nowS, bool flying) {
   if (awaitingFirstImage_) {
-    report_.firstImageAtS = report_.firstImageAtS.value_or(nowS);
+    report_.firstImageAtS = report_.firstImageAtS.value_or(nowS);  // the first scan's
     awaitingFirstImage_ = false;
   }
   const FrameRequest& r = shown_.request;
@@ -375,7 +375,6 @@ void ViewerApp::notePictureShown(double nowS, bool flying) {
       report_.flyingScales.push_back(r.scale);
     }
   }
-  (void)nowS;
 }
 
 void ViewerApp::startLoading(SceneLoadRequest request) {
