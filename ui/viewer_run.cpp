@@ -150,7 +150,11 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
       app.notePresented(t, w, h);
     }
     if (last) break;
-    std::this_thread::sleep_until(frameStart + period);
+    // Pacing: wait out the rest of the frame period, but wake at once for input or a finished
+    // picture (the render worker posts an empty event), so a picture waits for no timer.
+    double restS =
+        std::chrono::duration<double>(frameStart + period - std::chrono::steady_clock::now()).count();
+    if (restS > 0) window.waitEvents(restS);
     frameStart = std::chrono::steady_clock::now();
   }
 }
