@@ -192,7 +192,7 @@ void RenderWorker::run() {
       // frame still marked in progress, then render the newest view again, shaded.
       lock.unlock();
       if (onChange) onChange();
-      renderer.prepare(request.settings.threads, /*shading=*/true);
+      renderer.prepare(latest_.request.settings.threads, /*shading=*/true);
       gradientsReady_ = true;
       lock.lock();
       if (!pending_) pending_ = latest_.request;

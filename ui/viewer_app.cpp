@@ -328,6 +328,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   FinishedFrame latest = worker_->latest();
   bool newFrame = latest.serial != workerSerial_;
   if (newFrame) {
+    if (flying) report_.flyingRendered += int(latest.serial - workerSerial_);  // some may not be shown
     workerSerial_ = latest.serial;
     show(std::move(latest));
     notePictureShown(nowS, flying);

@@ -105,6 +105,7 @@ std::string ViewerReport::json() const {
       << ", \"preview_scale_median\": " << (flyingScales.empty() ? "null" : number(medianOf(flyingScales)))
       << ", \"frames\": " << flyingFrameS.size()
       << ", \"presents_per_s\": " << number(sum(flyingFrameS) > 0 ? flyingPresents / sum(flyingFrameS) : 0.0)
+      << ", \"rendered_per_s\": " << number(sum(flyingFrameS) > 0 ? flyingRendered / sum(flyingFrameS) : 0.0)
       << ", \"pictures\": " << flyingPictures << ", \"seconds\": " << number(sum(flyingFrameS)) << "},\n";
   out << "  \"still\": {\"stop_to_sharp_ms_median\": "
       << (stopToSharpS.empty() ? "null" : number(1000.0 * medianOf(stopToSharpS)))

@@ -15,7 +15,8 @@ struct ViewerReport {
   std::vector<double> flyingFrameS;  // their durations
   std::vector<double> flyingScales;  // scale of each new flight picture shown while flying
   int flyingPictures = 0;            // new pictures shown in those frames
-  int flyingPresents = 0;            // window draws + swaps in those frames (the other frames only ticked)
+  int flyingRendered = 0;  // frames the worker finished in those frames (a UI frame shows the newest)
+  int flyingPresents = 0;  // window draws + swaps in those frames (the other frames only ticked)
   // Still: from the camera stopping to the complete still frame of that view on screen.
   std::vector<double> stopToSharpS;
   int stopsLeftUnsharp = 0;  // stops the camera left before their still was complete (not in stopToSharpS)
