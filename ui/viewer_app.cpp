@@ -337,9 +337,12 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   // frame is not on screen complete yet.
   showTiles_ = !flying && tiles_.frameId != 0 && tiles_.request.sameImageAs(request) &&
                !(shown_.image && !shown_.request.moving && shown_.request.sameImageAs(request));
+  // New tiles are presented at most 10 times a second: each present (about 9 ms of CPU at 1024x1024 in
+  // llvmpipe) takes CPU from the tiles still being cast. A complete frame is presented at once.
+  const bool tilesDue = newTiles && showTiles_ && (lastPresentS_ < 0 || nowS - lastPresentS_ >= 0.1);
   if (awaitingSharp_ && !flying) {
     report_.stillUpdateS += dt;
-    if (newFrame || (newTiles && showTiles_)) ++report_.stillPictures;
+    if (newFrame || tilesDue) ++report_.stillPictures;
     if (newFrame && !shown_.request.moving && shown_.request.sameImageAs(request)) {
       report_.stopToSharpS.push_back(nowS - autoSwitch_.lastChangeS());
       awaitingSharp_ = false;
@@ -347,10 +350,6 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   }
   bool wasShowingTiles = showTilesBefore_;
   showTilesBefore_ = showTiles_;
-  // New tiles are presented at most 10 times a second: each present (about 9 ms of CPU at 1024x1024 in
-  // llvmpipe) takes CPU from the tiles still
-  // being cast. A complete frame is presented at once.
-  bool tilesDue = newTiles && showTiles_ && (lastPresentS_ < 0 || nowS - lastPresentS_ >= 0.1);
   presentDue_ = presentDue_ || newFrame || tilesDue || wasShowingTiles != showTiles_;
   settledLastFrame_ = queued_.empty() && !moved && settled(nowS) && !autopilot_.playing();
 }
