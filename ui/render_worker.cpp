@@ -153,7 +153,7 @@ void RenderWorker::run() {
     std::atomic<int> tilesFinished{0};
     if (request.progressive) {
       Image* rendering = image.get();
-      control.onTileDone = [this, rendering, tileLimit, &tilesFinished, &onChange](const TileRect& r) {
+      control.onTileDone = [this, rendering, tileLimit, &tilesFinished](const TileRect& r) {
         {
           // The renderer wrote this rectangle for the last time; copy it into the second buffer.
           std::lock_guard sheetLock(mutex_);
@@ -165,7 +165,6 @@ void RenderWorker::run() {
           sheet_.fresh.push_back(r);
         }
         if (tileLimit > 0 && ++tilesFinished >= tileLimit) cancel_ = true;
-        if (onChange) onChange();
       };
     }
     RenderSettings settings = request.settings;

@@ -92,8 +92,9 @@ class RenderWorker {
   // Tests: stop every progressive frame after this many tiles (0 = no limit), so a screenshot can show
   // a frame in progress deterministically (with one render thread, tiles finish in order).
   void setProgressiveTileLimitForTests(int tiles) { tileLimit_ = tiles; }
-  // Called (on the render thread) after each finished frame and progressive tile, e.g. to wake a UI
-  // loop that sleeps while nothing changes. Takes effect from the next frame.
+  // Called (on the render thread) after each finished frame, e.g. to wake a UI loop that sleeps while
+  // nothing changes (not per tile: the UI picks tiles up at its own pace). Takes effect from the next
+  // frame.
   void setOnChange(std::function<void()> onChange);
   // Blocks until nothing is pending or rendering (headless runs use this to be deterministic).
   void waitIdle();

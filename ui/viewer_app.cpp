@@ -121,8 +121,16 @@ bool ViewerApp::wantsRedraw(double nowS) const {
   if (loader_ && nowS - lastNowS_ >= 0.1) return true;  // the loading bar moves at 10 Hz
   if (navigator_.steering() || autopilot_.playing()) return true;
   if (!worker_) return false;
-  if (worker_->progress().busy || worker_->latest().serial != workerSerial_) return true;
+  if (worker_->latest().serial != workerSerial_) return true;
+  if (!autoSwitch_.stillEnough(nowS)) return true;  // the still is due when the delay is over
+  // A still being cast: the worker wakes the loop when it is complete; its tiles are picked up 10 times
+  // a second (idleTimeoutS), so the loop does not spin while the cores cast it.
+  if (worker_->progress().busy) return nowS - lastNowS_ >= 0.1;
   return !settled(nowS);
+}
+
+double ViewerApp::idleTimeoutS() const {
+  return loader_ || (worker_ && worker_->progress().busy) ? 0.1 : 0.5;
 }
 
 void ViewerApp::notePresented(double nowS, int windowW, int windowH) {

@@ -80,6 +80,9 @@ class ViewerApp {
   // render or a load is in progress, or Auto mode's still frame is due. The window loop sleeps
   // otherwise (until an event, a wake-up from the render worker, or the timeout).
   bool wantsRedraw(double nowS) const;
+  // How long the window may sleep when wantsRedraw is false: 0.1 s while a load or a still is in
+  // progress (the loading bar, the still's tiles at 10 Hz), else 0.5 s.
+  double idleTimeoutS() const;
   // Called from the render worker's thread whenever a frame or tile finishes (e.g. glfwPostEmptyEvent).
   void setWake(std::function<void()> wake);
   // After frame(): whether the window needs to draw and swap (something on screen changed, or the
