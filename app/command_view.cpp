@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -22,13 +23,16 @@ struct ViewerCommandOptions {
   SceneOptions scene;
   ViewOptions view;
   std::string window = "1024x768";
-  double renderScale = 0.5;
+  double renderScale = 1.0;
+  double movingScale = 0;
+  double targetPicturesPerS = 30;
   std::string mode = "auto";
-  int delayMs = 150;
+  int delayMs = 50;
   std::string scriptPath;
   double seconds = 0;
   std::string grabPath;
   bool report = false;
+  std::string jsonPath;
   bool autopilot = false;
   bool noPanel = false;
   bool imageOnly = false;
@@ -43,11 +47,17 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
   addViewOptions(cmd, o.view);
   cmd.add_option("--window", o.window, "Window size WxH in pixels");
   cmd.add_option("--render-scale", o.renderScale,
-                 "Render size as a fraction of the window (--size overrides)")
+                 "Still frame size as a fraction of the window (--size overrides)")
       ->check(finiteIn(0.05, 2.0));
+  cmd.add_option("--moving-scale", o.movingScale,
+                 "Flight frames at this fraction of the still's size (default: the frame budget chooses)")
+      ->check(finiteIn(0.05, 1.0));
+  cmd.add_option("--pictures-per-s", o.targetPicturesPerS,
+                 "Frame budget: new pictures per second while flying")
+      ->check(finiteIn(1.0, 240.0));
   cmd.add_option("--mode", o.mode, "auto | preview | exact | basic")
       ->check(CLI::IsMember({"auto", "preview", "exact", "basic"}));
-  cmd.add_option("--delay-ms", o.delayMs, "Auto mode: stillness before the exact frame")
+  cmd.add_option("--delay-ms", o.delayMs, "Stillness before the full-resolution still frame")
       ->check(CLI::Range(0, 10000));
   cmd.add_option("--script", o.scriptPath, "Replay key/mouse events from this file (see docs/viewer.md)");
   cmd.add_option("--seconds", o.seconds,
@@ -65,7 +75,9 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
     cmd.add_flag("--image-only", o.imageOnly, "Write the rendered image instead of the composed window");
     cmd.add_flag("--freeze-timings", o.freezeTimings, "Panel shows no wall-clock numbers (stable baselines)");
   } else {
-    cmd.add_flag("--report", o.report, "Print UI frame rates and stop-to-exact latency at exit");
+    cmd.add_flag("--report", o.report,
+                 "Print pictures/s, UI fps, render times and stop-to-sharp latency at exit");
+    cmd.add_option("--json", o.jsonPath, "With --report: also write the numbers to this JSON file");
   }
 }
 
@@ -147,6 +159,11 @@ PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headle
   config.mode = parseViewMode(o.mode);
   config.autoDelayS = o.delayMs / 1000.0;
   config.renderScale = o.renderScale;
+  config.movingScale = o.movingScale;
+  // Headless screenshots are deterministic: flight frames at a fixed half scale unless given, since
+  // the frame budget's choice follows the wall clock.
+  if (headless && !cmd.count("--moving-scale")) config.movingScale = 0.5;
+  config.budget.targetPicturesPerS = o.targetPicturesPerS;
   config.render = settingsFromOptions(o.view);
   config.render.threads = o.threads;
   if (cmd.count("--size")) {
@@ -176,9 +193,15 @@ void addViewCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("view", "Fly through a volume (default: the built-in synthetic colon)");
   addViewerOptions(*cmd, *o, false);
   cmd->callback([o, cmd] {
+    if (!o->jsonPath.empty() && !o->report) throw std::runtime_error("--json: needs --report");
     PreparedViewer p = prepare(*o, *cmd, false);
     ui::runWindow(*p.app, p.run);
     if (o->report) std::cout << p.app->report().summary();
+    if (!o->jsonPath.empty()) {
+      std::ofstream json(o->jsonPath);
+      json << p.app->report().json();
+      if (!json) throw std::runtime_error(o->jsonPath + ": cannot write the report");
+    }
     // The scan named on the command line could not be opened: its error line is already on stderr
     // (printed while the window was open); scripts see the failure in the exit status.
     if (!p.app->scene().volume && !p.app->lastLoadError().empty()) throw ReportedFailure();

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -20,12 +21,6 @@ void writeWindowPng(const FramePresenter& presenter, int w, int h, const std::st
   writePng(path, w, h, rgba.data());
 }
 
-void drawApp(const ViewerApp& app, FramePresenter& presenter, int w, int h) {
-  const WindowRect& a = app.viewArea();
-  const ViewportRect area{a.x, a.y, a.width, a.height};  // top-left origin, as draw() takes it
-  presenter.draw(app.shown().image.get(), app.shown().serial, w, h, app.panelVisible(), &area, app.overlayTextures());
-}
-
 void handleScreenshotButton(ViewerApp& app, FramePresenter& presenter, int w, int h) {
   bool withPanel = true;
   if (!app.takeScreenshotRequest(withPanel)) return;
@@ -42,6 +37,19 @@ void handleScreenshotButton(ViewerApp& app, FramePresenter& presenter, int w, in
   }
 }
 
+FramePresenter::Screen screenOf(const ViewerApp& app) {
+  FramePresenter::Screen screen;
+  screen.image = app.shown().image.get();
+  screen.serial = app.shown().serial;
+  screen.smooth = app.smoothUpsampling();
+  screen.tiles = &app.tiles();
+  screen.showTiles = app.showTiles();
+  const WindowRect& a = app.viewArea();
+  screen.area = ViewportRect{a.x, a.y, a.width, a.height};  // top-left origin, as Screen::area takes it
+  screen.overlays = app.overlayTextures();
+  return screen;
+}
+
 }  // namespace
 
 Rgba8Image runOffscreen(ViewerApp& app, const RunOptions& options) {
@@ -56,7 +64,8 @@ Rgba8Image runOffscreen(ViewerApp& app, const RunOptions& options) {
     while (next < options.script.size() && options.script[next].timeS <= t + 1e-9)
       app.pushEvent(options.script[next++].event);
     app.frame(t, w, h);
-    drawApp(app, presenter, w, h);
+    presenter.draw(screenOf(app), w, h, app.panelVisible());
+    app.notePresented(t, w, h);
     handleScreenshotButton(app, presenter, w, h);
     // OSMesa has no swap to end a frame: without this, the buffers ImGui's backend re-specifies
     // every frame pile up inside Mesa (memory grew ~3 MB per virtual second with the panel).
@@ -98,15 +107,41 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
                     [&](const InputEvent& e) { app.pushEvent(e); });
   FramePresenter presenter(GlfwWindow::procLookup());
   window.onFileDrop([&](const std::string& path) { app.requestLoad(path); });
+  app.setWake([] { GlfwWindow::wakeUp(); });
+  struct Unwake {
+    ViewerApp& app;
+    ~Unwake() { app.setWake({}); }
+  } unwake{app};
   size_t next = 0;
   double start = window.timeS();
   auto period = std::chrono::duration<double>(1.0 / options.maxUiFps);
   auto frameStart = std::chrono::steady_clock::now();
+  bool draw = true;
+  std::optional<double> scriptStart;
   while (!window.shouldClose() && !app.quitRequested()) {
-    window.pollEvents();
     double t = window.timeS() - start;
-    while (next < options.script.size() && options.script[next].timeS <= t)
+    if (!draw) {
+      // Nothing changed: sleep until an event, a wake-up from the render worker, the next scripted
+      // event, the end of the run or the timeout (which keeps a loading bar moving).
+      double timeout = app.idleTimeoutS();
+      if (scriptStart && next < options.script.size())
+        timeout = std::min(timeout, options.script[next].timeS + *scriptStart - t);
+      if (options.seconds > 0) timeout = std::min(timeout, options.seconds - t);
+      if (timeout > 0)
+        window.waitEvents(timeout);
+      else
+        window.pollEvents();
+    } else {
+      window.pollEvents();
+    }
+    t = window.timeS() - start;
+    // Script times count from the first image of the scan on screen (at once for the phantom).
+    if (!scriptStart && app.report().firstImageAtS) scriptStart = *app.report().firstImageAtS;
+    while (scriptStart && next < options.script.size() && options.script[next].timeS + *scriptStart <= t)
       app.pushEvent(options.script[next++].event);
+    bool last = options.seconds > 0 && t >= options.seconds;
+    draw = last || app.wantsRedraw(t);
+    if (!draw) continue;
     int w = 0, h = 0;
     window.framebufferSize(w, h);
     if (w <= 0 || h <= 0) {  // minimised
@@ -114,13 +149,19 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
       continue;
     }
     app.frame(t, w, h);
-    drawApp(app, presenter, w, h);
-    handleScreenshotButton(app, presenter, w, h);
-    bool last = options.seconds > 0 && t >= options.seconds;
-    if (last && !options.grabPath.empty()) writeWindowPng(presenter, w, h, options.grabPath);
-    window.swapBuffers();
+    if (app.presentDue() || last) {
+      presenter.draw(screenOf(app), w, h, app.panelVisible());
+      handleScreenshotButton(app, presenter, w, h);
+      if (last && !options.grabPath.empty()) writeWindowPng(presenter, w, h, options.grabPath);
+      window.swapBuffers();
+      app.notePresented(t, w, h);
+    }
     if (last) break;
-    std::this_thread::sleep_until(frameStart + period);
+    // Pacing: wait out the rest of the frame period, but wake at once for input or a finished
+    // picture (the render worker posts an empty event), so a picture waits for no timer.
+    double restS =
+        std::chrono::duration<double>(frameStart + period - std::chrono::steady_clock::now()).count();
+    if (restS > 0) window.waitEvents(restS);
     frameStart = std::chrono::steady_clock::now();
   }
 }
