@@ -37,6 +37,7 @@ find_package(glm REQUIRED)
 find_package(TBB REQUIRED COMPONENTS tbb)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(HWY 1.0 REQUIRED)  # Google Highway: the renderer's run-time dispatched SIMD ray packets
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 

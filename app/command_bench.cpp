@@ -17,6 +17,7 @@
 #include "app/scene.h"
 #include "io/vtk_reference_caster.h"
 #include "renderer/image_metrics.h"
+#include "renderer/ray_packets.h"
 #include "renderer/renderer.h"
 
 namespace corridor::app {
@@ -28,6 +29,7 @@ void addBenchCommand(CLI::App& app) {
     double advanceMm = 2.0;
     std::string jsonPath;
     bool vtk = false;
+    bool scalar = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("bench", "Fly along a path and compare basic, exact, preview and oracle casting");
@@ -37,6 +39,8 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_option("--advance", o->advanceMm, "mm the camera moves per frame with --camera/--look");
   cmd->add_option("--threads", o->threads, "Worker threads (0 = all)");
   cmd->add_option("--json", o->jsonPath, "Write the results as JSON");
+  cmd->add_flag("--scalar", o->scalar,
+                 "Also render exact, preview and oracle on the scalar kernels (no SIMD packets), paired per frame");
   cmd->add_flag("--vtk", o->vtk, "Also time VTK's CPU ray caster on the same views (needs X: xvfb-run -a)");
   cmd->callback([o] {
     RenderSettings settings = settingsFromOptions(o->view);  // refuse absurd sizes before loading
@@ -77,12 +81,17 @@ void addBenchCommand(CLI::App& app) {
       }
     };
     Series basic, exact, preview, oracle;
+    Series scalarSeries[3];  // --scalar: exact, preview, oracle without packets
     std::vector<double> enlargement;
     std::vector<Method> methods;
-    for (RenderMode mode : {RenderMode::Exact, RenderMode::Preview, RenderMode::Oracle}) {
-      Method m{toString(mode), settings};
-      m.settings.mode = mode;
-      methods.push_back(m);
+    for (bool packets : {true, false}) {
+      if (!packets && !o->scalar) break;
+      for (RenderMode mode : {RenderMode::Exact, RenderMode::Preview, RenderMode::Oracle}) {
+        Method m{toString(mode), settings};
+        m.settings.mode = mode;
+        m.settings.packets = packets;
+        methods.push_back(m);
+      }
     }
     compareMethods(renderer, cameras.front(), settings, methods);  // warm-up, not measured
     for (const Camera& camera : cameras) {
@@ -92,6 +101,7 @@ void addBenchCommand(CLI::App& app) {
       exact.add(v.methods[0]);
       preview.add(v.methods[1]);
       oracle.add(v.methods[2]);
+      for (size_t i = 3; i < v.methods.size(); ++i) scalarSeries[i - 3].add(v.methods[i]);
     }
 
     nlohmann::json j;
@@ -105,6 +115,7 @@ void addBenchCommand(CLI::App& app) {
     j["threads"] = o->threads > 0 ? o->threads : int(std::thread::hardware_concurrency());
     j["machine"] = machineDescription(o->threads);
     j["build"] = buildType();
+    j["simd"] = std::string(kernels::packetTargetName()) + ", " + std::to_string(kernels::packetWidth()) + " lanes";
     j["classify_ms"] = classifyMs;
     j["enlargement_factor"] = median(enlargement);
     j["basic"] = {{"median_ms", median(basic.ms)}, {"p90_ms", percentile(basic.ms, 0.9)},
@@ -143,7 +154,8 @@ void addBenchCommand(CLI::App& app) {
     std::cout << "bench: " << scene.name << ", " << o->frames << " frames " << settings.width << "x" << settings.height
               << " " << j["projection"].get<std::string>() << ", step " << j["step_mm"].get<double>()
               << " mm, enlargement " << j["enlargement_factor"].get<double>() << ", " << j["threads"].get<int>()
-              << " threads, " << j["build"].get<std::string>() << "\n";
+              << " threads, " << j["build"].get<std::string>() << ", packets "
+              << j["simd"].get<std::string>() << "\n";
     std::cout << "method    median ms   p90 ms  vs basic  samples/ray  PSNR dB  differing%  max err\n";
     auto row = [&](const char* name, const Series& s, bool errors) {
       std::cout << std::setw(8) << std::left << name << std::right << std::setw(11) << median(s.ms) << std::setw(9)
@@ -157,6 +169,22 @@ void addBenchCommand(CLI::App& app) {
     row("exact", exact, true);
     row("preview", preview, true);
     row("oracle", oracle, true);
+    if (o->scalar) {
+      const char* names[3] = {"exact", "preview", "oracle"};
+      const Series* packetSeries[3] = {&exact, &preview, &oracle};
+      nlohmann::json scalarJson;
+      for (int i = 0; i < 3; ++i) {
+        const std::string name = std::string(names[i]) + "/s";
+        row(name.c_str(), scalarSeries[i], true);
+        scalarJson[names[i]] = {{"median_ms", median(scalarSeries[i].ms)},
+                                {"max_abs_error", scalarSeries[i].maxAbs},
+                                {"packets_speedup", median(scalarSeries[i].ms) / median(packetSeries[i]->ms)}};
+      }
+      std::cout << "scalar kernels (/s) over packets: exact " << scalarJson["exact"]["packets_speedup"].get<double>()
+                << "x, preview " << scalarJson["preview"]["packets_speedup"].get<double>() << "x, oracle "
+                << scalarJson["oracle"]["packets_speedup"].get<double>() << "x\n";
+      j["scalar_kernels"] = scalarJson;
+    }
     std::cout << "preview: " << median(preview.spacePct) << "% of rays traversed space (paper: 17.72%), "
               << median(preview.cells) << " cells projected, " << median(preview.footprint)
               << " px per footprint; preview/oracle time " << j["preview_over_oracle"].get<double>() << "\n";

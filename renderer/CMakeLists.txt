@@ -2,6 +2,13 @@
 add_library(corridor_renderer STATIC
   volume.cpp transfer_function.cpp cell_grid.cpp camera.cpp footprint.cpp
   render_settings.cpp renderer.cpp image_metrics.cpp gradient_volume.cpp
-  text_file.cpp)
+  text_file.cpp ray_packets.cpp)
+# The ray packets are compiled once per instruction set and dispatched at run time, so their file is
+# built for plain x86-64 whatever CORRIDOR_X86_64_V2 says (the last -march wins). SSSE3 is left out:
+# every CPU it would serve runs the EMU128 fallback.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT CORRIDOR_NATIVE)
+  set_source_files_properties(ray_packets.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64")
+endif()
+set_source_files_properties(ray_packets.cpp PROPERTIES COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=HWY_SSSE3")
 target_include_directories(corridor_renderer PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(corridor_renderer PUBLIC glm::glm PRIVATE TBB::tbb corridor_warnings)
+target_link_libraries(corridor_renderer PUBLIC glm::glm PRIVATE TBB::tbb hwy::hwy corridor_warnings)

@@ -17,8 +17,9 @@ void CellGrid::classify(const Volume& volume, const TransferLut& lut, int thread
   cellDims_ = glm::max(d - 1, glm::ivec3(1));
   const int brick = 1 << kBrickShift;
   brickDims_ = (cellDims_ + (brick - 1)) >> kBrickShift;
-  codes_.assign(size_t(cellDims_.x) * size_t(cellDims_.y) * size_t(cellDims_.z), 0);
-  brickDistance_.assign(size_t(brickDims_.x) * size_t(brickDims_.y) * size_t(brickDims_.z), 0);
+  constexpr size_t kWordPad = 3;  // see codes()
+  codes_.assign(size_t(cellDims_.x) * size_t(cellDims_.y) * size_t(cellDims_.z) + kWordPad, 0);
+  brickDistance_.assign(size_t(brickDims_.x) * size_t(brickDims_.y) * size_t(brickDims_.z) + kWordPad, 0);
   // Neighbour offsets; a one-voxel axis has a flat cell whose "upper" voxel is the same one.
   const size_t sx = d.x > 1 ? 1 : 0;
   const size_t sy = d.y > 1 ? size_t(d.x) : 0;

@@ -22,6 +22,8 @@ class CellGrid {
 
   glm::ivec3 cellDims() const { return cellDims_; }
   bool isSpace(int i, int j, int k) const { return codes_[cellIndex(i, j, k)] == 0; }
+  // Three zero bytes follow the last code and the last brick distance: the ray packets read each as a
+  // 32-bit word.
   const uint8_t* codes() const { return codes_.data(); }
   size_t cellIndex(int i, int j, int k) const {
     return size_t(i) + size_t(cellDims_.x) * (size_t(j) + size_t(cellDims_.y) * size_t(k));
@@ -39,7 +41,7 @@ class CellGrid {
   }
 
   size_t spaceCells() const { return spaceCells_; }
-  size_t cellCount() const { return codes_.size(); }
+  size_t cellCount() const { return size_t(cellDims_.x) * size_t(cellDims_.y) * size_t(cellDims_.z); }
   double lastClassifyMs() const { return lastMs_; }
 
  private:

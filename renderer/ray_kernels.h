@@ -7,6 +7,10 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+
+#include "renderer/cell_grid.h"
+#include "renderer/transfer_function.h"
+#include "renderer/volume.h"
 #if defined(__SSE4_1__)
 #include <smmintrin.h>
 #elif defined(__SSE2__)
@@ -28,6 +32,25 @@ struct Grid {
   const float* lut = nullptr;              // TransferLut::entries: alpha, red, green, blue per value
   const int8_t* gradient = nullptr;        // GradientVolume directions, 3 per voxel (+1 pad); shading only
 };
+
+// The kernels' view of a classified volume; gradient may be null (no shading).
+inline Grid makeGrid(const Volume& vol, const CellGrid& cells, const TransferLut& lut, const int8_t* gradient) {
+  Grid g;
+  g.hu = vol.hu.data();
+  g.rowStride = size_t(vol.dims.x);
+  g.sliceStride = size_t(vol.dims.x) * size_t(vol.dims.y);
+  g.sx = vol.dims.x > 1 ? 1 : 0;
+  g.sy = vol.dims.y > 1 ? g.rowStride : 0;
+  g.sz = vol.dims.z > 1 ? g.sliceStride : 0;
+  g.maxX = float(vol.dims.x - 1), g.maxY = float(vol.dims.y - 1), g.maxZ = float(vol.dims.z - 1);
+  g.cnx = cells.cellDims().x, g.cny = cells.cellDims().y, g.cnz = cells.cellDims().z;
+  g.bnx = cells.brickDims().x, g.bny = cells.brickDims().y;
+  g.codes = cells.codes();
+  g.brickDistance = cells.brickDistances();
+  g.lut = &lut.entries.data()->alpha;
+  g.gradient = gradient;
+  return g;
+}
 
 // Four floats in one register (GCC/Clang vector extension). Every operation below acts lane by lane
 // with the same IEEE operations as the scalar code it replaced, so images do not change with it.

@@ -41,6 +41,9 @@ struct RenderSettings {
   int threads = 0;                // <= 0: all hardware threads
   int tileSize = 64;              // image tiles scheduled across threads; preview footprints clip to tiles
   CorridorSettings corridor;
+  // Integrate rays in SIMD packets (renderer/ray_packets.h). The image and the statistics are
+  // bit-identical either way (tested); off runs the scalar reference kernels.
+  bool packets = true;
   // Every field: a frame rendered with equal settings is the same image (the viewer relies on it).
   bool operator==(const RenderSettings&) const = default;
 };

@@ -15,6 +15,7 @@
 
 #include "renderer/footprint.h"
 #include "renderer/ray_kernels.h"
+#include "renderer/ray_packets.h"
 
 namespace corridor {
 
@@ -104,6 +105,7 @@ struct FrameContext {
   const Image* oracle;
   int tileSize;
   int tilesX, tilesY;
+  int packetLanes;  // rays per SIMD packet; 0: every ray on the scalar kernels
 
   // Per-frame constant for setupRay: rays go to voxel units by multiplying, not dividing, per pixel.
   glm::dvec3 invSpacing{1.0};
@@ -200,6 +202,25 @@ void projectCell(const FrameContext& fc, const PixelRect& rect, const Ray& ray, 
   });
 }
 
+void writePixel(Image& out, size_t pix, const Accum& acc) {
+  uint8_t* o = &out.rgba[pix * 4];
+  o[0] = uint8_t(std::clamp(acc.rgba[1], 0.f, 1.f) * 255.f + 0.5f);
+  o[1] = uint8_t(std::clamp(acc.rgba[2], 0.f, 1.f) * 255.f + 0.5f);
+  o[2] = uint8_t(std::clamp(acc.rgba[3], 0.f, 1.f) * 255.f + 0.5f);
+  o[3] = 255;
+  out.depth[pix] = float(acc.depth);
+}
+
+// Rays whose start is decided, waiting to be integrated together in one SIMD packet. Starts are decided
+// pixel by pixel in raster order (the corridor's footprints depend on it) and a ray's result depends
+// only on its start, so integrating them later gives the very pixels the scalar kernels would.
+struct PacketQueue {
+  Ray rays[kernels::kMaxPacketLanes];
+  int64_t k0[kernels::kMaxPacketLanes];
+  size_t pixel[kernels::kMaxPacketLanes];
+  int size = 0;
+};
+
 template <bool kShade>
 void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local) {
   const int tx = tile % fc.tilesX, ty = tile / fc.tilesX;
@@ -209,9 +230,20 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
   Counters c;
   const Grid& g = fc.grid;
   const auto noop = [](int64_t, const Loc&) {};
+  const bool skipping = fc.mode != RenderMode::Basic;
 
   std::vector<DistanceEntry> entries;
   if (fc.corridor) entries.assign(size_t(tw) * size_t(rect.y1 - rect.y0), DistanceEntry{});
+
+  PacketQueue queue;
+  const int packetLanes = fc.packetLanes;
+  auto flush = [&] {
+    if (queue.size == 0) return;
+    Accum acc[kernels::kMaxPacketLanes];
+    kernels::integratePacket(g, queue.rays, queue.k0, queue.size, skipping, kShade, fc.shading, acc, c);
+    for (int i = 0; i < queue.size; ++i) writePixel(out, queue.pixel[i], acc[i]);
+    queue.size = 0;
+  };
 
   for (int py = rect.y0; py < rect.y1; ++py) {
     for (int px = rect.x0; px < rect.x1; ++px) {
@@ -223,20 +255,21 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
       bool hit = fc.setupRay(px, py, ray);
       if (hit) {
         ++local.raysHitVolume;
+        bool integrate = true;  // from k0, with the mode's kernel and no first-hit callback
+        int64_t k0 = 0;
         switch (fc.mode) {
           case RenderMode::Basic:
-            kernels::integrateBasic<kShade>(g, ray, 0, fc.shading, acc, c);
             break;
           case RenderMode::Exact:
             ++local.raysTraversedSpace;
-            kernels::integrateSkipping<kShade>(g, ray, 0, fc.shading, acc, c, noop);
             break;
           case RenderMode::Oracle: {
             float d = fc.oracle->depth[pix];
             if (std::isfinite(d)) {
-              int64_t k0 = int64_t(std::floor((double(d) - ray.tEnter) * fc.invStep + 0.5));
+              k0 = int64_t(std::floor((double(d) - ray.tEnter) * fc.invStep + 0.5));
               k0 = std::clamp<int64_t>(k0, 0, ray.count);
-              kernels::integrateSkipping<kShade>(g, ray, k0, fc.shading, acc, c, noop);
+            } else {
+              integrate = false;
             }
             break;
           }
@@ -247,7 +280,6 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
               entries[lpix].kind = DistanceEntry::kDone;  // rendered now: footprints skip it
             }
             bool search = known.kind == DistanceEntry::kUnknown;  // cast to its own first non-space cell
-            int64_t k0 = 0;
             if (known.kind == DistanceEntry::kReuse) {
               k0 = int64_t(std::floor((double(known.startMm) - ray.tEnter) / double(ray.step)));
             } else if (known.kind == DistanceEntry::kOwnEntry) {
@@ -259,31 +291,41 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
                 search = true;  // the outline was a hair wide for this ray: it finds its own start
             }
             if (search) {
+              // Integrated now: its first non-space cell fills the footprint of pixels still to come.
               ++local.raysTraversedSpace;
               auto project = [&](int64_t k, const Loc& l) {
                 if (!fc.corridor || k == 0) return;  // nothing skipped: neighbours gain nothing
                 projectCell(fc, rect, ray, l, entries, local);
               };
               kernels::integrateSkipping<kShade>(g, ray, 0, fc.shading, acc, c, project);
+              integrate = false;
             } else {
               // A footprint start before the volume entry (guard, reuse) clamps to sample 0.
               k0 = std::clamp<int64_t>(k0, 0, ray.count);
-              kernels::integrateSkipping<kShade>(g, ray, k0, fc.shading, acc, c, noop);
             }
             break;
           }
         }
+        if (integrate) {
+          if (packetLanes > 0 && kernels::packetFits(ray)) {
+            queue.rays[queue.size] = ray;
+            queue.k0[queue.size] = k0;
+            queue.pixel[queue.size] = pix;
+            if (++queue.size == packetLanes) flush();
+            continue;  // written by flush
+          }
+          if (skipping)
+            kernels::integrateSkipping<kShade>(g, ray, k0, fc.shading, acc, c, noop);
+          else
+            kernels::integrateBasic<kShade>(g, ray, k0, fc.shading, acc, c);
+        }
       } else if (fc.corridor) {
         entries[lpix].kind = DistanceEntry::kDone;
       }
-      uint8_t* o = &out.rgba[pix * 4];
-      o[0] = uint8_t(std::clamp(acc.rgba[1], 0.f, 1.f) * 255.f + 0.5f);
-      o[1] = uint8_t(std::clamp(acc.rgba[2], 0.f, 1.f) * 255.f + 0.5f);
-      o[2] = uint8_t(std::clamp(acc.rgba[3], 0.f, 1.f) * 255.f + 0.5f);
-      o[3] = 255;
-      out.depth[pix] = float(acc.depth);
+      writePixel(out, pix, acc);
     }
   }
+  flush();
   local.samples += c.samples;
   local.shadedSamples += c.shaded;
   local.colourLookups += c.composited;
@@ -373,25 +415,15 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .tileSize = tileSize,
                   .tilesX = (w + tileSize - 1) / tileSize,
                   .tilesY = (h + tileSize - 1) / tileSize,
+                  .packetLanes = 0,
                   .invSpacing = 1.0 / vol.spacing};
   if (fc.corridor && fc.frame.projection == Projection::Parallel) {
     fc.tmpl.build(fc.frame, vol.spacing * double(2 * fc.blockRadius + 1));
     stats.footprintTemplates = 1;
   }
-  Grid& g = fc.grid;
-  g.hu = vol.hu.data();
-  g.rowStride = size_t(vol.dims.x);
-  g.sliceStride = size_t(vol.dims.x) * size_t(vol.dims.y);
-  g.sx = vol.dims.x > 1 ? 1 : 0;
-  g.sy = vol.dims.y > 1 ? g.rowStride : 0;
-  g.sz = vol.dims.z > 1 ? g.sliceStride : 0;
-  g.maxX = float(vol.dims.x - 1), g.maxY = float(vol.dims.y - 1), g.maxZ = float(vol.dims.z - 1);
-  g.cnx = cells_.cellDims().x, g.cny = cells_.cellDims().y, g.cnz = cells_.cellDims().z;
-  g.bnx = cells_.brickDims().x, g.bny = cells_.brickDims().y;
-  g.codes = cells_.codes();
-  g.brickDistance = cells_.brickDistances();
-  g.lut = &lut_.entries.data()->alpha;
-  if (settings.shading) g.gradient = gradients_.data();
+  fc.grid = kernels::makeGrid(vol, cells_, lut_, settings.shading ? gradients_.data() : nullptr);
+  const Grid& g = fc.grid;
+  if (settings.packets && kernels::packetsSupport(g)) fc.packetLanes = kernels::packetWidth();
 
   const int tiles = fc.tilesX * fc.tilesY;
   std::atomic<int> done{0};

@@ -8,5 +8,5 @@ $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
   build-essential cmake ninja-build pkg-config git \
   libglfw3-dev libosmesa6-dev libglm-dev libimgui-dev libvtk9-dev libvtkgdcm-dev libgdcm-dev zlib1g-dev \
-  libgtest-dev libcli11-dev nlohmann-json3-dev libtbb-dev libstb-dev \
+  libgtest-dev libcli11-dev nlohmann-json3-dev libtbb-dev libstb-dev libhwy-dev \
   xvfb xauth imagemagick gnuplot-nox clang libclang-rt-14-dev >/dev/null

@@ -1,0 +1,341 @@
+// Ray packets: one ray per SIMD lane, each at its own sample index, through locate, cell check, brick
+// leap, trilinear value, table lookup, gradient, lighting and compositing. Lanes whose ray ended,
+// terminated or skipped are masked; every lane performs the scalar kernel's IEEE operations in the
+// scalar kernel's order (ray_kernels.h), with std::min/std::max spelled as the selects they are.
+// Compiled once per instruction set by Highway's foreach_target; integratePacket dispatches at run time.
+#include "renderer/ray_packets.h"
+
+#include <cstring>
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "renderer/ray_packets.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace corridor::kernels {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using DF = hn::CappedTag<float, kMaxPacketLanes>;
+using DI = hn::RebindToSigned<DF>;
+using VF = hn::Vec<DF>;
+using VI = hn::Vec<DI>;
+
+// kernels::lerp lane by lane: a separate multiply and add, never MulAdd (which may fuse).
+HWY_INLINE VF Lerp(VF a, VF b, VF t) {
+  return hn::Add(a, hn::Mul(t, hn::Sub(b, a)));
+}
+// std::max(x, lo) is (x < lo) ? lo : x and std::min(x, hi) is (hi < x) ? hi : x.
+HWY_INLINE VF StdMax(VF x, VF lo) {
+  return hn::IfThenElse(hn::Lt(x, lo), lo, x);
+}
+HWY_INLINE VF StdMin(VF x, VF hi) {
+  return hn::IfThenElse(hn::Lt(hi, x), hi, x);
+}
+
+// Little-endian 32-bit words at byte offsets from base (unaligned).
+HWY_INLINE VI WordsAt(const void* base, VI byteOffsets) {
+  return hn::GatherOffset(DI(), static_cast<const int32_t*>(base), byteOffsets);
+}
+// Signed byte `kByte` (0 = lowest) of each word, as float: what bytesToFloats gives per lane.
+template <int kByte>
+HWY_INLINE VF ByteAsFloat(VI w) {
+  return hn::ConvertTo(DF(), hn::ShiftRight<24>(hn::ShiftLeft<24 - 8 * kByte>(w)));
+}
+
+// A voxel (low half) and its x neighbour (high half) of a 32-bit word of int16 samples, as floats.
+HWY_INLINE VF LowSample(VI w) {
+  return hn::ConvertTo(DF(), hn::ShiftRight<16>(hn::ShiftLeft<16>(w)));
+}
+HWY_INLINE VF HighSample(VI w) {
+  return hn::ConvertTo(DF(), hn::ShiftRight<16>(w));
+}
+
+// Table channel ch (0 = opacity) of entries e (float index of the lower entry), interpolated by f.
+HWY_INLINE VF LutChannel(const float* lut, VI e, VF f, int ch) {
+  const DF df;
+  const DI di;
+  return Lerp(hn::GatherIndex(df, lut, hn::Add(e, hn::Set(di, ch))),
+              hn::GatherIndex(df, lut, hn::Add(e, hn::Set(di, ch + 4))), f);
+}
+
+// One gradient component (byte kByte of each corner word), interpolated as interpolatedGradient does.
+template <int kByte>
+HWY_INLINE VF GradientAxis(const VI q[8], VF fx, VF fy, VF fz) {
+  const VF e00 = Lerp(ByteAsFloat<kByte>(q[0]), ByteAsFloat<kByte>(q[1]), fx);
+  const VF e10 = Lerp(ByteAsFloat<kByte>(q[2]), ByteAsFloat<kByte>(q[3]), fx);
+  const VF e01 = Lerp(ByteAsFloat<kByte>(q[4]), ByteAsFloat<kByte>(q[5]), fx);
+  const VF e11 = Lerp(ByteAsFloat<kByte>(q[6]), ByteAsFloat<kByte>(q[7]), fx);
+  return Lerp(Lerp(e00, e10, fy), Lerp(e01, e11, fy), fz);
+}
+
+// composite()'s lit colour: min(1, colour * light + ks * specular), NaN -> 1 included.
+HWY_INLINE VF Shade(VF colour, VF light, VF highlight) {
+  const VF one = hn::Set(DF(), 1.f);
+  const VF s = hn::Add(hn::Mul(colour, light), highlight);
+  return hn::IfThenElse(hn::Lt(s, one), s, one);
+}
+
+HWY_INLINE VF Pow24(VF x) {
+  const VF x2 = hn::Mul(x, x), x4 = hn::Mul(x2, x2), x8 = hn::Mul(x4, x4), x16 = hn::Mul(x8, x8);
+  return hn::Mul(x16, x8);
+}
+
+// leapExit's per-axis step: p is the unclamped position, cell the located cell index on this axis.
+HWY_INLINE VF AxisExit(VF t, VF p, VF d, VF inv, VI cell, VI grow) {
+  const DF df;
+  const DI di;
+  const VI brick = hn::ShiftRight<2>(cell);
+  const VI positive = hn::Add(hn::Add(brick, grow), hn::Set(di, 1));
+  const VI side = hn::IfThenElse(hn::RebindMask(di, hn::Gt(d, hn::Zero(df))), positive, hn::Sub(brick, grow));
+  const VF bound = hn::ConvertTo(df, hn::ShiftLeft<2>(side));
+  const VF v = hn::Mul(hn::Sub(bound, p), inv);
+  const VF smaller = hn::IfThenElse(hn::Lt(v, t), v, t);  // std::min(t, v)
+  return hn::IfThenElse(hn::Eq(d, hn::Zero(df)), t, smaller);
+}
+
+template <bool kShade, bool kSkip>
+void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const Shading& sh, Accum* acc,
+               Counters& c) {
+  const DF df;
+  const DI di;
+  constexpr int kL = kMaxPacketLanes;
+  const int lanes = int(hn::Lanes(df));
+  HWY_ALIGN float ox[kL] = {}, oy[kL] = {}, oz[kL] = {}, dx[kL] = {}, dy[kL] = {}, dz[kL] = {};
+  HWY_ALIGN float ix[kL] = {}, iy[kL] = {}, iz[kL] = {}, step[kL] = {};
+  HWY_ALIGN float invStep[kL] = {}, lx[kL] = {}, ly[kL] = {}, lz[kL] = {};
+  HWY_ALIGN float a0[kL] = {}, r0[kL] = {}, g0[kL] = {}, b0[kL] = {};
+  HWY_ALIGN int32_t kk[kL] = {}, cnt[kL] = {};
+  double depth[kL] = {};
+  for (int i = 0; i < lanes; ++i) {
+    const Ray& r = rays[i < n ? i : 0];
+    ox[i] = r.ox, oy[i] = r.oy, oz[i] = r.oz, dx[i] = r.dx, dy[i] = r.dy, dz[i] = r.dz;
+    ix[i] = r.idx, iy[i] = r.idy, iz[i] = r.idz, step[i] = r.step, invStep[i] = r.invStep;
+    lx[i] = r.lx, ly[i] = r.ly, lz[i] = r.lz;
+    const Accum start = i < n ? acc[i] : Accum{};
+    a0[i] = start.rgba[0], r0[i] = start.rgba[1], g0[i] = start.rgba[2], b0[i] = start.rgba[3];
+    depth[i] = start.depth;
+    kk[i] = i < n ? int32_t(k0[i]) : 0;
+    cnt[i] = i < n ? int32_t(r.count) : 0;  // padding lanes never sample
+  }
+  const VF vox = hn::Load(df, ox), voy = hn::Load(df, oy), voz = hn::Load(df, oz);
+  const VF vdx = hn::Load(df, dx), vdy = hn::Load(df, dy), vdz = hn::Load(df, dz);
+  const VF vix = hn::Load(df, ix), viy = hn::Load(df, iy), viz = hn::Load(df, iz);
+  const VF vstep = hn::Load(df, step), vinvStep = hn::Load(df, invStep);
+  const VF vlx = hn::Load(df, lx), vly = hn::Load(df, ly), vlz = hn::Load(df, lz);
+  VF accA = hn::Load(df, a0), accR = hn::Load(df, r0), accG = hn::Load(df, g0), accB = hn::Load(df, b0);
+  VI k = hn::Load(di, kk);
+  const VI count = hn::Load(di, cnt);
+
+  const VF zero = hn::Zero(df), one = hn::Set(df, 1.f);
+  const VF maxX = hn::Set(df, g.maxX), maxY = hn::Set(df, g.maxY), maxZ = hn::Set(df, g.maxZ);
+  const VI oneI = hn::Set(di, 1), zeroI = hn::Zero(di), byteMask = hn::Set(di, 0xFF);
+  const VI cellMaxX = hn::Set(di, g.cnx - 1), cellMaxY = hn::Set(di, g.cny - 1),
+           cellMaxZ = hn::Set(di, g.cnz - 1);
+  const VI cnx = hn::Set(di, g.cnx), cny = hn::Set(di, g.cny), bnx = hn::Set(di, g.bnx),
+           bny = hn::Set(di, g.bny);
+  const VI rowStride = hn::Set(di, int32_t(g.rowStride)), sliceStride = hn::Set(di, int32_t(g.sliceStride));
+  // Byte offsets of the y, z and y+z neighbours: int16 samples, and int8 x 3 gradients.
+  const VI huY = hn::Set(di, int32_t(2 * g.sy)), huZ = hn::Set(di, int32_t(2 * g.sz));
+  const VI huYZ = hn::Set(di, int32_t(2 * (g.sy + g.sz)));
+  const int32_t gx3 = int32_t(3 * g.sx), gy3 = int32_t(3 * g.sy), gz3 = int32_t(3 * g.sz);
+  const VF cutoff = hn::Set(df, sh.cutoff);
+  const VF lutOffset = hn::Set(df, 32768.f);
+  const VF ka = hn::Set(df, Shading::ka), kd = hn::Set(df, Shading::kd), ks = hn::Set(df, Shading::ks);
+  const VF jumpCap = hn::Set(df, float(1 << 30));  // at least any packet ray's sample count
+
+  uint64_t samples = 0, shaded = 0, composited = 0, checks = 0, leaps = 0;
+  auto live = hn::Lt(k, count);  // neither ended nor terminated
+  while (!hn::AllFalse(di, live)) {
+    const VF s = hn::Mul(hn::ConvertTo(df, k), vstep);
+    const VF x = hn::Add(vox, hn::Mul(s, vdx)), y = hn::Add(voy, hn::Mul(s, vdy)),
+             z = hn::Add(voz, hn::Mul(s, vdz));
+    // locate()
+    const VF cx = StdMin(StdMax(x, zero), maxX), cy = StdMin(StdMax(y, zero), maxY);
+    const VF cz = StdMin(StdMax(z, zero), maxZ);
+    const VI lix = hn::Min(hn::ConvertTo(di, cx), cellMaxX), liy = hn::Min(hn::ConvertTo(di, cy), cellMaxY);
+    const VI liz = hn::Min(hn::ConvertTo(di, cz), cellMaxZ);
+    const VF fx = hn::Sub(cx, hn::ConvertTo(df, lix)), fy = hn::Sub(cy, hn::ConvertTo(df, liy));
+    const VF fz = hn::Sub(cz, hn::ConvertTo(df, liz));
+
+    auto sampling = live;
+    if constexpr (kSkip) {
+      checks += hn::CountTrue(di, live);
+      const VI cell = hn::Add(lix, hn::Mul(cnx, hn::Add(liy, hn::Mul(cny, liz))));
+      const VI code = hn::And(WordsAt(g.codes, cell), byteMask);
+      const auto space = hn::And(live, hn::Eq(code, zeroI));
+      if (!hn::AllFalse(di, space)) {
+        const VI brick =
+            hn::Add(hn::ShiftRight<2>(lix),
+                    hn::Mul(bnx, hn::Add(hn::ShiftRight<2>(liy), hn::Mul(bny, hn::ShiftRight<2>(liz)))));
+        const VI far = hn::And(WordsAt(g.brickDistance, brick), byteMask);
+        const auto leapable = hn::And(space, hn::Gt(far, zeroI));
+        VI next = hn::Add(k, oneI);
+        if (!hn::AllFalse(di, leapable)) {
+          const VI grow = hn::Sub(far, oneI);
+          VF t = hn::Set(df, std::numeric_limits<float>::infinity());
+          t = AxisExit(t, x, vdx, vix, lix, grow);
+          t = AxisExit(t, y, vdy, viy, liy, grow);
+          t = AxisExit(t, z, vdz, viz, liz, grow);
+          const VF jump = hn::Mul(t, vinvStep);
+          const auto leap = hn::And(leapable, hn::RebindMask(di, hn::Ge(jump, one)));
+          // k += min(int64(jump), count) + 1; a jump beyond 2^30 samples ends the ray either way.
+          const VI jumped =
+              hn::Add(hn::Add(k, hn::Min(hn::ConvertTo(di, StdMin(jump, jumpCap)), count)), oneI);
+          next = hn::IfThenElse(leap, jumped, next);
+          leaps += hn::CountTrue(di, leap);
+        }
+        k = hn::IfThenElse(space, next, k);
+        sampling = hn::AndNot(space, live);
+      }
+      if (hn::AllFalse(di, sampling)) {
+        live = hn::And(live, hn::Lt(k, count));
+        continue;
+      }
+    }
+
+    // trilinear(): each 32-bit word holds a voxel (low half) and its x neighbour (high half).
+    const VI voxel = hn::Add(lix, hn::Add(hn::Mul(rowStride, liy), hn::Mul(sliceStride, liz)));
+    const VI huOffset = hn::ShiftLeft<1>(voxel);
+    const VI w00 = WordsAt(g.hu, huOffset), w10 = WordsAt(g.hu, hn::Add(huOffset, huY));
+    const VI w01 = WordsAt(g.hu, hn::Add(huOffset, huZ)), w11 = WordsAt(g.hu, hn::Add(huOffset, huYZ));
+    const VF c00 = Lerp(LowSample(w00), HighSample(w00), fx), c10 = Lerp(LowSample(w10), HighSample(w10), fx);
+    const VF c01 = Lerp(LowSample(w01), HighSample(w01), fx), c11 = Lerp(LowSample(w11), HighSample(w11), fx);
+    const VF v = Lerp(Lerp(c00, c10, fy), Lerp(c01, c11, fy), fz);
+    samples += hn::CountTrue(di, sampling);
+
+    // composite(): table entry pair, opacity first.
+    const VF lutIndex = hn::Add(v, lutOffset);
+    const VI entry = hn::ConvertTo(di, lutIndex);
+    const VF f = hn::Sub(lutIndex, hn::ConvertTo(df, entry));
+    const VI e = hn::ShiftLeft<2>(entry);
+    const VF a = LutChannel(g.lut, e, f, 0);
+    const auto visible = hn::And(sampling, hn::RebindMask(di, hn::Gt(a, zero)));
+    if (!hn::AllFalse(di, visible)) {
+      composited += hn::CountTrue(di, visible);
+      const auto visibleF = hn::RebindMask(df, visible);
+      const auto firstHit = hn::And(visibleF, hn::Eq(accA, zero));
+      if (!hn::AllFalse(df, firstHit)) {
+        HWY_ALIGN int32_t kNow[kL];
+        HWY_ALIGN int32_t hitLane[kL];
+        hn::Store(k, di, kNow);
+        hn::Store(hn::VecFromMask(di, hn::RebindMask(di, firstHit)), di, hitLane);
+        for (int i = 0; i < lanes; ++i)
+          if (hitLane[i]) depth[i] = rays[i].tEnter + double(kNow[i]) * double(rays[i].step);
+      }
+      VF red = LutChannel(g.lut, e, f, 1), green = LutChannel(g.lut, e, f, 2),
+         blue = LutChannel(g.lut, e, f, 3);
+      if constexpr (kShade) {
+        // interpolatedGradient(): int8 x, y, z of each corner in one word (the allocation's pad byte
+        // covers the last voxel's fourth byte).
+        const VI gBase = hn::Mul(voxel, hn::Set(di, 3));
+        // Corners in interpolatedGradient's order: (0, sx), (sy, sy+sx), (sz, sz+sx), (sz+sy, sz+sy+sx).
+        const int32_t offsets[8] = {0, gx3, gy3, gy3 + gx3, gz3, gz3 + gx3, gz3 + gy3, gz3 + gy3 + gx3};
+        VI q[8];
+        for (int i = 0; i < 8; ++i) q[i] = WordsAt(g.gradient, hn::Add(gBase, hn::Set(di, offsets[i])));
+        const VF gx = GradientAxis<0>(q, fx, fy, fz);
+        const VF gy = GradientAxis<1>(q, fx, fy, fz);
+        const VF gz = GradientAxis<2>(q, fx, fy, fz);
+        const VF len2 = hn::Add(hn::Add(hn::Mul(gx, gx), hn::Mul(gy, gy)), hn::Mul(gz, gz));
+        const auto lit = hn::Gt(len2, one);
+        const VF dot = hn::Add(hn::Add(hn::Mul(gx, vlx), hn::Mul(gy, vly)), hn::Mul(gz, vlz));
+        const VF ndl = hn::Div(hn::Abs(dot), hn::Sqrt(len2));
+        const VF diffuse = hn::IfThenElse(lit, ndl, one);
+        const VF specular = hn::IfThenElse(lit, Pow24(ndl), zero);
+        const VF light = hn::Add(ka, hn::Mul(kd, diffuse));
+        const VF highlight = hn::Mul(ks, specular);
+        red = Shade(red, light, highlight), green = Shade(green, light, highlight);
+        blue = Shade(blue, light, highlight);
+        shaded += hn::CountTrue(di, visible);
+      }
+      const VF w = hn::Mul(hn::Sub(one, accA), a);
+      accA = hn::IfThenElse(visibleF, hn::Add(accA, w), accA);
+      accR = hn::IfThenElse(visibleF, hn::Add(accR, hn::Mul(w, red)), accR);
+      accG = hn::IfThenElse(visibleF, hn::Add(accG, hn::Mul(w, green)), accG);
+      accB = hn::IfThenElse(visibleF, hn::Add(accB, hn::Mul(w, blue)), accB);
+      const auto opaque = hn::And(visible, hn::RebindMask(di, hn::Ge(accA, cutoff)));
+      live = hn::AndNot(opaque, live);
+    }
+    k = hn::IfThenElse(sampling, hn::Add(k, oneI), k);
+    live = hn::And(live, hn::Lt(k, count));
+  }
+
+  hn::Store(accA, df, a0);
+  hn::Store(accR, df, r0);
+  hn::Store(accG, df, g0);
+  hn::Store(accB, df, b0);
+  for (int i = 0; i < n; ++i) {
+    acc[i].rgba = F4{a0[i], r0[i], g0[i], b0[i]};
+    acc[i].depth = depth[i];
+  }
+  c.samples += samples;
+  c.shaded += shaded;
+  c.composited += composited;
+  c.cellChecks += checks;
+  c.leaps += leaps;
+}
+
+void IntegratePacket(const Grid& g, const Ray* rays, const int64_t* k0, int n, bool skipping, bool shade,
+                     const Shading& sh, Accum* acc, Counters& c) {
+  if (skipping) {
+    if (shade)
+      Integrate<true, true>(g, rays, k0, n, sh, acc, c);
+    else
+      Integrate<false, true>(g, rays, k0, n, sh, acc, c);
+  } else {
+    if (shade)
+      Integrate<true, false>(g, rays, k0, n, sh, acc, c);
+    else
+      Integrate<false, false>(g, rays, k0, n, sh, acc, c);
+  }
+}
+
+int PacketWidth() {
+  return int(hn::Lanes(DF()));
+}
+const char* PacketTargetName() {
+  return hwy::TargetName(HWY_TARGET);
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace corridor::kernels
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace corridor::kernels {
+
+HWY_EXPORT(IntegratePacket);
+HWY_EXPORT(PacketWidth);
+HWY_EXPORT(PacketTargetName);
+
+bool packetsSupport(const Grid& g) {
+  const double voxels = double(g.sliceStride) * (double(g.maxZ) + 1.0);
+  const double cells = double(g.cnx) * double(g.cny) * double(g.cnz);
+  // Gradient byte offsets (3 per voxel, plus the word) and cell indices must stay below 2^31.
+  return g.sx == 1 && voxels * 3.0 + 8.0 < 2147483648.0 && cells < 2147483648.0;
+}
+
+void integratePacket(const Grid& g, const Ray* rays, const int64_t* k0, int n, bool skipping, bool shade,
+                     const Shading& sh, Accum* acc, Counters& c) {
+  HWY_DYNAMIC_DISPATCH(IntegratePacket)(g, rays, k0, n, skipping, shade, sh, acc, c);
+}
+
+int packetWidth() {
+  return HWY_DYNAMIC_DISPATCH(PacketWidth)();
+}
+const char* packetTargetName() {
+  return HWY_DYNAMIC_DISPATCH(PacketTargetName)();
+}
+
+std::vector<int64_t> packetTargets() {
+  return hwy::SupportedAndGeneratedTargets();
+}
+
+void forcePacketTarget(int64_t target) {
+  hwy::SetSupportedTargetsForTest(target);
+  hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+}
+
+}  // namespace corridor::kernels
+#endif  // HWY_ONCE

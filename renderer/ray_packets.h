@@ -1,0 +1,41 @@
+#pragma once
+// Private to the renderer (and its tests): ray packets, the SIMD form of kernels::integrateBasic and
+// kernels::integrateSkipping (without a first-hit callback). Each lane of a packet is one ray at its
+// own sample index and performs the same IEEE operations, in the same order, as the scalar kernel
+// (no FMA, no approximate reciprocal, -ffp-contract=off), so a ray's colour, depth and counters are
+// bit-identical whichever kernel integrates it. The instruction set is chosen at run time (Google
+// Highway): EMU128 (any x86-64), SSE4 (4 lanes), AVX2 and AVX-512 (8 lanes).
+#include <cstdint>
+#include <vector>
+
+#include "renderer/ray_kernels.h"
+
+namespace corridor::kernels {
+
+// Upper bound on packetWidth() for every target.
+constexpr int kMaxPacketLanes = 8;
+
+// True when the grid's index arithmetic fits the packets' 32-bit lanes (volumes below about 700 million
+// voxels) and each voxel has an x neighbour (dims.x > 1); otherwise rays stay on the scalar kernels.
+bool packetsSupport(const Grid& g);
+// True when a ray's samples fit the packets' 32-bit sample index.
+inline bool packetFits(const Ray& ray) {
+  return ray.count < (int64_t(1) << 30);
+}
+
+// Integrates n <= packetWidth() rays, ray i from sample k0[i], exactly as integrateBasic<shade>
+// (skipping = false) or integrateSkipping<shade> with no callback (skipping = true) would, adding
+// to acc[i] and c. Every ray must satisfy packetFits and the grid packetsSupport.
+void integratePacket(const Grid& g, const Ray* rays, const int64_t* k0, int n, bool skipping, bool shade,
+                     const Shading& sh, Accum* acc, Counters& c);
+
+// Lanes per packet on the dispatched target.
+int packetWidth();
+// Name of the target integratePacket dispatches to now ("AVX2", "SSE4", ...).
+const char* packetTargetName();
+// Targets the packet kernels were compiled for that this CPU can run, best last.
+std::vector<int64_t> packetTargets();
+// Tests: dispatch to `target` only (one of packetTargets()); 0 returns to the best supported target.
+void forcePacketTarget(int64_t target);
+
+}  // namespace corridor::kernels

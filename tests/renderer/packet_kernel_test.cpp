@@ -1,0 +1,236 @@
+// SIMD ray packets against the scalar reference kernels, bit for bit, on every instruction set the
+// packets were compiled for that this machine runs (each forced in turn).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <iostream>
+#include <set>
+#include <string>
+
+#include "io/phantom_colon.h"
+#include "renderer/gradient_volume.h"
+#include "renderer/ray_packets.h"
+#include "test_scenes.h"
+
+namespace corridor::test {
+namespace {
+
+using kernels::Accum;
+using kernels::Counters;
+using kernels::Grid;
+using kernels::Ray;
+
+// Runs body once per dispatch target, then restores the best one.
+template <class Body>
+void forEachTarget(Body&& body) {
+  const std::vector<int64_t> targets = kernels::packetTargets();
+  ASSERT_FALSE(targets.empty());
+  std::set<std::string> names;
+  for (int64_t t : targets) {
+    kernels::forcePacketTarget(t);
+    names.insert(kernels::packetTargetName());
+    SCOPED_TRACE(kernels::packetTargetName());
+    body();
+  }
+  kernels::forcePacketTarget(0);
+  std::string list;
+  for (const std::string& name : names) list += " " + name;
+  std::cout << "packet targets run:" << list << "\n";
+  EXPECT_EQ(names.size(), targets.size()) << "forcing a target must change the dispatched kernel";
+}
+
+bool sameAccum(const Accum& a, const Accum& b) {
+  return std::memcmp(&a.rgba, &b.rgba, sizeof a.rgba) == 0 &&
+         (a.depth == b.depth || (std::isinf(a.depth) && std::isinf(b.depth)));
+}
+
+TransferFunction randomTransferFunction(std::mt19937& rng) {
+  std::uniform_real_distribution<double> hu(-1000, 100), u(0, 1);
+  std::vector<double> at;
+  for (int i = 0, n = 2 + int(rng() % 4); i < n; ++i) at.push_back(hu(rng));
+  std::sort(at.begin(), at.end());
+  std::vector<ControlPoint> points{{-1024, 0, 0, 0, 0}};
+  for (double h : at) points.push_back({h, u(rng) < 0.3 ? 0.0 : u(rng), u(rng), u(rng), u(rng)});
+  points.push_back({3071, u(rng), u(rng), u(rng), u(rng)});
+  return TransferFunction(points);
+}
+
+// A ray in voxel coordinates as Renderer sets them up, but from anywhere in (and a little around) the
+// volume, some along axes, with random steps, lengths and start samples.
+Ray randomRay(std::mt19937& rng, const Volume& vol, int64_t& k0) {
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> n(0, 1);
+  glm::dvec3 dir(n(rng), n(rng), n(rng));
+  for (int a = 0; a < 3; ++a)
+    if (rng() % 6 == 0) dir[a] = 0;  // axis-parallel rays: infinite 1/d
+  if (dir == glm::dvec3(0)) dir.x = 1;
+  dir /= std::sqrt(dir.x * dir.x + dir.y * dir.y + dir.z * dir.z);
+  const glm::dvec3 d = dir / vol.spacing;
+  Ray r;
+  r.ox = float((u(rng) * 1.2 - 0.1) * (vol.dims.x - 1));
+  r.oy = float((u(rng) * 1.2 - 0.1) * (vol.dims.y - 1));
+  r.oz = float((u(rng) * 1.2 - 0.1) * (vol.dims.z - 1));
+  r.dx = float(d.x), r.dy = float(d.y), r.dz = float(d.z);
+  r.idx = d.x != 0 ? float(1 / d.x) : std::numeric_limits<float>::infinity();
+  r.idy = d.y != 0 ? float(1 / d.y) : std::numeric_limits<float>::infinity();
+  r.idz = d.z != 0 ? float(1 / d.z) : std::numeric_limits<float>::infinity();
+  const double steps[] = {0.1, 0.35, 0.5, 1.3};
+  r.step = float(steps[rng() % 4]);
+  r.invStep = float(1.0 / r.step);
+  r.lx = float(-dir.x), r.ly = float(-dir.y), r.lz = float(-dir.z);
+  r.tEnter = u(rng) * 50;
+  r.count = int64_t(rng() % 500);
+  k0 = r.count ? int64_t(rng() % uint64_t(r.count + 1)) : 0;
+  return r;
+}
+
+TEST(PacketKernels, EqualScalarKernelsOnRandomVolumesFunctionsAndRays) {
+  std::mt19937 rng(9);
+  // What the random rays must have exercised, summed over all cases.
+  uint64_t leaps = 0, skippedChecks = 0, terminated = 0, endedOpen = 0, startedInside = 0, partialPackets = 0;
+  forEachTarget([&] {
+    const int width = kernels::packetWidth();
+    ASSERT_GE(width, 1);
+    ASSERT_LE(width, kernels::kMaxPacketLanes);
+    for (int scene = 0; scene < 4; ++scene) {
+      const glm::ivec3 dims = scene == 3 ? glm::ivec3(2, 9, 33) : glm::ivec3(28 + scene * 7, 21, 25 - scene);
+      auto vol = makeRandomBlobs(uint32_t(100 + scene), dims, glm::dvec3(0.7, 0.9, 1.1 - 0.2 * scene));
+      const TransferFunction tf = randomTransferFunction(rng);
+      TransferLut lut;
+      lut.build(tf, 0.35);
+      CellGrid cells;
+      cells.classify(*vol, lut, 1);
+      GradientVolume gradients;
+      gradients.build(*vol, 1);
+      const Grid g = kernels::makeGrid(*vol, cells, lut, gradients.data());
+      ASSERT_TRUE(kernels::packetsSupport(g));
+      const kernels::Shading sh{0.98f};
+      for (bool skipping : {false, true})
+        for (bool shade : {false, true})
+          for (int packet = 0; packet < 60; ++packet) {
+            const int n = packet % 5 == 0 ? 1 + int(rng() % uint32_t(width)) : width;
+            partialPackets += n < width;
+            Ray rays[kernels::kMaxPacketLanes];
+            int64_t k0[kernels::kMaxPacketLanes];
+            Accum expected[kernels::kMaxPacketLanes], actual[kernels::kMaxPacketLanes];
+            Counters scalarCounts, packetCounts;
+            for (int i = 0; i < n; ++i) {
+              rays[i] = randomRay(rng, *vol, k0[i]);
+              Counters one;
+              if (skipping) {
+                bool inside = false;
+                auto first = [&](int64_t k, const kernels::Loc&) { inside = k == k0[i]; };
+                if (shade)
+                  kernels::integrateSkipping<true>(g, rays[i], k0[i], sh, expected[i], one, first);
+                else
+                  kernels::integrateSkipping<false>(g, rays[i], k0[i], sh, expected[i], one, first);
+                startedInside += inside;
+              } else if (shade) {
+                kernels::integrateBasic<true>(g, rays[i], k0[i], sh, expected[i], one);
+              } else {
+                kernels::integrateBasic<false>(g, rays[i], k0[i], sh, expected[i], one);
+              }
+              leaps += one.leaps;
+              skippedChecks += one.cellChecks > one.samples;
+              (expected[i].rgba[0] >= sh.cutoff ? terminated : endedOpen) += 1;
+              scalarCounts.samples += one.samples, scalarCounts.shaded += one.shaded;
+              scalarCounts.composited += one.composited, scalarCounts.cellChecks += one.cellChecks;
+              scalarCounts.leaps += one.leaps;
+            }
+            kernels::integratePacket(g, rays, k0, n, skipping, shade, sh, actual, packetCounts);
+            for (int i = 0; i < n; ++i)
+              ASSERT_TRUE(sameAccum(expected[i], actual[i]))
+                  << "scene " << scene << " packet " << packet << " lane " << i
+                  << (skipping ? " skipping" : " basic") << (shade ? " shaded" : "") << ": scalar alpha "
+                  << expected[i].rgba[0] << " depth " << expected[i].depth << ", packet alpha "
+                  << actual[i].rgba[0] << " depth " << actual[i].depth;
+            EXPECT_EQ(packetCounts.samples, scalarCounts.samples);
+            EXPECT_EQ(packetCounts.shaded, scalarCounts.shaded);
+            EXPECT_EQ(packetCounts.composited, scalarCounts.composited);
+            EXPECT_EQ(packetCounts.cellChecks, scalarCounts.cellChecks);
+            EXPECT_EQ(packetCounts.leaps, scalarCounts.leaps);
+          }
+    }
+  });
+  EXPECT_GT(leaps, 100u) << "rays should leap across empty bricks";
+  EXPECT_GT(skippedChecks, 100u) << "rays should skip space cells";
+  EXPECT_GT(terminated, 100u) << "rays should terminate early";
+  EXPECT_GT(endedOpen, 100u) << "rays should end before turning opaque";
+  EXPECT_GT(startedInside, 20u) << "rays should start inside non-space cells";
+  EXPECT_GT(partialPackets, 10u);
+}
+
+struct PacketPhantom : ::testing::Test {
+  static std::shared_ptr<ColonPhantom> phantom;
+  static void SetUpTestSuite() {
+    ColonPhantomOptions o;
+    o.dims = {125, 75, 100};
+    phantom = std::make_shared<ColonPhantom>(makeColonPhantom(o));
+  }
+};
+std::shared_ptr<ColonPhantom> PacketPhantom::phantom;
+
+Image renderFrame(Renderer& r, const Camera& cam, RenderMode mode, bool packets, bool shade,
+                  FrameStats& stats, const Image* oracle = nullptr) {
+  RenderSettings s;
+  s.mode = mode;
+  s.width = 72;
+  s.height = 56;
+  s.shading = shade;
+  s.packets = packets;
+  Image img;
+  r.render(cam, s, img, stats, oracle);
+  return img;
+}
+
+void expectSameFrame(const Image& a, const FrameStats& sa, const Image& b, const FrameStats& sb,
+                     const char* what) {
+  EXPECT_EQ(a.rgba, b.rgba) << what;
+  for (size_t i = 0; i < a.depth.size(); ++i)
+    if (!(a.depth[i] == b.depth[i] || (std::isinf(a.depth[i]) && std::isinf(b.depth[i])))) {
+      ADD_FAILURE() << what << ": depth differs at pixel " << i;
+      break;
+    }
+  EXPECT_EQ(sa.samples, sb.samples) << what;
+  EXPECT_EQ(sa.shadedSamples, sb.shadedSamples) << what;
+  EXPECT_EQ(sa.colourLookups, sb.colourLookups) << what;
+  EXPECT_EQ(sa.cellChecks, sb.cellChecks) << what;
+  EXPECT_EQ(sa.brickLeaps, sb.brickLeaps) << what;
+  EXPECT_EQ(sa.cellsProjected, sb.cellsProjected) << what;
+  EXPECT_EQ(sa.raysTraversedSpace, sb.raysTraversedSpace) << what;
+}
+
+// Every mode gives the same image and counters with and without packets, and exact equals basic, on
+// every target.
+TEST_F(PacketPhantom, EveryModeIdenticalWithAndWithoutPacketsOnEveryTarget) {
+  Renderer r;
+  r.setVolume(std::make_shared<Volume>(phantom->volume));
+  r.setTransferFunction(TransferFunction::colonoscopyPreset());
+  const auto& path = phantom->centerline;
+  forEachTarget([&] {
+    for (size_t i = 0; i + 6 < path.size(); i += path.size() / 3) {
+      for (bool parallel : {false, true}) {
+        Camera cam =
+            parallel ? parallelLookAt(path[i], path[i + 5], 30.0) : perspectiveLookAt(path[i], path[i + 5]);
+        for (bool shade : {true, false}) {
+          FrameStats s1, s2;
+          const Image basicScalar = renderFrame(r, cam, RenderMode::Basic, false, shade, s1);
+          const Image basic = renderFrame(r, cam, RenderMode::Basic, true, shade, s2);
+          expectSameFrame(basic, s2, basicScalar, s1, "basic");
+          for (RenderMode mode : {RenderMode::Exact, RenderMode::Preview, RenderMode::Oracle}) {
+            FrameStats a, b;
+            const Image scalar = renderFrame(r, cam, mode, false, shade, a, &basic);
+            const Image packed = renderFrame(r, cam, mode, true, shade, b, &basic);
+            expectSameFrame(packed, b, scalar, a, toString(mode));
+            if (mode != RenderMode::Preview) {
+              EXPECT_EQ(packed.rgba, basic.rgba) << toString(mode) << " vs basic";
+            }
+          }
+        }
+      }
+    }
+  });
+}
+
+}  // namespace
+}  // namespace corridor::test
