@@ -7,7 +7,8 @@ namespace corridor {
 struct FrameStats {
   double ms = 0;                  // wall time of render(), classification included
   double classifyMs = 0;          // 0 when classification was not needed this frame
-  double gradientBuildMs = 0;     // 0 unless this frame built the gradient volume
+  double gradientBuildMs = 0;     // 0 unless this frame set up the (lazily filled) gradient bricks
+  uint64_t gradientBricksBuilt = 0;  // gradient bricks this frame's rays built (GradientBricks)
   uint64_t raysCast = 0;          // pixels rendered
   uint64_t raysHitVolume = 0;     // rays whose path intersects the volume box
   uint64_t raysTraversedSpace = 0;  // rays that searched for their own first non-space cell
@@ -22,7 +23,7 @@ struct FrameStats {
   double enlargementFactor = 0;   // voxel size / pixel size at the median first-hit depth
   // Stages that ran this frame (the scene's settings decide).
   bool ranClassification = false;
-  bool ranGradientBuild = false;  // per-voxel gradient directions, once per volume, only if shading
+  bool ranGradientBuild = false;  // gradient store set up: once per volume, only if shading
   bool ranGradients = false;
   bool ranCorridor = false;
   bool tilesCancelled = false;    // render() returned early on request

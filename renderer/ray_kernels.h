@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "renderer/cell_grid.h"
+#include "renderer/gradient_bricks.h"
 #include "renderer/transfer_function.h"
 #include "renderer/volume.h"
 #if defined(__SSE4_1__)
@@ -30,11 +31,12 @@ struct Grid {
   const uint8_t* codes = nullptr;
   const uint8_t* brickDistance = nullptr;  // CellGrid::brickDistance
   const float* lut = nullptr;              // TransferLut::entries: alpha, red, green, blue per value
-  const int8_t* gradient = nullptr;        // GradientVolume directions, 3 per voxel (+1 pad); shading only
+  const GradientBricks* gradients = nullptr;  // shading directions, built lazily per brick; shading only
 };
 
 // The kernels' view of a classified volume; gradient may be null (no shading).
-inline Grid makeGrid(const Volume& vol, const CellGrid& cells, const TransferLut& lut, const int8_t* gradient) {
+inline Grid makeGrid(const Volume& vol, const CellGrid& cells, const TransferLut& lut,
+                     const GradientBricks* gradients) {
   Grid g;
   g.hu = vol.hu.data();
   g.rowStride = size_t(vol.dims.x);
@@ -48,7 +50,7 @@ inline Grid makeGrid(const Volume& vol, const CellGrid& cells, const TransferLut
   g.codes = cells.codes();
   g.brickDistance = cells.brickDistances();
   g.lut = &lut.entries.data()->alpha;
-  g.gradient = gradient;
+  g.gradients = gradients;
   return g;
 }
 
@@ -150,12 +152,13 @@ inline float pow24(float x) {
 }
 
 // Shading normal at a sample: the voxels' central-difference directions, interpolated with the
-// sample's own trilinear weights (unnormalised; composite normalises). Each corner is one 4-byte
-// load of x, y, z and the next voxel's x (lane 3, ignored); the allocation carries a pad byte.
+// sample's own trilinear weights (unnormalised; composite normalises). The eight corners lie in the
+// gradient brick of the sample's cell; each is one 4-byte load of x, y, z and the next voxel's x
+// (lane 3, ignored).
 inline F4 interpolatedGradient(const Grid& g, const Loc& l) {
-  const size_t base = size_t(l.ix) + g.rowStride * size_t(l.iy) + g.sliceStride * size_t(l.iz);
-  const int8_t* p = g.gradient + base * 3;
-  const size_t sx = g.sx * 3, sy = g.sy * 3, sz = g.sz * 3;
+  const int8_t* p = g.gradients->brick(l.ix >> 2, l.iy >> 2, l.iz >> 2) +
+                    3 * size_t((l.ix & 3) + 5 * ((l.iy & 3) + 5 * (l.iz & 3)));
+  constexpr size_t sx = GradientBricks::kStepX, sy = GradientBricks::kStepY, sz = GradientBricks::kStepZ;
   auto corner = [p](size_t offset) { return bytesToFloats(p + offset); };
   F4 c00 = lerp4(corner(0), corner(sx), l.fx);
   F4 c10 = lerp4(corner(sy), corner(sy + sx), l.fx);

@@ -136,10 +136,9 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
   const VI cnx = hn::Set(di, g.cnx), cny = hn::Set(di, g.cny), bnx = hn::Set(di, g.bnx),
            bny = hn::Set(di, g.bny);
   const VI rowStride = hn::Set(di, int32_t(g.rowStride)), sliceStride = hn::Set(di, int32_t(g.sliceStride));
-  // Byte offsets of the y, z and y+z neighbours: int16 samples, and int8 x 3 gradients.
+  // Byte offsets of the y, z and y+z neighbours' int16 samples.
   const VI huY = hn::Set(di, int32_t(2 * g.sy)), huZ = hn::Set(di, int32_t(2 * g.sz));
   const VI huYZ = hn::Set(di, int32_t(2 * (g.sy + g.sz)));
-  const int32_t gx3 = int32_t(3 * g.sx), gy3 = int32_t(3 * g.sy), gz3 = int32_t(3 * g.sz);
   const VF cutoff = hn::Set(df, sh.cutoff);
   const VF lutOffset = hn::Set(df, 32768.f);
   const VF ka = hn::Set(df, Shading::ka), kd = hn::Set(df, Shading::kd), ks = hn::Set(df, Shading::ks);
@@ -227,13 +226,33 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
       VF red = LutChannel(g.lut, e, f, 1), green = LutChannel(g.lut, e, f, 2),
          blue = LutChannel(g.lut, e, f, 3);
       if constexpr (kShade) {
-        // interpolatedGradient(): int8 x, y, z of each corner in one word (the allocation's pad byte
-        // covers the last voxel's fourth byte).
-        const VI gBase = hn::Mul(voxel, hn::Set(di, 3));
+        // interpolatedGradient(): the cell's gradient brick, built first where a lane needs it; each
+        // corner's int8 x, y, z in one word.
+        const VI brick =
+            hn::Add(hn::ShiftRight<2>(lix), hn::Mul(bnx, hn::Add(hn::ShiftRight<2>(liy), hn::Mul(bny, hn::ShiftRight<2>(liz)))));
+        const int32_t* states = reinterpret_cast<const int32_t*>(g.gradients->states());
+        VI state = hn::GatherIndex(di, states, brick);
+        const VI firstSlot = hn::Set(di, int32_t(GradientBricks::kFirstSlot));
+        const auto unbuilt = hn::And(visible, hn::Lt(state, firstSlot));
+        if (!hn::AllFalse(di, unbuilt)) {
+          HWY_ALIGN int32_t brickIndex[kL], need[kL];
+          hn::Store(brick, di, brickIndex);
+          hn::Store(hn::VecFromMask(di, unbuilt), di, need);
+          for (int i = 0; i < lanes; ++i)
+            if (need[i]) g.gradients->ensure(size_t(brickIndex[i]));
+          state = hn::GatherIndex(di, states, brick);
+        }
+        const VI three = hn::Set(di, 3), five = hn::Set(di, 5), low2 = hn::Set(di, 3);
+        const VI local = hn::Add(hn::And(lix, low2),
+                                 hn::Mul(five, hn::Add(hn::And(liy, low2), hn::Mul(five, hn::And(liz, low2)))));
+        const VI slotBytes = hn::Mul(hn::Sub(state, firstSlot), hn::Set(di, int32_t(GradientBricks::kBrickBytes)));
+        // Lanes without a visible sample may see an unbuilt brick: they read the pool's first word.
+        const VI gBase = hn::IfThenElseZero(visible, hn::Add(slotBytes, hn::Mul(local, three)));
+        constexpr int32_t sx = GradientBricks::kStepX, sy = GradientBricks::kStepY, sz = GradientBricks::kStepZ;
         // Corners in interpolatedGradient's order: (0, sx), (sy, sy+sx), (sz, sz+sx), (sz+sy, sz+sy+sx).
-        const int32_t offsets[8] = {0, gx3, gy3, gy3 + gx3, gz3, gz3 + gx3, gz3 + gy3, gz3 + gy3 + gx3};
+        const int32_t offsets[8] = {0, sx, sy, sy + sx, sz, sz + sx, sz + sy, sz + sy + sx};
         VI q[8];
-        for (int i = 0; i < 8; ++i) q[i] = WordsAt(g.gradient, hn::Add(gBase, hn::Set(di, offsets[i])));
+        for (int i = 0; i < 8; ++i) q[i] = WordsAt(g.gradients->pool(), hn::Add(gBase, hn::Set(di, offsets[i])));
         const VF gx = GradientAxis<0>(q, fx, fy, fz);
         const VF gy = GradientAxis<1>(q, fx, fy, fz);
         const VF gz = GradientAxis<2>(q, fx, fy, fz);
@@ -312,8 +331,9 @@ HWY_EXPORT(PacketTargetName);
 bool packetsSupport(const Grid& g) {
   const double voxels = double(g.sliceStride) * (double(g.maxZ) + 1.0);
   const double cells = double(g.cnx) * double(g.cny) * double(g.cnz);
-  // Gradient byte offsets (3 per voxel, plus the word) and cell indices must stay below 2^31.
-  return g.sx == 1 && voxels * 3.0 + 8.0 < 2147483648.0 && cells < 2147483648.0;
+  const double gradientBytes = double(g.gradients ? g.gradients->brickCount() : 0) * GradientBricks::kBrickBytes;
+  // Sample byte offsets, cell indices and gradient pool offsets must stay below 2^31.
+  return g.sx == 1 && voxels * 2.0 + 8.0 < 2147483648.0 && cells < 2147483648.0 && gradientBytes < 2147483648.0;
 }
 
 void integratePacket(const Grid& g, const Ray* rays, const int64_t* k0, int n, bool skipping, bool shade,

@@ -31,7 +31,7 @@ Renderer::~Renderer() = default;
 void Renderer::setVolume(std::shared_ptr<const Volume> volume) {
   volume_ = std::move(volume);
   classified_ = false;
-  gradients_ = GradientVolume{};
+  gradients_.reset(nullptr);
 }
 
 void Renderer::setTransferFunction(const TransferFunction& tf) {
@@ -350,9 +350,11 @@ bool Renderer::ensureClassified(int threads) {
   return true;
 }
 
-bool Renderer::ensureGradients(int threads) {
+bool Renderer::ensureGradients() {
   if (!gradients_.empty()) return false;
-  gradients_.build(*volume_, threads);
+  auto t0 = std::chrono::steady_clock::now();
+  gradients_.reset(volume_.get());
+  gradientSetupMs_ = elapsedMs(t0);
   return true;
 }
 
@@ -361,7 +363,7 @@ double Renderer::prepare(int threads, bool shading) {
   // The transparent set, hence the classification, does not depend on the step.
   ensureLut(effectiveStepMm(RenderSettings{}));
   double ms = ensureClassified(threads) ? cells_.lastClassifyMs() : 0.0;
-  if (shading && ensureGradients(threads)) ms += gradients_.lastBuildMs();
+  if (shading && ensureGradients()) ms += gradientSetupMs_;
   return ms;
 }
 
@@ -385,9 +387,9 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
     stats.ranClassification = true;
     stats.classifyMs = cells_.lastClassifyMs();
   }
-  if (settings.shading && ensureGradients(settings.threads)) {
+  if (settings.shading && ensureGradients()) {
     stats.ranGradientBuild = true;
-    stats.gradientBuildMs = gradients_.lastBuildMs();
+    stats.gradientBuildMs = gradientSetupMs_;
   }
 
   RenderMode mode = settings.mode;
@@ -421,7 +423,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
     fc.tmpl.build(fc.frame, vol.spacing * double(2 * fc.blockRadius + 1));
     stats.footprintTemplates = 1;
   }
-  fc.grid = kernels::makeGrid(vol, cells_, lut_, settings.shading ? gradients_.data() : nullptr);
+  fc.grid = kernels::makeGrid(vol, cells_, lut_, settings.shading ? &gradients_ : nullptr);
   const Grid& g = fc.grid;
   if (settings.packets && kernels::packetsSupport(g)) fc.packetLanes = kernels::packetWidth();
 
@@ -461,6 +463,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   }
 
   stats.ranGradients = stats.shadedSamples > 0;
+  if (settings.shading) stats.gradientBricksBuilt = gradients_.takeNewlyBuilt();
   stats.ranCorridor = fc.corridor;
   stats.tilesCancelled = cancelled.load();
 

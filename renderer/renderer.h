@@ -7,7 +7,7 @@
 #include "renderer/camera.h"
 #include "renderer/cell_grid.h"
 #include "renderer/frame_stats.h"
-#include "renderer/gradient_volume.h"
+#include "renderer/gradient_bricks.h"
 #include "renderer/image.h"
 #include "renderer/render_settings.h"
 #include "renderer/transfer_function.h"
@@ -33,8 +33,9 @@ class Renderer {
   void setTransferFunction(const TransferFunction& tf);
   const Volume* volume() const { return volume_.get(); }
   const TransferFunction& transferFunction() const { return tf_; }
-  // Classify now, and build the shading gradients if `shading` (normally both happen lazily at the
-  // first frame that needs them), so a viewer can do it off the UI thread. Returns the time in ms.
+  // Classify now, and set up the shading gradients if `shading` (normally both happen at the first
+  // frame that needs them), so a viewer can do it off the UI thread. Returns the time in ms. Gradient
+  // bricks themselves are built lazily, by the rays that shade in them.
   double prepare(int threads = 0, bool shading = false);
   const CellGrid& cells() const { return cells_; }
 
@@ -50,16 +51,17 @@ class Renderer {
   // Each stage runs only when its inputs changed; each returns true if it ran.
   bool ensureLut(double stepMm);
   bool ensureClassified(int threads);
-  bool ensureGradients(int threads);
+  bool ensureGradients();
 
   std::shared_ptr<const Volume> volume_;
   TransferFunction tf_;
   CellGrid cells_;
-  GradientVolume gradients_;  // built on the first shaded frame of a volume
+  GradientBricks gradients_;  // set up on the first shaded frame of a volume, filled brick by brick
   TransferLut lut_;
   double lutStep_ = -1;              // < 0: the LUT is stale (new transfer function)
   uint64_t classifiedHash_ = 0;      // transparent set the cells were classified for
   bool classified_ = false;
+  double gradientSetupMs_ = 0;
 };
 
 }  // namespace corridor

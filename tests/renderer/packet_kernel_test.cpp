@@ -8,7 +8,7 @@
 #include <string>
 
 #include "io/phantom_colon.h"
-#include "renderer/gradient_volume.h"
+#include "renderer/gradient_bricks.h"
 #include "renderer/ray_packets.h"
 #include "test_scenes.h"
 
@@ -100,9 +100,9 @@ TEST(PacketKernels, EqualScalarKernelsOnRandomVolumesFunctionsAndRays) {
       lut.build(tf, 0.35);
       CellGrid cells;
       cells.classify(*vol, lut, 1);
-      GradientVolume gradients;
-      gradients.build(*vol, 1);
-      const Grid g = kernels::makeGrid(*vol, cells, lut, gradients.data());
+      GradientBricks gradients;
+      gradients.reset(vol.get());
+      const Grid g = kernels::makeGrid(*vol, cells, lut, &gradients);
       ASSERT_TRUE(kernels::packetsSupport(g));
       const kernels::Shading sh{0.98f};
       for (bool skipping : {false, true})
