@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <limits>
+#include <utility>
 
 #include <glm/common.hpp>
 #include <tbb/blocked_range.h>
@@ -10,6 +12,30 @@
 #include <tbb/task_arena.h>
 
 namespace corridor {
+
+namespace {
+
+// One row of cells from the per-column voxel minima and maxima (mn, mx; the cell's x partner at +sx):
+// a cell is space when one transparent run [runLo, runHi] (see classify) holds its range with the
+// 1 HU margin, that is lo > runLo and hi < runHi. Plain loops over restrict pointers, so the compiler
+// vectorises them. Returns the number of space cells.
+size_t classifyRowAgainstRuns(const int16_t* __restrict mn, const int16_t* __restrict mx, size_t sx, int cells,
+                              const int runLo[4], const int runHi[4], uint8_t* __restrict out) {
+  const int a0 = runLo[0], a1 = runLo[1], a2 = runLo[2], a3 = runLo[3];
+  const int b0 = runHi[0], b1 = runHi[1], b2 = runHi[2], b3 = runHi[3];
+  size_t space = 0;
+  for (int i = 0; i < cells; ++i) {
+    const int lo = std::min(mn[i], mn[i + sx]);
+    const int hi = std::max(mx[i], mx[i + sx]);
+    const int isSpace = ((lo > a0) & (hi < b0)) | ((lo > a1) & (hi < b1)) | ((lo > a2) & (hi < b2)) |
+                        ((lo > a3) & (hi < b3));
+    out[i] = uint8_t(1 - isSpace);
+    space += size_t(isSpace);
+  }
+  return space;
+}
+
+}  // namespace
 
 void CellGrid::classify(const Volume& volume, const TransferLut& lut, int threads) {
   auto t0 = std::chrono::steady_clock::now();
@@ -27,6 +53,29 @@ void CellGrid::classify(const Volume& volume, const TransferLut& lut, int thread
   const int16_t* hu = volume.hu.data();
   std::atomic<size_t> spaceTotal{0};
 
+  // The table's maximal runs of transparent entries, in HU [first, last]. A cell with voxel range
+  // [lo, hi] is space when one run holds [lo - 1, hi + 1] (clamped to the table, as transparentOver
+  // clamps), that is lo > first (any lo when the run starts at the table's first entry) and hi < last.
+  // Transfer functions have a handful of runs; more fall back to transparentOver per cell.
+  constexpr size_t kMaxRuns = 4;
+  std::vector<std::pair<int, int>> runs;
+  for (int i = 0; i < TransferLut::kSize;) {
+    if (lut.entries[size_t(i)].alpha > 0.f) {
+      ++i;
+      continue;
+    }
+    int end = i;
+    while (end + 1 < TransferLut::kSize && !(lut.entries[size_t(end + 1)].alpha > 0.f)) ++end;
+    runs.emplace_back(i - TransferLut::kOffset, end - TransferLut::kOffset);
+    i = end + 1;
+  }
+  int runLo[kMaxRuns], runHi[kMaxRuns];
+  for (size_t r2 = 0; r2 < kMaxRuns; ++r2) {
+    const bool used = r2 < runs.size();
+    runLo[r2] = !used ? 0 : runs[r2].first == -TransferLut::kOffset ? std::numeric_limits<int>::min() : runs[r2].first;
+    runHi[r2] = used ? runs[r2].second : std::numeric_limits<int>::min();  // unused: no hi is below
+  }
+
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, cellDims_.z), [&](const tbb::blocked_range<int>& r) {
@@ -42,6 +91,10 @@ void CellGrid::classify(const Volume& volume, const TransferLut& lut, int thread
             rowMax[i] = std::max(std::max(a, b), std::max(c, e));
           }
           uint8_t* out = codes_.data() + cellIndex(0, j, k);
+          if (runs.size() <= kMaxRuns) {
+            space += classifyRowAgainstRuns(rowMin.data(), rowMax.data(), sx, cellDims_.x, runLo, runHi, out);
+            continue;
+          }
           for (int i = 0; i < cellDims_.x; ++i) {
             int lo = std::min(rowMin[i], rowMin[i + sx]);
             int hi = std::max(rowMax[i], rowMax[i + sx]);

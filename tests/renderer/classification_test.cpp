@@ -54,6 +54,52 @@ TEST(Classification, ConservativeOnRandomVolumesAndTransferFunctions) {
   EXPECT_GT(nonSpaceSeen, 100u);
 }
 
+// The codes follow the definition exactly (no cell is space that transparentOver(lo - 1, hi + 1) calls
+// visible, and none the other way), with 1 to 6 transparent runs in the table: classify compares
+// against up to 4 runs directly and falls back to the table for more. Values reach both int16 ends.
+TEST(Classification, CodesFollowTheDefinitionForAnyNumberOfTransparentRuns) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 24; ++trial) {
+    auto vol = makeVolume({11, 6, 5}, {1, 1, 1}, 0);
+    std::uniform_int_distribution<int> value(-1200, 500);
+    for (auto& v : vol->hu) v = int16_t(rng() % 17 == 0 ? (rng() % 2 ? -32768 : 32767) : value(rng));
+    // Opaque windows separate transparent runs: k windows leave k + 1 runs (fewer if one touches an end).
+    const int windows = trial % 6;
+    std::vector<ControlPoint> pts{{-1200, 0, 0, 0, 0}};
+    double at = -1150;
+    for (int w = 0; w < windows; ++w) {
+      at += 20 + 200 * u(rng);
+      double width = trial % 4 == 0 ? 1.0 : 2 + 60 * u(rng);
+      pts.push_back({at, 0, 1, 1, 1});
+      pts.push_back({at + width * 0.5, 0.2 + 0.8 * u(rng), 1, 1, 1});
+      pts.push_back({at + width, 0, 1, 1, 1});
+      at += width;
+    }
+    pts.push_back({600, trial % 5 == 0 ? 0.5 : 0.0, 1, 1, 1});
+    TransferLut lut;
+    lut.build(TransferFunction(pts), 0.5);
+    CellGrid cells;
+    cells.classify(*vol, lut, 1);
+    size_t space = 0;
+    for (int k = 0; k < 4; ++k)
+      for (int j = 0; j < 5; ++j)
+        for (int i = 0; i < 10; ++i) {
+          int lo = 40000, hi = -40000;
+          for (int c = 0; c < 8; ++c) {
+            int v = vol->at(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+          }
+          const bool expected = lut.transparentOver(lo - 1, hi + 1);
+          ASSERT_EQ(cells.isSpace(i, j, k), expected)
+              << "trial " << trial << " cell " << i << "," << j << "," << k << " range [" << lo << "," << hi << "]";
+          space += expected;
+        }
+    EXPECT_EQ(cells.spaceCells(), space);
+  }
+}
+
 TEST(Classification, ReclassifiesOnlyWhenTheOpacityPartChanges) {
   auto vol = makeRandomBlobs(3, {20, 20, 20}, {1, 1, 1});
   Renderer r;
