@@ -25,11 +25,12 @@ void addBenchCommand(CLI::App& app) {
   struct Options {
     SceneOptions scene;
     ViewOptions view;
-    int frames = 60, threads = 0;
+    int frames = 60, threads = 0, stride = 0;
     double advanceMm = 2.0;
     std::string jsonPath;
     bool vtk = false;
     bool scalar = false;
+    std::string reuse = "off";
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("bench", "Fly along a path and compare basic, exact, preview and oracle casting");
@@ -38,9 +39,15 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_option("--frames", o->frames, "Frames to render (each with every method)")->check(CLI::Range(1, 100000));
   cmd->add_option("--advance", o->advanceMm, "mm the camera moves per frame with --camera/--look");
   cmd->add_option("--threads", o->threads, "Worker threads (0 = all)");
+  cmd->add_option("--stride", o->stride,
+                  "With a path: frames at every Nth waypoint from its start, in sequence (0 = spread over the path)")
+      ->check(CLI::Range(0, 100000));
   cmd->add_option("--json", o->jsonPath, "Write the results as JSON");
   cmd->add_flag("--scalar", o->scalar,
                  "Also render exact, preview and oracle on the scalar kernels (no SIMD packets), paired per frame");
+  cmd->add_option("--reuse", o->reuse,
+                  "Preview reuses the previous preview frame's first hits as start hints (frames in sequence)")
+      ->check(CLI::IsMember({"on", "off"}));
   cmd->add_flag("--vtk", o->vtk, "Also time VTK's CPU ray caster on the same views (needs X: xvfb-run -a)");
   cmd->callback([o] {
     RenderSettings settings = settingsFromOptions(o->view);  // refuse absurd sizes before loading
@@ -60,12 +67,20 @@ void addBenchCommand(CLI::App& app) {
         cameras.back().position += glm::normalize(start.forward) * (o->advanceMm * f);
       }
     } else {
-      cameras = camerasAlongPath(scene.path, o->frames, o->view);
+      if (o->stride > 0) {
+        // Every waypoint, then every stride-th of them: a fly-through at stride waypoints per frame.
+        const std::vector<Camera> all =
+            camerasAlongPath(scene.path, std::max(2, int(scene.path.size()) - 6), o->view);
+        for (size_t i = 0; i < all.size() && int(cameras.size()) < o->frames; i += size_t(o->stride))
+          cameras.push_back(all[i]);
+      } else {
+        cameras = camerasAlongPath(scene.path, o->frames, o->view);
+      }
       if (cameras.empty()) throw std::runtime_error("bench needs --path or --camera/--look");
     }
 
     struct Series {
-      std::vector<double> ms, psnr, rmse, differing, spacePct, samplesPerRay, footprint, cells, depthErr;
+      std::vector<double> ms, psnr, rmse, differing, spacePct, hintedPct, hintMs, samplesPerRay, footprint, cells, depthErr;
       int maxAbs = 0;
       void add(const MethodResult& r) {
         ms.push_back(r.ms);
@@ -74,6 +89,8 @@ void addBenchCommand(CLI::App& app) {
         differing.push_back(r.error.pixelsDifferingPct);
         maxAbs = std::max(maxAbs, r.error.maxAbsError);
         spacePct.push_back(100.0 * r.stats.spaceTraversalShare());
+        hintedPct.push_back(100.0 * r.stats.hintedShare());
+        hintMs.push_back(r.stats.hintBuildMs);
         samplesPerRay.push_back(r.stats.samplesPerRay());
         footprint.push_back(r.stats.meanFootprintPx());
         cells.push_back(double(r.stats.cellsProjected));
@@ -90,6 +107,7 @@ void addBenchCommand(CLI::App& app) {
         Method m{toString(mode), settings};
         m.settings.mode = mode;
         m.settings.packets = packets;
+        m.settings.corridor.reuseHints = mode == RenderMode::Preview && o->reuse == "on";
         methods.push_back(m);
       }
     }
@@ -106,7 +124,8 @@ void addBenchCommand(CLI::App& app) {
 
     nlohmann::json j;
     j["scene"] = scene.name;
-    j["frames"] = o->frames;
+    j["frames"] = int(cameras.size());
+    j["stride"] = o->stride;
     j["width"] = settings.width;
     j["height"] = settings.height;
     j["projection"] = o->view.parallelWidthMm > 0 ? "parallel" : "perspective";
@@ -131,6 +150,9 @@ void addBenchCommand(CLI::App& app) {
                     {"pixels_differing_pct", median(preview.differing)},
                     {"depth_error_mm", median(preview.depthErr)},
                     {"rays_traversing_space_pct", median(preview.spacePct)},
+                    {"reuse_hints", o->reuse == "on"},
+                    {"rays_hinted_pct", median(preview.hintedPct)},
+                    {"hint_build_ms", median(preview.hintMs)},
                     {"cells_projected", median(preview.cells)},
                     {"mean_footprint_px", median(preview.footprint)},
                     {"samples_per_ray", median(preview.samplesPerRay)}};
@@ -151,7 +173,7 @@ void addBenchCommand(CLI::App& app) {
       }
     }
     std::cout << std::fixed << std::setprecision(2);
-    std::cout << "bench: " << scene.name << ", " << o->frames << " frames " << settings.width << "x" << settings.height
+    std::cout << "bench: " << scene.name << ", " << cameras.size() << " frames " << settings.width << "x" << settings.height
               << " " << j["projection"].get<std::string>() << ", step " << j["step_mm"].get<double>()
               << " mm, enlargement " << j["enlargement_factor"].get<double>() << ", " << j["threads"].get<int>()
               << " threads, " << j["build"].get<std::string>() << ", packets "
@@ -188,6 +210,9 @@ void addBenchCommand(CLI::App& app) {
     std::cout << "preview: " << median(preview.spacePct) << "% of rays traversed space (paper: 17.72%), "
               << median(preview.cells) << " cells projected, " << median(preview.footprint)
               << " px per footprint; preview/oracle time " << j["preview_over_oracle"].get<double>() << "\n";
+    if (o->reuse == "on")
+      std::cout << "preview: " << median(preview.hintedPct) << "% of rays started from a reused hint, "
+                << median(preview.hintMs) << " ms to reproject the hints\n";
     if (j.contains("exact_vs_vtk"))
       std::cout << "VTK vtkFixedPointVolumeRayCastMapper: " << j["vtk_fixed_point"]["median_ms"].get<double>()
                 << " ms median; exact is " << j["exact_vs_vtk"].get<double>() << "x as fast\n";

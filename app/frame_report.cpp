@@ -9,6 +9,8 @@ nlohmann::json statsToJson(const FrameStats& s) {
           {"rays_hit_volume", s.raysHitVolume},
           {"rays_traversing_space", s.raysTraversedSpace},
           {"rays_traversing_space_pct", 100.0 * s.spaceTraversalShare()},
+          {"rays_hinted", s.raysHinted},
+          {"hint_build_ms", s.hintBuildMs},
           {"cells_projected", s.cellsProjected},
           {"footprint_pixels", s.footprintPixels},
           {"mean_footprint_px", s.meanFootprintPx()},

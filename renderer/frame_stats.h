@@ -8,10 +8,12 @@ struct FrameStats {
   double ms = 0;                  // wall time of render(), classification included
   double classifyMs = 0;          // 0 when classification was not needed this frame
   double gradientBuildMs = 0;     // 0 unless this frame set up the (lazily filled) gradient bricks
+  double hintBuildMs = 0;         // reprojecting the previous frame's first hits (reuseHints)
   uint64_t gradientBricksBuilt = 0;  // gradient bricks this frame's rays built (GradientBricks)
   uint64_t raysCast = 0;          // pixels rendered
   uint64_t raysHitVolume = 0;     // rays whose path intersects the volume box
   uint64_t raysTraversedSpace = 0;  // rays that searched for their own first non-space cell
+  uint64_t raysHinted = 0;        // preview rays that started from a reused hint (reuseHints)
   uint64_t cellsProjected = 0;    // corridor footprints placed
   uint64_t footprintPixels = 0;   // distance-buffer entries filled by footprints
   uint64_t footprintTemplates = 0;  // parallel projection: one per frame; perspective: 0
@@ -33,6 +35,7 @@ struct FrameStats {
     raysCast += o.raysCast;
     raysHitVolume += o.raysHitVolume;
     raysTraversedSpace += o.raysTraversedSpace;
+    raysHinted += o.raysHinted;
     cellsProjected += o.cellsProjected;
     footprintPixels += o.footprintPixels;
     samples += o.samples;
@@ -43,6 +46,7 @@ struct FrameStats {
   }
 
   double samplesPerRay() const { return raysCast ? double(samples) / double(raysCast) : 0; }
+  double hintedShare() const { return raysCast ? double(raysHinted) / double(raysCast) : 0; }
   double spaceTraversalShare() const { return raysCast ? double(raysTraversedSpace) / double(raysCast) : 0; }
   double meanFootprintPx() const { return cellsProjected ? double(footprintPixels) / double(cellsProjected) : 0; }
 };

@@ -3,10 +3,9 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <glm/common.hpp>
 #include <new>
 #include <thread>
-
-#include <glm/common.hpp>
 
 #include "renderer/cell_grid.h"
 #include "renderer/gradient_volume.h"
@@ -15,7 +14,9 @@ namespace corridor {
 
 GradientBricks::GradientBricks() = default;
 
-GradientBricks::~GradientBricks() { reset(nullptr); }
+GradientBricks::~GradientBricks() {
+  reset(nullptr);
+}
 
 void GradientBricks::reset(const Volume* volume) {
   if (pool_) munmap(pool_, poolBytes_);
@@ -35,7 +36,8 @@ void GradientBricks::reset(const Volume* volume) {
   states_ = std::make_unique<std::atomic<uint32_t>[]>(brickCount_);  // value-initialised: all empty
   // Address space for every brick; the kernel commits (zeroed) pages only when a brick is written.
   poolBytes_ = brickCount_ * kBrickBytes;
-  void* p = mmap(nullptr, poolBytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  void* p =
+      mmap(nullptr, poolBytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
   if (p == MAP_FAILED) throw std::bad_alloc();
   pool_ = static_cast<int8_t*>(p);
 }

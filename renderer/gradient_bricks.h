@@ -8,9 +8,8 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
-#include <memory>
-
 #include <glm/vec3.hpp>
+#include <memory>
 
 #include "renderer/volume.h"
 
@@ -22,7 +21,8 @@ class GradientBricks {
   // 5^3 voxels x 3 bytes, padded so that reading a voxel's x, y, z as one 4-byte word stays inside.
   static constexpr size_t kBrickBytes = 384;
   // Byte offsets inside a brick of the +x, +y and +z neighbour voxels.
-  static constexpr uint32_t kStepX = 3, kStepY = 3 * kVoxelsPerAxis, kStepZ = 3 * kVoxelsPerAxis * kVoxelsPerAxis;
+  static constexpr uint32_t kStepX = 3, kStepY = 3 * kVoxelsPerAxis,
+                            kStepZ = 3 * kVoxelsPerAxis * kVoxelsPerAxis;
   // Brick states below this are not built yet (0 = empty, 1 = being built); a built brick's state is
   // its slot + kFirstSlot, and its data lies at pool() + slot * kBrickBytes.
   static constexpr uint32_t kFirstSlot = 2;

@@ -134,7 +134,9 @@ struct Ray {
 
 struct Accum {
   F4 rgba{0.f, 0.f, 0.f, 0.f};  // lane 0 is alpha: alpha, red, green, blue like the LUT
-  double depth = std::numeric_limits<double>::infinity();
+  double depth = std::numeric_limits<double>::infinity();  // mm from the eye to the first visible sample
+  // Skipping kernels: mm from the eye to the first sample in a non-space cell (reused as a start hint).
+  double entry = std::numeric_limits<double>::infinity();
 };
 
 struct Counters {
@@ -285,6 +287,7 @@ inline void integrateSkipping(const Grid& g, const Ray& ray, int64_t k0, const S
     }
     if (first) {
       first = false;
+      acc.entry = ray.tEnter + double(k) * double(ray.step);
       onFirstNonSpace(k, l);
     }
     float v = trilinear(g, l);

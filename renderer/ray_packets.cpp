@@ -107,7 +107,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
   HWY_ALIGN float invStep[kL] = {}, lx[kL] = {}, ly[kL] = {}, lz[kL] = {};
   HWY_ALIGN float a0[kL] = {}, r0[kL] = {}, g0[kL] = {}, b0[kL] = {};
   HWY_ALIGN int32_t kk[kL] = {}, cnt[kL] = {};
-  double depth[kL] = {};
+  double depth[kL] = {}, entryMm[kL] = {};
   for (int i = 0; i < lanes; ++i) {
     const Ray& r = rays[i < n ? i : 0];
     ox[i] = r.ox, oy[i] = r.oy, oz[i] = r.oz, dx[i] = r.dx, dy[i] = r.dy, dz[i] = r.dz;
@@ -116,6 +116,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
     const Accum start = i < n ? acc[i] : Accum{};
     a0[i] = start.rgba[0], r0[i] = start.rgba[1], g0[i] = start.rgba[2], b0[i] = start.rgba[3];
     depth[i] = start.depth;
+    entryMm[i] = start.entry;
     kk[i] = i < n ? int32_t(k0[i]) : 0;
     cnt[i] = i < n ? int32_t(r.count) : 0;  // padding lanes never sample
   }
@@ -145,7 +146,8 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
   const VF jumpCap = hn::Set(df, float(1 << 30));  // at least any packet ray's sample count
 
   uint64_t samples = 0, shaded = 0, composited = 0, checks = 0, leaps = 0;
-  auto live = hn::Lt(k, count);  // neither ended nor terminated
+  auto live = hn::Lt(k, count);         // neither ended nor terminated
+  auto entered = hn::Lt(count, zeroI);  // none yet: the lanes' first non-space sample is still to come
   while (!hn::AllFalse(di, live)) {
     const VF s = hn::Mul(hn::ConvertTo(df, k), vstep);
     const VF x = hn::Add(vox, hn::Mul(s, vdx)), y = hn::Add(voy, hn::Mul(s, vdy)),
@@ -192,6 +194,16 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         live = hn::And(live, hn::Lt(k, count));
         continue;
       }
+      // integrateSkipping's first sample in a non-space cell (once per call and ray).
+      const auto entering = hn::AndNot(entered, sampling);
+      if (!hn::AllFalse(di, entering)) {
+        HWY_ALIGN int32_t kNow[kL], lane[kL];
+        hn::Store(k, di, kNow);
+        hn::Store(hn::VecFromMask(di, entering), di, lane);
+        for (int i = 0; i < lanes; ++i)
+          if (lane[i]) entryMm[i] = rays[i].tEnter + double(kNow[i]) * double(rays[i].step);
+        entered = hn::Or(entered, entering);
+      }
     }
 
     // trilinear(): each 32-bit word holds a voxel (low half) and its x neighbour (high half).
@@ -229,7 +241,8 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         // interpolatedGradient(): the cell's gradient brick, built first where a lane needs it; each
         // corner's int8 x, y, z in one word.
         const VI brick =
-            hn::Add(hn::ShiftRight<2>(lix), hn::Mul(bnx, hn::Add(hn::ShiftRight<2>(liy), hn::Mul(bny, hn::ShiftRight<2>(liz)))));
+            hn::Add(hn::ShiftRight<2>(lix),
+                    hn::Mul(bnx, hn::Add(hn::ShiftRight<2>(liy), hn::Mul(bny, hn::ShiftRight<2>(liz)))));
         const int32_t* states = reinterpret_cast<const int32_t*>(g.gradients->states());
         VI state = hn::GatherIndex(di, states, brick);
         const VI firstSlot = hn::Set(di, int32_t(GradientBricks::kFirstSlot));
@@ -243,16 +256,20 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
           state = hn::GatherIndex(di, states, brick);
         }
         const VI three = hn::Set(di, 3), five = hn::Set(di, 5), low2 = hn::Set(di, 3);
-        const VI local = hn::Add(hn::And(lix, low2),
-                                 hn::Mul(five, hn::Add(hn::And(liy, low2), hn::Mul(five, hn::And(liz, low2)))));
-        const VI slotBytes = hn::Mul(hn::Sub(state, firstSlot), hn::Set(di, int32_t(GradientBricks::kBrickBytes)));
+        const VI local =
+            hn::Add(hn::And(lix, low2),
+                    hn::Mul(five, hn::Add(hn::And(liy, low2), hn::Mul(five, hn::And(liz, low2)))));
+        const VI slotBytes =
+            hn::Mul(hn::Sub(state, firstSlot), hn::Set(di, int32_t(GradientBricks::kBrickBytes)));
         // Lanes without a visible sample may see an unbuilt brick: they read the pool's first word.
         const VI gBase = hn::IfThenElseZero(visible, hn::Add(slotBytes, hn::Mul(local, three)));
-        constexpr int32_t sx = GradientBricks::kStepX, sy = GradientBricks::kStepY, sz = GradientBricks::kStepZ;
+        constexpr int32_t sx = GradientBricks::kStepX, sy = GradientBricks::kStepY,
+                          sz = GradientBricks::kStepZ;
         // Corners in interpolatedGradient's order: (0, sx), (sy, sy+sx), (sz, sz+sx), (sz+sy, sz+sy+sx).
         const int32_t offsets[8] = {0, sx, sy, sy + sx, sz, sz + sx, sz + sy, sz + sy + sx};
         VI q[8];
-        for (int i = 0; i < 8; ++i) q[i] = WordsAt(g.gradients->pool(), hn::Add(gBase, hn::Set(di, offsets[i])));
+        for (int i = 0; i < 8; ++i)
+          q[i] = WordsAt(g.gradients->pool(), hn::Add(gBase, hn::Set(di, offsets[i])));
         const VF gx = GradientAxis<0>(q, fx, fy, fz);
         const VF gy = GradientAxis<1>(q, fx, fy, fz);
         const VF gz = GradientAxis<2>(q, fx, fy, fz);
@@ -287,6 +304,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
   for (int i = 0; i < n; ++i) {
     acc[i].rgba = F4{a0[i], r0[i], g0[i], b0[i]};
     acc[i].depth = depth[i];
+    acc[i].entry = entryMm[i];
   }
   c.samples += samples;
   c.shaded += shaded;
@@ -331,9 +349,11 @@ HWY_EXPORT(PacketTargetName);
 bool packetsSupport(const Grid& g) {
   const double voxels = double(g.sliceStride) * (double(g.maxZ) + 1.0);
   const double cells = double(g.cnx) * double(g.cny) * double(g.cnz);
-  const double gradientBytes = double(g.gradients ? g.gradients->brickCount() : 0) * GradientBricks::kBrickBytes;
+  const double gradientBytes =
+      double(g.gradients ? g.gradients->brickCount() : 0) * GradientBricks::kBrickBytes;
   // Sample byte offsets, cell indices and gradient pool offsets must stay below 2^31.
-  return g.sx == 1 && voxels * 2.0 + 8.0 < 2147483648.0 && cells < 2147483648.0 && gradientBytes < 2147483648.0;
+  return g.sx == 1 && voxels * 2.0 + 8.0 < 2147483648.0 && cells < 2147483648.0 &&
+         gradientBytes < 2147483648.0;
 }
 
 void integratePacket(const Grid& g, const Ray* rays, const int64_t* k0, int n, bool skipping, bool shade,

@@ -29,6 +29,14 @@ struct CorridorSettings {
   // the paper; 3 projects the 3x3x3 cells centred on it, so one searching ray fills about 9x the pixels,
   // and footprint rays start at their entry into the block, a cell before the projected cell.
   int blockCells = 1;
+  // Frame-to-frame reuse (perspective): the previous preview frame's first non-space samples,
+  // reprojected into this camera, give each pixel a start hint (the nearest reprojected within about
+  // 3 pixels). The ray starts a guard before it where the previous frame saw space along the way and
+  // the cells every half guard up to 8 guards before the start are space (renderer.cpp,
+  // verifiedHintStart); otherwise the pixel falls back to the corridor, as every pixel of a first frame
+  // and after a jump (the eye moved more than 8 voxels or turned more than 10 degrees) does. Off by
+  // default: in this build the checks cost more than the searches they save (README, issue 9).
+  bool reuseHints = false;
   bool operator==(const CorridorSettings&) const = default;
 };
 

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <optional>
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
@@ -32,11 +34,13 @@ void Renderer::setVolume(std::shared_ptr<const Volume> volume) {
   volume_ = std::move(volume);
   classified_ = false;
   gradients_.reset(nullptr);
+  hintSource_.valid = false;
 }
 
 void Renderer::setTransferFunction(const TransferFunction& tf) {
   if (tf == tf_ && lutStep_ >= 0) return;  // callers (the viewer) pass the current function every frame
   tf_ = tf;
+  hintSource_.valid = false;  // other non-space cells
   lutStep_ = -1;  // LUT rebuilt at next frame; classification only if the transparent set changed
 }
 
@@ -103,6 +107,11 @@ struct FrameContext {
   FootprintTemplate tmpl;  // parallel projection only
   CellProjector projector;  // perspective
   const Image* oracle;
+  const float* hints;  // reuseHints: start hint per pixel (+inf none), or null
+  float* hintStarts;   // where hinted rays started (tests), or null
+  float* entryOut;     // reuseHints: each ray's first non-space sample, mm (+inf none), or null
+  const CameraFrame* prevFrame;  // hints: the frame they come from, and its first non-space samples
+  const float* prevEntry;
   int tileSize;
   int tilesX, tilesY;
   int packetLanes;  // rays per SIMD packet; 0: every ray on the scalar kernels
@@ -138,6 +147,25 @@ struct FrameContext {
     return true;
   }
 };
+
+// A hinted start is used only where the previous frame's rays saw space: seven points from 10 % to
+// 100 % of the way from the eye to the start must lie inside the previous view and in front of the
+// first non-space sample of the previous pixel they project into. That rejects hints for what has just come
+// into view (at the image edges) or out from behind a fold.
+bool previousFrameSawSpace(const FrameContext& fc, int px, int py, double startMm) {
+  glm::dvec3 o, d;
+  fc.frame.ray(px + 0.5, py + 0.5, o, d);
+  const CameraFrame& prev = *fc.prevFrame;
+  for (double f : {1.0, 0.85, 0.7, 0.55, 0.4, 0.25, 0.1}) {
+    const glm::dvec3 x = o + (f * startMm) * d;
+    glm::dvec2 q;
+    if (!prev.project(x, q) || !(q.x >= 0 && q.x < prev.width && q.y >= 0 && q.y < prev.height)) return false;
+    const float seen = fc.prevEntry[size_t(q.y) * size_t(prev.width) + size_t(q.x)];
+    const glm::dvec3 fromEye = x - prev.eye;
+    if (!(std::sqrt(glm::dot(fromEye, fromEye)) < double(seen))) return false;
+  }
+  return true;
+}
 
 // Voxel-space box of the projected block around a cell (the cell itself for blockCells = 1), limited
 // to the clip box.
@@ -202,7 +230,8 @@ void projectCell(const FrameContext& fc, const PixelRect& rect, const Ray& ray, 
   });
 }
 
-void writePixel(Image& out, size_t pix, const Accum& acc) {
+void writePixel(Image& out, size_t pix, const Accum& acc, float* entryOut) {
+  if (entryOut) entryOut[pix] = float(acc.entry);
   uint8_t* o = &out.rgba[pix * 4];
   o[0] = uint8_t(std::clamp(acc.rgba[1], 0.f, 1.f) * 255.f + 0.5f);
   o[1] = uint8_t(std::clamp(acc.rgba[2], 0.f, 1.f) * 255.f + 0.5f);
@@ -220,6 +249,36 @@ struct PacketQueue {
   size_t pixel[kernels::kMaxPacketLanes];
   int size = 0;
 };
+
+// Where a pixel with reuse hint `hintMm` starts: a guard before the hint, provided the previous frame
+// saw space there (previousFrameSawSpace) and the cells every half guard from 1 to 8 guards before the
+// start are space, so the ray starts at most a guard behind its own first non-space sample unless a
+// wall thinner than half a guard lies between those checks. Where only the cell one guard before the start is non-space (the
+// wall came closer), the start steps back a guard, at most 4 times. False: no verified start, the
+// corridor decides.
+bool verifiedHintStart(const FrameContext& fc, const Ray& ray, int px, int py, float hintMm, Counters& c,
+                       double& startMm) {
+  const double guard = double(fc.guardMm);
+  startMm = double(hintMm) - guard;
+  if (!previousFrameSawSpace(fc, px, py, startMm)) return false;
+  const Grid& g = fc.grid;
+  for (int back = 0; back < 4; ++back, startMm -= guard) {
+    if (startMm - ray.tEnter <= 0) return true;  // starts at the volume entry: nothing is skipped
+    int blocked = 0;  // the first check (in half guards before the start) that found a non-space cell
+    for (int j = 2; j <= 16 && !blocked; ++j) {
+      const double at = startMm - 0.5 * j * guard - ray.tEnter;
+      const int64_t k = std::clamp<int64_t>(int64_t(std::floor(std::max(at, 0.0) * fc.invStep)), 0, ray.count - 1);
+      const float s = float(k) * ray.step;
+      const Loc l = kernels::locate(g, ray.ox + s * ray.dx, ray.oy + s * ray.dy, ray.oz + s * ray.dz);
+      ++c.cellChecks;
+      if (g.codes[kernels::cellOf(g, l)] != 0) blocked = j;
+      if (at <= 0) break;  // reached the volume entry
+    }
+    if (!blocked) return true;
+    if (blocked > 2) return false;  // something lies further in front: not the wall the hint saw
+  }
+  return false;
+}
 
 template <bool kShade>
 void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local) {
@@ -241,7 +300,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
     if (queue.size == 0) return;
     Accum acc[kernels::kMaxPacketLanes];
     kernels::integratePacket(g, queue.rays, queue.k0, queue.size, skipping, kShade, fc.shading, acc, c);
-    for (int i = 0; i < queue.size; ++i) writePixel(out, queue.pixel[i], acc[i]);
+    for (int i = 0; i < queue.size; ++i) writePixel(out, queue.pixel[i], acc[i], fc.entryOut);
     queue.size = 0;
   };
 
@@ -274,6 +333,19 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             break;
           }
           case RenderMode::Preview: {
+            if (fc.hints && std::isfinite(fc.hints[pix])) {
+              double startMm = 0;
+              const bool verified = verifiedHintStart(fc, ray, px, py, fc.hints[pix], c, startMm);
+              if (verified) {
+                int64_t k = int64_t(std::floor((startMm - ray.tEnter) * fc.invStep));
+                k = std::clamp<int64_t>(k, 0, ray.count);
+                ++local.raysHinted;
+                if (fc.corridor) entries[lpix].kind = DistanceEntry::kDone;
+                if (fc.hintStarts) fc.hintStarts[pix] = float(ray.tEnter + double(k) * double(ray.step));
+                k0 = k;
+                break;
+              }
+            }
             DistanceEntry known;
             if (fc.corridor) {
               known = entries[lpix];
@@ -322,7 +394,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
       } else if (fc.corridor) {
         entries[lpix].kind = DistanceEntry::kDone;
       }
-      writePixel(out, pix, acc);
+      writePixel(out, pix, acc, fc.entryOut);
     }
   }
   flush();
@@ -355,6 +427,79 @@ bool Renderer::ensureGradients() {
   auto t0 = std::chrono::steady_clock::now();
   gradients_.reset(volume_.get());
   gradientSetupMs_ = elapsedMs(t0);
+  return true;
+}
+
+bool Renderer::buildHints(const Camera& camera, const CameraFrame& frame, int w, int h, int threads) {
+  const HintSource& src = hintSource_;
+  if (!src.valid || src.width != w || src.height != h || src.camera.projection != Projection::Perspective ||
+      src.camera.verticalFovDeg != camera.verticalFovDeg)
+    return false;
+  const CameraFrame prev(src.camera, w, h);
+  // A jump (the eye moved more than 8 voxels, or turned more than 10 degrees): the corridor alone.
+  const glm::dvec3& sp = volume_->spacing;
+  const double voxelMm = std::cbrt(sp.x * sp.y * sp.z);
+  const glm::dvec3 moved = frame.eye - prev.eye;
+  if (std::sqrt(glm::dot(moved, moved)) > 8.0 * voxelMm || glm::dot(frame.forward, prev.forward) < std::cos(0.1745))
+    return false;
+  hints_.assign(size_t(w) * size_t(h), std::numeric_limits<float>::infinity());
+  // The first non-space samples of every 4th pixel in x and y are reprojected, and each lands in the 7x7 pixels
+  // around its new position (gaps of up to 6 pixels, as forward motion spreads hits apart, stay
+  // covered), keeping the nearest: a hint is the closest one seen within about 3 pixels. Rows
+  // of hits are reprojected in parallel, then destination row bands take the minimum in parallel,
+  // each scanning only the hit rows that reach it: the same hints for any thread count.
+  constexpr int kStride = 4, kRadius = kStride - 1;
+  const int sw = (w + kStride - 1) / kStride, sh = (h + kStride - 1) / kStride;
+  struct Landing {
+    int qx, qy;  // pixel the hit reprojects into; qy = min int: none
+    float dist;  // mm from the new eye
+  };
+  std::vector<Landing> landing(size_t(sw) * size_t(sh));
+  std::vector<int> rowLo(static_cast<size_t>(sh)), rowHi(static_cast<size_t>(sh));
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(0, sh, [&](int sy) {
+      int lo = std::numeric_limits<int>::max(), hi = std::numeric_limits<int>::min();
+      const int py = std::min(sy * kStride + kStride / 2, h - 1);
+      for (int sx = 0; sx < sw; ++sx) {
+        const int px = std::min(sx * kStride + kStride / 2, w - 1);
+        Landing& l = landing[size_t(sy) * size_t(sw) + size_t(sx)];
+        l.qy = std::numeric_limits<int>::min();
+        const float d = src.depth[size_t(py) * size_t(w) + size_t(px)];
+        if (!std::isfinite(d)) continue;
+        glm::dvec3 o, dir;
+        prev.ray(px + 0.5, py + 0.5, o, dir);
+        const glm::dvec3 hit = o + double(d) * dir;
+        glm::dvec2 q;
+        if (!frame.project(hit, q) || !(q.x > -kStride && q.x < w + kStride && q.y > -kStride && q.y < h + kStride))
+          continue;
+        const glm::dvec3 toHit = hit - frame.eye;
+        l.qx = int(std::floor(q.x));
+        l.qy = int(std::floor(q.y));
+        l.dist = float(std::sqrt(toHit.x * toHit.x + toHit.y * toHit.y + toHit.z * toHit.z));
+        lo = std::min(lo, l.qy - kRadius);
+        hi = std::max(hi, l.qy + kRadius);
+      }
+      rowLo[size_t(sy)] = lo;
+      rowHi[size_t(sy)] = hi;
+    });
+    const int bands = std::max(1, std::min(h, 16));
+    tbb::parallel_for(0, bands, [&](int band) {
+      const int y0 = band * h / bands, y1 = (band + 1) * h / bands;
+      for (int sy = 0; sy < sh; ++sy) {
+        if (rowHi[size_t(sy)] < y0 || rowLo[size_t(sy)] >= y1) continue;
+        for (int sx = 0; sx < sw; ++sx) {
+          const Landing& l = landing[size_t(sy) * size_t(sw) + size_t(sx)];
+          if (l.qy + kRadius < y0 || l.qy - kRadius >= y1) continue;  // also skips "none"
+          for (int y = std::max(l.qy - kRadius, y0); y <= std::min(l.qy + kRadius, y1 - 1); ++y) {
+            float* row = &hints_[size_t(y) * size_t(w)];
+            for (int x = std::max(l.qx - kRadius, 0); x <= std::min(l.qx + kRadius, w - 1); ++x)
+              row[x] = std::min(row[x], l.dist);
+          }
+        }
+      }
+    });
+  });
   return true;
 }
 
@@ -414,6 +559,11 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .tmpl = {},
                   .projector = CellProjector(frame, vol.origin, vol.spacing),
                   .oracle = oracleDepth,
+                  .hints = nullptr,
+                  .hintStarts = nullptr,
+                  .entryOut = nullptr,
+                  .prevFrame = nullptr,
+                  .prevEntry = nullptr,
                   .tileSize = tileSize,
                   .tilesX = (w + tileSize - 1) / tileSize,
                   .tilesY = (h + tileSize - 1) / tileSize,
@@ -426,6 +576,25 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   fc.grid = kernels::makeGrid(vol, cells_, lut_, settings.shading ? &gradients_ : nullptr);
   const Grid& g = fc.grid;
   if (settings.packets && kernels::packetsSupport(g)) fc.packetLanes = kernels::packetWidth();
+
+  hintStarts_.clear();
+  const bool reuse = mode == RenderMode::Preview && settings.corridor.reuseHints &&
+                     frame.projection == Projection::Perspective && fc.corridor;
+  if (reuse) {
+    entryDepth_.assign(size_t(w) * size_t(h), std::numeric_limits<float>::infinity());
+    fc.entryOut = entryDepth_.data();
+  }
+  const auto hintStart = std::chrono::steady_clock::now();
+  std::optional<CameraFrame> prevFrame;
+  if (reuse && buildHints(camera, frame, w, h, settings.threads)) {
+    stats.hintBuildMs = elapsedMs(hintStart);
+    prevFrame.emplace(hintSource_.camera, w, h);
+    fc.prevFrame = &*prevFrame;
+    fc.prevEntry = hintSource_.depth.data();
+    fc.hints = hints_.data();
+    hintStarts_.assign(size_t(w) * size_t(h), std::numeric_limits<float>::quiet_NaN());
+    fc.hintStarts = hintStarts_.data();
+  }
 
   const int tiles = fc.tilesX * fc.tilesY;
   std::atomic<int> done{0};
@@ -462,6 +631,13 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
     });
   }
 
+  if (reuse) {
+    hintSource_.valid = !stats.tilesCancelled;
+    hintSource_.camera = camera;
+    hintSource_.width = w;
+    hintSource_.height = h;
+    hintSource_.depth.swap(entryDepth_);
+  }
   stats.ranGradients = stats.shadedSamples > 0;
   if (settings.shading) stats.gradientBricksBuilt = gradients_.takeNewlyBuilt();
   stats.ranCorridor = fc.corridor;

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <vector>
 
 #include "renderer/camera.h"
 #include "renderer/cell_grid.h"
@@ -47,11 +48,18 @@ class Renderer {
   // The step the frame will use for these settings, in mm.
   double effectiveStepMm(const RenderSettings& settings) const;
 
+  // Tests: per pixel of the last frame, the distance (mm from the eye) at which a ray that took a
+  // reused hint started; NaN for every other pixel. Empty unless the frame reused hints.
+  const std::vector<float>& lastHintStarts() const { return hintStarts_; }
+
  private:
   // Each stage runs only when its inputs changed; each returns true if it ran.
   bool ensureLut(double stepMm);
   bool ensureClassified(int threads);
   bool ensureGradients();
+  // Fills hints_ from hintSource_ for this camera; false when there is none (first frame, a jump,
+  // another size or projection).
+  bool buildHints(const Camera& camera, const CameraFrame& frame, int width, int height, int threads);
 
   std::shared_ptr<const Volume> volume_;
   TransferFunction tf_;
@@ -61,6 +69,18 @@ class Renderer {
   double lutStep_ = -1;              // < 0: the LUT is stale (new transfer function)
   uint64_t classifiedHash_ = 0;      // transparent set the cells were classified for
   bool classified_ = false;
+  // The last preview frame that reused hints (or could have): its camera and each pixel's first
+  // non-space sample (mm from the eye; +inf where none).
+  struct HintSource {
+    bool valid = false;
+    Camera camera;
+    int width = 0, height = 0;
+    std::vector<float> depth;
+  };
+  HintSource hintSource_;
+  std::vector<float> hints_;       // this frame's start hint per pixel, mm from the eye; +inf = none
+  std::vector<float> hintStarts_;  // see lastHintStarts
+  std::vector<float> entryDepth_;  // this frame's first non-space samples, becoming hintSource_.depth
   double gradientSetupMs_ = 0;
 };
 

@@ -1,10 +1,11 @@
 // Lazily built gradient bricks hold exactly the eagerly built per-voxel directions.
+#include "renderer/gradient_bricks.h"
+
 #include <gtest/gtest.h>
 
 #include <numeric>
 #include <thread>
 
-#include "renderer/gradient_bricks.h"
 #include "renderer/gradient_volume.h"
 #include "test_scenes.h"
 
@@ -45,10 +46,11 @@ TEST(GradientBricks, LazyBricksEqualTheEagerGradientVolume) {
                 const int vx = std::min(4 * bi + x, dims.x - 1), vy = std::min(4 * bj + y, dims.y - 1);
                 const int vz = std::min(4 * bk + z, dims.z - 1);
                 const int8_t* e = eager.data() + vol->index(vx, vy, vz) * 3;
-                const int8_t* l = b + x * GradientBricks::kStepX + y * GradientBricks::kStepY + z * GradientBricks::kStepZ;
+                const int8_t* l =
+                    b + x * GradientBricks::kStepX + y * GradientBricks::kStepY + z * GradientBricks::kStepZ;
                 for (int a = 0; a < 3; ++a)
-                  ASSERT_EQ(l[a], e[a]) << "brick " << bi << "," << bj << "," << bk << " voxel " << vx << "," << vy
-                                        << "," << vz << " axis " << a;
+                  ASSERT_EQ(l[a], e[a]) << "brick " << bi << "," << bj << "," << bk << " voxel " << vx << ","
+                                        << vy << "," << vz << " axis " << a;
                 ++compared;
               }
         }

@@ -41,7 +41,8 @@ void forEachTarget(Body&& body) {
 
 bool sameAccum(const Accum& a, const Accum& b) {
   return std::memcmp(&a.rgba, &b.rgba, sizeof a.rgba) == 0 &&
-         (a.depth == b.depth || (std::isinf(a.depth) && std::isinf(b.depth)));
+         (a.depth == b.depth || (std::isinf(a.depth) && std::isinf(b.depth))) &&
+         (a.entry == b.entry || (std::isinf(a.entry) && std::isinf(b.entry)));
 }
 
 TransferFunction randomTransferFunction(std::mt19937& rng) {
