@@ -18,6 +18,7 @@
 #include "app/scene.h"
 #include "io/vtk_reference_caster.h"
 #include "renderer/image_metrics.h"
+#include "renderer/ray_packets.h"
 #include "renderer/renderer.h"
 
 namespace corridor::app {
@@ -25,10 +26,12 @@ void addBenchCommand(CLI::App& app) {
   struct Options {
     SceneOptions scene;
     ViewOptions view;
-    int frames = 60, threads = 0;
+    int frames = 60, threads = 0, stride = 0;
     double advanceMm = 2.0;
     std::string jsonPath;
     bool vtk = false;
+    bool scalar = false;
+    std::string reuse = "off";
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("bench", "Fly along a path and compare basic, exact, preview and oracle casting");
@@ -38,7 +41,15 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_option("--advance", o->advanceMm, "mm the camera moves per frame with --camera/--look")
       ->check(finiteIn(-1000.0, 1000.0));
   cmd->add_option("--threads", o->threads, "Worker threads (0 = all)")->check(threadCount());
+  cmd->add_option("--stride", o->stride,
+                  "With a path: frames at every Nth waypoint from its start, in sequence (0 = spread over the path)")
+      ->check(CLI::Range(0, 100000));
   cmd->add_option("--json", o->jsonPath, "Write the results as JSON");
+  cmd->add_flag("--scalar", o->scalar,
+                 "Also render exact, preview and oracle on the scalar kernels (no SIMD packets), paired per frame");
+  cmd->add_option("--reuse", o->reuse,
+                  "Preview reuses the previous preview frame's first hits as start hints (frames in sequence)")
+      ->check(CLI::IsMember({"on", "off"}));
   cmd->add_flag("--vtk", o->vtk, "Also time VTK's CPU ray caster on the same views (needs X: xvfb-run -a)");
   cmd->callback([o] {
     RenderSettings settings = settingsFromOptions(o->view);  // refuse absurd sizes before loading
@@ -59,12 +70,20 @@ void addBenchCommand(CLI::App& app) {
         cameras.back().position += glm::normalize(start.forward) * (o->advanceMm * f);
       }
     } else {
-      cameras = camerasAlongPath(scene.path, o->frames, o->view);
+      if (o->stride > 0) {
+        // Every waypoint, then every stride-th of them: a fly-through at stride waypoints per frame.
+        const std::vector<Camera> all =
+            camerasAlongPath(scene.path, std::max(2, int(scene.path.size()) - 6), o->view);
+        for (size_t i = 0; i < all.size() && int(cameras.size()) < o->frames; i += size_t(o->stride))
+          cameras.push_back(all[i]);
+      } else {
+        cameras = camerasAlongPath(scene.path, o->frames, o->view);
+      }
       if (cameras.empty()) throw std::runtime_error("bench needs --path or --camera/--look");
     }
 
     struct Series {
-      std::vector<double> ms, psnr, rmse, differing, spacePct, samplesPerRay, footprint, cells, depthErr;
+      std::vector<double> ms, psnr, rmse, differing, spacePct, hintedPct, hintMs, samplesPerRay, footprint, cells, depthErr;
       int maxAbs = 0;
       void add(const MethodResult& r) {
         ms.push_back(r.ms);
@@ -73,6 +92,8 @@ void addBenchCommand(CLI::App& app) {
         differing.push_back(r.error.pixelsDifferingPct);
         maxAbs = std::max(maxAbs, r.error.maxAbsError);
         spacePct.push_back(100.0 * r.stats.spaceTraversalShare());
+        hintedPct.push_back(100.0 * r.stats.hintedShare());
+        hintMs.push_back(r.stats.hintBuildMs);
         samplesPerRay.push_back(r.stats.samplesPerRay());
         footprint.push_back(r.stats.meanFootprintPx());
         cells.push_back(double(r.stats.cellsProjected));
@@ -80,12 +101,18 @@ void addBenchCommand(CLI::App& app) {
       }
     };
     Series basic, exact, preview, oracle;
+    Series scalarSeries[3];  // --scalar: exact, preview, oracle without packets
     std::vector<double> enlargement;
     std::vector<Method> methods;
-    for (RenderMode mode : {RenderMode::Exact, RenderMode::Preview, RenderMode::Oracle}) {
-      Method m{toString(mode), settings};
-      m.settings.mode = mode;
-      methods.push_back(m);
+    for (bool packets : {true, false}) {
+      if (!packets && !o->scalar) break;
+      for (RenderMode mode : {RenderMode::Exact, RenderMode::Preview, RenderMode::Oracle}) {
+        Method m{toString(mode), settings};
+        m.settings.mode = mode;
+        m.settings.packets = packets;
+        m.settings.corridor.reuseHints = mode == RenderMode::Preview && o->reuse == "on";
+        methods.push_back(m);
+      }
     }
     compareMethods(renderer, cameras.front(), settings, methods);  // warm-up, not measured
     for (const Camera& camera : cameras) {
@@ -95,11 +122,13 @@ void addBenchCommand(CLI::App& app) {
       exact.add(v.methods[0]);
       preview.add(v.methods[1]);
       oracle.add(v.methods[2]);
+      for (size_t i = 3; i < v.methods.size(); ++i) scalarSeries[i - 3].add(v.methods[i]);
     }
 
     nlohmann::json j;
     j["scene"] = scene.name;
-    j["frames"] = o->frames;
+    j["frames"] = int(cameras.size());
+    j["stride"] = o->stride;
     j["width"] = settings.width;
     j["height"] = settings.height;
     j["projection"] = o->view.parallelWidthMm > 0 ? "parallel" : "perspective";
@@ -108,6 +137,7 @@ void addBenchCommand(CLI::App& app) {
     j["threads"] = o->threads > 0 ? o->threads : int(std::thread::hardware_concurrency());
     j["machine"] = machineDescription(o->threads);
     j["build"] = buildType();
+    j["simd"] = std::string(kernels::packetTargetName()) + ", " + std::to_string(kernels::packetWidth()) + " lanes";
     j["classify_ms"] = classifyMs;
     j["enlargement_factor"] = median(enlargement);
     j["basic"] = {{"median_ms", median(basic.ms)}, {"p90_ms", percentile(basic.ms, 0.9)},
@@ -123,6 +153,9 @@ void addBenchCommand(CLI::App& app) {
                     {"pixels_differing_pct", median(preview.differing)},
                     {"depth_error_mm", median(preview.depthErr)},
                     {"rays_traversing_space_pct", median(preview.spacePct)},
+                    {"reuse_hints", o->reuse == "on"},
+                    {"rays_hinted_pct", median(preview.hintedPct)},
+                    {"hint_build_ms", median(preview.hintMs)},
                     {"cells_projected", median(preview.cells)},
                     {"mean_footprint_px", median(preview.footprint)},
                     {"samples_per_ray", median(preview.samplesPerRay)}};
@@ -143,10 +176,11 @@ void addBenchCommand(CLI::App& app) {
       }
     }
     std::cout << std::fixed << std::setprecision(2);
-    std::cout << "bench: " << scene.name << ", " << o->frames << " frames " << settings.width << "x" << settings.height
+    std::cout << "bench: " << scene.name << ", " << cameras.size() << " frames " << settings.width << "x" << settings.height
               << " " << j["projection"].get<std::string>() << ", step " << j["step_mm"].get<double>()
               << " mm, enlargement " << j["enlargement_factor"].get<double>() << ", " << j["threads"].get<int>()
-              << " threads, " << j["build"].get<std::string>() << "\n";
+              << " threads, " << j["build"].get<std::string>() << ", packets "
+              << j["simd"].get<std::string>() << "\n";
     std::cout << "method    median ms   p90 ms  vs basic  samples/ray  PSNR dB  differing%  max err\n";
     auto row = [&](const char* name, const Series& s, bool errors) {
       std::cout << std::setw(8) << std::left << name << std::right << std::setw(11) << median(s.ms) << std::setw(9)
@@ -160,9 +194,28 @@ void addBenchCommand(CLI::App& app) {
     row("exact", exact, true);
     row("preview", preview, true);
     row("oracle", oracle, true);
+    if (o->scalar) {
+      const char* names[3] = {"exact", "preview", "oracle"};
+      const Series* packetSeries[3] = {&exact, &preview, &oracle};
+      nlohmann::json scalarJson;
+      for (int i = 0; i < 3; ++i) {
+        const std::string name = std::string(names[i]) + "/s";
+        row(name.c_str(), scalarSeries[i], true);
+        scalarJson[names[i]] = {{"median_ms", median(scalarSeries[i].ms)},
+                                {"max_abs_error", scalarSeries[i].maxAbs},
+                                {"packets_speedup", median(scalarSeries[i].ms) / median(packetSeries[i]->ms)}};
+      }
+      std::cout << "scalar kernels (/s) over packets: exact " << scalarJson["exact"]["packets_speedup"].get<double>()
+                << "x, preview " << scalarJson["preview"]["packets_speedup"].get<double>() << "x, oracle "
+                << scalarJson["oracle"]["packets_speedup"].get<double>() << "x\n";
+      j["scalar_kernels"] = scalarJson;
+    }
     std::cout << "preview: " << median(preview.spacePct) << "% of rays traversed space (paper: 17.72%), "
               << median(preview.cells) << " cells projected, " << median(preview.footprint)
               << " px per footprint; preview/oracle time " << j["preview_over_oracle"].get<double>() << "\n";
+    if (o->reuse == "on")
+      std::cout << "preview: " << median(preview.hintedPct) << "% of rays started from a reused hint, "
+                << median(preview.hintMs) << " ms to reproject the hints\n";
     if (j.contains("exact_vs_vtk"))
       std::cout << "VTK vtkFixedPointVolumeRayCastMapper: " << j["vtk_fixed_point"]["median_ms"].get<double>()
                 << " ms median; exact is " << j["exact_vs_vtk"].get<double>() << "x as fast\n";

@@ -7,6 +7,11 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+
+#include "renderer/cell_grid.h"
+#include "renderer/gradient_bricks.h"
+#include "renderer/transfer_function.h"
+#include "renderer/volume.h"
 #if defined(__SSE4_1__)
 #include <smmintrin.h>
 #elif defined(__SSE2__)
@@ -26,8 +31,28 @@ struct Grid {
   const uint8_t* codes = nullptr;
   const uint8_t* brickDistance = nullptr;  // CellGrid::brickDistance
   const float* lut = nullptr;              // TransferLut::entries: alpha, red, green, blue per value
-  const int8_t* gradient = nullptr;        // GradientVolume directions, 3 per voxel (+1 pad); shading only
+  const GradientBricks* gradients = nullptr;  // shading directions, built lazily per brick; shading only
 };
+
+// The kernels' view of a classified volume; gradient may be null (no shading).
+inline Grid makeGrid(const Volume& vol, const CellGrid& cells, const TransferLut& lut,
+                     const GradientBricks* gradients) {
+  Grid g;
+  g.hu = vol.hu.data();
+  g.rowStride = size_t(vol.dims.x);
+  g.sliceStride = size_t(vol.dims.x) * size_t(vol.dims.y);
+  g.sx = vol.dims.x > 1 ? 1 : 0;
+  g.sy = vol.dims.y > 1 ? g.rowStride : 0;
+  g.sz = vol.dims.z > 1 ? g.sliceStride : 0;
+  g.maxX = float(vol.dims.x - 1), g.maxY = float(vol.dims.y - 1), g.maxZ = float(vol.dims.z - 1);
+  g.cnx = cells.cellDims().x, g.cny = cells.cellDims().y, g.cnz = cells.cellDims().z;
+  g.bnx = cells.brickDims().x, g.bny = cells.brickDims().y;
+  g.codes = cells.codes();
+  g.brickDistance = cells.brickDistances();
+  g.lut = &lut.entries.data()->alpha;
+  g.gradients = gradients;
+  return g;
+}
 
 // Four floats in one register (GCC/Clang vector extension). Every operation below acts lane by lane
 // with the same IEEE operations as the scalar code it replaced, so images do not change with it.
@@ -109,7 +134,9 @@ struct Ray {
 
 struct Accum {
   F4 rgba{0.f, 0.f, 0.f, 0.f};  // lane 0 is alpha: alpha, red, green, blue like the LUT
-  double depth = std::numeric_limits<double>::infinity();
+  double depth = std::numeric_limits<double>::infinity();  // mm from the eye to the first visible sample
+  // Skipping kernels: mm from the eye to the first sample in a non-space cell (reused as a start hint).
+  double entry = std::numeric_limits<double>::infinity();
 };
 
 struct Counters {
@@ -127,12 +154,13 @@ inline float pow24(float x) {
 }
 
 // Shading normal at a sample: the voxels' central-difference directions, interpolated with the
-// sample's own trilinear weights (unnormalised; composite normalises). Each corner is one 4-byte
-// load of x, y, z and the next voxel's x (lane 3, ignored); the allocation carries a pad byte.
+// sample's own trilinear weights (unnormalised; composite normalises). The eight corners lie in the
+// gradient brick of the sample's cell; each is one 4-byte load of x, y, z and the next voxel's x
+// (lane 3, ignored).
 inline F4 interpolatedGradient(const Grid& g, const Loc& l) {
-  const size_t base = size_t(l.ix) + g.rowStride * size_t(l.iy) + g.sliceStride * size_t(l.iz);
-  const int8_t* p = g.gradient + base * 3;
-  const size_t sx = g.sx * 3, sy = g.sy * 3, sz = g.sz * 3;
+  const int8_t* p = g.gradients->brick(l.ix >> 2, l.iy >> 2, l.iz >> 2) +
+                    3 * size_t((l.ix & 3) + 5 * ((l.iy & 3) + 5 * (l.iz & 3)));
+  constexpr size_t sx = GradientBricks::kStepX, sy = GradientBricks::kStepY, sz = GradientBricks::kStepZ;
   auto corner = [p](size_t offset) { return bytesToFloats(p + offset); };
   F4 c00 = lerp4(corner(0), corner(sx), l.fx);
   F4 c10 = lerp4(corner(sy), corner(sy + sx), l.fx);
@@ -259,6 +287,7 @@ inline void integrateSkipping(const Grid& g, const Ray& ray, int64_t k0, const S
     }
     if (first) {
       first = false;
+      acc.entry = ray.tEnter + double(k) * double(ray.step);
       onFirstNonSpace(k, l);
     }
     float v = trilinear(g, l);

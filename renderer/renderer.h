@@ -3,11 +3,12 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <vector>
 
 #include "renderer/camera.h"
 #include "renderer/cell_grid.h"
 #include "renderer/frame_stats.h"
-#include "renderer/gradient_volume.h"
+#include "renderer/gradient_bricks.h"
 #include "renderer/image.h"
 #include "renderer/render_settings.h"
 #include "renderer/transfer_function.h"
@@ -40,8 +41,9 @@ class Renderer {
   void setTransferFunction(const TransferFunction& tf);
   const Volume* volume() const { return volume_.get(); }
   const TransferFunction& transferFunction() const { return tf_; }
-  // Classify now, and build the shading gradients if `shading` (normally both happen lazily at the
-  // first frame that needs them), so a viewer can do it off the UI thread. Returns the time in ms.
+  // Classify now, and set up the shading gradients if `shading` (normally both happen at the first
+  // frame that needs them), so a viewer can do it off the UI thread. Returns the time in ms. Gradient
+  // bricks themselves are built lazily, by the rays that shade in them.
   double prepare(int threads = 0, bool shading = false);
   const CellGrid& cells() const { return cells_; }
 
@@ -53,20 +55,40 @@ class Renderer {
   // The step the frame will use for these settings, in mm.
   double effectiveStepMm(const RenderSettings& settings) const;
 
+  // Tests: per pixel of the last frame, the distance (mm from the eye) at which a ray that took a
+  // reused hint started; NaN for every other pixel. Empty unless the frame reused hints.
+  const std::vector<float>& lastHintStarts() const { return hintStarts_; }
+
  private:
   // Each stage runs only when its inputs changed; each returns true if it ran.
   bool ensureLut(double stepMm);
   bool ensureClassified(int threads);
-  bool ensureGradients(int threads);
+  bool ensureGradients();
+  // Fills hints_ from hintSource_ for this camera; false when there is none (first frame, a jump,
+  // another size or projection).
+  bool buildHints(const Camera& camera, const CameraFrame& frame, int width, int height, int threads);
 
   std::shared_ptr<const Volume> volume_;
   TransferFunction tf_;
   CellGrid cells_;
-  GradientVolume gradients_;  // built on the first shaded frame of a volume
+  GradientBricks gradients_;  // set up on the first shaded frame of a volume, filled brick by brick
   TransferLut lut_;
   double lutStep_ = -1;              // < 0: the LUT is stale (new transfer function)
   uint64_t classifiedHash_ = 0;      // transparent set the cells were classified for
   bool classified_ = false;
+  // The last preview frame that reused hints (or could have): its camera and each pixel's first
+  // non-space sample (mm from the eye; +inf where none).
+  struct HintSource {
+    bool valid = false;
+    Camera camera;
+    int width = 0, height = 0;
+    std::vector<float> depth;
+  };
+  HintSource hintSource_;
+  std::vector<float> hints_;       // this frame's start hint per pixel, mm from the eye; +inf = none
+  std::vector<float> hintStarts_;  // see lastHintStarts
+  std::vector<float> entryDepth_;  // this frame's first non-space samples, becoming hintSource_.depth
+  double gradientSetupMs_ = 0;
 };
 
 }  // namespace corridor
