@@ -3,13 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <glm/geometric.hpp>
 #include <iomanip>
 #include <iostream>
 #include <memory>
-#include <thread>
-
-#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "app/cli_validators.h"
 #include "app/commands.h"
@@ -34,21 +33,26 @@ void addBenchCommand(CLI::App& app) {
     std::string reuse = "off";
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("bench", "Fly along a path and compare basic, exact, preview and oracle casting");
+  CLI::App* cmd =
+      app.add_subcommand("bench", "Fly along a path and compare basic, exact, preview and oracle casting");
   addSceneOptions(*cmd, o->scene);
   addViewOptions(*cmd, o->view);
-  cmd->add_option("--frames", o->frames, "Frames to render (each with every method)")->check(CLI::Range(1, 100000));
+  cmd->add_option("--frames", o->frames, "Frames to render (each with every method)")
+      ->check(CLI::Range(1, 100000));
   cmd->add_option("--advance", o->advanceMm, "mm the camera moves per frame with --camera/--look")
       ->check(finiteIn(-1000.0, 1000.0));
   cmd->add_option("--threads", o->threads, "Worker threads (0 = all)")->check(threadCount());
-  cmd->add_option("--stride", o->stride,
-                  "With a path: frames at every Nth waypoint from its start, in sequence (0 = spread over the path)")
+  cmd->add_option(
+         "--stride", o->stride,
+         "With a path: frames at every Nth waypoint from its start, in sequence (0 = spread over the path)")
       ->check(CLI::Range(0, 100000));
   cmd->add_option("--json", o->jsonPath, "Write the results as JSON");
-  cmd->add_flag("--scalar", o->scalar,
-                 "Also render exact, preview and oracle on the scalar kernels (no SIMD packets), paired per frame");
-  cmd->add_option("--reuse", o->reuse,
-                  "Preview reuses the previous preview frame's first hits as start hints (frames in sequence)")
+  cmd->add_flag(
+      "--scalar", o->scalar,
+      "Also render exact, preview and oracle on the scalar kernels (no SIMD packets), paired per frame");
+  cmd->add_option(
+         "--reuse", o->reuse,
+         "Preview reuses the previous preview frame's first hits as start hints (frames in sequence)")
       ->check(CLI::IsMember({"on", "off"}));
   cmd->add_flag("--vtk", o->vtk, "Also time VTK's CPU ray caster on the same views (needs X: xvfb-run -a)");
   cmd->callback([o] {
@@ -83,7 +87,8 @@ void addBenchCommand(CLI::App& app) {
     }
 
     struct Series {
-      std::vector<double> ms, psnr, rmse, differing, spacePct, hintedPct, hintMs, samplesPerRay, footprint, cells, depthErr;
+      std::vector<double> ms, psnr, rmse, differing, spacePct, hintedPct, hintMs, samplesPerRay, footprint,
+          cells, depthErr;
       int maxAbs = 0;
       void add(const MethodResult& r) {
         ms.push_back(r.ms);
@@ -132,18 +137,25 @@ void addBenchCommand(CLI::App& app) {
     j["width"] = settings.width;
     j["height"] = settings.height;
     j["projection"] = o->view.parallelWidthMm > 0 ? "parallel" : "perspective";
-    if (o->view.parallelWidthMm > 0) j["view_width_mm"] = o->view.parallelWidthMm; else j["fov_deg"] = o->view.fovDeg;
+    if (o->view.parallelWidthMm > 0)
+      j["view_width_mm"] = o->view.parallelWidthMm;
+    else
+      j["fov_deg"] = o->view.fovDeg;
     j["step_mm"] = renderer.effectiveStepMm(settings);
     j["threads"] = o->threads > 0 ? o->threads : int(std::thread::hardware_concurrency());
     j["machine"] = machineDescription(o->threads);
     j["build"] = buildType();
-    j["simd"] = std::string(kernels::packetTargetName()) + ", " + std::to_string(kernels::packetWidth()) + " lanes";
+    j["simd"] =
+        std::string(kernels::packetTargetName()) + ", " + std::to_string(kernels::packetWidth()) + " lanes";
     j["classify_ms"] = classifyMs;
     j["enlargement_factor"] = median(enlargement);
-    j["basic"] = {{"median_ms", median(basic.ms)}, {"p90_ms", percentile(basic.ms, 0.9)},
+    j["basic"] = {{"median_ms", median(basic.ms)},
+                  {"p90_ms", percentile(basic.ms, 0.9)},
                   {"samples_per_ray", median(basic.samplesPerRay)}};
-    j["exact"] = {{"median_ms", median(exact.ms)}, {"p90_ms", percentile(exact.ms, 0.9)},
-                  {"max_abs_error", exact.maxAbs}, {"samples_per_ray", median(exact.samplesPerRay)}};
+    j["exact"] = {{"median_ms", median(exact.ms)},
+                  {"p90_ms", percentile(exact.ms, 0.9)},
+                  {"max_abs_error", exact.maxAbs},
+                  {"samples_per_ray", median(exact.samplesPerRay)}};
     j["preview"] = {{"median_ms", median(preview.ms)},
                     {"p90_ms", percentile(preview.ms, 0.9)},
                     {"psnr_db", median(preview.psnr)},
@@ -159,35 +171,39 @@ void addBenchCommand(CLI::App& app) {
                     {"cells_projected", median(preview.cells)},
                     {"mean_footprint_px", median(preview.footprint)},
                     {"samples_per_ray", median(preview.samplesPerRay)}};
-    j["oracle"] = {{"median_ms", median(oracle.ms)}, {"max_abs_error", oracle.maxAbs},
+    j["oracle"] = {{"median_ms", median(oracle.ms)},
+                   {"max_abs_error", oracle.maxAbs},
                    {"samples_per_ray", median(oracle.samplesPerRay)}};
     j["speedup"] = median(basic.ms) / median(preview.ms);
     j["exact_speedup"] = median(basic.ms) / median(exact.ms);
     j["preview_over_oracle"] = median(preview.ms) / median(oracle.ms);
 
     if (o->vtk) {
-      VtkCasterTiming vtk = timeVtkFixedPointCaster(*scene.volume, scene.tf, cameras, settings.width, settings.height,
-                                                    renderer.effectiveStepMm(settings), settings.shading);
+      VtkCasterTiming vtk =
+          timeVtkFixedPointCaster(*scene.volume, scene.tf, cameras, settings.width, settings.height,
+                                  renderer.effectiveStepMm(settings), settings.shading);
       if (vtk.available) {
-        j["vtk_fixed_point"] = {{"median_ms", median(vtk.msPerFrame)}, {"p90_ms", percentile(vtk.msPerFrame, 0.9)}};
+        j["vtk_fixed_point"] = {{"median_ms", median(vtk.msPerFrame)},
+                                {"p90_ms", percentile(vtk.msPerFrame, 0.9)}};
         j["exact_vs_vtk"] = median(vtk.msPerFrame) / median(exact.ms);
       } else {
         j["vtk_fixed_point"] = {{"unavailable", vtk.note}};
       }
     }
     std::cout << std::fixed << std::setprecision(2);
-    std::cout << "bench: " << scene.name << ", " << cameras.size() << " frames " << settings.width << "x" << settings.height
-              << " " << j["projection"].get<std::string>() << ", step " << j["step_mm"].get<double>()
-              << " mm, enlargement " << j["enlargement_factor"].get<double>() << ", " << j["threads"].get<int>()
-              << " threads, " << j["build"].get<std::string>() << ", packets "
-              << j["simd"].get<std::string>() << "\n";
+    std::cout << "bench: " << scene.name << ", " << cameras.size() << " frames " << settings.width << "x"
+              << settings.height << " " << j["projection"].get<std::string>() << ", step "
+              << j["step_mm"].get<double>() << " mm, enlargement " << j["enlargement_factor"].get<double>()
+              << ", " << j["threads"].get<int>() << " threads, " << j["build"].get<std::string>()
+              << ", packets " << j["simd"].get<std::string>() << "\n";
     std::cout << "method    median ms   p90 ms  vs basic  samples/ray  PSNR dB  differing%  max err\n";
     auto row = [&](const char* name, const Series& s, bool errors) {
-      std::cout << std::setw(8) << std::left << name << std::right << std::setw(11) << median(s.ms) << std::setw(9)
-                << percentile(s.ms, 0.9) << std::setw(9) << median(basic.ms) / median(s.ms) << "x"
-                << std::setw(12) << median(s.samplesPerRay);
+      std::cout << std::setw(8) << std::left << name << std::right << std::setw(11) << median(s.ms)
+                << std::setw(9) << percentile(s.ms, 0.9) << std::setw(9) << median(basic.ms) / median(s.ms)
+                << "x" << std::setw(12) << median(s.samplesPerRay);
       if (errors)
-        std::cout << std::setw(9) << median(s.psnr) << std::setw(12) << median(s.differing) << std::setw(9) << s.maxAbs;
+        std::cout << std::setw(9) << median(s.psnr) << std::setw(12) << median(s.differing) << std::setw(9)
+                  << s.maxAbs;
       std::cout << "\n";
     };
     row("basic", basic, false);
@@ -201,12 +217,14 @@ void addBenchCommand(CLI::App& app) {
       for (int i = 0; i < 3; ++i) {
         const std::string name = std::string(names[i]) + "/s";
         row(name.c_str(), scalarSeries[i], true);
-        scalarJson[names[i]] = {{"median_ms", median(scalarSeries[i].ms)},
-                                {"max_abs_error", scalarSeries[i].maxAbs},
-                                {"packets_speedup", median(scalarSeries[i].ms) / median(packetSeries[i]->ms)}};
+        scalarJson[names[i]] = {
+            {"median_ms", median(scalarSeries[i].ms)},
+            {"max_abs_error", scalarSeries[i].maxAbs},
+            {"packets_speedup", median(scalarSeries[i].ms) / median(packetSeries[i]->ms)}};
       }
-      std::cout << "scalar kernels (/s) over packets: exact " << scalarJson["exact"]["packets_speedup"].get<double>()
-                << "x, preview " << scalarJson["preview"]["packets_speedup"].get<double>() << "x, oracle "
+      std::cout << "scalar kernels (/s) over packets: exact "
+                << scalarJson["exact"]["packets_speedup"].get<double>() << "x, preview "
+                << scalarJson["preview"]["packets_speedup"].get<double>() << "x, oracle "
                 << scalarJson["oracle"]["packets_speedup"].get<double>() << "x\n";
       j["scalar_kernels"] = scalarJson;
     }

@@ -6,8 +6,6 @@
 #include <iostream>
 #include <memory>
 
-#include <glm/vec3.hpp>
-
 #include "app/cli_validators.h"
 #include "app/commands.h"
 #include "io/gas_segments.h"
@@ -40,26 +38,30 @@ void addCenterlineCommand(CLI::App& app) {
   cmd->add_option("-o,--output", o->output, "Path file to write (x y z world mm per line)")->required();
   cmd->add_option("--series", o->series, "DICOM series UID (default: the largest in the directory)");
   auto* seed =
-      cmd->add_option("--seed", o->seed,
-                      "Seed inside the lumen, world mm x,y,z (default: the largest air region inside the body)")
+      cmd->add_option(
+             "--seed", o->seed,
+             "Seed inside the lumen, world mm x,y,z (default: the largest air region inside the body)")
           ->delimiter(',')
           ->expected(3)
           ->check(finiteCoordinate());
-  auto* seedVoxel = cmd->add_option("--seed-voxel", o->seedVoxel, "Seed as voxel indices i,j,k instead of world mm")
-                        ->delimiter(',')
-                        ->expected(3)
-                        ->check(finiteIn(-1e6, 1e6))
-                        ->excludes(seed);
+  auto* seedVoxel =
+      cmd->add_option("--seed-voxel", o->seedVoxel, "Seed as voxel indices i,j,k instead of world mm")
+          ->delimiter(',')
+          ->expected(3)
+          ->check(finiteIn(-1e6, 1e6))
+          ->excludes(seed);
   cmd->add_option("--segment", o->segment,
                   "Gas segment N as `corridor segments` lists them (1 = largest, over 20 ml), end to end")
       ->check(CLI::Range(1, 1000000))
       ->excludes(seed)
       ->excludes(seedVoxel);
-  cmd->add_option("--to", o->to, "End point, world mm x,y,z (default: the lumen point farthest from the start)")
+  cmd->add_option("--to", o->to,
+                  "End point, world mm x,y,z (default: the lumen point farthest from the start)")
       ->delimiter(',')
       ->expected(3)
       ->check(finiteCoordinate());
-  cmd->add_option("--threshold", o->thresholdHu, "Lumen = voxels below this HU")->check(finiteIn(-1100.0, 0.0));
+  cmd->add_option("--threshold", o->thresholdHu, "Lumen = voxels below this HU")
+      ->check(finiteIn(-1100.0, 0.0));
   cmd->add_option("--spacing", o->spacingMm, "mm between output points")->check(finiteIn(0.05, 50.0));
   cmd->add_option("--smooth", o->smoothingMm, "Gaussian smoothing sigma along the path, mm")
       ->check(finiteIn(0.0, 50.0));

@@ -28,7 +28,8 @@ void addRenderCommand(CLI::App& app) {
   cmd->add_option("-o,--output", o->output, "Output PNG")->required();
   cmd->add_option("--stats", o->statsPath, "Write the frame statistics as JSON");
   cmd->add_option("--threads", o->threads, "Worker threads (0 = all)")->check(threadCount());
-  cmd->add_option("--repeat", o->repeat, "Render the frame this many times (for profiling); the last is reported")
+  cmd->add_option("--repeat", o->repeat,
+                  "Render the frame this many times (for profiling); the last is reported")
       ->check(CLI::Range(1, 100000));
   cmd->callback([o] {
     RenderSettings settings = settingsFromOptions(o->view);  // refuse absurd sizes before loading

@@ -68,7 +68,8 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
   cmd.add_flag("--autopilot", o.autopilot, "Start with the autopilot playing");
   cmd.add_flag("--no-panel", o.noPanel, "Hide the ImGui panel (Tab toggles it)");
   cmd.add_option("--threads", o.threads, "Render threads (0 = all)")->check(threadCount());
-  cmd.add_flag("--reading", o.reading, "Reading layout: slices beside the 3-D view, picking, findings, coverage");
+  cmd.add_flag("--reading", o.reading,
+               "Reading layout: slices beside the 3-D view, picking, findings, coverage");
   cmd.add_option("--session", o.sessionPath,
                  "Reading session JSON: restored when it exists, written by Save (implies --reading)");
   if (headless) {

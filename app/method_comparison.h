@@ -21,7 +21,7 @@ struct MethodResult {
 };
 
 struct ViewComparison {
-  MethodResult basic;  // error fields zero
+  MethodResult basic;                 // error fields zero
   std::vector<MethodResult> methods;  // in the order given
 };
 
@@ -29,7 +29,9 @@ ViewComparison compareMethods(Renderer& renderer, const Camera& camera, const Re
                               const std::vector<Method>& methods);
 
 double percentile(std::vector<double> values, double p);
-inline double median(const std::vector<double>& values) { return percentile(values, 0.5); }
+inline double median(const std::vector<double>& values) {
+  return percentile(values, 0.5);
+}
 
 // "Intel(R) Xeon(R) ..., 2 threads" from /proc/cpuinfo and the thread count used.
 std::string machineDescription(int threads);

@@ -237,7 +237,8 @@ std::vector<glm::dvec3> smooth(const std::vector<glm::dvec3>& in, double sigmaMm
   const double sigma = sigmaMm / step;
   std::vector<glm::dvec3> out(in.size());
   for (int i = 0; i < n; ++i) {
-    const int reach = std::min({int(std::min(1e9, std::ceil(3 * sigma))), i, n - 1 - i});  // NaN, huge: no INT_MIN
+    const int reach =
+        std::min({int(std::min(1e9, std::ceil(3 * sigma))), i, n - 1 - i});  // NaN, huge: no INT_MIN
     const double s = std::min(sigma, std::max(reach / 3.0, 1e-9));
     glm::dvec3 sum(0.0);
     double wsum = 0;

@@ -1,10 +1,5 @@
 #include "io/vtk_reference_caster.h"
 
-#include "io/vtk_volume_image.h"
-
-#include <chrono>
-#include <cstdlib>
-
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkFixedPointVolumeRayCastMapper.h>
@@ -16,11 +11,16 @@
 #include <vtkVolume.h>
 #include <vtkVolumeProperty.h>
 
+#include <chrono>
+#include <cstdlib>
+
+#include "io/vtk_volume_image.h"
+
 namespace corridor {
 
 VtkCasterTiming timeVtkFixedPointCaster(const Volume& vol, const TransferFunction& tf,
-                                        const std::vector<Camera>& cameras, int width, int height, double stepMm,
-                                        bool shading) {
+                                        const std::vector<Camera>& cameras, int width, int height,
+                                        double stepMm, bool shading) {
   VtkCasterTiming out;
   const char* display = std::getenv("DISPLAY");
   if (!display || !*display) {
@@ -86,7 +86,8 @@ VtkCasterTiming timeVtkFixedPointCaster(const Volume& vol, const TransferFunctio
     place(c);
     auto t0 = std::chrono::steady_clock::now();
     window->Render();
-    out.msPerFrame.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    out.msPerFrame.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
   out.available = true;
   return out;

@@ -13,14 +13,14 @@ namespace corridor {
 
 struct VtkCasterTiming {
   bool available = false;
-  std::string note;           // why unavailable
+  std::string note;  // why unavailable
   std::vector<double> msPerFrame;
 };
 
 // Renders each camera once at full image resolution with the given sample distance (mm), trilinear
 // interpolation and headlight shading like corridor's, after one untimed warm-up frame.
 VtkCasterTiming timeVtkFixedPointCaster(const Volume& volume, const TransferFunction& tf,
-                                        const std::vector<Camera>& cameras, int width, int height, double stepMm,
-                                        bool shading);
+                                        const std::vector<Camera>& cameras, int width, int height,
+                                        double stepMm, bool shading);
 
 }  // namespace corridor

@@ -1,12 +1,12 @@
 #pragma once
 // Private to io/: the renderer's Volume as a vtkImageData (a copy of the int16 samples), for the VTK
 // writer and VTK's reference ray caster.
-#include <cstring>
-
 #include <vtkImageData.h>
 #include <vtkPointData.h>
 #include <vtkShortArray.h>
 #include <vtkSmartPointer.h>
+
+#include <cstring>
 
 #include "renderer/volume.h"
 

@@ -2,7 +2,6 @@
 // Pinhole or parallel camera in world mm, and the image-plane mapping the renderer and the corridor
 // footprints share.
 #include <cmath>
-
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
@@ -11,12 +10,12 @@ namespace corridor {
 enum class Projection { Perspective, Parallel };
 
 struct Camera {
-  glm::dvec3 position{0.0};       // world mm; for parallel, the centre of the image plane
-  glm::dvec3 forward{0, 0, 1};    // viewing direction (need not be normalised)
-  glm::dvec3 up{0, -1, 0};        // approximate up; orthogonalised against forward
+  glm::dvec3 position{0.0};     // world mm; for parallel, the centre of the image plane
+  glm::dvec3 forward{0, 0, 1};  // viewing direction (need not be normalised)
+  glm::dvec3 up{0, -1, 0};      // approximate up; orthogonalised against forward
   Projection projection = Projection::Perspective;
-  double verticalFovDeg = 90.0;   // perspective only, in (0, 180)
-  double viewWidthMm = 100.0;     // parallel only: image width in world mm
+  double verticalFovDeg = 90.0;  // perspective only, in (0, 180)
+  double viewWidthMm = 100.0;    // parallel only: image width in world mm
 
   static Camera lookAt(const glm::dvec3& eye, const glm::dvec3& target, const glm::dvec3& up);
   bool operator==(const Camera&) const = default;
@@ -28,8 +27,8 @@ struct CameraFrame {
   glm::dvec3 eye, right, up, forward;  // orthonormal; up = right x forward
   Projection projection;
   int width = 0, height = 0;
-  double tanHalfY = 1, tanHalfX = 1;   // perspective
-  double halfWidthMm = 1, halfHeightMm = 1;  // parallel
+  double tanHalfY = 1, tanHalfX = 1;          // perspective
+  double halfWidthMm = 1, halfHeightMm = 1;   // parallel
   double ndcPerPixelX = 1, ndcPerPixelY = 1;  // 2 / width, 2 / height: ray() multiplies, once per pixel
 
   // Throws std::invalid_argument when the camera (position, forward, up, lens) or the frame built

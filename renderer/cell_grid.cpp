@@ -1,15 +1,15 @@
 #include "renderer/cell_grid.h"
 
-#include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <limits>
-#include <utility>
-
-#include <glm/common.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <glm/common.hpp>
+#include <limits>
+#include <utility>
 
 namespace corridor {
 
@@ -19,16 +19,16 @@ namespace {
 // a cell is space when one transparent run [runLo, runHi] (see classify) holds its range with the
 // 1 HU margin, that is lo > runLo and hi < runHi. Plain loops over restrict pointers, so the compiler
 // vectorises them. Returns the number of space cells.
-size_t classifyRowAgainstRuns(const int16_t* __restrict mn, const int16_t* __restrict mx, size_t sx, int cells,
-                              const int runLo[4], const int runHi[4], uint8_t* __restrict out) {
+size_t classifyRowAgainstRuns(const int16_t* __restrict mn, const int16_t* __restrict mx, size_t sx,
+                              int cells, const int runLo[4], const int runHi[4], uint8_t* __restrict out) {
   const int a0 = runLo[0], a1 = runLo[1], a2 = runLo[2], a3 = runLo[3];
   const int b0 = runHi[0], b1 = runHi[1], b2 = runHi[2], b3 = runHi[3];
   size_t space = 0;
   for (int i = 0; i < cells; ++i) {
     const int lo = std::min(mn[i], mn[i + sx]);
     const int hi = std::max(mx[i], mx[i + sx]);
-    const int isSpace = ((lo > a0) & (hi < b0)) | ((lo > a1) & (hi < b1)) | ((lo > a2) & (hi < b2)) |
-                        ((lo > a3) & (hi < b3));
+    const int isSpace =
+        ((lo > a0) & (hi < b0)) | ((lo > a1) & (hi < b1)) | ((lo > a2) & (hi < b2)) | ((lo > a3) & (hi < b3));
     out[i] = uint8_t(1 - isSpace);
     space += size_t(isSpace);
   }
@@ -72,7 +72,9 @@ void CellGrid::classify(const Volume& volume, const TransferLut& lut, int thread
   int runLo[kMaxRuns], runHi[kMaxRuns];
   for (size_t r2 = 0; r2 < kMaxRuns; ++r2) {
     const bool used = r2 < runs.size();
-    runLo[r2] = !used ? 0 : runs[r2].first == -TransferLut::kOffset ? std::numeric_limits<int>::min() : runs[r2].first;
+    runLo[r2] = !used                                     ? 0
+                : runs[r2].first == -TransferLut::kOffset ? std::numeric_limits<int>::min()
+                                                          : runs[r2].first;
     runHi[r2] = used ? runs[r2].second : std::numeric_limits<int>::min();  // unused: no hi is below
   }
 
@@ -147,8 +149,8 @@ void CellGrid::classify(const Volume& volume, const TransferLut& lut, int thread
           dist = uint8_t(std::min(best, 255));
         }
   };
-  relax(-1, 0, 1);   // forward: neighbours with smaller (z, y, x)
-  relax(0, 1, -1);   // backward: neighbours with larger (z, y, x)
+  relax(-1, 0, 1);  // forward: neighbours with smaller (z, y, x)
+  relax(0, 1, -1);  // backward: neighbours with larger (z, y, x)
   spaceCells_ = spaceTotal.load();
   lastMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }

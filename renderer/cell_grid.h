@@ -2,9 +2,8 @@
 // The paper's pre-processing step: every cell (the 2x2x2 voxels with lower corner (i,j,k)) gets a
 // one-byte code, space (transparent for every value its voxels span) or non-space.
 #include <cstdint>
-#include <vector>
-
 #include <glm/vec3.hpp>
+#include <vector>
 
 #include "renderer/transfer_function.h"
 #include "renderer/volume.h"
@@ -45,7 +44,7 @@ class CellGrid {
   double lastClassifyMs() const { return lastMs_; }
 
  private:
-  glm::ivec3 cellDims_{0};   // max(dims - 1, 1) per axis: a 1-voxel axis still has one (flat) cell
+  glm::ivec3 cellDims_{0};  // max(dims - 1, 1) per axis: a 1-voxel axis still has one (flat) cell
   glm::ivec3 brickDims_{0};
   std::vector<uint8_t> codes_;          // 0 = space, 1 = non-space
   std::vector<uint8_t> brickDistance_;  // see brickDistance

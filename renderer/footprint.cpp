@@ -1,7 +1,6 @@
 #include "renderer/footprint.h"
 
 #include <algorithm>
-
 #include <glm/geometric.hpp>
 
 namespace corridor {
@@ -57,7 +56,8 @@ void FootprintTemplate::build(const CameraFrame& frame, const glm::dvec3& spacin
   valid = true;
 }
 
-CellProjector::CellProjector(const CameraFrame& frame, const glm::dvec3& gridOrigin, const glm::dvec3& spacing) {
+CellProjector::CellProjector(const CameraFrame& frame, const glm::dvec3& gridOrigin,
+                             const glm::dvec3& spacing) {
   auto cameraCoords = [&](const glm::dvec3& d) {
     return glm::dvec3(glm::dot(d, frame.right), glm::dot(d, frame.up), glm::dot(d, frame.forward));
   };
@@ -73,7 +73,8 @@ CellProjector::CellProjector(const CameraFrame& frame, const glm::dvec3& gridOri
 }
 
 bool CellProjector::projectBlock(const glm::ivec3& lo, int edge, ConvexOutline& out) const {
-  const glm::dvec3 base = origin_ + double(lo.x) * step_[0] + double(lo.y) * step_[1] + double(lo.z) * step_[2];
+  const glm::dvec3 base =
+      origin_ + double(lo.x) * step_[0] + double(lo.y) * step_[1] + double(lo.z) * step_[2];
   const double e = double(edge);
   glm::dvec2 projected[8];
   for (int c = 0; c < 8; ++c) {

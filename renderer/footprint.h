@@ -1,9 +1,8 @@
 #pragma once
 // Projected cell outlines on the image plane (pixel units) and their pixel coverage. A pixel is
 // covered when its centre (px + 0.5, py + 0.5) lies inside the convex outline, edges included.
-#include <vector>
-
 #include <glm/vec2.hpp>
+#include <vector>
 
 #include "renderer/camera.h"
 
@@ -55,8 +54,8 @@ class CellProjector {
   bool projectBlock(const glm::ivec3& lo, int edge, ConvexOutline& out) const;
 
  private:
-  glm::dvec3 origin_;    // camera coordinates (right, up, forward) of voxel (0,0,0), mm
-  glm::dvec3 step_[3];   // camera coordinates of one voxel step along x, y, z
+  glm::dvec3 origin_;         // camera coordinates (right, up, forward) of voxel (0,0,0), mm
+  glm::dvec3 step_[3];        // camera coordinates of one voxel step along x, y, z
   double sx_, sy_, cx_, cy_;  // pixel = (c + s * x / z) per axis
 };
 

@@ -24,7 +24,7 @@ void rasterizeOutline(const ConvexOutline& o, const PixelRect& clip, double grow
   const double orient = area2 >= 0 ? 1.0 : -1.0;
   struct EdgeBound {
     double base, slope;
-    int side;  // +1: left bound (x >=), -1: right bound (x <=), 0: horizontal (y test only)
+    int side;       // +1: left bound (x >=), -1: right bound (x <=), 0: horizontal (y test only)
     double yLimit;  // horizontal edges: the row must satisfy side0 * y >= yLimit
   };
   EdgeBound edges[8];
@@ -37,7 +37,7 @@ void rasterizeOutline(const ConvexOutline& o, const PixelRect& clip, double grow
       double len = std::sqrt(ex * ex + ey * ey);
       if (len == 0) continue;
       // orient * (ex * (y - a.y) - ey * (x - a.x)) >= -grow * len
-      double coef = -orient * ey;  // multiplies x
+      double coef = -orient * ey;                               // multiplies x
       double k = -grow * len + orient * (ex * a.y - ey * a.x);  // rhs = k - orient * ex * y
       EdgeBound& e = edges[edgeCount++];
       if (coef != 0) {

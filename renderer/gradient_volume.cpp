@@ -1,12 +1,12 @@
 #include "renderer/gradient_volume.h"
 
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 
 namespace corridor {
 
@@ -15,7 +15,8 @@ void GradientVolume::build(const Volume& vol, int threads) {
   const glm::ivec3 d = vol.dims;
   // One pad byte: the ray kernels load each voxel's x, y, z as 4 bytes.
   dirs_.assign(vol.voxelCount() * 3 + 1, 0);
-  const float invSpan[3] = {float(1.0 / vol.spacing.x), float(1.0 / vol.spacing.y), float(1.0 / vol.spacing.z)};
+  const float invSpan[3] = {float(1.0 / vol.spacing.x), float(1.0 / vol.spacing.y),
+                            float(1.0 / vol.spacing.z)};
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, d.z), [&](const tbb::blocked_range<int>& r) {

@@ -12,7 +12,8 @@ namespace corridor {
 // Direction of voxel (x, y, z): central differences (one-sided at the border) in HU per mm, scaled to
 // length 127 and rounded half away from zero; (0, 0, 0) where the volume is flat. invSpan holds
 // 1 / spacing per axis as float. GradientVolume and GradientBricks both store exactly this.
-inline void centralDifferenceDirection(const Volume& vol, const float invSpan[3], int x, int y, int z, int8_t out[3]) {
+inline void centralDifferenceDirection(const Volume& vol, const float invSpan[3], int x, int y, int z,
+                                       int8_t out[3]) {
   const glm::ivec3 d = vol.dims;
   const int16_t* p = vol.hu.data() + vol.index(x, y, z);
   const ptrdiff_t sy = d.x, sz = ptrdiff_t(d.x) * d.y;

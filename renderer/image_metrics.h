@@ -5,12 +5,12 @@
 namespace corridor {
 
 struct ImageError {
-  double psnrDb = 0;          // 20 log10(255 / rmse); +infinity for identical images
-  double rmse = 0;            // over RGB channels, in 0..255 units
-  int maxAbsError = 0;        // largest channel difference, 0..255
+  double psnrDb = 0;              // 20 log10(255 / rmse); +infinity for identical images
+  double rmse = 0;                // over RGB channels, in 0..255 units
+  int maxAbsError = 0;            // largest channel difference, 0..255
   double pixelsDifferingPct = 0;  // share of pixels with some channel off by more than 2/255
-  double depthMeanAbsMm = 0;  // first-hit depth error over pixels finite in both
-  double depthMissPct = 0;    // pixels finite in exactly one of the two depth buffers
+  double depthMeanAbsMm = 0;      // first-hit depth error over pixels finite in both
+  double depthMissPct = 0;        // pixels finite in exactly one of the two depth buffers
 };
 
 // Images must have equal size; throws std::invalid_argument otherwise.

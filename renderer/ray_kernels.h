@@ -29,8 +29,8 @@ struct Grid {
   int cnx = 1, cny = 1, cnz = 1;          // cell dims
   int bnx = 1, bny = 1;                   // brick dims (x, y)
   const uint8_t* codes = nullptr;
-  const uint8_t* brickDistance = nullptr;  // CellGrid::brickDistance
-  const float* lut = nullptr;              // TransferLut::entries: alpha, red, green, blue per value
+  const uint8_t* brickDistance = nullptr;     // CellGrid::brickDistance
+  const float* lut = nullptr;                 // TransferLut::entries: alpha, red, green, blue per value
   const GradientBricks* gradients = nullptr;  // shading directions, built lazily per brick; shading only
 };
 
@@ -65,7 +65,9 @@ inline F4 load4(const float* p) {
   return v;
 }
 
-inline F4 lerp4(F4 a, F4 b, float t) { return a + t * (b - a); }
+inline F4 lerp4(F4 a, F4 b, float t) {
+  return a + t * (b - a);
+}
 
 // Four int8 at p as floats. The generic conversion compiles to a scalar loop; SSE4.1 widens in one
 // instruction, SSE2 by unpacking and an arithmetic shift.
@@ -109,7 +111,9 @@ inline size_t cellOf(const Grid& g, const Loc& l) {
   return size_t(l.ix) + size_t(g.cnx) * (size_t(l.iy) + size_t(g.cny) * size_t(l.iz));
 }
 
-inline float lerp(float a, float b, float t) { return a + t * (b - a); }
+inline float lerp(float a, float b, float t) {
+  return a + t * (b - a);
+}
 
 inline float trilinear(const Grid& g, const Loc& l) {
   const int16_t* p = g.hu + size_t(l.ix) + g.rowStride * size_t(l.iy) + g.sliceStride * size_t(l.iz);
@@ -122,14 +126,14 @@ inline float trilinear(const Grid& g, const Loc& l) {
 
 // One ray in voxel coordinates, clipped to the volume; sample k lies at entry + (k * step) * dir.
 struct Ray {
-  float ox, oy, oz;      // voxel position at sample 0
-  float dx, dy, dz;      // voxels per mm of ray
-  float idx, idy, idz;   // 1 / (dx, dy, dz): mm of ray per voxel, infinite on axes it does not move along
-  float step;            // mm
-  float invStep;         // 1 / step
-  float lx, ly, lz;      // world unit vector towards the eye (headlight)
-  double tEnter;         // mm from the eye (or image plane) to sample 0
-  int64_t count;         // samples on the clipped segment
+  float ox, oy, oz;     // voxel position at sample 0
+  float dx, dy, dz;     // voxels per mm of ray
+  float idx, idy, idz;  // 1 / (dx, dy, dz): mm of ray per voxel, infinite on axes it does not move along
+  float step;           // mm
+  float invStep;        // 1 / step
+  float lx, ly, lz;     // world unit vector towards the eye (headlight)
+  double tEnter;        // mm from the eye (or image plane) to sample 0
+  int64_t count;        // samples on the clipped segment
 };
 
 struct Accum {
@@ -172,8 +176,8 @@ inline F4 interpolatedGradient(const Grid& g, const Loc& l) {
 // Classifies, shades and composites sample k with value v in cell l. Returns true when the ray
 // is opaque enough to stop.
 template <bool kShade>
-inline bool composite(const Grid& g, const Ray& ray, int64_t k, const Loc& l, float v,
-                      const Shading& sh, Accum& acc, Counters& c) {
+inline bool composite(const Grid& g, const Ray& ray, int64_t k, const Loc& l, float v, const Shading& sh,
+                      Accum& acc, Counters& c) {
   float idx = v + 32768.f;
   int i = int(idx);
   float f = idx - float(i);

@@ -4,10 +4,14 @@ namespace corridor {
 
 const char* toString(RenderMode mode) {
   switch (mode) {
-    case RenderMode::Basic: return "basic";
-    case RenderMode::Exact: return "exact";
-    case RenderMode::Preview: return "preview";
-    case RenderMode::Oracle: return "oracle";
+    case RenderMode::Basic:
+      return "basic";
+    case RenderMode::Exact:
+      return "exact";
+    case RenderMode::Preview:
+      return "preview";
+    case RenderMode::Oracle:
+      return "oracle";
   }
   return "?";
 }

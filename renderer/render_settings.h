@@ -24,7 +24,7 @@ struct CorridorSettings {
   // the bypassed boundary cells of the paper's Figure 4 lie just in front of the projected cell, so
   // a one-voxel guard removes most of the preview error for a few extra cell checks (corridor report).
   double guardVoxels = 1.0;
-  int edgeRecheckPx = 0; // footprint pixels within this many pixels of the outline cast their own ray
+  int edgeRecheckPx = 0;  // footprint pixels within this many pixels of the outline cast their own ray
   // Edge of the projected block in cells (odd, 1..7): 1 projects the first non-space cell itself, as in
   // the paper; 3 projects the 3x3x3 cells centred on it, so one searching ray fills about 9x the pixels,
   // and footprint rays start at their entry into the block, a cell before the projected cell.
@@ -43,11 +43,11 @@ struct CorridorSettings {
 struct RenderSettings {
   RenderMode mode = RenderMode::Preview;
   int width = 256, height = 256;
-  double stepMm = 0.0;            // <= 0: half the smallest voxel spacing
-  bool shading = true;            // gradients and Blinn-Phong headlight; off = emission/absorption only
-  double opacityCutoff = 0.98;    // early ray termination
-  int threads = 0;                // <= 0: all hardware threads
-  int tileSize = 64;              // image tiles scheduled across threads; preview footprints clip to tiles
+  double stepMm = 0.0;          // <= 0: half the smallest voxel spacing
+  bool shading = true;          // gradients and Blinn-Phong headlight; off = emission/absorption only
+  double opacityCutoff = 0.98;  // early ray termination
+  int threads = 0;              // <= 0: all hardware threads
+  int tileSize = 64;            // image tiles scheduled across threads; preview footprints clip to tiles
   CorridorSettings corridor;
   // Integrate rays in SIMD packets (renderer/ray_packets.h). The image and the statistics are
   // bit-identical either way (tested); off runs the scalar reference kernels.

@@ -1,19 +1,19 @@
 #include "renderer/renderer.h"
 
-#include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <cmath>
-#include <limits>
-#include <mutex>
-#include <optional>
-
-#include <glm/common.hpp>
-#include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <limits>
+#include <mutex>
+#include <optional>
 
 #include "renderer/footprint.h"
 #include "renderer/ray_kernels.h"
@@ -41,7 +41,7 @@ void Renderer::setTransferFunction(const TransferFunction& tf) {
   if (tf == tf_ && lutStep_ >= 0) return;  // callers (the viewer) pass the current function every frame
   tf_ = tf;
   hintSource_.valid = false;  // other non-space cells
-  lutStep_ = -1;  // LUT rebuilt at next frame; classification only if the transparent set changed
+  lutStep_ = -1;              // LUT rebuilt at next frame; classification only if the transparent set changed
 }
 
 double Renderer::effectiveStepMm(const RenderSettings& s) const {
@@ -102,14 +102,14 @@ struct FrameContext {
   RenderMode mode;
   bool corridor;  // preview with space cells present: the distance buffer is used
   CorridorSettings corridorSettings;
-  float guardMm;   // corridorSettings.guardVoxels in mm for this volume
-  int blockRadius;           // cells the projected block extends on each side of the projected cell
-  FootprintTemplate tmpl;  // parallel projection only
+  float guardMm;            // corridorSettings.guardVoxels in mm for this volume
+  int blockRadius;          // cells the projected block extends on each side of the projected cell
+  FootprintTemplate tmpl;   // parallel projection only
   CellProjector projector;  // perspective
   const Image* oracle;
-  const float* hints;  // reuseHints: start hint per pixel (+inf none), or null
-  float* hintStarts;   // where hinted rays started (tests), or null
-  float* entryOut;     // reuseHints: each ray's first non-space sample, mm (+inf none), or null
+  const float* hints;            // reuseHints: start hint per pixel (+inf none), or null
+  float* hintStarts;             // where hinted rays started (tests), or null
+  float* entryOut;               // reuseHints: each ray's first non-space sample, mm (+inf none), or null
   const CameraFrame* prevFrame;  // hints: the frame they come from, and its first non-space samples
   const float* prevEntry;
   int tileSize;
@@ -253,9 +253,9 @@ struct PacketQueue {
 // Where a pixel with reuse hint `hintMm` starts: a guard before the hint, provided the previous frame
 // saw space there (previousFrameSawSpace) and the cells every half guard from 1 to 8 guards before the
 // start are space, so the ray starts at most a guard behind its own first non-space sample unless a
-// wall thinner than half a guard lies between those checks. Where only the cell one guard before the start is non-space (the
-// wall came closer), the start steps back a guard, at most 4 times. False: no verified start, the
-// corridor decides.
+// wall thinner than half a guard lies between those checks. Where only the cell one guard before the start is
+// non-space (the wall came closer), the start steps back a guard, at most 4 times. False: no verified start,
+// the corridor decides.
 bool verifiedHintStart(const FrameContext& fc, const Ray& ray, int px, int py, float hintMm, Counters& c,
                        double& startMm) {
   const double guard = double(fc.guardMm);
@@ -267,7 +267,8 @@ bool verifiedHintStart(const FrameContext& fc, const Ray& ray, int px, int py, f
     int blocked = 0;  // the first check (in half guards before the start) that found a non-space cell
     for (int j = 2; j <= 16 && !blocked; ++j) {
       const double at = startMm - 0.5 * j * guard - ray.tEnter;
-      const int64_t k = std::clamp<int64_t>(int64_t(std::floor(std::max(at, 0.0) * fc.invStep)), 0, ray.count - 1);
+      const int64_t k =
+          std::clamp<int64_t>(int64_t(std::floor(std::max(at, 0.0) * fc.invStep)), 0, ray.count - 1);
       const float s = float(k) * ray.step;
       const Loc l = kernels::locate(g, ray.ox + s * ray.dx, ray.oy + s * ray.dy, ray.oz + s * ray.dz);
       ++c.cellChecks;
@@ -440,11 +441,12 @@ bool Renderer::buildHints(const Camera& camera, const CameraFrame& frame, int w,
   const glm::dvec3& sp = volume_->spacing;
   const double voxelMm = std::cbrt(sp.x * sp.y * sp.z);
   const glm::dvec3 moved = frame.eye - prev.eye;
-  if (std::sqrt(glm::dot(moved, moved)) > 8.0 * voxelMm || glm::dot(frame.forward, prev.forward) < std::cos(0.1745))
+  if (std::sqrt(glm::dot(moved, moved)) > 8.0 * voxelMm ||
+      glm::dot(frame.forward, prev.forward) < std::cos(0.1745))
     return false;
   hints_.assign(size_t(w) * size_t(h), std::numeric_limits<float>::infinity());
-  // The first non-space samples of every 4th pixel in x and y are reprojected, and each lands in the 7x7 pixels
-  // around its new position (gaps of up to 6 pixels, as forward motion spreads hits apart, stay
+  // The first non-space samples of every 4th pixel in x and y are reprojected, and each lands in the 7x7
+  // pixels around its new position (gaps of up to 6 pixels, as forward motion spreads hits apart, stay
   // covered), keeping the nearest: a hint is the closest one seen within about 3 pixels. Rows
   // of hits are reprojected in parallel, then destination row bands take the minimum in parallel,
   // each scanning only the hit rows that reach it: the same hints for any thread count.
@@ -471,7 +473,8 @@ bool Renderer::buildHints(const Camera& camera, const CameraFrame& frame, int w,
         prev.ray(px + 0.5, py + 0.5, o, dir);
         const glm::dvec3 hit = o + double(d) * dir;
         glm::dvec2 q;
-        if (!frame.project(hit, q) || !(q.x > -kStride && q.x < w + kStride && q.y > -kStride && q.y < h + kStride))
+        if (!frame.project(hit, q) ||
+            !(q.x > -kStride && q.x < w + kStride && q.y > -kStride && q.y < h + kStride))
           continue;
         const glm::dvec3 toHit = hit - frame.eye;
         l.qx = int(std::floor(q.x));
@@ -554,7 +557,8 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   // The corridor only pays off when rays can cross space cells.
                   .corridor = mode == RenderMode::Preview && cells_.spaceCells() > 0,
                   .corridorSettings = settings.corridor,
-                  .guardMm = float(settings.corridor.guardVoxels * std::cbrt(vol.spacing.x * vol.spacing.y * vol.spacing.z)),
+                  .guardMm = float(settings.corridor.guardVoxels *
+                                   std::cbrt(vol.spacing.x * vol.spacing.y * vol.spacing.z)),
                   .blockRadius = std::clamp(settings.corridor.blockCells, 1, 7) / 2,
                   .tmpl = {},
                   .projector = CellProjector(frame, vol.origin, vol.spacing),
@@ -628,11 +632,12 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   } else {
     tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
     arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1),
-                        [&](const tbb::blocked_range<int>& r) {
-                          for (int t = r.begin(); t != r.end(); ++t) runTile(t);
-                        },
-                        tbb::simple_partitioner());
+      tbb::parallel_for(
+          tbb::blocked_range<int>(0, tiles, 1),
+          [&](const tbb::blocked_range<int>& r) {
+            for (int t = r.begin(); t != r.end(); ++t) runTile(t);
+          },
+          tbb::simple_partitioner());
     });
   }
 

@@ -73,8 +73,8 @@ class Renderer {
   CellGrid cells_;
   GradientBricks gradients_;  // set up on the first shaded frame of a volume, filled brick by brick
   TransferLut lut_;
-  double lutStep_ = -1;              // < 0: the LUT is stale (new transfer function)
-  uint64_t classifiedHash_ = 0;      // transparent set the cells were classified for
+  double lutStep_ = -1;          // < 0: the LUT is stale (new transfer function)
+  uint64_t classifiedHash_ = 0;  // transparent set the cells were classified for
   bool classified_ = false;
   // The last preview frame that reused hints (or could have): its camera and each pixel's first
   // non-space sample (mm from the eye; +inf where none).

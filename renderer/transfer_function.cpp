@@ -103,8 +103,8 @@ template <class Get>
 double interpolate(const std::vector<ControlPoint>& pts, double hu, Get get) {
   if (hu <= pts.front().hu) return get(pts.front());
   if (hu >= pts.back().hu) return get(pts.back());
-  auto it = std::upper_bound(pts.begin(), pts.end(), hu,
-                             [](double v, const ControlPoint& p) { return v < p.hu; });
+  auto it =
+      std::upper_bound(pts.begin(), pts.end(), hu, [](double v, const ControlPoint& p) { return v < p.hu; });
   const ControlPoint& b = *it;
   const ControlPoint& a = *(it - 1);
   double w = (b.hu > a.hu) ? (hu - a.hu) / (b.hu - a.hu) : 1.0;

@@ -10,7 +10,7 @@ namespace corridor {
 
 struct ControlPoint {
   double hu = 0;
-  double opacity = 0;  // per millimetre of ray (see TransferLut), in [0, 1]
+  double opacity = 0;          // per millimetre of ray (see TransferLut), in [0, 1]
   double r = 0, g = 0, b = 0;  // [0, 1]
   bool operator==(const ControlPoint&) const = default;
 };
@@ -58,8 +58,8 @@ struct TransferLut {
     float alpha, red, green, blue;  // alpha step-corrected
   };
   std::vector<Entry> entries;
-  std::vector<uint32_t> nonZeroPrefix;     // nonZeroPrefix[i] = count of entries[j].alpha > 0 for j < i
-  uint64_t transparentSetHash = 0;         // of which entries have zero alpha: classification's input
+  std::vector<uint32_t> nonZeroPrefix;  // nonZeroPrefix[i] = count of entries[j].alpha > 0 for j < i
+  uint64_t transparentSetHash = 0;      // of which entries have zero alpha: classification's input
 
   void build(const TransferFunction& tf, double stepMm);
   // True when every entry in [lo, hi] HU has zero alpha.

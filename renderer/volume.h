@@ -2,9 +2,8 @@
 // A scalar CT volume in Hounsfield units, the renderer's only input data type.
 #include <cstddef>
 #include <cstdint>
-#include <vector>
-
 #include <glm/vec3.hpp>
+#include <vector>
 
 namespace corridor {
 

@@ -25,9 +25,9 @@ class LumenGuard {
   // clearanceMm along each diagonal are space.
   bool isFree(const glm::dvec3& world) const;
   // Where a move from `from` toward `to` ends: the full move when its path is free, otherwise slid
-  // along the wall (axis components tried one at a time, each taken as far as it stays free). A camera closer to the wall than
-  // the clearance (a bronchus narrower than it) still moves through space cells but not into the
-  // wall; one that starts inside the wall moves freely so it can get out.
+  // along the wall (axis components tried one at a time, each taken as far as it stays free). A camera closer
+  // to the wall than the clearance (a bronchus narrower than it) still moves through space cells but not into
+  // the wall; one that starts inside the wall moves freely so it can get out.
   glm::dvec3 move(const glm::dvec3& from, const glm::dvec3& to) const;
 
  private:

@@ -94,7 +94,8 @@ ReadingFrame ViewerApp::readingFrame(double nowS) const {
   f.nowS = nowS;
   const char* modes[] = {"auto", "preview", "exact", "basic"};
   const char* transfers[] = {"scene", "colon", "bronchus"};
-  f.panel = {modes[int(config_.mode)], config_.render.shading, config_.renderScale, transfers[tfChoice_], tfShiftHu_};
+  f.panel = {modes[int(config_.mode)], config_.render.shading, config_.renderScale, transfers[tfChoice_],
+             tfShiftHu_};
   return f;
 }
 
@@ -281,7 +282,8 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   lastNowS_ = nowS;
   windowW_ = windowW;
   windowH_ = windowH;
-  viewArea_ = reading_ ? reading_->viewArea(windowW, windowH, panelWidth()) : WindowRect{0, 0, windowW, windowH};
+  viewArea_ =
+      reading_ ? reading_->viewArea(windowW, windowH, panelWidth()) : WindowRect{0, 0, windowW, windowH};
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2(float(windowW), float(windowH));
   io.DeltaTime = dt > 0 ? float(dt) : 1.0f / 60.0f;

@@ -79,7 +79,9 @@ class ViewerApp {
   // Where the presenter letterboxes the image (window pixels, top-left origin): the whole window, or
   // the 3-D view of the reading layout; and the slice images the ImGui windows draw.
   const WindowRect& viewArea() const { return viewArea_; }
-  const std::vector<OverlayTexture>* overlayTextures() const { return reading_ ? &reading_->textures() : nullptr; }
+  const std::vector<OverlayTexture>* overlayTextures() const {
+    return reading_ ? &reading_->textures() : nullptr;
+  }
   const ReadingView* reading() const { return reading_.get(); }
   ReadingView* reading() { return reading_.get(); }
   bool quitRequested() const { return reading_ && reading_->quitRequested(); }

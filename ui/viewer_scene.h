@@ -1,10 +1,9 @@
 #pragma once
 // What the viewer shows: a volume, its centerline and transfer function, and where the camera starts.
+#include <glm/vec3.hpp>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "renderer/camera.h"
 #include "renderer/transfer_function.h"

@@ -1,12 +1,13 @@
 // DICOM series: order from positions, spacing from positions, HU, several series, gaps, JPEG-2000,
 // and the shared chest CT.
+#include "io/dicom_series.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
 
-#include "io/dicom_series.h"
 #include "io/volume_io.h"
 #include "tests/io/io_test_support.h"
 

@@ -1,18 +1,17 @@
 #include "tests/io/io_test_support.h"
 
+#include <gdcmAttribute.h>
+#include <gdcmImage.h>
+#include <gdcmImageWriter.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <zlib.h>
+
 #include <atomic>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <stdexcept>
-
-#include <gtest/gtest.h>
-
-#include <gdcmAttribute.h>
-#include <gdcmImage.h>
-#include <gdcmImageWriter.h>
-#include <unistd.h>
-#include <zlib.h>
 
 namespace corridor::testing {
 
@@ -44,7 +43,8 @@ std::string readBytes(const std::string& path) {
 
 void writeGzip(const std::string& path, const std::string& bytes) {
   gzFile gz = gzopen(path.c_str(), "wb");
-  if (!gz || gzwrite(gz, bytes.data(), unsigned(bytes.size())) != int(bytes.size())) throw std::runtime_error("gzip " + path);
+  if (!gz || gzwrite(gz, bytes.data(), unsigned(bytes.size())) != int(bytes.size()))
+    throw std::runtime_error("gzip " + path);
   gzclose(gz);
 }
 
@@ -61,7 +61,8 @@ void expectRefused(const std::string& path, const std::string& reason, const Loa
 }
 
 std::string sharedData(const std::string& relative) {
-  std::filesystem::path p = std::filesystem::path(CORRIDOR_PROJECT_ROOT) / ".." / "shared" / "data" / relative;
+  std::filesystem::path p =
+      std::filesystem::path(CORRIDOR_PROJECT_ROOT) / ".." / "shared" / "data" / relative;
   return std::filesystem::exists(p) ? p.lexically_normal().string() : std::string();
 }
 
@@ -81,7 +82,8 @@ void writeDicomSlice(const std::string& path, const DicomSliceSpec& spec) {
   image.SetSlope(1);
   std::vector<int16_t> stored(size_t(spec.columns) * size_t(spec.rows));
   for (int y = 0; y < spec.rows; ++y)
-    for (int x = 0; x < spec.columns; ++x) stored[size_t(y * spec.columns + x)] = int16_t(spec.fillHu + x + 1024);
+    for (int x = 0; x < spec.columns; ++x)
+      stored[size_t(y * spec.columns + x)] = int16_t(spec.fillHu + x + 1024);
   gdcm::DataElement pixels(gdcm::Tag(0x7fe0, 0x0010));
   pixels.SetByteValue(reinterpret_cast<const char*>(stored.data()), uint32_t(stored.size() * 2));
   image.SetDataElement(pixels);

@@ -29,7 +29,8 @@ void expectPattern(const Volume& vol) {
   ASSERT_EQ(vol.dims, glm::ivec3(4, 3, 2));
   for (int k = 0; k < 2; ++k)
     for (int j = 0; j < 3; ++j)
-      for (int i = 0; i < 4; ++i) ASSERT_EQ(vol.at(i, j, k), i + 10 * j + 100 * k) << i << "," << j << "," << k;
+      for (int i = 0; i < 4; ++i)
+        ASSERT_EQ(vol.at(i, j, k), i + 10 * j + 100 * k) << i << "," << j << "," << k;
 }
 
 std::string mhaHeader(const std::string& type, const std::string& extra = "") {
@@ -65,8 +66,8 @@ TEST(VolumeFormats, MetaImageRoundTripThroughSave) {
 
 TEST(VolumeFormats, MetaImageTransformMatrixFlipsAxes) {
   TempDir dir;
-  testing::writeBytes(dir.file("f.mha"),
-                      mhaHeader("MET_SHORT", "TransformMatrix = 1 0 0 0 -1 0 0 0 1\n") + testing::rawBytes(pattern<int16_t>()));
+  testing::writeBytes(dir.file("f.mha"), mhaHeader("MET_SHORT", "TransformMatrix = 1 0 0 0 -1 0 0 0 1\n") +
+                                             testing::rawBytes(pattern<int16_t>()));
   Volume vol = loadVolume(dir.file("f.mha"));
   EXPECT_EQ(vol.at(0, 0, 0), 20);  // j reversed
   EXPECT_EQ(vol.at(0, 2, 0), 0);
@@ -75,8 +76,9 @@ TEST(VolumeFormats, MetaImageTransformMatrixFlipsAxes) {
 
 TEST(VolumeFormats, ObliqueOrientationIsRefused) {
   TempDir dir;
-  testing::writeBytes(dir.file("o.mha"), mhaHeader("MET_SHORT", "TransformMatrix = 0.866 0.5 0 -0.5 0.866 0 0 0 1\n") +
-                                             testing::rawBytes(pattern<int16_t>()));
+  testing::writeBytes(dir.file("o.mha"),
+                      mhaHeader("MET_SHORT", "TransformMatrix = 0.866 0.5 0 -0.5 0.866 0 0 0 1\n") +
+                          testing::rawBytes(pattern<int16_t>()));
   testing::expectRefused(dir.file("o.mha"), "oblique");
 }
 
@@ -117,7 +119,8 @@ TEST(VolumeFormats, NrrdWithSpaceDirectionsAndOrigin) {
   TempDir dir;
   std::string header =
       "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\nencoding: raw\nendian: little\n"
-      "space: left-posterior-superior\nspace directions: (0.5,0,0) (0,0.7,0) (0,0,-2)\nspace origin: (10,20,30)\n\n";
+      "space: left-posterior-superior\nspace directions: (0.5,0,0) (0,0.7,0) (0,0,-2)\nspace origin: "
+      "(10,20,30)\n\n";
   testing::writeBytes(dir.file("a.nrrd"), header + testing::rawBytes(pattern<int16_t>()));
   Volume vol = loadVolume(dir.file("a.nrrd"));
   EXPECT_EQ(vol.at(0, 0, 0), 100);  // k reversed by the negative z direction
@@ -129,8 +132,9 @@ TEST(VolumeFormats, NrrdWithSpaceDirectionsAndOrigin) {
 
 TEST(VolumeFormats, NrrdGzip) {
   TempDir dir;
-  std::string header = "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\nencoding: raw\nendian: little\n"
-                       "spacings: 1 1 1\ndata file: a.raw.gz\n\n";
+  std::string header =
+      "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\nencoding: raw\nendian: little\n"
+      "spacings: 1 1 1\ndata file: a.raw.gz\n\n";
   header.replace(header.find("encoding: raw"), 13, "encoding: gzip");
   testing::writeBytes(dir.file("a.nhdr"), header);
   testing::writeGzip(dir.file("a.raw.gz"), testing::rawBytes(pattern<int16_t>()));
@@ -142,8 +146,9 @@ TEST(VolumeFormats, NrrdBigEndianIsSwapped) {
   std::string payload = testing::rawBytes(pattern<float>());
   for (size_t i = 0; i < payload.size(); i += sizeof(float))
     std::reverse(payload.begin() + std::ptrdiff_t(i), payload.begin() + std::ptrdiff_t(i + sizeof(float)));
-  testing::writeBytes(dir.file("b.nrrd"),
-                      "NRRD0004\ntype: float\ndimension: 3\nsizes: 4 3 2\nencoding: raw\nendian: big\n\n" + payload);
+  testing::writeBytes(
+      dir.file("b.nrrd"),
+      "NRRD0004\ntype: float\ndimension: 3\nsizes: 4 3 2\nencoding: raw\nendian: big\n\n" + payload);
   expectPattern(loadVolume(dir.file("b.nrrd")));
 }
 

@@ -43,8 +43,8 @@ TEST(Classification, ConservativeOnRandomVolumesAndTransferFunctions) {
           for (double v = lo; v <= hi && !anyOpaque; v += 0.25) anyOpaque = tf.opacityAt(v) > 0;
           if (cells.isSpace(i, j, k)) {
             ++spaceSeen;
-            EXPECT_FALSE(anyOpaque) << "cell " << i << "," << j << "," << k << " marked space but range [" << lo
-                                    << "," << hi << "] has opacity";
+            EXPECT_FALSE(anyOpaque) << "cell " << i << "," << j << "," << k << " marked space but range ["
+                                    << lo << "," << hi << "] has opacity";
           } else {
             ++nonSpaceSeen;
           }
@@ -92,8 +92,8 @@ TEST(Classification, CodesFollowTheDefinitionForAnyNumberOfTransparentRuns) {
             hi = std::max(hi, v);
           }
           const bool expected = lut.transparentOver(lo - 1, hi + 1);
-          ASSERT_EQ(cells.isSpace(i, j, k), expected)
-              << "trial " << trial << " cell " << i << "," << j << "," << k << " range [" << lo << "," << hi << "]";
+          ASSERT_EQ(cells.isSpace(i, j, k), expected) << "trial " << trial << " cell " << i << "," << j << ","
+                                                      << k << " range [" << lo << "," << hi << "]";
           space += expected;
         }
     EXPECT_EQ(cells.spaceCells(), space);

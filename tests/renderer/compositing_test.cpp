@@ -85,8 +85,9 @@ TEST(Corridor, FlatWallFacingParallelCameraIsExact) {
   Camera c = parallelLookAt({19.5, 19.5, -10}, {19.5, 19.5, 30}, 30.0);
   Image basic = renderWith(r, c, RenderMode::Basic, 96, 96);
   // The paper's rule and own entry, with single cells; own entry also with 3x3x3 blocks.
-  for (auto [rule, block] : {std::pair{CorridorStart::OwnEntry, 1}, std::pair{CorridorStart::ReuseDistance, 1},
-                             std::pair{CorridorStart::OwnEntry, 3}}) {
+  for (auto [rule, block] :
+       {std::pair{CorridorStart::OwnEntry, 1}, std::pair{CorridorStart::ReuseDistance, 1},
+        std::pair{CorridorStart::OwnEntry, 3}}) {
     RenderSettings s;
     s.mode = RenderMode::Preview;
     s.width = s.height = 96;
@@ -130,7 +131,8 @@ TEST(Stages, OnlyWhatTheSceneNeedsRuns) {
   EXPECT_FALSE(s.ranCorridor);
   EXPECT_EQ(s.cellsProjected, 0u);
   EXPECT_TRUE(s.ranGradientBuild) << "new volume, shading on";
-  EXPECT_LE(s.colourLookups, 3 * s.raysHitVolume) << "opacity 1 per mm at a 0.5 mm step stops within 3 samples";
+  EXPECT_LE(s.colourLookups, 3 * s.raysHitVolume)
+      << "opacity 1 per mm at a 0.5 mm step stops within 3 samples";
   renderWith(r, perspectiveLookAt({5, 5, -10}, {5, 5, 5}, 30), RenderMode::Preview, 32, 32, false, 0, &s);
   EXPECT_FALSE(s.ranGradientBuild);
   EXPECT_FALSE(s.ranGradients);
@@ -141,8 +143,8 @@ TEST(TransferFunctionFile, ParsesCommentsAndRejectsMalformedLines) {
   ASSERT_EQ(tf.points().size(), 2u);
   EXPECT_DOUBLE_EQ(tf.opacityAt(-700), 0.25);
   EXPECT_EQ(TransferFunction::parse(tf.serialize()).points().size(), 2u);
-  for (const char* bad : {"-1000 0 0 0\n", "-1000 0 0 0 0 7\n", "x 0 0 0 0\n", "0 1.5 0 0 0\n", "0 nan 0 0 0\n",
-                          "", "# nothing\n", "1e9 0 0 0 0\n"}) {
+  for (const char* bad : {"-1000 0 0 0\n", "-1000 0 0 0 0 7\n", "x 0 0 0 0\n", "0 1.5 0 0 0\n",
+                          "0 nan 0 0 0\n", "", "# nothing\n", "1e9 0 0 0 0\n"}) {
     EXPECT_THROW(TransferFunction::parse(bad), std::runtime_error) << "input: " << bad;
   }
   try {

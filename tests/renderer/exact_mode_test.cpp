@@ -43,7 +43,8 @@ TEST_F(PhantomFixture, ExactEqualsBasicAlongTheCenterline) {
       Camera persp = perspectiveLookAt(path[i], path[i + 5]);
       Image basic = renderWith(r, persp, RenderMode::Basic, 96, 80, shade);
       expectIdentical(renderWith(r, persp, RenderMode::Exact, 96, 80, shade), basic, "perspective exact");
-      expectIdentical(renderWith(r, persp, RenderMode::Oracle, 96, 80, shade, 0, nullptr, &basic), basic, "oracle");
+      expectIdentical(renderWith(r, persp, RenderMode::Oracle, 96, 80, shade, 0, nullptr, &basic), basic,
+                      "oracle");
       Camera par = parallelLookAt(path[i], path[i + 5], 30.0);
       expectIdentical(renderWith(r, par, RenderMode::Exact, 64, 64, shade),
                       renderWith(r, par, RenderMode::Basic, 64, 64, shade), "parallel exact");
@@ -57,7 +58,8 @@ TEST_F(PhantomFixture, OutsideViewOfTheWholeVolume) {
   Renderer r;
   r.setVolume(std::make_shared<Volume>(phantom->volume));
   // Air clear and the body surface visible: rays cross large empty regions outside the body.
-  r.setTransferFunction(TransferFunction({{-1024, 0, 0, 0, 0}, {-600, 0, 1, 1, 1}, {-300, 0.8, 1, 0.9, 0.8}}));
+  r.setTransferFunction(
+      TransferFunction({{-1024, 0, 0, 0, 0}, {-600, 0, 1, 1, 1}, {-300, 0.8, 1, 0.9, 0.8}}));
   Camera c = perspectiveLookAt({87, -250, 100}, {87, 52, 100}, 40);
   expectIdentical(renderWith(r, c, RenderMode::Exact, 80, 80), renderWith(r, c, RenderMode::Basic, 80, 80),
                   "outside view");
@@ -81,7 +83,8 @@ TEST(ExactMode, RandomVolumesAndTransferFunctions) {
       glm::dvec3 d(dir(rng), dir(rng), dir(rng));
       glm::dvec3 eye = view % 2 ? centre + d * 60.0 : centre + d * 5.0;  // outside, then inside
       Camera c = perspectiveLookAt(eye, centre + glm::dvec3(dir(rng), dir(rng), dir(rng)), 70);
-      expectIdentical(renderWith(r, c, RenderMode::Exact, 48, 40), renderWith(r, c, RenderMode::Basic, 48, 40),
+      expectIdentical(renderWith(r, c, RenderMode::Exact, 48, 40),
+                      renderWith(r, c, RenderMode::Basic, 48, 40),
                       "random volume seed " + std::to_string(seed));
     }
   }
@@ -95,10 +98,13 @@ TEST_F(PhantomFixture, ImagesDoNotDependOnThreadCount) {
   Camera c = perspectiveLookAt(path[20], path[26]);
   for (RenderMode mode : {RenderMode::Basic, RenderMode::Exact, RenderMode::Preview}) {
     Image one = renderWith(r, c, mode, 150, 130, true, 1);
-    expectIdentical(renderWith(r, c, mode, 150, 130, true, 2), one, std::string(toString(mode)) + " 2 threads");
-    expectIdentical(renderWith(r, c, mode, 150, 130, true, 3), one, std::string(toString(mode)) + " 3 threads");
+    expectIdentical(renderWith(r, c, mode, 150, 130, true, 2), one,
+                    std::string(toString(mode)) + " 2 threads");
+    expectIdentical(renderWith(r, c, mode, 150, 130, true, 3), one,
+                    std::string(toString(mode)) + " 3 threads");
   }
-  Image a = renderWith(r, c, RenderMode::Preview, 150, 130), b = renderWith(r, c, RenderMode::Preview, 150, 130);
+  Image a = renderWith(r, c, RenderMode::Preview, 150, 130),
+        b = renderWith(r, c, RenderMode::Preview, 150, 130);
   expectIdentical(a, b, "repeated preview");
 }
 

@@ -1,12 +1,12 @@
 // Corridor footprints: the parallel template covers exactly the pixels whose centres fall inside the
 // projected hexagon; the perspective outline contains every pixel whose ray enters the cell.
+#include "renderer/footprint.h"
+
 #include <gtest/gtest.h>
 
+#include <glm/geometric.hpp>
 #include <set>
 
-#include <glm/geometric.hpp>
-
-#include "renderer/footprint.h"
 #include "test_scenes.h"
 
 namespace corridor::test {
@@ -87,7 +87,8 @@ TEST_P(PerspectiveBlock, OutlineContainsEveryPixelWhoseRayEntersTheBlock) {
     glm::dvec3 dir = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)) + glm::dvec3(1e-3));
     double dist = (1.5 + 28.5 * (0.5 + 0.5 * u(rng))) * edge * glm::length(spacing);
     glm::dvec3 eye = centre + dir * dist;
-    Camera cam = perspectiveLookAt(eye, centre + glm::dvec3(u(rng), u(rng), u(rng)) * 0.5, 20 + 120 * (0.5 + 0.5 * u(rng)));
+    Camera cam = perspectiveLookAt(eye, centre + glm::dvec3(u(rng), u(rng), u(rng)) * 0.5,
+                                   20 + 120 * (0.5 + 0.5 * u(rng)));
     CameraFrame frame(cam, 80, 60);
     ConvexOutline outline;
     if (!CellProjector(frame, glm::dvec3(0), spacing).projectBlock(cell, edge, outline)) continue;

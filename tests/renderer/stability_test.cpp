@@ -31,8 +31,8 @@ bool anyVisibleVoxel(const Volume& vol, const TransferFunction& tf) {
   return false;
 }
 
-Outcome checkCase(const std::shared_ptr<Volume>& vol, const TransferFunction& tf, const Camera& cam, int w, int h,
-                  double minPreviewPsnr, double stepMm = 0.0, const std::string& what = "") {
+Outcome checkCase(const std::shared_ptr<Volume>& vol, const TransferFunction& tf, const Camera& cam, int w,
+                  int h, double minPreviewPsnr, double stepMm = 0.0, const std::string& what = "") {
   Renderer r;
   r.setVolume(vol);
   r.setTransferFunction(tf);
@@ -65,7 +65,9 @@ Outcome checkCase(const std::shared_ptr<Volume>& vol, const TransferFunction& tf
   return out;
 }
 
-TransferFunction wallTf() { return TransferFunction::colonoscopyPreset(); }
+TransferFunction wallTf() {
+  return TransferFunction::colonoscopyPreset();
+}
 
 std::shared_ptr<Volume> boxInAir(glm::ivec3 dims, glm::dvec3 spacing, glm::ivec3 lo, glm::ivec3 hi) {
   auto v = makeVolume(dims, spacing, -1000);
@@ -77,8 +79,8 @@ std::shared_ptr<Volume> boxInAir(glm::ivec3 dims, glm::dvec3 spacing, glm::ivec3
 
 TEST(Stability, AxisAlignedAndTinyDirectionComponents) {
   auto vol = boxInAir({24, 24, 24}, {1, 1, 1}, {6, 6, 6}, {18, 18, 18});
-  for (glm::dvec3 dir : {glm::dvec3(1, 0, 0), glm::dvec3(0, -1, 0), glm::dvec3(0, 0, 1), glm::dvec3(1, 1e-30, -1e-30),
-                         glm::dvec3(1e-30, 1, 1e-30)}) {
+  for (glm::dvec3 dir : {glm::dvec3(1, 0, 0), glm::dvec3(0, -1, 0), glm::dvec3(0, 0, 1),
+                         glm::dvec3(1, 1e-30, -1e-30), glm::dvec3(1e-30, 1, 1e-30)}) {
     glm::dvec3 centre(11.5, 11.5, 11.5);
     Camera par = parallelLookAt(centre - 40.0 * dir, centre, 30.0);
     if (std::abs(dir.z) > 0.9) par.up = {0, 1, 0};
@@ -105,8 +107,10 @@ TEST(Stability, RaysThroughVoxelCornersAndEdgesAndGrazingAWall) {
 
 TEST(Stability, CameraOnTheBoundaryOutsideAndInsideNonSpace) {
   auto vol = boxInAir({30, 30, 30}, {1, 1, 1}, {10, 10, 10}, {20, 20, 20});
-  checkCase(vol, wallTf(), perspectiveLookAt({0, 15, 15}, {29, 15, 15}), 40, 40, 30.0, 0.0, "on the boundary");
-  checkCase(vol, wallTf(), perspectiveLookAt({-50, 15, 15}, {15, 15, 15}), 40, 40, 30.0, 0.0, "outside looking in");
+  checkCase(vol, wallTf(), perspectiveLookAt({0, 15, 15}, {29, 15, 15}), 40, 40, 30.0, 0.0,
+            "on the boundary");
+  checkCase(vol, wallTf(), perspectiveLookAt({-50, 15, 15}, {15, 15, 15}), 40, 40, 30.0, 0.0,
+            "outside looking in");
   Outcome away = checkCase(vol, wallTf(), perspectiveLookAt({-50, 15, 15}, {-100, 15, 15}), 40, 40, 1e9, 0.0,
                            "outside looking away");
   EXPECT_EQ(away.basic.raysHitVolume, 0u);
@@ -120,33 +124,36 @@ TEST(Stability, CameraOnTheBoundaryOutsideAndInsideNonSpace) {
 TEST(Stability, DegenerateAndExtremeVolumes) {
   TransferFunction tf = wallTf();
   // 1x1x1 and 2x2x2.
-  checkCase(makeVolume({1, 1, 1}, {1, 1, 1}, 60), tf, perspectiveLookAt({0, -5, 0}, {0, 0, 0}, 60), 16, 16, 1e9, 0,
-            "1x1x1");
+  checkCase(makeVolume({1, 1, 1}, {1, 1, 1}, 60), tf, perspectiveLookAt({0, -5, 0}, {0, 0, 0}, 60), 16, 16,
+            1e9, 0, "1x1x1");
   auto two = makeVolume({2, 2, 2}, {1, 1, 1}, -1000);
   two->hu[0] = 80;
   checkCase(two, tf, perspectiveLookAt({0.5, -4, 0.5}, {0.5, 0.5, 0.5}, 60), 16, 16, 20.0, 0, "2x2x2");
   // One-voxel-thick slab seen face-on and edge-on.
-  checkCase(makeVolume({20, 20, 1}, {1, 1, 1}, 60), tf, perspectiveLookAt({10, 10, -15}, {10, 10, 0}, 60), 24, 24,
-            1e9, 0, "slab face-on");
-  checkCase(makeVolume({20, 20, 1}, {1, 1, 1}, 60), tf, perspectiveLookAt({-15, 10, 0}, {10, 10, 0}, 60), 24, 24,
-            1e9, 0, "slab edge-on");
+  checkCase(makeVolume({20, 20, 1}, {1, 1, 1}, 60), tf, perspectiveLookAt({10, 10, -15}, {10, 10, 0}, 60), 24,
+            24, 1e9, 0, "slab face-on");
+  checkCase(makeVolume({20, 20, 1}, {1, 1, 1}, 60), tf, perspectiveLookAt({-15, 10, 0}, {10, 10, 0}, 60), 24,
+            24, 1e9, 0, "slab edge-on");
   // Very elongated: 300 x 3 x 3 with a target near the far end.
   auto rod = boxInAir({300, 3, 3}, {1, 1, 1}, {280, 0, 0}, {300, 3, 3});
   // A 0.3 degree view keeps every ray inside the 2 mm cross-section over the 280 mm to the target.
-  Outcome rodSeen = checkCase(rod, tf, perspectiveLookAt({1, 1, 1}, {299, 1, 1}, 0.3), 24, 24, 30.0, 0, "elongated");
+  Outcome rodSeen =
+      checkCase(rod, tf, perspectiveLookAt({1, 1, 1}, {299, 1, 1}, 0.3), 24, 24, 30.0, 0, "elongated");
   EXPECT_EQ(rodSeen.basic.raysHitVolume, 24u * 24u);
   // Strongly anisotropic 0.5 x 0.5 x 5 mm.
   auto aniso = boxInAir({40, 40, 8}, {0.5, 0.5, 5}, {10, 10, 2}, {30, 30, 6});
   checkCase(aniso, tf, perspectiveLookAt({10, -20, 20}, {10, 10, 20}, 60), 40, 40, 30.0, 0, "anisotropic");
-  checkCase(aniso, tf, perspectiveLookAt({10, 10, -30}, {10, 10, 20}, 60), 40, 40, 30.0, 0, "anisotropic along z");
+  checkCase(aniso, tf, perspectiveLookAt({10, 10, -30}, {10, 10, 20}, 60), 40, 40, 30.0, 0,
+            "anisotropic along z");
   // Origin far from zero.
   auto far = boxInAir({24, 24, 24}, {1, 1, 1}, {6, 6, 6}, {18, 18, 18});
   far->origin = {1e6, -1e6, 1e6};
-  Outcome o = checkCase(far, tf, perspectiveLookAt(far->origin + glm::dvec3(12, -30, 12), far->origin + 12.0, 60), 32,
-                        32, 30.0, 0, "origin 1e6");
+  Outcome o =
+      checkCase(far, tf, perspectiveLookAt(far->origin + glm::dvec3(12, -30, 12), far->origin + 12.0, 60), 32,
+                32, 30.0, 0, "origin 1e6");
   auto near = boxInAir({24, 24, 24}, {1, 1, 1}, {6, 6, 6}, {18, 18, 18});
-  Outcome ref = checkCase(near, tf, perspectiveLookAt(glm::dvec3(12, -30, 12), glm::dvec3(12.0), 60), 32, 32, 30.0,
-                          0, "origin 0");
+  Outcome ref = checkCase(near, tf, perspectiveLookAt(glm::dvec3(12, -30, 12), glm::dvec3(12.0), 60), 32, 32,
+                          30.0, 0, "origin 0");
   // The same scene shifted by 1e6 mm must look the same, up to float rounding of positions.
   EXPECT_GT(compareImages(o.basicImage, ref.basicImage).psnrDb, 35.0);
 }
@@ -173,15 +180,16 @@ TEST(Stability, AllSpaceAllOpaqueAndCheckerboard) {
   Outcome cb = checkCase(checker, tf, perspectiveLookAt({16, -20, 16}, {16, 16, 16}, 60), 96, 96, 36.0, 0,
                          "checkerboard");
   std::cout << "[checkerboard] preview PSNR " << cb.previewError.psnrDb << " dB, differing "
-            << cb.previewError.pixelsDifferingPct << "%, rays searching " << 100 * cb.preview.spaceTraversalShare()
-            << "%, samples/ray preview " << cb.preview.samplesPerRay() << " vs basic " << cb.basic.samplesPerRay()
-            << "\n";
+            << cb.previewError.pixelsDifferingPct << "%, rays searching "
+            << 100 * cb.preview.spaceTraversalShare() << "%, samples/ray preview "
+            << cb.preview.samplesPerRay() << " vs basic " << cb.basic.samplesPerRay() << "\n";
   ::testing::Test::RecordProperty("checkerboard_preview_psnr_db", std::to_string(cb.previewError.psnrDb));
 }
 
 TEST(Stability, StiffTransferFunctionAndExtremeSteps) {
   // Opacity 0 -> 1 within one HU.
-  TransferFunction stiff({{-1024, 0, 1, 1, 1}, {-300, 0, 1, 1, 1}, {-299, 1, 1, 0.8, 0.7}, {3000, 1, 1, 0.8, 0.7}});
+  TransferFunction stiff(
+      {{-1024, 0, 1, 1, 1}, {-300, 0, 1, 1, 1}, {-299, 1, 1, 0.8, 0.7}, {3000, 1, 1, 0.8, 0.7}});
   auto blobs = makeRandomBlobs(21, {32, 32, 32}, {1, 1, 1});
   Camera cam = perspectiveLookAt({16, -25, 16}, {16, 16, 16}, 60);
   checkCase(blobs, stiff, cam, 48, 48, 20.0, 0, "stiff 1 HU ramp");
@@ -208,8 +216,9 @@ TEST(Stability, FieldOfViewImageSizeAndEnlargementExtremes) {
   checkCase(vol, tf, perspectiveLookAt({16, 2, 16}, {16, 16, 16}, 170.0), 64, 64, 30.0, 0, "fov 170");
   checkCase(vol, tf, perspectiveLookAt({16, -60, 16}, {16, 16, 16}, 20.0), 1, 1, 1e9, 0, "1x1 image");
   // 4096 x 4096 of a small volume: most rays miss; both casters must agree and stay finite.
-  Outcome big = checkCase(makeVolume({8, 8, 8}, {1, 1, 1}, 60), tf, perspectiveLookAt({3.5, -30, 3.5}, {3.5, 3.5, 3.5}, 20),
-                          4096, 4096, 30.0, 0, "4096x4096");
+  Outcome big =
+      checkCase(makeVolume({8, 8, 8}, {1, 1, 1}, 60), tf,
+                perspectiveLookAt({3.5, -30, 3.5}, {3.5, 3.5, 3.5}, 20), 4096, 4096, 30.0, 0, "4096x4096");
   EXPECT_EQ(big.basic.raysCast, 4096u * 4096u);
   // Enlargement 0.1 (a pixel spans ten voxels) to 50 (a voxel spans fifty pixels), parallel.
   for (double ef : {0.1, 1.0, 7.0, 50.0}) {

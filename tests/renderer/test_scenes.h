@@ -23,9 +23,12 @@ inline std::shared_ptr<Volume> makeVolume(glm::ivec3 dims, glm::dvec3 spacing, i
 inline std::shared_ptr<Volume> makeRandomBlobs(uint32_t seed, glm::ivec3 dims, glm::dvec3 spacing) {
   std::mt19937 rng(seed);
   auto v = makeVolume(dims, spacing, -1000);
-  std::uniform_real_distribution<double> ux(0, dims.x - 1), uy(0, dims.y - 1), uz(0, dims.z - 1), ur(1.0, 5.0);
+  std::uniform_real_distribution<double> ux(0, dims.x - 1), uy(0, dims.y - 1), uz(0, dims.z - 1),
+      ur(1.0, 5.0);
   std::normal_distribution<double> noise(0, 20);
-  struct Blob { double x, y, z, r; };
+  struct Blob {
+    double x, y, z, r;
+  };
   std::vector<Blob> blobs;
   for (int i = 0; i < 12; ++i) blobs.push_back({ux(rng), uy(rng), uz(rng), ur(rng)});
   for (int z = 0; z < dims.z; ++z)

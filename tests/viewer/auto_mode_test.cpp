@@ -1,7 +1,7 @@
 // Auto mode's timing on an injected clock: preview while changes keep coming, exact once still.
-#include <gtest/gtest.h>
-
 #include "ui/auto_mode.h"
+
+#include <gtest/gtest.h>
 
 namespace corridor::ui {
 namespace {

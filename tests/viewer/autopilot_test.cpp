@@ -1,14 +1,14 @@
 // Autopilot along the synthetic colon's centerline: both directions, and a view that turns smoothly.
+#include "ui/autopilot.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
 #include <glm/geometric.hpp>
 
 #include "io/phantom_colon.h"
-#include "ui/autopilot.h"
 
 namespace corridor::ui {
 namespace {
@@ -24,7 +24,7 @@ const std::vector<glm::dvec3>& centerline() {
 
 struct Flight {
   std::vector<Pose> poses;
-  double maxTurnRadPerS = 0;       // angular speed of the view
+  double maxTurnRadPerS = 0;         // angular speed of the view
   double maxTurnChangeRadPerS2 = 0;  // angular acceleration: jitter shows up here
 };
 
@@ -38,7 +38,8 @@ Flight fly(Autopilot& pilot, double dt, int frames) {
     double angle = std::acos(std::clamp(glm::dot(next.forward, p.forward), -1.0, 1.0));
     double rate = angle / dt;
     f.maxTurnRadPerS = std::max(f.maxTurnRadPerS, rate);
-    if (lastRate >= 0) f.maxTurnChangeRadPerS2 = std::max(f.maxTurnChangeRadPerS2, std::abs(rate - lastRate) / dt);
+    if (lastRate >= 0)
+      f.maxTurnChangeRadPerS2 = std::max(f.maxTurnChangeRadPerS2, std::abs(rate - lastRate) / dt);
     lastRate = rate;
     p = next;
     f.poses.push_back(p);
@@ -51,7 +52,8 @@ TEST(Autopilot, FliesForwardAtItsSpeedLookingAhead) {
   pilot.setPlaying(true);
   Flight f = fly(pilot, 1.0 / 60, 60);
   EXPECT_NEAR(pilot.arcLength(), pilot.settings.speedMmPerS, 1e-6);
-  glm::dvec3 tangent = glm::normalize(pilot.path().at(pilot.arcLength() + 5) - pilot.path().at(pilot.arcLength()));
+  glm::dvec3 tangent =
+      glm::normalize(pilot.path().at(pilot.arcLength() + 5) - pilot.path().at(pilot.arcLength()));
   EXPECT_GT(glm::dot(f.poses.back().forward, tangent), 0.8);
   EXPECT_LT(glm::length(f.poses.back().position - pilot.path().at(pilot.arcLength())), 1e-6);
 }
@@ -93,8 +95,8 @@ TEST(Autopilot, TurnsSmoothlyWithoutJitterOnBends) {
       // directions; the bounds leave margin. A frame-to-frame snap or shake would exceed them many times.
       EXPECT_LT(f.maxTurnRadPerS, 3.0) << "direction " << direction << " fps " << fps;
       EXPECT_LT(f.maxTurnChangeRadPerS2, 8.0) << "direction " << direction << " fps " << fps;
-      std::printf("direction %+d at %.0f fps: max turn %.2f rad/s, max turn change %.2f rad/s^2\n", direction, fps,
-                  f.maxTurnRadPerS, f.maxTurnChangeRadPerS2);
+      std::printf("direction %+d at %.0f fps: max turn %.2f rad/s, max turn change %.2f rad/s^2\n", direction,
+                  fps, f.maxTurnRadPerS, f.maxTurnChangeRadPerS2);
     }
 }
 

@@ -2,9 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <memory>
-
 #include <glm/geometric.hpp>
+#include <memory>
 
 #include "air_box.h"
 #include "ui/fly_camera.h"
@@ -61,8 +60,8 @@ TEST(Navigator, KeysMapToTheirDirectionsAndShiftIsFaster) {
   struct Case {
     int key;
     glm::dvec3 localDirection;
-  } cases[] = {{keys::W, {0, 0, 1}},  {keys::S, {0, 0, -1}},    {keys::Up, {0, 0, 1}}, {keys::Down, {0, 0, -1}},
-               {keys::D, {1, 0, 0}},  {keys::A, {-1, 0, 0}},    {keys::R, {0, 1, 0}},  {keys::F, {0, -1, 0}}};
+  } cases[] = {{keys::W, {0, 0, 1}}, {keys::S, {0, 0, -1}}, {keys::Up, {0, 0, 1}}, {keys::Down, {0, 0, -1}},
+               {keys::D, {1, 0, 0}}, {keys::A, {-1, 0, 0}}, {keys::R, {0, 1, 0}},  {keys::F, {0, -1, 0}}};
   for (const Case& c : cases) {
     FlyCamera cam = cameraAtOrigin();
     Navigator n;
@@ -94,7 +93,8 @@ TEST(Navigator, DragLooksScrollChangesSpeedQERoll) {
 
   double before = n.settings.speedMmPerS;
   n.scroll(2);
-  EXPECT_NEAR(n.settings.speedMmPerS, before * n.settings.scrollSpeedFactor * n.settings.scrollSpeedFactor, 1e-9);
+  EXPECT_NEAR(n.settings.speedMmPerS, before * n.settings.scrollSpeedFactor * n.settings.scrollSpeedFactor,
+              1e-9);
   n.scroll(-100);
   EXPECT_EQ(n.settings.speedMmPerS, n.settings.minSpeedMmPerS);
 
@@ -123,9 +123,9 @@ TEST(LumenGuard, AnObliqueMoveSlidesAlongTheWall) {
   LumenGuard guard(box.volume, box.cells, 1.0);
   glm::dvec3 from(20, 18, 12);
   glm::dvec3 reached = guard.move(from, glm::dvec3(26, 30, 12));  // mostly into the +y wall
-  EXPECT_DOUBLE_EQ(reached.x, 26.0);                               // slid along x
-  EXPECT_GE(reached.y, 18.0);                                      // up to the wall (y = 22 mm) ...
-  EXPECT_LE(reached.y, 22.0 - 1.0);                                // ... less the clearance
+  EXPECT_DOUBLE_EQ(reached.x, 26.0);                              // slid along x
+  EXPECT_GE(reached.y, 18.0);                                     // up to the wall (y = 22 mm) ...
+  EXPECT_LE(reached.y, 22.0 - 1.0);                               // ... less the clearance
   EXPECT_TRUE(guard.isFree(reached));
 }
 
