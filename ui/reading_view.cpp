@@ -86,6 +86,7 @@ void ReadingView::ensureCoverage(const ReadingFrame& frame) {
     coverage_ = coverageBuild_.get();
     if (pendingCoverage_) {
       coverage_->restore(*pendingCoverage_);
+      tintStateAsOf_.clear();
       pendingCoverage_.reset();
     }
   }
@@ -93,6 +94,7 @@ void ReadingView::ensureCoverage(const ReadingFrame& frame) {
   // New cells (a new scan or transfer function): the wall is another one, coverage starts again.
   coverageCells_ = frame.cells.get();
   coverage_.reset();
+  tintStateAsOf_.clear();
   coverageBuild_ = std::async(std::launch::async,
                               [volume = frame.scene->volume, cells = frame.cells, path = frame.scene->path] {
                                 return std::make_unique<reading::WallCoverage>(*volume, *cells, path);
@@ -103,10 +105,16 @@ void ReadingView::ensureCoverage(const ReadingFrame& frame) {
 void ReadingView::frameShown(FinishedFrame& frame) {
   if (!frame.image) return;
   const CameraFrame cf(frame.request.camera, frame.image->width, frame.image->height);
-  // The tint shows the wall no earlier frame has seen, so a missed region lights up in the first
-  // frame that shows it and clears once a later frame has shown it too.
+  // The tint shows the wall that was unseen when the camera last started to move: a flight frame
+  // and the still that follows it (the last of many frames of its view, with the progressive still)
+  // both mark what this movement revealed, e.g. the far sides of folds when looking back.
+  const bool moving = frame.request.moving;
+  if (coverage_ && moving && !lastShownMoving_) tintStateAsOf_ = coverage_->seenState();
+  lastShownMoving_ = moving;
   std::vector<uint8_t> unseen;
-  if (tint_ && coverage_) unseen = coverage_->unseenMask(cf, *frame.image);
+  if (tint_ && coverage_)
+    unseen = tintStateAsOf_.empty() ? coverage_->unseenMask(cf, *frame.image)
+                                    : coverage_->unseenMask(cf, *frame.image, tintStateAsOf_);
   if (coverage_) coverage_->addFrame(cf, *frame.image, 2);
   if (!unseen.empty()) {
     auto tinted = std::make_shared<Image>(*frame.image);
@@ -125,6 +133,7 @@ void ReadingView::draw(const ReadingFrame& frame) {
     if (coverageBuild_.valid()) coverageBuild_.wait();  // it reads the old volume
     coverageBuild_ = {};
     coverage_.reset();
+    tintStateAsOf_.clear();
     coverageCells_ = nullptr;
     for (BaseSlice& b : baseSlices_) b.sliceIndex = -1;
     for (SliceKey& k : sliceKeys_) k.sliceIndex = -1;

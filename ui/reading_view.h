@@ -178,6 +178,8 @@ class ReadingView {
   // The 3-D frame on screen, for picking: its camera frame and where it was drawn.
   std::shared_ptr<const Image> shownImage_;
   Camera shownCamera_;
+  bool lastShownMoving_ = false;
+  std::vector<uint8_t> tintStateAsOf_;  // coverage's seen state when the camera last started moving
   WindowRect shownRect_;
   std::optional<glm::dvec2> pressAt_;
   std::string message_;

@@ -259,7 +259,13 @@ std::optional<Camera> WallCoverage::viewOf(const UnseenPatch& p, double clearanc
 }
 
 std::vector<uint8_t> WallCoverage::unseenMask(const CameraFrame& frame, const Image& image) const {
+  return unseenMask(frame, image, state_);
+}
+
+std::vector<uint8_t> WallCoverage::unseenMask(const CameraFrame& frame, const Image& image,
+                                              const std::vector<uint8_t>& stateAsOf) const {
   std::vector<uint8_t> mask(image.pixelCount(), 0);
+  if (stateAsOf.size() != state_.size()) return mask;
   if (image.depth.size() != image.pixelCount()) return mask;
   for (int py = 0; py < image.height; ++py)
     for (int px = 0; px < image.width; ++px) {
@@ -268,7 +274,7 @@ std::vector<uint8_t> WallCoverage::unseenMask(const CameraFrame& frame, const Im
       glm::dvec3 o, d;
       frame.ray(px + 0.5, py + 0.5, o, d);
       const std::optional<size_t> cell = wallCellAt(o + d * double(image.depth[pix]));
-      mask[pix] = cell && state_[*cell] == kUnseen;
+      mask[pix] = cell && stateAsOf[*cell] == kUnseen;
     }
   return mask;
 }

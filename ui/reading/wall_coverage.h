@@ -68,6 +68,11 @@ class WallCoverage {
 
   // Per pixel of a rendered frame: 1 where its first hit is an unseen wall cell (the tint mask).
   std::vector<uint8_t> unseenMask(const CameraFrame& frame, const Image& image) const;
+  // The per-cell seen state as it is now, and the tint mask against such an earlier state (what was
+  // unseen then), so a view can show what a flight has revealed since it began.
+  std::vector<uint8_t> seenState() const { return state_; }
+  std::vector<uint8_t> unseenMask(const CameraFrame& frame, const Image& image,
+                                  const std::vector<uint8_t>& stateAsOf) const;
 
   CoverageRecord record() const;
   // Restores seen cells saved by record(); false (nothing changed) when the grid differs.
