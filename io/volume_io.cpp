@@ -543,7 +543,7 @@ Volume loadVolumeFile(const std::string& path, LoadReport* report, const LoadOpt
     info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
   int64_t vtkDims[3];
   double vtkVoxels = 1;
-  for (int a = 0; a < 3; ++a) {
+  for (size_t a = 0; a < 3; ++a) {
     vtkDims[a] = int64_t(extent[2 * a + 1]) - extent[2 * a] + 1;
     vtkVoxels *= double(std::max<int64_t>(vtkDims[a], 0));
   }
