@@ -8,21 +8,13 @@
 
 #include "app/cli_validators.h"
 #include "app/commands.h"
+#include "app/scene.h"
 #include "io/gas_segments.h"
 #include "io/lumen_centerline.h"
 #include "io/path_file.h"
 #include "io/volume_io.h"
 
 namespace corridor::app {
-namespace {
-
-std::string mm(const glm::dvec3& p) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(1) << p.x << "," << p.y << "," << p.z;
-  return s.str();
-}
-
-}  // namespace
 
 void addCenterlineCommand(CLI::App& app) {
   struct Options {
@@ -68,12 +60,7 @@ void addCenterlineCommand(CLI::App& app) {
   cmd->callback([o] {
     using Clock = std::chrono::steady_clock;
     auto t0 = Clock::now();
-    LoadReport report;
-    LoadOptions load;
-    load.seriesUid = o->series;
-    Volume vol = loadVolume(o->volume, &report, load);
-    for (const std::string& note : report.notes)
-      std::cerr << "corridor: note: " << o->volume << ": " << note << "\n";
+    Volume vol = loadVolumeWithNotes(o->volume, o->series);
     auto t1 = Clock::now();
     CenterlineOptions opt;
     opt.airBelowHu = o->thresholdHu;
@@ -104,11 +91,11 @@ void addCenterlineCommand(CLI::App& app) {
               << vol.dims.z << ", spacing " << std::setprecision(3) << vol.spacing.x << "x" << vol.spacing.y
               << "x" << vol.spacing.z << " mm, loaded in " << std::setprecision(0) << ms(t0, t1) << " ms\n"
               << std::setprecision(1) << "lumen below " << o->thresholdHu << " HU: " << c.lumenVoxels
-              << " voxels, " << c.lumenMl << " ml; seed " << mm(c.seedMm)
+              << " voxels, " << c.lumenMl << " ml; seed " << formatMm(c.seedMm)
               << (c.automaticSeed ? " (automatic)" : "") << "\n"
-              << "centerline " << mm(c.startMm) << " -> " << mm(c.endMm) << ": " << c.lengthMm << " mm, "
-              << c.points.size() << " points " << o->spacingMm << " mm apart, smoothing " << c.smoothingUsedMm
-              << " mm, wall distance min " << minWall << " mean " << meanWall << " mm; "
+              << "centerline " << formatMm(c.startMm) << " -> " << formatMm(c.endMm) << ": " << c.lengthMm
+              << " mm, " << c.points.size() << " points " << o->spacingMm << " mm apart, smoothing "
+              << c.smoothingUsedMm << " mm, wall distance min " << minWall << " mean " << meanWall << " mm; "
               << std::setprecision(0) << ms(t1, t2) << " ms -> " << o->output << "\n";
   });
 }

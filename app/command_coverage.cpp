@@ -22,12 +22,6 @@
 namespace corridor::app {
 namespace {
 
-std::string mm(const glm::dvec3& p) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(1) << p.x << "," << p.y << "," << p.z;
-  return s.str();
-}
-
 nlohmann::json vec(const glm::dvec3& p) {
   return nlohmann::json::array({p.x, p.y, p.z});
 }
@@ -104,10 +98,10 @@ void addCoverageCommand(CLI::App& app) {
     std::cout << std::setprecision(1) << " in " << seconds << " s\n";
     for (size_t i = 0; i < patches.size(); ++i)
       std::cout << "unseen patch " << i + 1 << ": " << patches[i].areaMm2 << " mm2 at "
-                << mm(patches[i].centreMm) << "\n";
+                << formatMm(patches[i].centreMm) << "\n";
     if (next)
-      std::cout << "next unseen view: camera " << mm(next->position) << " looking " << mm(next->forward)
-                << "\n";
+      std::cout << "next unseen view: camera " << formatMm(next->position) << " looking "
+                << formatMm(next->forward) << "\n";
 
     if (!o->json.empty()) {
       nlohmann::json j = {{"volume", scene.name},

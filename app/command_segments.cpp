@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "app/commands.h"
+#include "app/scene.h"
 #include "io/gas_segments.h"
 #include "io/volume_io.h"
 
@@ -41,12 +42,7 @@ void addSegmentsCommand(CLI::App& app) {
     }
     using Clock = std::chrono::steady_clock;
     auto t0 = Clock::now();
-    LoadReport report;
-    LoadOptions load;
-    load.seriesUid = o->series;
-    Volume vol = loadVolume(o->volume, &report, load);
-    for (const std::string& note : report.notes)
-      std::cerr << "corridor: note: " << o->volume << ": " << note << "\n";
+    Volume vol = loadVolumeWithNotes(o->volume, o->series);
     auto t1 = Clock::now();
     GasSegmentOptions opt;
     opt.minMl = o->minMl;

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <glm/geometric.hpp>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "app/cli_validators.h"
@@ -111,6 +113,22 @@ void printDicomSeries(const std::string& directory, std::ostream& out) {
     out << "  " << (d.uid.empty() ? "(no SeriesInstanceUID)" : d.uid) << "  " << d.files.size() << " slices "
         << d.columns << "x" << d.rows << " " << (d.modality.empty() ? "?" : d.modality)
         << (d.description.empty() ? "" : "  \"" + d.description + "\"") << "\n";
+}
+
+Volume loadVolumeWithNotes(const std::string& path, const std::string& seriesUid) {
+  LoadReport report;
+  LoadOptions load;
+  load.seriesUid = seriesUid;
+  Volume vol = loadVolume(path, &report, load);
+  for (const std::string& note : report.notes)
+    std::cerr << "corridor: note: " << path << ": " << note << "\n";
+  return vol;
+}
+
+std::string formatMm(const glm::dvec3& p) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(1) << p.x << "," << p.y << "," << p.z;
+  return s.str();
 }
 
 Scene loadScene(const SceneOptions& o) {

@@ -57,6 +57,11 @@ void addViewOptions(CLI::App& cmd, ViewOptions& options);
 // With listSeries set, prints the DICOM series and throws CLI::Success.
 Scene loadScene(const SceneOptions& options);
 void printDicomSeries(const std::string& directory, std::ostream& out);
+// Loads one volume file or DICOM directory (seriesUid empty: the largest series), printing the
+// loader's notes as `corridor: note: <path>: ...` lines on stderr. For commands that need no scene.
+Volume loadVolumeWithNotes(const std::string& path, const std::string& seriesUid);
+// "x,y,z" in mm with one decimal, for command output.
+std::string formatMm(const glm::dvec3& p);
 // Work bounds of one frame: a ray through the whole volume takes at most kMaxSamplesPerRay samples,
 // a frame at most kMaxFrameSamples (about a minute on two cores without early termination).
 inline constexpr double kMaxSamplesPerRay = kMaxRaySamples;

@@ -2,7 +2,6 @@
 // basic casting, and preview within the error stated for the case.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <iostream>
 
 #include "renderer/image_metrics.h"
@@ -195,11 +194,14 @@ TEST(Stability, StiffTransferFunctionAndExtremeSteps) {
   checkCase(blobs, stiff, cam, 48, 48, 20.0, 0, "stiff 1 HU ramp");
   Image fine;
   for (double step : {1e-3, 0.05, 4.0, 50.0}) {
-    auto start = std::chrono::steady_clock::now();
     // Preview measured identical to basic at every one of these steps; 50 dB leaves room for rounding.
     Outcome o = checkCase(blobs, wallTf(), cam, 24, 24, 50.0, step, "step " + std::to_string(step));
-    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_LT(seconds, 60.0) << "bounded time";
+    // Bounded work: no ray takes more samples than the volume's longest chord (31 sqrt 3 mm) holds at
+    // the step the renderer uses (never below a thousandth of the smallest spacing).
+    const double usedStep = std::max(step, 1e-3);
+    const auto perRay = uint64_t(std::floor(31.0 * std::sqrt(3.0) / usedStep)) + 1;
+    EXPECT_LE(o.basic.samples, o.basic.raysHitVolume * perRay) << "step " << step;
+    EXPECT_GT(o.basic.raysHitVolume, 0u);
     if (step == 1e-3) fine = o.basicImage;
     // Coarser steps drift from the finest one, but boundedly: measured 63.2, 23.3 and 13.0 dB at
     // 0.05, 4 and 50 mm; the bounds keep a 3 dB margin.
