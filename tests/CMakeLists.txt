@@ -1,6 +1,6 @@
 # Test suites. Each area adds its own executables in its own file; labels select them in ctest.
 # gtest_discover_tests keeps only the first entry of a LABELS list, so a discovered suite carries one
-# compound label (viewer-unit, io-parser): `ctest -L` matches a regular expression, so both
+# compound label (viewer-unit, io-parser, reading-screenshot): `ctest -L` matches a regular expression, so both
 # `-L viewer` and `-L unit` select it. scripts/check-test-labels.sh fails CI if a label selects nothing.
 include(GoogleTest)
 # The one baseline-image comparison every suite uses (tests/support/baseline_compare.h).

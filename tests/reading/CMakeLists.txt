@@ -1,7 +1,7 @@
 # Reading-a-scan units (no window): slices, picking and measuring, sessions, coverage.
 add_executable(corridor_reading_tests slice_view_test.cpp picking_test.cpp session_test.cpp coverage_test.cpp)
 target_link_libraries(corridor_reading_tests PRIVATE corridor_reading GTest::gtest_main corridor_warnings)
-gtest_discover_tests(corridor_reading_tests PROPERTIES LABELS "reading;unit" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(corridor_reading_tests PROPERTIES LABELS "reading-unit" DISCOVERY_TIMEOUT 60)
 
 # `corridor coverage` end to end on a small phantom, and its refusal of a bad size.
 if(TARGET corridor)
@@ -27,5 +27,5 @@ target_link_libraries(corridor_reading_screenshot_tests PRIVATE corridor_ui corr
   corridor_warnings)
 target_compile_definitions(corridor_reading_screenshot_tests PRIVATE
   CORRIDOR_READING_BASELINES="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
-gtest_discover_tests(corridor_reading_screenshot_tests PROPERTIES LABELS "reading;screenshot" DISCOVERY_TIMEOUT 60
+gtest_discover_tests(corridor_reading_screenshot_tests PROPERTIES LABELS "reading-screenshot" DISCOVERY_TIMEOUT 60
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
