@@ -155,6 +155,14 @@ class DicomWalk {
     std::snprintf(text, sizeof text, "(%04X,%04X)", group, element);
     return text;
   }
+  // The value representations of PS3.5; GDCM falls back to implicit VR on any other pair of
+  // capitals in an explicit-VR stream and then asserts (a fuzz finding: "UA" in the meta group).
+  static bool knownVr(const std::string& vr) {
+    static const std::set<std::string> kKnown = {
+        "AE", "AS", "AT", "CS", "DA", "DS", "DT", "FD", "FL", "IS", "LO", "LT", "OB", "OD", "OF", "OL", "OV",
+        "OW", "PN", "SH", "SL", "SQ", "SS", "ST", "SV", "TM", "UC", "UI", "UL", "UN", "UR", "US", "UT", "UV"};
+    return kKnown.count(vr) != 0;
+  }
   static bool longVr(const std::string& vr) {
     static const std::set<std::string> kLong = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ",
                                                 "SV", "UC", "UN", "UR", "UT", "UV"};
@@ -169,9 +177,7 @@ class DicomWalk {
     while (at + 8 <= b_.size() && u16(at) == 0x0002) {
       const unsigned element = u16(at + 2);
       const std::string vr = b_.substr(at + 4, 2);
-      if (!std::isupper(static_cast<unsigned char>(vr[0])) ||
-          !std::isupper(static_cast<unsigned char>(vr[1])))
-        bad("meta element " + tagName(2, element) + " has no explicit VR");
+      if (!knownVr(vr)) bad("meta element " + tagName(2, element) + " has no valid explicit VR");
       if (vr == "SQ") bad("a sequence in the file meta group");
       size_t length = 0, value = 0;
       if (longVr(vr)) {
@@ -218,9 +224,7 @@ class DicomWalk {
       bool sequence = false;
       if (explicit_) {
         const std::string vr = b_.substr(at + 4, 2);
-        if (!std::isupper(static_cast<unsigned char>(vr[0])) ||
-            !std::isupper(static_cast<unsigned char>(vr[1])))
-          bad("element " + tagName(group, element) + " has no valid VR");
+        if (!knownVr(vr)) bad("element " + tagName(group, element) + " has no valid VR");
         sequence = vr == "SQ" || vr == "UN";
         if (longVr(vr)) {
           if (at + 12 > end) bad("element " + tagName(group, element) + " is cut off");

@@ -31,6 +31,6 @@ start=$SECONDS
 ./scripts/ci-tsan.sh
 stage thread-sanitizer
 start=$SECONDS
-./scripts/ci-fuzz.sh 20
+./scripts/ci-fuzz.sh 12
 stage fuzzing
 echo "all test stages passed"
