@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (ASan + UBSan incl. float-cast-overflow) and runs each for
-# a bounded time, starting from the seed corpus in fuzz/corpus/. Fails on the first crash, leak, UB
+# a bounded time (at most 20000 inputs, fixed seed 1, so a CI run repeats what was run before it
+# landed rather than exploring anew), starting from the seed corpus in fuzz/corpus/. Fails on the first crash, leak, UB
 # report, timeout or allocation over the RSS limit; the crashing input is left in $BUILD/crashes/.
 # Targets: the transfer-function, path and volume-header parsers, the whole volume loader on
 # in-memory files of every format (DICOM through a temporary directory), and the command line.
@@ -24,7 +25,7 @@ for target in "${TARGETS[@]}"; do
   mkdir -p "$corpus"
   cp -n "$ROOT/fuzz/corpus/${target#fuzz_}/"* "$corpus/" 2>/dev/null || true
   echo "== $target for ${SECONDS_EACH}s"
-  if ! "$BUILD/fuzz/$target" -max_total_time="$SECONDS_EACH" -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
+  if ! "$BUILD/fuzz/$target" -max_total_time="$SECONDS_EACH" -seed=1 -runs=20000 -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
       -artifact_prefix="$BUILD/crashes/$target-" -print_final_stats=1 "$corpus" 2> "$BUILD/$target.log"; then
     echo "FAIL: $target found a problem:"; tail -40 "$BUILD/$target.log"; status=1
   else
