@@ -29,7 +29,6 @@ double nowS() {
 
 // Shares of the overall fraction, from the chest CT: reading and the centerline take about the
 // same time, classification (cells and gradients) a little less.
-constexpr double kReadEnd = 0.45, kCenterlineEnd = 0.8;
 
 Camera cameraAtPathStart(const std::vector<glm::dvec3>& path, const Camera& lens) {
   Autopilot pilot{CenterlinePath(path)};
@@ -98,96 +97,8 @@ std::vector<glm::dvec3> trimToFreeSpace(const std::vector<glm::dvec3>& path, con
   return trimEnds(path, [&](size_t i) { return guard.isFree(path[i]); });
 }
 
-LoadedScene loadViewerScene(const SceneLoadRequest& request,
-                            const std::function<void(const LoadProgressState&)>& progress,
-                            const std::atomic<bool>* cancel) {
-  auto report = [&](const char* stage, double fraction) {
-    if (cancel && *cancel) throw LoadCancelled{};
-    if (progress) progress(LoadProgressState{stage, fraction, {}});
-  };
-  if (request.volumePath.empty()) throw std::runtime_error("no volume path given");
-  LoadedScene out;
-  ViewerScene& scene = out.scene;
-  scene.name = request.volumePath;
-
-  auto start = Clock::now();
-  report("reading", 0.0);
-  LoadReport loadReport;
-  LoadOptions load;
-  load.seriesUid = request.seriesUid;
-  load.progress = [&](double f) { report("reading", kReadEnd * f); };
-  double fullLengthMm = 0;
-  auto volume = std::make_shared<Volume>(loadVolume(request.volumePath, &loadReport, load));
-  out.readS = secondsSince(start);
-  for (const std::string& note : loadReport.notes) out.notes.push_back(request.volumePath + ": " + note);
-  scene.volume = volume;
-
-  start = Clock::now();
-  report("centerline", kReadEnd);
-  if (!request.pathFile.empty()) {
-    scene.path = loadPath(request.pathFile);
-    fullLengthMm = CenterlinePath(scene.path).length();
-  } else {
-    CenterlineOptions centerline;
-    centerline.progress = [&](double f) { report("centerline", kReadEnd + (kCenterlineEnd - kReadEnd) * f); };
-    try {
-      Centerline found = findLumenCenterline(*volume, centerline);
-      fullLengthMm = found.lengthMm;
-      scene.path = trimToWallDistance(found, request.wallClearanceMm);
-    } catch (const std::runtime_error& e) {
-      // A scan without a usable lumen is still worth looking at: free flight from its centre.
-      out.notes.push_back(std::string("no centerline: ") + e.what());
-    }
-  }
-  out.centerlineS = secondsSince(start);
-
-  if (!request.tfPath.empty()) {
-    scene.tf = TransferFunction::load(request.tfPath);
-    scene.tfNote = "transfer function from " + request.tfPath;
-  } else {
-    std::string preset = request.preset;
-    if (preset.empty())
-      preset = choosePreset(*volume, scene.path, &scene.tfNote);
-    else
-      scene.tfNote = preset + " preset (chosen by the user)";
-    scene.tf = TransferFunction::presetNamed(preset);
-  }
-
-  start = Clock::now();
-  report("classifying", kCenterlineEnd);
-  // The worker classifies and builds the per-volume gradients (about 1 s on the chest CT) here, on this
-  // thread, not in the way of the first frame the user sees.
-  out.worker = std::make_unique<RenderWorker>(volume, scene.tf);
-  out.classifyS = secondsSince(start);
-
-  if (scene.path.size() >= 2)
-    scene.path = trimToFreeSpace(scene.path, LumenGuard(volume, out.worker->cells(), 0.0));
-  double flownLengthMm = CenterlinePath(scene.path).length();
-  if (request.startCamera)
-    scene.startCamera = *request.startCamera;
-  else if (scene.path.size() >= 2)
-    scene.startCamera = cameraAtPathStart(scene.path, request.lens);
-  else
-    scene.startCamera = cameraAtVolumeCentre(*volume, request.lens);
-  report("classifying", 1.0);
-
-  std::ostringstream line;
-  line.setf(std::ios::fixed);
-  line.precision(1);
-  line << "Loaded " << loadReport.format << " " << volume->dims.x << "x" << volume->dims.y << "x"
-       << volume->dims.z << " (" << out.readS << " s), centerline ";
-  if (scene.path.size() >= 2)
-    line << fullLengthMm << " mm, " << flownLengthMm << " mm of it flown ";
-  else
-    line << "none ";
-  line << "(" << out.centerlineS << " s), classified (" << out.classifyS << " s)";
-  out.summary = line.str();
-  return out;
-}
-
 namespace {
 
-// SceneLoader's job: the scene handed to `publish` as soon as it renders, then the centerline.
 std::unique_ptr<LoadedPath> loadProgressively(
     const SceneLoadRequest& request, const std::function<void(const LoadProgressState&)>& progress,
     const std::atomic<bool>* cancel, const std::function<void(std::unique_ptr<LoadedScene>)>& publish) {

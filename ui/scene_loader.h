@@ -66,17 +66,12 @@ std::string choosePreset(const Volume& volume, const std::vector<glm::dvec3>& pa
 std::vector<glm::dvec3> trimToWallDistance(const Centerline& centerline, double clearanceMm);
 std::vector<glm::dvec3> trimToFreeSpace(const std::vector<glm::dvec3>& path, const LumenGuard& guard);
 
-// The whole job on the calling thread. progress may be empty; `cancel` (may be null) stops it at the
-// next progress report by throwing LoadCancelled. Other failures throw std::runtime_error with one
-// line naming the file and the problem.
+// Thrown from a progress report when the load is cancelled (the loader thread stops there).
 struct LoadCancelled {};
-LoadedScene loadViewerScene(const SceneLoadRequest& request,
-                            const std::function<void(const LoadProgressState&)>& progress = {},
-                            const std::atomic<bool>* cancel = nullptr);
 
 // The centerline found after the scene was handed over.
 struct LoadedPath {
-  std::vector<glm::dvec3> path;    // trimmed as in loadViewerScene; empty when none was found
+  std::vector<glm::dvec3> path;    // trimmed to the wall clearance and free space; empty when none was found
   Camera startCamera;              // at the start of the path (the lens of the request)
   std::string preset, tfNote;      // choosePreset on the path; empty when the user chose the function
   std::vector<std::string> notes;  // e.g. why there is no centerline
