@@ -14,6 +14,8 @@ class CellGrid {
  public:
   // Bricks of 4x4x4 cells carry a leaping distance (see brickDistance).
   static constexpr int kBrickShift = 2;
+  static constexpr int kBrickCells = 1 << kBrickShift;  // cells per brick edge
+  static constexpr int kBrickMask = kBrickCells - 1;    // cell index within its brick
 
   // Conservative: a cell is space only when the LUT is transparent over [min-1, max+1] of its eight
   // voxels, so no sample interpolated inside it can have non-zero opacity. Runs on all threads.

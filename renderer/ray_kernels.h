@@ -137,7 +137,7 @@ struct Ray {
 };
 
 struct Accum {
-  F4 rgba{0.f, 0.f, 0.f, 0.f};  // lane 0 is alpha: alpha, red, green, blue like the LUT
+  F4 argb{0.f, 0.f, 0.f, 0.f};  // lanes in the LUT's order: alpha, red, green, blue
   double depth = std::numeric_limits<double>::infinity();  // mm from the eye to the first visible sample
   // Skipping kernels: mm from the eye to the first sample in a non-space cell (reused as a start hint).
   double entry = std::numeric_limits<double>::infinity();
@@ -162,8 +162,13 @@ inline float pow24(float x) {
 // gradient brick of the sample's cell; each is one 4-byte load of x, y, z and the next voxel's x
 // (lane 3, ignored).
 inline F4 interpolatedGradient(const Grid& g, const Loc& l) {
-  const int8_t* p = g.gradients->brick(l.ix >> 2, l.iy >> 2, l.iz >> 2) +
-                    3 * size_t((l.ix & 3) + 5 * ((l.iy & 3) + 5 * (l.iz & 3)));
+  const int8_t* p =
+      g.gradients->brick(l.ix >> CellGrid::kBrickShift, l.iy >> CellGrid::kBrickShift,
+                         l.iz >> CellGrid::kBrickShift) +
+      GradientBricks::kStepX * size_t((l.ix & CellGrid::kBrickMask) +
+                                      GradientBricks::kVoxelsPerAxis *
+                                          ((l.iy & CellGrid::kBrickMask) +
+                                           GradientBricks::kVoxelsPerAxis * (l.iz & CellGrid::kBrickMask)));
   constexpr size_t sx = GradientBricks::kStepX, sy = GradientBricks::kStepY, sz = GradientBricks::kStepZ;
   auto corner = [p](size_t offset) { return bytesToFloats(p + offset); };
   F4 c00 = lerp4(corner(0), corner(sx), l.fx);
@@ -185,7 +190,7 @@ inline bool composite(const Grid& g, const Ray& ray, int64_t k, const Loc& l, fl
   F4 sample = lerp4(load4(e), load4(e + 4), f);  // alpha, red, green, blue
   float a = sample[0];
   if (!(a > 0.f)) return false;  // transparent: contributes exactly nothing
-  if (acc.rgba[0] == 0.f) acc.depth = ray.tEnter + double(k) * double(ray.step);
+  if (acc.argb[0] == 0.f) acc.depth = ray.tEnter + double(k) * double(ray.step);
   ++c.composited;  // colour used: only for visible samples in front of the termination point
   if constexpr (kShade) {
     F4 n = interpolatedGradient(g, l);
@@ -205,9 +210,9 @@ inline bool composite(const Grid& g, const Ray& ray, int64_t k, const Loc& l, fl
   }
   // Lane 0 weighs 1 so alpha accumulates with the colours in one multiply-add.
   sample[0] = 1.f;
-  float w = (1.f - acc.rgba[0]) * a;
-  acc.rgba += w * sample;
-  return acc.rgba[0] >= sh.cutoff;
+  float w = (1.f - acc.argb[0]) * a;
+  acc.argb += w * sample;
+  return acc.argb[0] >= sh.cutoff;
 }
 
 // Basic ray casting: every sample from k0 on, no skipping of any kind.
@@ -250,8 +255,8 @@ inline float leapExit(const Ray& ray, const Loc& l, float x, float y, float z, i
   float t = std::numeric_limits<float>::infinity();
   auto axis = [&t, grow](float p, float d, float inv, int cell) {
     if (d == 0.f) return;
-    int brick = cell >> 2;
-    float bound = float((d > 0.f ? brick + grow + 1 : brick - grow) * 4);
+    int brick = cell >> CellGrid::kBrickShift;
+    float bound = float((d > 0.f ? brick + grow + 1 : brick - grow) * CellGrid::kBrickCells);
     t = std::min(t, (bound - p) * inv);
   };
   axis(x, ray.dx, ray.idx, l.ix);
@@ -263,8 +268,8 @@ inline float leapExit(const Ray& ray, const Loc& l, float x, float y, float z, i
 // Samples from k0 on, skipping those in space cells (which contribute exactly nothing) and leaping
 // across empty bricks. onFirstNonSpace(k, loc) runs once, at the first sample in a non-space cell.
 template <bool kShade, class OnFirst>
-inline void integrateSkipping(const Grid& g, const Ray& ray, int64_t k0, const Shading& sh, Accum& acc,
-                              Counters& c, OnFirst&& onFirstNonSpace) {
+inline void integrateExact(const Grid& g, const Ray& ray, int64_t k0, const Shading& sh, Accum& acc,
+                           Counters& c, OnFirst&& onFirstNonSpace) {
   bool first = true;
   for (int64_t k = k0; k < ray.count;) {
     float s = float(k) * ray.step;
@@ -272,8 +277,9 @@ inline void integrateSkipping(const Grid& g, const Ray& ray, int64_t k0, const S
     Loc l = locate(g, x, y, z);
     ++c.cellChecks;
     if (g.codes[cellOf(g, l)] == 0) {
-      uint8_t far = g.brickDistance[size_t(l.ix >> 2) +
-                                    size_t(g.bnx) * (size_t(l.iy >> 2) + size_t(g.bny) * size_t(l.iz >> 2))];
+      uint8_t far = g.brickDistance[size_t(l.ix >> CellGrid::kBrickShift) +
+                                    size_t(g.bnx) * (size_t(l.iy >> CellGrid::kBrickShift) +
+                                                     size_t(g.bny) * size_t(l.iz >> CellGrid::kBrickShift))];
       float jump = 0.f;
       if (far) {
         // Samples up to the exit of the brick grown by far-1 bricks stay within space cells (with the

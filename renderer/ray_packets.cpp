@@ -86,10 +86,10 @@ HWY_INLINE VF Pow24(VF x) {
 HWY_INLINE VF AxisExit(VF t, VF p, VF d, VF inv, VI cell, VI grow) {
   const DF df;
   const DI di;
-  const VI brick = hn::ShiftRight<2>(cell);
+  const VI brick = hn::ShiftRight<CellGrid::kBrickShift>(cell);
   const VI positive = hn::Add(hn::Add(brick, grow), hn::Set(di, 1));
   const VI side = hn::IfThenElse(hn::RebindMask(di, hn::Gt(d, hn::Zero(df))), positive, hn::Sub(brick, grow));
-  const VF bound = hn::ConvertTo(df, hn::ShiftLeft<2>(side));
+  const VF bound = hn::ConvertTo(df, hn::ShiftLeft<CellGrid::kBrickShift>(side));
   const VF v = hn::Mul(hn::Sub(bound, p), inv);
   const VF smaller = hn::IfThenElse(hn::Lt(v, t), v, t);  // std::min(t, v)
   return hn::IfThenElse(hn::Eq(d, hn::Zero(df)), t, smaller);
@@ -114,7 +114,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
     ix[i] = r.idx, iy[i] = r.idy, iz[i] = r.idz, step[i] = r.step, invStep[i] = r.invStep;
     lx[i] = r.lx, ly[i] = r.ly, lz[i] = r.lz;
     const Accum start = i < n ? acc[i] : Accum{};
-    a0[i] = start.rgba[0], r0[i] = start.rgba[1], g0[i] = start.rgba[2], b0[i] = start.rgba[3];
+    a0[i] = start.argb[0], r0[i] = start.argb[1], g0[i] = start.argb[2], b0[i] = start.argb[3];
     depth[i] = start.depth;
     entryMm[i] = start.entry;
     kk[i] = i < n ? int32_t(k0[i]) : 0;
@@ -168,8 +168,9 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
       const auto space = hn::And(live, hn::Eq(code, zeroI));
       if (!hn::AllFalse(di, space)) {
         const VI brick =
-            hn::Add(hn::ShiftRight<2>(lix),
-                    hn::Mul(bnx, hn::Add(hn::ShiftRight<2>(liy), hn::Mul(bny, hn::ShiftRight<2>(liz)))));
+            hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(lix),
+                    hn::Mul(bnx, hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(liy),
+                                         hn::Mul(bny, hn::ShiftRight<CellGrid::kBrickShift>(liz)))));
         const VI far = hn::And(WordsAt(g.brickDistance, brick), byteMask);
         const auto leapable = hn::And(space, hn::Gt(far, zeroI));
         VI next = hn::Add(k, oneI);
@@ -194,7 +195,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         live = hn::And(live, hn::Lt(k, count));
         continue;
       }
-      // integrateSkipping's first sample in a non-space cell (once per call and ray).
+      // integrateExact's first sample in a non-space cell (once per call and ray).
       const auto entering = hn::AndNot(entered, sampling);
       if (!hn::AllFalse(di, entering)) {
         HWY_ALIGN int32_t kNow[kL], lane[kL];
@@ -241,8 +242,9 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         // interpolatedGradient(): the cell's gradient brick, built first where a lane needs it; each
         // corner's int8 x, y, z in one word.
         const VI brick =
-            hn::Add(hn::ShiftRight<2>(lix),
-                    hn::Mul(bnx, hn::Add(hn::ShiftRight<2>(liy), hn::Mul(bny, hn::ShiftRight<2>(liz)))));
+            hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(lix),
+                    hn::Mul(bnx, hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(liy),
+                                         hn::Mul(bny, hn::ShiftRight<CellGrid::kBrickShift>(liz)))));
         const int32_t* states = reinterpret_cast<const int32_t*>(g.gradients->states());
         VI state = hn::GatherIndex(di, states, brick);
         const VI firstSlot = hn::Set(di, int32_t(GradientBricks::kFirstSlot));
@@ -255,14 +257,17 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
             if (need[i]) g.gradients->ensure(size_t(brickIndex[i]));
           state = hn::GatherIndex(di, states, brick);
         }
-        const VI three = hn::Set(di, 3), five = hn::Set(di, 5), low2 = hn::Set(di, 3);
-        const VI local =
-            hn::Add(hn::And(lix, low2),
-                    hn::Mul(five, hn::Add(hn::And(liy, low2), hn::Mul(five, hn::And(liz, low2)))));
+        const VI bytesPerVoxel = hn::Set(di, int32_t(GradientBricks::kStepX)),
+                 voxelsPerAxis = hn::Set(di, GradientBricks::kVoxelsPerAxis),
+                 cellInBrick = hn::Set(di, CellGrid::kBrickMask);
+        const VI local = hn::Add(
+            hn::And(lix, cellInBrick),
+            hn::Mul(voxelsPerAxis,
+                    hn::Add(hn::And(liy, cellInBrick), hn::Mul(voxelsPerAxis, hn::And(liz, cellInBrick)))));
         const VI slotBytes =
             hn::Mul(hn::Sub(state, firstSlot), hn::Set(di, int32_t(GradientBricks::kBrickBytes)));
         // Lanes without a visible sample may see an unbuilt brick: they read the pool's first word.
-        const VI gBase = hn::IfThenElseZero(visible, hn::Add(slotBytes, hn::Mul(local, three)));
+        const VI gBase = hn::IfThenElseZero(visible, hn::Add(slotBytes, hn::Mul(local, bytesPerVoxel)));
         constexpr int32_t sx = GradientBricks::kStepX, sy = GradientBricks::kStepY,
                           sz = GradientBricks::kStepZ;
         // Corners in interpolatedGradient's order: (0, sx), (sy, sy+sx), (sz, sz+sx), (sz+sy, sz+sy+sx).
@@ -302,7 +307,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
   hn::Store(accG, df, g0);
   hn::Store(accB, df, b0);
   for (int i = 0; i < n; ++i) {
-    acc[i].rgba = F4{a0[i], r0[i], g0[i], b0[i]};
+    acc[i].argb = F4{a0[i], r0[i], g0[i], b0[i]};
     acc[i].depth = depth[i];
     acc[i].entry = entryMm[i];
   }

@@ -1,6 +1,6 @@
 #pragma once
 // Private to the renderer (and its tests): ray packets, the SIMD form of kernels::integrateBasic and
-// kernels::integrateSkipping (without a first-hit callback). Each lane of a packet is one ray at its
+// kernels::integrateExact (without a first-hit callback). Each lane of a packet is one ray at its
 // own sample index and performs the same IEEE operations, in the same order, as the scalar kernel
 // (no FMA, no approximate reciprocal, -ffp-contract=off), so a ray's colour, depth and counters are
 // bit-identical whichever kernel integrates it. The instruction set is chosen at run time (Google
@@ -24,7 +24,7 @@ inline bool packetFits(const Ray& ray) {
 }
 
 // Integrates n <= packetWidth() rays, ray i from sample k0[i], exactly as integrateBasic<shade>
-// (skipping = false) or integrateSkipping<shade> with no callback (skipping = true) would, adding
+// (skipping = false) or integrateExact<shade> with no callback (skipping = true) would, adding
 // to acc[i] and c. Every ray must satisfy packetFits and the grid packetsSupport.
 void integratePacket(const Grid& g, const Ray* rays, const int64_t* k0, int n, bool skipping, bool shade,
                      const Shading& sh, Accum* acc, Counters& c);

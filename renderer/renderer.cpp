@@ -233,9 +233,9 @@ void projectCell(const FrameContext& fc, const PixelRect& rect, const Ray& ray, 
 void writePixel(Image& out, size_t pix, const Accum& acc, float* entryOut) {
   if (entryOut) entryOut[pix] = float(acc.entry);
   uint8_t* o = &out.rgba[pix * 4];
-  o[0] = uint8_t(std::clamp(acc.rgba[1], 0.f, 1.f) * 255.f + 0.5f);
-  o[1] = uint8_t(std::clamp(acc.rgba[2], 0.f, 1.f) * 255.f + 0.5f);
-  o[2] = uint8_t(std::clamp(acc.rgba[3], 0.f, 1.f) * 255.f + 0.5f);
+  o[0] = uint8_t(std::clamp(acc.argb[1], 0.f, 1.f) * 255.f + 0.5f);
+  o[1] = uint8_t(std::clamp(acc.argb[2], 0.f, 1.f) * 255.f + 0.5f);
+  o[2] = uint8_t(std::clamp(acc.argb[3], 0.f, 1.f) * 255.f + 0.5f);
   o[3] = 255;
   out.depth[pix] = float(acc.depth);
 }
@@ -370,7 +370,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
                 if (!fc.corridor || k == 0) return;  // nothing skipped: neighbours gain nothing
                 projectCell(fc, rect, ray, l, entries, local);
               };
-              kernels::integrateSkipping<kShade>(g, ray, 0, fc.shading, acc, c, project);
+              kernels::integrateExact<kShade>(g, ray, 0, fc.shading, acc, c, project);
               integrate = false;
             } else {
               // A footprint start before the volume entry (guard, reuse) clamps to sample 0.
@@ -388,7 +388,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             continue;  // written by flush
           }
           if (skipping)
-            kernels::integrateSkipping<kShade>(g, ray, k0, fc.shading, acc, c, noop);
+            kernels::integrateExact<kShade>(g, ray, k0, fc.shading, acc, c, noop);
           else
             kernels::integrateBasic<kShade>(g, ray, k0, fc.shading, acc, c);
         }

@@ -40,7 +40,7 @@ void forEachTarget(Body&& body) {
 }
 
 bool sameAccum(const Accum& a, const Accum& b) {
-  return std::memcmp(&a.rgba, &b.rgba, sizeof a.rgba) == 0 &&
+  return std::memcmp(&a.argb, &b.argb, sizeof a.argb) == 0 &&
          (a.depth == b.depth || (std::isinf(a.depth) && std::isinf(b.depth))) &&
          (a.entry == b.entry || (std::isinf(a.entry) && std::isinf(b.entry)));
 }
@@ -122,9 +122,9 @@ TEST(PacketKernels, EqualScalarKernelsOnRandomVolumesFunctionsAndRays) {
                 bool inside = false;
                 auto first = [&](int64_t k, const kernels::Loc&) { inside = k == k0[i]; };
                 if (shade)
-                  kernels::integrateSkipping<true>(g, rays[i], k0[i], sh, expected[i], one, first);
+                  kernels::integrateExact<true>(g, rays[i], k0[i], sh, expected[i], one, first);
                 else
-                  kernels::integrateSkipping<false>(g, rays[i], k0[i], sh, expected[i], one, first);
+                  kernels::integrateExact<false>(g, rays[i], k0[i], sh, expected[i], one, first);
                 startedInside += inside;
               } else if (shade) {
                 kernels::integrateBasic<true>(g, rays[i], k0[i], sh, expected[i], one);
@@ -133,7 +133,7 @@ TEST(PacketKernels, EqualScalarKernelsOnRandomVolumesFunctionsAndRays) {
               }
               leaps += one.leaps;
               skippedChecks += one.cellChecks > one.samples;
-              (expected[i].rgba[0] >= sh.cutoff ? terminated : endedOpen) += 1;
+              (expected[i].argb[0] >= sh.cutoff ? terminated : endedOpen) += 1;
               scalarCounts.samples += one.samples, scalarCounts.shaded += one.shaded;
               scalarCounts.composited += one.composited, scalarCounts.cellChecks += one.cellChecks;
               scalarCounts.leaps += one.leaps;
@@ -143,8 +143,8 @@ TEST(PacketKernels, EqualScalarKernelsOnRandomVolumesFunctionsAndRays) {
               ASSERT_TRUE(sameAccum(expected[i], actual[i]))
                   << "scene " << scene << " packet " << packet << " lane " << i
                   << (skipping ? " skipping" : " basic") << (shade ? " shaded" : "") << ": scalar alpha "
-                  << expected[i].rgba[0] << " depth " << expected[i].depth << ", packet alpha "
-                  << actual[i].rgba[0] << " depth " << actual[i].depth;
+                  << expected[i].argb[0] << " depth " << expected[i].depth << ", packet alpha "
+                  << actual[i].argb[0] << " depth " << actual[i].depth;
             EXPECT_EQ(packetCounts.samples, scalarCounts.samples);
             EXPECT_EQ(packetCounts.shaded, scalarCounts.shaded);
             EXPECT_EQ(packetCounts.composited, scalarCounts.composited);
