@@ -22,11 +22,11 @@ find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOImage IOXM
 find_package(ZLIB REQUIRED)
 set(CORRIDOR_FUZZ_GDCM ${gdcmMSFF_LIBRARY} ${gdcmDSED_LIBRARY} ${gdcmCommon_LIBRARY})
 set(CORRIDOR_IO_DIR ${PROJECT_SOURCE_DIR}/io)
-corridor_fuzz_target(fuzz_load_volume fuzz_load_volume.cpp ${CORRIDOR_IO_DIR}/volume_io.cpp
-  ${CORRIDOR_IO_DIR}/dicom_series.cpp ${CORRIDOR_IO_DIR}/axis_aligned_grid.cpp ${CORRIDOR_IO_DIR}/volume_header.cpp
-  ${CORRIDOR_IO_DIR}/memory_budget.cpp ${CORRIDOR_IO_DIR}/stderr_capture.cpp)
+corridor_fuzz_target(fuzz_load_volume fuzz_load_volume.cpp ${CORRIDOR_VOLUME_LOADER_SOURCES}
+  ${CORRIDOR_IO_DIR}/volume_header.cpp)
 target_include_directories(fuzz_load_volume SYSTEM PRIVATE ${GDCM_INCLUDE_DIR})
-target_link_libraries(fuzz_load_volume PRIVATE corridor_renderer ${VTK_LIBRARIES} ${CORRIDOR_FUZZ_GDCM} ZLIB::ZLIB)
+target_link_libraries(fuzz_load_volume PRIVATE corridor_renderer ${VTK_LIBRARIES} ${CORRIDOR_FUZZ_GDCM} ZLIB::ZLIB
+  TBB::tbb)
 vtk_module_autoinit(TARGETS fuzz_load_volume MODULES ${VTK_LIBRARIES})
 
 # The command line: our validators and error path instrumented, the commands' code as built.

@@ -15,9 +15,17 @@ add_library(corridor_volume_header STATIC volume_header.cpp)
 target_include_directories(corridor_volume_header PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(corridor_volume_header PUBLIC glm::glm PRIVATE corridor_warnings)
 
-add_library(corridor_io STATIC phantom_colon.cpp path_file.cpp png_image.cpp volume_io.cpp dicom_series.cpp
-  memory_budget.cpp stderr_capture.cpp axis_aligned_grid.cpp lumen_centerline.cpp air_regions.cpp lumen_grid.cpp
-  gas_segments.cpp)
+# The volume loader: loadVolume's dispatch table (volume_io.cpp), one reader per format, the payload
+# decoder and the one HU conversion they share. Listed apart so the loader fuzz target builds them.
+set(CORRIDOR_VOLUME_LOADER_SOURCES volume_io.cpp volume_file.cpp voxel_payload.cpp hu_conversion.cpp
+  metaimage_reader.cpp metaimage_writer.cpp nrrd_reader.cpp nifti_reader.cpp vtk_xml_image_reader.cpp dicom_series.cpp
+  axis_aligned_grid.cpp memory_budget.cpp stderr_capture.cpp)
+list(TRANSFORM CORRIDOR_VOLUME_LOADER_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/
+  OUTPUT_VARIABLE CORRIDOR_VOLUME_LOADER_PATHS)
+set(CORRIDOR_VOLUME_LOADER_SOURCES ${CORRIDOR_VOLUME_LOADER_PATHS} CACHE INTERNAL "volume loader sources")
+
+add_library(corridor_io STATIC phantom_colon.cpp path_file.cpp png_image.cpp ${CORRIDOR_VOLUME_LOADER_SOURCES}
+  lumen_centerline.cpp air_regions.cpp lumen_grid.cpp gas_segments.cpp)
 target_include_directories(corridor_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(corridor_io PUBLIC corridor_renderer corridor_volume_header
   PRIVATE ${VTK_LIBRARIES} ${GDCM_CORE_LIBRARIES} ZLIB::ZLIB TBB::tbb PkgConfig::STB corridor_warnings)

@@ -25,9 +25,11 @@
 #include <stdexcept>
 
 #include "io/axis_aligned_grid.h"
+#include "io/hu_conversion.h"
 #include "io/memory_budget.h"
 #include "io/stderr_capture.h"
 #include "io/volume_header.h"
+#include "io/volume_readers.h"
 
 namespace corridor {
 namespace {
@@ -571,6 +573,10 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
   if (!(glm::length(normal) > 0.5))
     throw std::runtime_error(where + ": ImageOrientationPatient is degenerate");
   normal = glm::normalize(normal);
+  // gdcm::IPPSorter sorts the same way (position along the row x column normal) but is not used: it
+  // re-reads every file through its own scanner, fails without naming the file on duplicates or a
+  // changing orientation (with no tolerance by default), and reports no spacing (0) for an uneven
+  // series, which is resampled here at the median spacing; only this one sort would be left to it.
   for (Slice& s : slices) s.along = glm::dot(s.position, normal);
   std::sort(slices.begin(), slices.end(), [](const Slice& a, const Slice& b) { return a.along < b.along; });
 
@@ -661,19 +667,8 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
     hu.swap(even3d);
   }
   std::vector<int16_t> samples(hu.size());
-  size_t clipped = 0, nonFinite = 0;
-  for (size_t i = 0; i < hu.size(); ++i) {
-    double v = hu[i];
-    if (!std::isfinite(v)) v = -1024, ++nonFinite;
-    if (v < -32768 || v > 32767) ++clipped;
-    samples[i] = int16_t(std::lround(std::clamp(v, -32768.0, 32767.0)));
-  }
-  if (clipped && report)
-    report->notes.push_back(std::to_string(clipped) +
-                            " voxels outside the int16 range clipped to -32768..32767 HU");
-  if (nonFinite && report)
-    report->notes.push_back(std::to_string(nonFinite) +
-                            " voxels rescaled to a non-finite value set to -1024 HU (air)");
+  addHuConversionNotes(report,
+                       convertToHu(hu.data(), SampleType::Float32, hu.size(), 1.0, 0.0, samples.data()));
   glm::dmat3 axes;
   axes[0] = rowDir * pixelSpacing[1];
   axes[1] = colDir * pixelSpacing[0];
@@ -686,6 +681,24 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(where + ": " + e.what());
   }
+}
+
+bool looksLikeDicomFile(const std::string& head) {
+  return head.size() >= 132 && head.compare(128, 4, "DICM") == 0;
+}
+
+Volume readDicomFileSeries(const std::string& path, ReaderContext& context) {
+  namespace fs = std::filesystem;
+  const std::string dir = fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().string();
+  std::string uid = context.options.seriesUid;
+  if (uid.empty()) {
+    std::error_code ec;
+    for (const DicomSeriesInfo& s : listDicomSeries(dir))
+      for (const std::string& f : s.files)
+        if (fs::equivalent(f, path, ec)) uid = s.uid;
+    if (uid.empty()) throw std::runtime_error(path + ": not a DICOM image file");
+  }
+  return loadDicomSeries(dir, uid, &context.report, context.options.progress);
 }
 
 }  // namespace corridor

@@ -223,6 +223,16 @@ VolumeHeader parseMetaImageHeader(std::string_view text) {
     break;
   }
   checkOrigin(h.origin);
+  for (const char* key : {"binarydatabyteordermsb", "elementbyteordermsb"}) {
+    if (!fields.count(key)) continue;
+    const std::string msb = lower(fields[key]);
+    if (msb != "true" && msb != "false" && msb != "1" && msb != "0")
+      fail(std::string(key == std::string("binarydatabyteordermsb") ? "BinaryDataByteOrderMSB"
+                                                                    : "ElementByteOrderMSB") +
+           " must be True or False");
+    h.bigEndian = msb == "true" || msb == "1";
+    break;
+  }
   std::string compressed = lower(fields["compresseddata"]);
   h.compressed = compressed == "true" || compressed == "1";
   if (fields.count("compresseddatasize")) {
@@ -452,6 +462,7 @@ VolumeHeader parseNiftiHeader(std::string_view bytes) {
     fail("NIfTI bitpix " + std::to_string(bitpix) + " does not match the datatype");
   h.bytesPerSample = t->second.first;
   h.scalarType = t->second.second;
+  h.bigEndian = swap;  // io/ runs on little-endian machines: a swapped header means big-endian data
   float pixdim[8];
   for (int i = 0; i < 8; ++i) pixdim[i] = readAt<float>(bytes, size_t(76 + 4 * i), swap);
   for (int a = 1; a <= 3; ++a)

@@ -1,6 +1,6 @@
 #pragma once
-// Headers of the volume formats read through VTK (MetaImage, NRRD, NIfTI-1), parsed here first so
-// that sizes, pixel types and geometry are checked before any reader allocates a voxel buffer.
+// Headers of the volume formats whose payload io/ decodes itself (MetaImage, NRRD, NIfTI-1): sizes,
+// pixel types, byte order and geometry are checked here before any voxel buffer is allocated.
 // Pure functions on bytes: no file access, no VTK (they are fuzzed directly).
 #include <array>
 #include <cstdint>
@@ -47,7 +47,9 @@ struct VolumeHeader {
   int64_t headerBytes = 0;       // bytes of header before the payload when it is in the same file
   std::string dataFile;          // empty: the payload follows the header in the same file
   int64_t compressedBytes = -1;  // MetaImage CompressedDataSize, -1 when absent
-  bool bigEndian = false;        // NRRD 'endian: big' (the only format whose payload io/ decodes itself)
+  // Payload samples stored big-endian: NRRD 'endian: big', MetaImage BinaryDataByteOrderMSB, a
+  // NIfTI file written on a big-endian machine (its header is byte-swapped too).
+  bool bigEndian = false;
   double rescaleSlope = 1.0, rescaleIntercept = 0.0;  // HU = stored * slope + intercept (NIfTI scl_*)
 
   int64_t voxelCount() const { return dims[0] * dims[1] * dims[2]; }

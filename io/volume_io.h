@@ -1,5 +1,6 @@
 #pragma once
-// Volume files in and out. The only place VTK and GDCM appear; callers see the renderer's plain Volume.
+// Volume files in and out. VTK and GDCM appear only in io/'s .cpp files; callers see the renderer's
+// plain Volume. One reader per format behind loadVolume (io/volume_readers.h).
 #include <functional>
 #include <string>
 #include <vector>
@@ -38,7 +39,8 @@ inline Volume loadVolume(const std::string& path, LoadReport* report, LoadProgre
   return loadVolume(path, report, options);
 }
 
-// Writes a MetaImage (.mha) file.
-void saveVolumeMha(const std::string& path, const Volume& volume);
+// Writes a MetaImage (.mha) file: the int16 samples with spacing and origin (axis-aligned, LPS as
+// the renderer's frame), zlib-compressed unless `compressed` is false.
+void saveVolumeMha(const std::string& path, const Volume& volume, bool compressed = true);
 
 }  // namespace corridor

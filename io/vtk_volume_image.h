@@ -1,6 +1,6 @@
 #pragma once
-// Private to io/: the renderer's Volume as a vtkImageData (a copy of the int16 samples), for the VTK
-// writer and VTK's reference ray caster.
+// Private to io/: the renderer's Volume as a vtkImageData (a copy of the int16 samples), for VTK's
+// reference ray caster.
 #include <vtkImageData.h>
 #include <vtkPointData.h>
 #include <vtkShortArray.h>

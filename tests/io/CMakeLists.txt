@@ -32,3 +32,7 @@ if(TARGET corridor)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_segments_test.sh $<TARGET_FILE:corridor>)
   set_tests_properties(corridor_cli_segments PROPERTIES LABELS "io;cli")
 endif()
+
+# Not a test: times loadVolume on a file (median of N reads) for the README's opening numbers.
+add_executable(corridor_read_timer read_volume_timer.cpp)
+target_link_libraries(corridor_read_timer PRIVATE corridor_io corridor_warnings)

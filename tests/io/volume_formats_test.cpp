@@ -1,9 +1,11 @@
 // MetaImage, NRRD, NIfTI and VTI: voxel order (no Y flip), geometry from the header (flips,
 // permutations, qform/sform), scalar types to HU int16 with notes, NaN sanitised.
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "io/volume_io.h"
@@ -187,6 +189,130 @@ TEST(VolumeFormats, NiftiQformWithNegativeQfacGz) {
   EXPECT_EQ(vol.at(2, 1, 1), 12);
   EXPECT_NEAR(vol.origin.z, 28.0, 1e-6);
   EXPECT_NEAR(vol.spacing.x, 0.5, 1e-6);
+}
+
+// A qform rotating 90 degrees about z (quaternion b = c = 0, d = sin 45): index i runs along +y and
+// j along -x, so the renderer's x is j reversed and its y is i (NIfTI-1 standard, qform_code > 0).
+TEST(VolumeFormats, NiftiQformRotationPermutesAxes) {
+  TempDir dir;
+  testing::NiftiFixture nii;
+  nii.qformCode = 1;
+  nii.quatern[2] = float(std::sqrt(0.5));
+  nii.pixdim[1] = 0.5f;
+  nii.pixdim[2] = 0.7f;
+  nii.pixdim[3] = 2;
+  nii.qoffset[0] = 10;
+  nii.qoffset[1] = 20;
+  nii.qoffset[2] = 30;
+  testing::writeBytes(dir.file("rot.nii"), nii.header() + testing::rawBytes(pattern<int16_t>()));
+  Volume vol = loadVolume(dir.file("rot.nii"));
+  ASSERT_EQ(vol.dims, glm::ivec3(3, 4, 2));
+  for (int z = 0; z < 2; ++z)
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < 3; ++x)
+        ASSERT_EQ(vol.at(x, y, z), y + 10 * (2 - x) + 100 * z) << x << "," << y << "," << z;
+  EXPECT_NEAR(vol.spacing.x, 0.7, 1e-6);
+  EXPECT_NEAR(vol.spacing.y, 0.5, 1e-6);
+  EXPECT_NEAR(vol.origin.x, 10 - 2 * 0.7, 1e-5);  // the file's last j column is lowest in x
+  EXPECT_NEAR(vol.origin.y, 20, 1e-5);
+  EXPECT_NEAR(vol.origin.z, 30, 1e-5);
+}
+
+// An sform that permutes and flips (i -> +y, j -> +z, k -> -x) takes precedence over a qform.
+TEST(VolumeFormats, NiftiSformPermutationWinsOverQform) {
+  TempDir dir;
+  testing::NiftiFixture nii;
+  nii.qformCode = 1;
+  nii.quatern[2] = float(std::sqrt(0.5));  // a rotation the sform must override
+  nii.sformCode = 2;
+  const float srow[3][4] = {{0, 0, -2, 50}, {0.5f, 0, 0, 0}, {0, 0.7f, 0, 5}};
+  std::memcpy(nii.srow, srow, sizeof srow);
+  testing::writeBytes(dir.file("perm.nii"), nii.header() + testing::rawBytes(pattern<int16_t>()));
+  Volume vol = loadVolume(dir.file("perm.nii"));
+  ASSERT_EQ(vol.dims, glm::ivec3(2, 4, 3));
+  for (int z = 0; z < 3; ++z)
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < 2; ++x)
+        ASSERT_EQ(vol.at(x, y, z), y + 10 * z + 100 * (1 - x)) << x << "," << y << "," << z;
+  EXPECT_NEAR(vol.spacing.x, 2.0, 1e-6);
+  EXPECT_NEAR(vol.spacing.y, 0.5, 1e-6);
+  EXPECT_NEAR(vol.spacing.z, 0.7, 1e-6);
+  EXPECT_NEAR(vol.origin.x, 48.0, 1e-5);
+  EXPECT_NEAR(vol.origin.y, 0.0, 1e-5);
+  EXPECT_NEAR(vol.origin.z, 5.0, 1e-5);
+}
+
+TEST(VolumeFormats, MetaImageBigEndianIsSwapped) {
+  TempDir dir;
+  std::string payload = testing::rawBytes(pattern<int16_t>());
+  for (size_t i = 0; i < payload.size(); i += 2) std::swap(payload[i], payload[i + 1]);
+  testing::writeBytes(dir.file("msb.mha"),
+                      mhaHeader("MET_SHORT", "BinaryDataByteOrderMSB = True\n") + payload);
+  expectPattern(loadVolume(dir.file("msb.mha")));
+  testing::writeBytes(dir.file("bad.mha"),
+                      mhaHeader("MET_SHORT", "BinaryDataByteOrderMSB = maybe\n") + payload);
+  testing::expectRefused(dir.file("bad.mha"), "BinaryDataByteOrderMSB");
+}
+
+// The same 4x3x2 volume (spacing 0.5 0.7 2, origin 10 20 30) written in every format and encoding
+// the loader reads must load to the same samples, dims, spacing and origin.
+TEST(VolumeFormats, EveryFormatLoadsTheSameVolume) {
+  TempDir dir;
+  const std::vector<int16_t> values = pattern<int16_t>();
+  const std::string raw = testing::rawBytes(values);
+  std::vector<std::string> files;
+  auto add = [&](const std::string& name, const std::string& bytes) {
+    testing::writeBytes(dir.file(name), bytes);
+    files.push_back(dir.file(name));
+  };
+  add("plain.mha", mhaHeader("MET_SHORT") + raw);
+  std::vector<unsigned char> packed(compressBound(uLong(raw.size())));
+  uLongf packedSize = uLongf(packed.size());
+  ASSERT_EQ(
+      compress(packed.data(), &packedSize, reinterpret_cast<const Bytef*>(raw.data()), uLong(raw.size())),
+      Z_OK);
+  add("zlib.mha", mhaHeader("MET_SHORT", "CompressedData = True\nCompressedDataSize = " +
+                                             std::to_string(packedSize) + "\n") +
+                      std::string(reinterpret_cast<const char*>(packed.data()), packedSize));
+  std::string detached = mhaHeader("MET_SHORT");
+  detached.replace(detached.find("LOCAL"), 5, "detached.raw");
+  testing::writeBytes(dir.file("detached.raw"), raw);
+  add("detached.mhd", detached);
+  const std::string nrrd =
+      "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\nencoding: raw\nendian: little\n"
+      "space directions: (0.5,0,0) (0,0.7,0) (0,0,2)\nspace origin: (10,20,30)\n";
+  add("plain.nrrd", nrrd + "\n" + raw);
+  std::string gzipNrrd = nrrd + "data file: payload.raw.gz\n\n";
+  gzipNrrd.replace(gzipNrrd.find("encoding: raw"), 13, "encoding: gzip");
+  testing::writeGzip(dir.file("payload.raw.gz"), raw);
+  add("gzip.nhdr", gzipNrrd);
+  testing::NiftiFixture nii;
+  nii.sformCode = 1;
+  const float srow[3][4] = {{0.5f, 0, 0, 10}, {0, 0.7f, 0, 20}, {0, 0, 2, 30}};
+  std::memcpy(nii.srow, srow, sizeof srow);
+  add("plain.nii", nii.header() + raw);
+  testing::writeGzip(dir.file("gzip.nii.gz"), nii.header() + raw);
+  files.push_back(dir.file("gzip.nii.gz"));
+  std::string ascii;
+  for (int16_t v : values) ascii += std::to_string(v) + " ";
+  add("ascii.vti",
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+      "<ImageData WholeExtent=\"0 3 0 2 0 1\" Origin=\"10 20 30\" Spacing=\"0.5 0.7 2\">\n"
+      "<Piece Extent=\"0 3 0 2 0 1\">\n<PointData Scalars=\"s\"><DataArray type=\"Int16\" Name=\"s\" "
+      "format=\"ascii\">" +
+          ascii + "</DataArray></PointData>\n</Piece>\n</ImageData>\n</VTKFile>\n");
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    LoadReport report;
+    const Volume vol = loadVolume(file, &report);
+    expectPattern(vol);
+    EXPECT_EQ(vol.hu, values);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(vol.spacing[a], glm::dvec3(0.5, 0.7, 2)[a], 1e-6);  // NIfTI stores float
+      EXPECT_NEAR(vol.origin[a], glm::dvec3(10, 20, 30)[a], 1e-5);
+    }
+    EXPECT_TRUE(report.notes.empty());
+  }
 }
 
 TEST(VolumeFormats, AbdomenNiftiFromSharedData) {
