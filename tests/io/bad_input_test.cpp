@@ -2,12 +2,14 @@
 #include <gdcmAttribute.h>
 #include <gdcmReader.h>
 #include <gdcmWriter.h>
+#include <grp.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -44,12 +46,60 @@ TEST(BadInput, MissingEmptyAndUnsupported) {
   expectRefused(dir.file("x.png"), "unsupported volume format");
 }
 
+// A file the loader may not open. Root reads any file whatever its mode, so the load runs in a
+// child process that first gives up root (to nobody); as another user it needs no such step. The
+// child prints the loader's message and exits 2, like the command line.
 TEST(BadInput, UnreadableFile) {
-  if (geteuid() == 0) GTEST_SKIP() << "running as root: permissions do not stop reading";
   TempDir dir;
+  std::filesystem::permissions(dir.path(), std::filesystem::perms::owner_all |
+                                               std::filesystem::perms::group_exec |
+                                               std::filesystem::perms::others_exec);
   testing::writeBytes(dir.file("locked.mha"), mha("4 3 2") + std::string(48, '\0'));
   std::filesystem::permissions(dir.file("locked.mha"), std::filesystem::perms::none);
-  expectRefused(dir.file("locked.mha"), "cannot open");
+  GTEST_FLAG_SET(death_test_style, "fast");  // fork only: the child must not re-run the test binary as nobody
+  EXPECT_EXIT(
+      {
+        if (::geteuid() == 0 &&
+            (::setgroups(0, nullptr) != 0 || ::setgid(65534) != 0 || ::setuid(65534) != 0)) {
+          std::fprintf(stderr, "could not give up root\n");
+          std::_Exit(3);
+        }
+        try {
+          loadVolume(dir.file("locked.mha"));
+          std::fprintf(stderr, "loaded\n");
+          std::_Exit(0);
+        } catch (const std::runtime_error& e) {
+          std::fprintf(stderr, "%s\n", e.what());
+          std::_Exit(2);
+        }
+      },
+      ::testing::ExitedWithCode(2), "locked\\.mha: cannot open \\(Permission denied\\)");
+}
+
+// Unreadable in ways that do not depend on permissions (so they hold as root too): a FIFO, which
+// would block a reader for ever, a directory and a FIFO where the detached data file should be, a
+// path through a file, and a data file whose read returns fewer bytes than stat() promised (sysfs).
+TEST(BadInput, UnreadableWithoutPermissions) {
+  TempDir dir;
+  ASSERT_EQ(::mkfifo(dir.file("fifo.mha").c_str(), 0600), 0);
+  expectRefused(dir.file("fifo.mha"), "not a regular file");
+  const std::string detached = "ObjectType = Image\nNDims = 3\nDimSize = 4 3 2\nElementType = MET_SHORT\n";
+  std::filesystem::create_directory(dir.file("folder.raw"));
+  testing::writeBytes(dir.file("folder.mhd"), detached + "ElementDataFile = folder.raw\n");
+  expectRefused(dir.file("folder.mhd"), "is not a regular file");
+  ASSERT_EQ(::mkfifo(dir.file("fifo.raw").c_str(), 0600), 0);
+  testing::writeBytes(dir.file("fifo.mhd"), detached + "ElementDataFile = fifo.raw\n");
+  expectRefused(dir.file("fifo.mhd"), "is not a regular file");
+  testing::writeBytes(dir.file("plain.mha"), mha("4 3 2") + std::string(48, '\0'));
+  expectRefused(dir.file("plain.mha") + "/inner.mha", "Not a directory");
+  // stat() says 4096 bytes, read() gives a few: the payload read itself must notice the short file.
+  const std::string sysfs = "/sys/devices/system/cpu/online";
+  if (testing::fileSizeOf(sysfs) < 48 || testing::readBytes(sysfs).size() >= 48) {
+    std::cout << "[ SKIPPED  ] the short-read case: " << sysfs << " is absent or reads 48 bytes or more\n";
+    return;
+  }
+  testing::writeBytes(dir.file("sysfs.mhd"), detached + "ElementDataFile = " + sysfs + "\n");
+  expectRefused(dir.file("sysfs.mhd"), "truncated voxel data");
 }
 
 TEST(BadInput, DirectoriesWithoutDicom) {

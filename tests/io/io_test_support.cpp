@@ -48,6 +48,12 @@ void writeGzip(const std::string& path, const std::string& bytes) {
   gzclose(gz);
 }
 
+int64_t fileSizeOf(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  return ec ? -1 : int64_t(size);
+}
+
 void expectRefused(const std::string& path, const std::string& reason, const LoadOptions& options) {
   try {
     loadVolume(path, nullptr, options);

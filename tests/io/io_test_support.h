@@ -27,6 +27,8 @@ class TempDir {
 
 void writeBytes(const std::string& path, const std::string& bytes);
 std::string readBytes(const std::string& path);
+// The size stat() reports, -1 when the file is absent.
+int64_t fileSizeOf(const std::string& path);
 void writeGzip(const std::string& path, const std::string& bytes);
 
 // Loading `path` fails with a one-line message naming its last component and containing `reason`.
