@@ -1,5 +1,5 @@
 // corridor phantom colon -o colon.mha [--dims WxHxD] [--spacing SXxSYxSZ] [--seed N] [--no-gas-pocket]
-// [--path-out FILE] [--uncompressed]
+// [--path-out FILE] [--compress]
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -42,7 +42,7 @@ void addPhantomCommand(CLI::App& app) {
   struct Options {
     std::string kind, output, pathOut, dims = "250x150x200", spacing;
     uint64_t seed = 1;
-    bool noGasPocket = false, uncompressed = false;
+    bool noGasPocket = false, compress = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("phantom", "Write a built-in synthetic volume and its centerline");
@@ -54,7 +54,8 @@ void addPhantomCommand(CLI::App& app) {
       "CT geometry: voxel spacing SXxSYxSZ mm (e.g. 0.65x0.65x1.0); the field of view is dims x spacing, "
       "with an abdomen, the table and air around it");
   cmd->add_flag("--no-gas-pocket", o->noGasPocket, "Leave out the second, separate gas segment");
-  cmd->add_flag("--uncompressed", o->uncompressed, "Write the .mha payload raw instead of zlib-compressed");
+  cmd->add_flag("--compress", o->compress,
+                "zlib-compress the .mha payload (about half the size here, read about 5x slower)");
   cmd->add_option("--seed", o->seed, "Noise seed");
   cmd->add_option("--path-out", o->pathOut,
                   "Centerline file (default: OUTPUT without extension + .path.txt)");
@@ -66,7 +67,7 @@ void addPhantomCommand(CLI::App& app) {
     po.gasPocket = !o->noGasPocket;
     if (!o->spacing.empty()) po.spacingMm = parseSpacing(o->spacing);
     ColonPhantom ph = makeColonPhantom(po);
-    saveVolumeMha(o->output, ph.volume, !o->uncompressed);
+    saveVolumeMha(o->output, ph.volume, o->compress);
     std::string pathOut = o->pathOut;
     if (pathOut.empty()) {
       auto dot = o->output.rfind('.');

@@ -26,7 +26,7 @@ corridor_fuzz_target(fuzz_load_volume fuzz_load_volume.cpp ${CORRIDOR_VOLUME_LOA
   ${CORRIDOR_IO_DIR}/volume_header.cpp)
 target_include_directories(fuzz_load_volume SYSTEM PRIVATE ${GDCM_INCLUDE_DIR})
 target_link_libraries(fuzz_load_volume PRIVATE corridor_renderer ${VTK_LIBRARIES} ${CORRIDOR_FUZZ_GDCM} ZLIB::ZLIB
-  TBB::tbb)
+  PkgConfig::LIBDEFLATE TBB::tbb)
 vtk_module_autoinit(TARGETS fuzz_load_volume MODULES ${VTK_LIBRARIES})
 
 # The command line: our validators and error path instrumented, the commands' code as built.

@@ -2,6 +2,9 @@
 # VTK and GDCM stay inside this library.
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOImage IOXML)
 find_package(ZLIB REQUIRED)
+# libdeflate decodes a whole compressed payload about three times as fast as zlib (which stays for
+# streams it cannot take in one call, and words the errors).
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET GLOBAL libdeflate)
 # GDCM's own CMake config on Debian references tool binaries that are not installed and warns
 # at length; the headers and the core libraries are all that is needed.
 find_path(GDCM_INCLUDE_DIR gdcmImageReader.h PATH_SUFFIXES gdcm-3.0 REQUIRED)
@@ -28,7 +31,7 @@ add_library(corridor_io STATIC phantom_colon.cpp path_file.cpp png_image.cpp ${C
   lumen_centerline.cpp air_regions.cpp lumen_grid.cpp gas_segments.cpp)
 target_include_directories(corridor_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(corridor_io PUBLIC corridor_renderer corridor_volume_header
-  PRIVATE ${VTK_LIBRARIES} ${GDCM_CORE_LIBRARIES} ZLIB::ZLIB TBB::tbb PkgConfig::STB corridor_warnings)
+  PRIVATE ${VTK_LIBRARIES} ${GDCM_CORE_LIBRARIES} ZLIB::ZLIB PkgConfig::LIBDEFLATE TBB::tbb PkgConfig::STB corridor_warnings)
 target_include_directories(corridor_io SYSTEM PRIVATE ${GDCM_INCLUDE_DIR})
 vtk_module_autoinit(TARGETS corridor_io MODULES ${VTK_LIBRARIES})
 

@@ -1,6 +1,7 @@
 #include "io/voxel_payload.h"
 
 #include <fcntl.h>
+#include <libdeflate.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -103,10 +104,10 @@ void readRaw(const std::string& path, const PayloadSource& source, unsigned char
   }
 }
 
-// Inflates the stream into `dest` (`bytes` bytes after `source.skipDecoded` decoded bytes). Several
-// gzip members in a row are one stream, as gunzip reads them.
-void readDeflate(const std::string& path, const PayloadSource& source, unsigned char* dest, size_t bytes,
-                 const std::function<void(size_t)>& advanced) {
+// Inflates the stream into `dest` (`bytes` bytes after `source.skipDecoded` decoded bytes) with
+// zlib, a chunk at a time. Several gzip members in a row are one stream, as gunzip reads them.
+void inflateStreaming(const std::string& path, const PayloadSource& source, unsigned char* dest, size_t bytes,
+                      const std::function<void(size_t)>& advanced) {
   FileDescriptor fd(path, source.dataPath);
   z_stream z{};
   if (inflateInit2(&z, 15 + 32) != Z_OK) throw std::runtime_error(path + ": cannot start zlib");
@@ -167,6 +168,57 @@ void readDeflate(const std::string& path, const PayloadSource& source, unsigned 
                              std::to_string(bytes) + " bytes the header claims (truncated or corrupt)");
 }
 
+// The stream in one libdeflate call (about three times zlib's speed): the whole compressed stream
+// in memory, decoded straight into `dest`. Returns false, with nothing promised about `dest`, when
+// that does not give exactly `bytes` bytes (a corrupt, short or longer stream, a payload after a
+// header in the stream): zlib then decodes it again and words the error.
+bool inflateWhole(const std::string& path, const PayloadSource& source, unsigned char* dest, size_t bytes) {
+  if (source.skipDecoded != 0) return false;
+  const int64_t end =
+      source.streamBytes >= 0 ? source.offset + source.streamBytes : fileSize(source.dataPath);
+  const size_t streamBytes = size_t(std::max<int64_t>(0, end - source.offset));
+  auto stream = std::make_unique_for_overwrite<unsigned char[]>(streamBytes);
+  {
+    FileDescriptor fd(path, source.dataPath);
+    size_t got = 0;
+    while (got < streamBytes) {
+      const ssize_t n =
+          ::pread(fd.get(), stream.get() + got, streamBytes - got, off_t(source.offset + int64_t(got)));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) return false;
+      got += size_t(n);
+    }
+  }
+  libdeflate_decompressor* decompressor = libdeflate_alloc_decompressor();
+  if (!decompressor) return false;
+  size_t in = 0, out = 0;
+  bool ok = true;
+  while (ok && out < bytes && in < streamBytes) {
+    size_t used = 0, produced = 0;
+    const unsigned char* at = stream.get() + in;
+    const libdeflate_result r =
+        isGzip(at, streamBytes - in)
+            ? libdeflate_gzip_decompress_ex(decompressor, at, streamBytes - in, dest + out, bytes - out,
+                                            &used, &produced)
+            : libdeflate_zlib_decompress_ex(decompressor, at, streamBytes - in, dest + out, bytes - out,
+                                            &used, &produced);
+    ok = r == LIBDEFLATE_SUCCESS && (out + produced == bytes || isGzip(at + used, streamBytes - in - used));
+    in += used;
+    out += produced;
+  }
+  libdeflate_free_decompressor(decompressor);
+  return ok && out == bytes;
+}
+
+void readDeflate(const std::string& path, const PayloadSource& source, unsigned char* dest, size_t bytes,
+                 const std::function<void(size_t)>& advanced) {
+  if (inflateWhole(path, source, dest, bytes)) {
+    advanced(bytes);
+    return;
+  }
+  inflateStreaming(path, source, dest, bytes, advanced);
+}
+
 }  // namespace
 
 PayloadSource payloadSource(const std::string& path, const VolumeHeader& h, bool wholeFileGzip) {
@@ -195,8 +247,13 @@ void checkPayload(const std::string& path, const VolumeHeader& h, const PayloadS
   const std::string dims =
       std::to_string(h.dims[0]) + "x" + std::to_string(h.dims[1]) + "x" + std::to_string(h.dims[2]);
   // The stored payload and the int16 volume both live in memory while converting (for int16 data
-  // only the volume, but the budget is the same for every type).
-  checkMemoryBudget(path, need + 2 * h.voxelCount());
+  // only the volume, but the budget is the same for every type); a compressed stream is held whole
+  // while it is decoded.
+  const int64_t heldStream =
+      source.encoding == PayloadSource::Encoding::Raw
+          ? 0
+          : (source.streamBytes >= 0 ? source.streamBytes : size - std::max<int64_t>(source.offset, 0));
+  checkMemoryBudget(path, need + 2 * h.voxelCount() + std::max<int64_t>(heldStream, 0));
   if (source.encoding == PayloadSource::Encoding::Raw) {
     // Payload at the end of the file ("byte skip: -1", "HeaderSize = -1"): it still follows the header.
     const int64_t available =

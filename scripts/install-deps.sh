@@ -7,6 +7,6 @@ export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
   build-essential cmake ninja-build pkg-config git \
-  libglfw3-dev libosmesa6-dev libglm-dev libimgui-dev libvtk9-dev libgdcm-dev zlib1g-dev \
+  libglfw3-dev libosmesa6-dev libglm-dev libimgui-dev libvtk9-dev libgdcm-dev zlib1g-dev libdeflate-dev \
   libgtest-dev libcli11-dev clang-format clang-tidy nlohmann-json3-dev libtbb-dev libstb-dev libhwy-dev \
   xvfb xauth imagemagick gnuplot-nox clang libclang-rt-14-dev time >/dev/null
