@@ -386,9 +386,42 @@ void checkPixelDataLength(const std::string& file, const PixelDataExtent& e, int
                              std::to_string(needBytes) + " bytes)");
 }
 
-// Stored values of one decoded slice -> HU, rows*columns samples appended as float.
-void appendHu(const std::string& file, const gdcm::Image& image, int rows, int columns,
-              std::vector<float>& out) {
+// One decoded slice: its stored samples (rows*columns of `type`, host order) and its rescale.
+struct DecodedSlice {
+  std::vector<char> buffer;
+  SampleType type = SampleType::Int16;
+  double slope = 1.0, intercept = 0.0;
+};
+
+SampleType sampleTypeOf(const std::string& file, const gdcm::PixelFormat& pf) {
+  switch (pf.GetScalarType()) {
+    case gdcm::PixelFormat::UINT8:
+      return SampleType::UInt8;
+    case gdcm::PixelFormat::INT8:
+      return SampleType::Int8;
+    case gdcm::PixelFormat::UINT12:
+    case gdcm::PixelFormat::UINT16:
+      return SampleType::UInt16;
+    case gdcm::PixelFormat::INT12:
+    case gdcm::PixelFormat::INT16:
+      return SampleType::Int16;
+    case gdcm::PixelFormat::UINT32:
+      return SampleType::UInt32;
+    case gdcm::PixelFormat::INT32:
+      return SampleType::Int32;
+    case gdcm::PixelFormat::FLOAT32:
+      return SampleType::Float32;
+    case gdcm::PixelFormat::FLOAT64:
+      return SampleType::Float64;
+    default:
+      throw std::runtime_error(file + ": unsupported pixel type (" + std::string(pf.GetScalarTypeAsString()) +
+                               ")");
+  }
+}
+
+// Decodes one slice into `slice` (its buffer reused from slice to slice).
+void decodeSlice(const std::string& file, const gdcm::Image& image, int rows, int columns,
+                 DecodedSlice& slice) {
   const gdcm::PixelFormat& pf = image.GetPixelFormat();
   if (pf.GetSamplesPerPixel() != 1)
     throw std::runtime_error(file + ": unsupported pixel type (" + std::to_string(pf.GetSamplesPerPixel()) +
@@ -400,61 +433,58 @@ void appendHu(const std::string& file, const gdcm::Image& image, int rows, int c
   const size_t n = size_t(rows) * size_t(columns);
   if (image.GetBufferLength() > n * 8)
     throw std::runtime_error(file + ": pixel data is larger than the slice size");
-  std::vector<char> buffer(image.GetBufferLength());
+  slice.buffer.resize(image.GetBufferLength());
   bool decoded = false;
   std::string decoderSaid;
   {
     StderrCapture capture;  // OpenJPEG and GDCM's codecs print to stderr
-    decoded = image.GetBuffer(buffer.data());
+    decoded = image.GetBuffer(slice.buffer.data());
     decoderSaid = capture.lastLine();
   }
   if (!decoded)
     throw std::runtime_error(file + ": cannot decode pixel data" +
                              (decoderSaid.empty() ? "" : " (" + decoderSaid + ")"));
-  const double slope = image.GetSlope() != 0 ? image.GetSlope() : 1.0, intercept = image.GetIntercept();
+  slice.type = sampleTypeOf(file, pf);
+  if (slice.buffer.size() < n * bytesPerSample(slice.type))
+    throw std::runtime_error(file + ": pixel data is shorter than the slice size");
+  slice.slope = image.GetSlope() != 0 ? image.GetSlope() : 1.0;
+  slice.intercept = image.GetIntercept();
+}
+
+// A decoded slice's HU as float, for resampling between slices (uneven spacing).
+void appendFloatHu(const DecodedSlice& slice, size_t n, std::vector<float>& out) {
+  const size_t start = out.size();
+  out.resize(start + n);
   auto convert = [&](auto sample) {
     using T = decltype(sample);
-    if (buffer.size() < n * sizeof(T))
-      throw std::runtime_error(file + ": pixel data is shorter than the slice size");
-    const size_t start = out.size();
-    out.resize(start + n);
     for (size_t i = 0; i < n; ++i) {
       T v;
-      std::memcpy(&v, buffer.data() + i * sizeof(T), sizeof(T));
-      out[start + i] = float(double(v) * slope + intercept);
+      std::memcpy(&v, slice.buffer.data() + i * sizeof(T), sizeof(T));
+      out[start + i] = float(double(v) * slice.slope + slice.intercept);
     }
   };
-  switch (pf.GetScalarType()) {
-    case gdcm::PixelFormat::UINT8:
-      convert(uint8_t{});
+  switch (slice.type) {
+    case SampleType::UInt8:
+      return convert(uint8_t{});
+    case SampleType::Int8:
+      return convert(int8_t{});
+    case SampleType::UInt16:
+      return convert(uint16_t{});
+    case SampleType::Int16:
+      return convert(int16_t{});
+    case SampleType::UInt32:
+      return convert(uint32_t{});
+    case SampleType::Int32:
+      return convert(int32_t{});
+    case SampleType::Float32:
+      return convert(float{});
+    case SampleType::Float64:
+      return convert(double{});
+    case SampleType::Int64:
+    case SampleType::UInt64:
       break;
-    case gdcm::PixelFormat::INT8:
-      convert(int8_t{});
-      break;
-    case gdcm::PixelFormat::UINT12:
-    case gdcm::PixelFormat::UINT16:
-      convert(uint16_t{});
-      break;
-    case gdcm::PixelFormat::INT12:
-    case gdcm::PixelFormat::INT16:
-      convert(int16_t{});
-      break;
-    case gdcm::PixelFormat::UINT32:
-      convert(uint32_t{});
-      break;
-    case gdcm::PixelFormat::INT32:
-      convert(int32_t{});
-      break;
-    case gdcm::PixelFormat::FLOAT32:
-      convert(float{});
-      break;
-    case gdcm::PixelFormat::FLOAT64:
-      convert(double{});
-      break;
-    default:
-      throw std::runtime_error(file + ": unsupported pixel type (" + std::string(pf.GetScalarTypeAsString()) +
-                               ")");
   }
+  throw std::logic_error("appendFloatHu: a type sampleTypeOf does not give");
 }
 
 }  // namespace
@@ -620,8 +650,16 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
     const double bitsAllocated = decimals(scan.scanner.GetValue(slice.file.c_str(), kBitsAllocated))[0];
     checkPixelDataLength(slice.file, scan.pixels[slice.file], int64_t(perSlice) * int64_t(bitsAllocated / 8));
   }
+  // Evenly spaced slices are converted straight into the volume (the one HU conversion of
+  // io/hu_conversion.h); uneven ones are rescaled to float first, to be resampled between slices.
+  std::vector<int16_t> samples;
   std::vector<float> hu;
-  hu.reserve(perSlice * slices.size());
+  HuConversionCounts counts;
+  if (even)
+    samples.resize(perSlice * slices.size());
+  else
+    hu.reserve(perSlice * slices.size());
+  DecodedSlice decoded;
   for (size_t s = 0; s < slices.size(); ++s) {
     gdcm::ImageReader reader;
     reader.SetFileName(slices[s].file.c_str());
@@ -635,7 +673,16 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
     if (!read)
       throw std::runtime_error(slices[s].file + ": cannot read DICOM image (truncated or corrupt)" +
                                (readerSaid.empty() ? "" : " (" + readerSaid + ")"));
-    appendHu(slices[s].file, reader.GetImage(), rows, columns, hu);
+    decodeSlice(slices[s].file, reader.GetImage(), rows, columns, decoded);
+    if (even) {
+      const HuConversionCounts c = convertToHu(decoded.buffer.data(), decoded.type, perSlice, decoded.slope,
+                                               decoded.intercept, samples.data() + perSlice * s);
+      counts.clippedLow += c.clippedLow;
+      counts.clippedHigh += c.clippedHigh;
+      counts.nonFinite += c.nonFinite;
+    } else {
+      appendFloatHu(decoded, perSlice, hu);
+    }
     if (progress) progress(0.05 + 0.9 * double(s + 1) / double(slices.size()));
   }
 
@@ -666,9 +713,11 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
     }
     hu.swap(even3d);
   }
-  std::vector<int16_t> samples(hu.size());
-  addHuConversionNotes(report,
-                       convertToHu(hu.data(), SampleType::Float32, hu.size(), 1.0, 0.0, samples.data()));
+  if (!even) {
+    samples.resize(hu.size());
+    counts = convertToHu(hu.data(), SampleType::Float32, hu.size(), 1.0, 0.0, samples.data());
+  }
+  addHuConversionNotes(report, counts);
   glm::dmat3 axes;
   axes[0] = rowDir * pixelSpacing[1];
   axes[1] = colDir * pixelSpacing[0];
