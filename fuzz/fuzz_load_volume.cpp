@@ -1,8 +1,9 @@
-// The whole loader (loadVolume: header checks, payload checks, VTK/GDCM readers, conversion) on an
-// in-memory file of each format. The first byte picks the format; the rest is the file. DICOM: the
-// rest is split at "\n--slice--\n" into up to 4 slice files of one series directory. Whatever is
-// accepted must be a valid volume within the loader's limits; everything else must be a
-// std::runtime_error (no crash, abort, leak, UB or runaway allocation: libFuzzer's -rss_limit_mb).
+// The whole loader (loadVolume: header checks, payload checks, our payload decoders, VTK's .vti and
+// GDCM's DICOM readers, the HU conversion) on an in-memory file of each format. The first byte
+// picks the format; the rest is the file. DICOM: the rest is split at "\n--slice--\n" into up to 4 slice
+// files of one series directory. Whatever is accepted must be a valid volume within the loader's limits;
+// everything else must be a std::runtime_error (no crash, abort, leak, UB or runaway allocation: libFuzzer's
+// -rss_limit_mb).
 #include <unistd.h>
 
 #include <cstddef>
