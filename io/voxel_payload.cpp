@@ -38,30 +38,8 @@ void checkDeflateRatio(const std::string& path, int64_t streamBytes, int64_t cla
                              std::to_string(kMaxDeflateRatio) + ":1): truncated or corrupt");
 }
 
-// gzip's trailer holds the uncompressed size modulo 2^32.
-int64_t gzipStatedSize(const std::string& path) {
-  const int64_t size = fileSize(path);
-  if (size < 18) return -1;
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return -1;
-  unsigned char b[4] = {0, 0, 0, 0};
-  const ssize_t got = ::pread(fd, b, 4, off_t(size - 4));
-  ::close(fd);
-  if (got != 4) return -1;
-  return int64_t(b[0]) | int64_t(b[1]) << 8 | int64_t(b[2]) << 16 | int64_t(b[3]) << 24;
-}
-
 bool isGzip(const unsigned char* bytes, size_t n) {
   return n >= 2 && bytes[0] == 0x1f && bytes[1] == 0x8b;
-}
-
-bool startsWithGzipMagic(const std::string& path, int64_t offset) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return false;
-  unsigned char magic[2] = {0, 0};
-  const ssize_t got = ::pread(fd, magic, 2, off_t(offset));
-  ::close(fd);
-  return got == 2 && isGzip(magic, 2);
 }
 
 // An open descriptor, closed when it goes away.
@@ -275,16 +253,8 @@ void checkPayload(const std::string& path, const VolumeHeader& h, const PayloadS
                              std::to_string(size - source.offset));
   const int64_t stream = source.streamBytes >= 0 ? source.streamBytes : size - source.offset;
   checkDeflateRatio(path, stream, need + source.skipDecoded, "a compressed stream");
-  // A gzip stream running to the end of the file states its decompressed size (modulo 2^32) in its
-  // trailer; a zlib stream states nothing, and is checked as it is inflated.
-  if (source.streamBytes < 0 && startsWithGzipMagic(dataPath, source.offset)) {
-    const int64_t stated = gzipStatedSize(dataPath);
-    const int64_t expected = need + source.skipDecoded;
-    if (stated >= 0 && expected < (int64_t(1) << 32) && stated < expected)
-      throw std::runtime_error(path + ": truncated or size mismatch: header says " + dims + " " +
-                               h.scalarType + " (" + std::to_string(expected) +
-                               " bytes decompressed), the gzip stream holds " + std::to_string(stated));
-  }
+  // A gzip trailer's size is not checked here: it counts only the last member of a multi-member
+  // stream (bgzip, `cat a.gz b.gz`); a short stream is refused as it is inflated.
 }
 
 std::vector<int16_t> readHuPayload(const std::string& path, const VolumeHeader& h,

@@ -29,7 +29,7 @@ PayloadSource payloadSource(const std::string& path, const VolumeHeader& header,
 
 // The payload the header promises must be in the file, and the buffers to decode it must fit the
 // memory budget (io/memory_budget.h): a regular data file, long enough when raw; a compressed stream
-// no smaller than deflate's 1032:1 allows and, for gzip, whose trailer does not state less.
+// no smaller than deflate's 1032:1 allows (a short one is refused as it is inflated).
 void checkPayload(const std::string& path, const VolumeHeader& header, const PayloadSource& source);
 
 // The payload as HU int16 in file order, `stored * slope + intercept`, with notes for clipped and

@@ -315,6 +315,48 @@ TEST(VolumeFormats, EveryFormatLoadsTheSameVolume) {
   }
 }
 
+TEST(VolumeFormats, NiftiBigEndianHeaderMeansBigEndianData) {
+  TempDir dir;
+  testing::NiftiFixture nii;
+  nii.bigEndian = true;
+  nii.sclSlope = 2;
+  nii.sclInter = -10;
+  std::string payload = testing::rawBytes(pattern<int16_t>());
+  for (size_t i = 0; i < payload.size(); i += 2) std::swap(payload[i], payload[i + 1]);
+  testing::writeBytes(dir.file("be.nii"), nii.header() + payload);
+  Volume vol = loadVolume(dir.file("be.nii"));
+  ASSERT_EQ(vol.dims, glm::ivec3(4, 3, 2));
+  EXPECT_EQ(vol.at(3, 2, 1), (3 + 20 + 100) * 2 - 10);
+  EXPECT_EQ(vol.at(1, 0, 0), 2 - 10);
+}
+
+// Compressed payloads that the one-call decoder cannot take whole go through zlib's streaming
+// inflater: gzip members one after another (as `cat a.gz b.gz` makes), and a zlib stream holding
+// more than the header claims (its first bytes are the volume, as MetaIO reads it).
+TEST(VolumeFormats, CompressedStreamsInSeveralMembersOrLongerThanClaimed) {
+  TempDir dir;
+  const std::string raw = testing::rawBytes(pattern<int16_t>());
+  testing::writeGzip(dir.file("a.gz"), raw.substr(0, 20));
+  testing::writeGzip(dir.file("b.gz"), raw.substr(20));
+  testing::writeBytes(dir.file("two.raw.gz"),
+                      testing::readBytes(dir.file("a.gz")) + testing::readBytes(dir.file("b.gz")));
+  testing::writeBytes(
+      dir.file("two.nhdr"),
+      "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\nencoding: gzip\ndata file: two.raw.gz\n\n");
+  expectPattern(loadVolume(dir.file("two.nhdr")));
+  const std::string longer = raw + std::string(40, '\x7f');
+  std::vector<unsigned char> packed(compressBound(uLong(longer.size())));
+  uLongf packedSize = uLongf(packed.size());
+  ASSERT_EQ(compress(packed.data(), &packedSize, reinterpret_cast<const Bytef*>(longer.data()),
+                     uLong(longer.size())),
+            Z_OK);
+  testing::writeBytes(dir.file("longer.mha"),
+                      mhaHeader("MET_SHORT", "CompressedData = True\nCompressedDataSize = " +
+                                                 std::to_string(packedSize) + "\n") +
+                          std::string(reinterpret_cast<const char*>(packed.data()), packedSize));
+  expectPattern(loadVolume(dir.file("longer.mha")));
+}
+
 TEST(VolumeFormats, AbdomenNiftiFromSharedData) {
   const std::string path = testing::sharedData("abdomen-ct-3mm/abdomen_ct.nii.gz");
   if (path.empty()) GTEST_SKIP() << "../shared/data/abdomen-ct-3mm is absent";
