@@ -357,6 +357,25 @@ TEST(VolumeFormats, CompressedStreamsInSeveralMembersOrLongerThanClaimed) {
   expectPattern(loadVolume(dir.file("longer.mha")));
 }
 
+// The dispatch table falls back on the file's first bytes when the extension names no format.
+TEST(VolumeFormats, FormatsAreRecognisedByMagicWithoutAKnownExtension) {
+  TempDir dir;
+  const std::string raw = testing::rawBytes(pattern<int16_t>());
+  testing::writeBytes(dir.file("meta.bin"), mhaHeader("MET_SHORT") + raw);
+  testing::writeBytes(dir.file("nrrd.dat"),
+                      "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\nencoding: raw\n\n" + raw);
+  testing::writeBytes(dir.file("nifti"), testing::NiftiFixture{}.header() + raw);
+  const std::pair<const char*, const char*> cases[] = {
+      {"meta.bin", "MetaImage"}, {"nrrd.dat", "NRRD"}, {"nifti", "NIfTI"}};
+  for (const auto& [name, format] : cases) {
+    LoadReport report;
+    expectPattern(loadVolume(dir.file(name), &report));
+    EXPECT_EQ(report.format, format) << name;
+  }
+  testing::writeBytes(dir.file("text.bin"), "neither a header nor a volume\n");
+  testing::expectRefused(dir.file("text.bin"), "unsupported volume format '.bin'");
+}
+
 TEST(VolumeFormats, AbdomenNiftiFromSharedData) {
   const std::string path = testing::sharedData("abdomen-ct-3mm/abdomen_ct.nii.gz");
   if (path.empty()) GTEST_SKIP() << "../shared/data/abdomen-ct-3mm is absent";
