@@ -15,6 +15,7 @@
 #include <mutex>
 #include <optional>
 
+#include "renderer/corridor.h"
 #include "renderer/footprint.h"
 #include "renderer/ray_kernels.h"
 #include "renderer/ray_packets.h"
@@ -100,18 +101,13 @@ struct FrameContext {
   double step;
   double invStep;
   RenderMode mode;
-  bool corridor;  // preview with space cells present: the distance buffer is used
-  CorridorSettings corridorSettings;
-  float guardMm;            // corridorSettings.guardVoxels in mm for this volume
-  int blockRadius;          // cells the projected block extends on each side of the projected cell
-  FootprintTemplate tmpl;   // parallel projection only
-  CellProjector projector;  // perspective
+  bool corridor;                       // preview with space cells present: the distance buffer is used
+  const CorridorFrame* corridorFrame;  // set when corridor
   const Image* oracle;
-  const float* hints;            // reuseHints: start hint per pixel (+inf none), or null
-  float* hintStarts;             // where hinted rays started (tests), or null
-  float* entryOut;               // reuseHints: each ray's first non-space sample, mm (+inf none), or null
-  const CameraFrame* prevFrame;  // hints: the frame they come from, and its first non-space samples
-  const float* prevEntry;
+  const float* hints;          // reuseHints: start hint per pixel (+inf none), or null
+  const HintCheck* hintCheck;  // set with hints
+  float* hintStarts;           // where hinted rays started (tests), or null
+  float* entryOut;             // reuseHints: each ray's first non-space sample, mm (+inf none), or null
   int tileSize;
   int tilesX, tilesY;
   int packetLanes;  // rays per SIMD packet; 0: every ray on the scalar kernels
@@ -148,88 +144,6 @@ struct FrameContext {
   }
 };
 
-// A hinted start is used only where the previous frame's rays saw space: seven points from 10 % to
-// 100 % of the way from the eye to the start must lie inside the previous view and in front of the
-// first non-space sample of the previous pixel they project into. That rejects hints for what has just come
-// into view (at the image edges) or out from behind a fold.
-bool previousFrameSawSpace(const FrameContext& fc, int px, int py, double startMm) {
-  glm::dvec3 o, d;
-  fc.frame.ray(px + 0.5, py + 0.5, o, d);
-  const CameraFrame& prev = *fc.prevFrame;
-  for (double f : {1.0, 0.85, 0.7, 0.55, 0.4, 0.25, 0.1}) {
-    const glm::dvec3 x = o + (f * startMm) * d;
-    glm::dvec2 q;
-    if (!prev.project(x, q) || !(q.x >= 0 && q.x < prev.width && q.y >= 0 && q.y < prev.height)) return false;
-    const float seen = fc.prevEntry[size_t(q.y) * size_t(prev.width) + size_t(q.x)];
-    const glm::dvec3 fromEye = x - prev.eye;
-    if (!(std::sqrt(glm::dot(fromEye, fromEye)) < double(seen))) return false;
-  }
-  return true;
-}
-
-// Voxel-space box of the projected block around a cell (the cell itself for blockCells = 1), limited
-// to the clip box.
-void cellBox(const FrameContext& fc, int cx, int cy, int cz, float lo[3], float hi[3]) {
-  const int cell[3] = {cx, cy, cz};
-  for (int a = 0; a < 3; ++a) {
-    // The box's bounds are whole or half voxels, exact in float.
-    lo[a] = std::max(float(cell[a] - fc.blockRadius), float(fc.box.lo[a]));
-    hi[a] = std::min(float(cell[a] + fc.blockRadius + 1), float(fc.box.hi[a]));
-  }
-}
-
-// One distance-buffer entry. The footprint records which cell a pixel's ray is expected to reach
-// first; the pixel's own entry distance into that cell is found when it is rendered, from its
-// already set-up ray, so filling a footprint costs one store per pixel.
-struct DistanceEntry {
-  enum Kind : int8_t { kUnknown, kDone, kOwnEntry, kReuse };
-  Kind kind = kUnknown;
-  int16_t cx = 0, cy = 0, cz = 0;  // kOwnEntry: the projected cell (CellGrid dims stay below 2^15)
-  float startMm = 0;               // kReuse: the first ray's distance, minus the guard
-};
-
-// Projects the first non-space cell of pixel (px, py)'s ray and fills the still-unknown distance
-// entries under its footprint (clipped to the tile) with each pixel's start distance.
-void projectCell(const FrameContext& fc, const PixelRect& rect, const Ray& ray, const Loc& l,
-                 std::vector<DistanceEntry>& entries, FrameStats& local) {
-  const Volume& vol = *fc.volume;
-  const glm::ivec3 cell(l.ix, l.iy, l.iz);
-  const glm::ivec3 blockLo = cell - fc.blockRadius;  // may reach outside the grid: the slab test clips
-  ConvexOutline outline;
-  if (fc.frame.projection == Projection::Parallel) {
-    glm::dvec2 p0;
-    fc.frame.project(vol.worldOf(glm::dvec3(blockLo)), p0);
-    outline = fc.tmpl.placedAt(p0);
-  } else {
-    if (!fc.projector.projectBlock(blockLo, 2 * fc.blockRadius + 1, outline)) return;
-  }
-  ++local.cellsProjected;
-  DistanceEntry fill;
-  if (fc.corridorSettings.start == CorridorStart::ReuseDistance) {
-    // The first ray's own entry distance into the cell, reused unchanged by the whole footprint.
-    float lo[3], hi[3];
-    cellBox(fc, cell.x, cell.y, cell.z, lo, hi);
-    float t = 0;
-    if (!kernels::entryInto(ray, lo, hi, t)) t = 0;
-    fill.kind = DistanceEntry::kReuse;
-    fill.startMm = float(ray.tEnter + double(std::max(t, 0.f)) - double(fc.guardMm));
-  } else {
-    fill.kind = DistanceEntry::kOwnEntry;
-    fill.cx = int16_t(cell.x), fill.cy = int16_t(cell.y), fill.cz = int16_t(cell.z);
-  }
-  const int tw = rect.x1 - rect.x0;
-  // Parallel: exact pixel-centre coverage. Perspective: a hair wider, so rounding never drops a pixel
-  // whose ray enters the cell. Edge re-check shrinks the outline so edge pixels cast their own ray.
-  double grow = (fc.frame.projection == Projection::Perspective ? 1e-6 : 0.0) -
-                double(fc.corridorSettings.edgeRecheckPx);
-  rasterizeOutline(outline, rect, grow, [&](int qx, int qy) {
-    DistanceEntry& e = entries[size_t(qy - rect.y0) * size_t(tw) + size_t(qx - rect.x0)];
-    if (e.kind != DistanceEntry::kUnknown) return;
-    e = fill;
-    ++local.footprintPixels;
-  });
-}
-
 void writePixel(Image& out, size_t pix, const Accum& acc, float* entryOut) {
   if (entryOut) entryOut[pix] = float(acc.entry);
   uint8_t* o = &out.rgba[pix * 4];
@@ -250,50 +164,18 @@ struct PacketQueue {
   int size = 0;
 };
 
-// Where a pixel with reuse hint `hintMm` starts: a guard before the hint, provided the previous frame
-// saw space there (previousFrameSawSpace) and the cells every half guard from 1 to 8 guards before the
-// start are space, so the ray starts at most a guard behind its own first non-space sample unless a
-// wall thinner than half a guard lies between those checks. Where only the cell one guard before the start is
-// non-space (the wall came closer), the start steps back a guard, at most 4 times. False: no verified start,
-// the corridor decides.
-bool verifiedHintStart(const FrameContext& fc, const Ray& ray, int px, int py, float hintMm, Counters& c,
-                       double& startMm) {
-  const double guard = double(fc.guardMm);
-  startMm = double(hintMm) - guard;
-  if (!previousFrameSawSpace(fc, px, py, startMm)) return false;
-  const Grid& g = fc.grid;
-  for (int back = 0; back < 4; ++back, startMm -= guard) {
-    if (startMm - ray.tEnter <= 0) return true;  // starts at the volume entry: nothing is skipped
-    int blocked = 0;  // the first check (in half guards before the start) that found a non-space cell
-    for (int j = 2; j <= 16 && !blocked; ++j) {
-      const double at = startMm - 0.5 * j * guard - ray.tEnter;
-      const int64_t k =
-          std::clamp<int64_t>(int64_t(std::floor(std::max(at, 0.0) * fc.invStep)), 0, ray.count - 1);
-      const float s = float(k) * ray.step;
-      const Loc l = kernels::locate(g, ray.ox + s * ray.dx, ray.oy + s * ray.dy, ray.oz + s * ray.dz);
-      ++c.cellChecks;
-      if (g.codes[kernels::cellOf(g, l)] != 0) blocked = j;
-      if (at <= 0) break;  // reached the volume entry
-    }
-    if (!blocked) return true;
-    if (blocked > 2) return false;  // something lies further in front: not the wall the hint saw
-  }
-  return false;
-}
-
 template <bool kShade>
 void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local) {
   const int tx = tile % fc.tilesX, ty = tile / fc.tilesX;
   const PixelRect rect{tx * fc.tileSize, ty * fc.tileSize, std::min(out.width, (tx + 1) * fc.tileSize),
                        std::min(out.height, (ty + 1) * fc.tileSize)};
-  const int tw = rect.x1 - rect.x0;
   Counters c;
   const Grid& g = fc.grid;
   const auto noop = [](int64_t, const Loc&) {};
   const bool skipping = fc.mode != RenderMode::Basic;
 
-  std::vector<DistanceEntry> entries;
-  if (fc.corridor) entries.assign(size_t(tw) * size_t(rect.y1 - rect.y0), DistanceEntry{});
+  DistanceBuffer buffer;
+  if (fc.corridor) buffer.reset(rect);
 
   PacketQueue queue;
   const int packetLanes = fc.packetLanes;
@@ -308,7 +190,6 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
   for (int py = rect.y0; py < rect.y1; ++py) {
     for (int px = rect.x0; px < rect.x1; ++px) {
       const size_t pix = size_t(py) * size_t(out.width) + size_t(px);
-      const size_t lpix = size_t(py - rect.y0) * size_t(tw) + size_t(px - rect.x0);
       ++local.raysCast;
       Accum acc;
       Ray ray;
@@ -335,46 +216,30 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
           }
           case RenderMode::Preview: {
             if (fc.hints && std::isfinite(fc.hints[pix])) {
-              double startMm = 0;
-              const bool verified = verifiedHintStart(fc, ray, px, py, fc.hints[pix], c, startMm);
-              if (verified) {
-                int64_t k = int64_t(std::floor((startMm - ray.tEnter) * fc.invStep));
+              if (const std::optional<double> startMm =
+                      verifiedHintStart(*fc.hintCheck, ray, px, py, fc.hints[pix], c)) {
+                int64_t k = int64_t(std::floor((*startMm - ray.tEnter) * fc.invStep));
                 k = std::clamp<int64_t>(k, 0, ray.count);
                 ++local.raysHinted;
-                if (fc.corridor) entries[lpix].kind = DistanceEntry::kDone;
+                if (fc.corridor) buffer.markDone(px, py);
                 if (fc.hintStarts) fc.hintStarts[pix] = float(ray.tEnter + double(k) * double(ray.step));
                 k0 = k;
                 break;
               }
             }
-            DistanceEntry known;
-            if (fc.corridor) {
-              known = entries[lpix];
-              entries[lpix].kind = DistanceEntry::kDone;  // rendered now: footprints skip it
-            }
-            bool search = known.kind == DistanceEntry::kUnknown;  // cast to its own first non-space cell
-            if (known.kind == DistanceEntry::kReuse) {
-              k0 = int64_t(std::floor((double(known.startMm) - ray.tEnter) / double(ray.step)));
-            } else if (known.kind == DistanceEntry::kOwnEntry) {
-              float lo[3], hi[3], t = 0;
-              cellBox(fc, known.cx, known.cy, known.cz, lo, hi);
-              if (kernels::entryInto(ray, lo, hi, t))
-                k0 = int64_t(std::floor((t - fc.guardMm) * ray.invStep));
-              else
-                search = true;  // the outline was a hair wide for this ray: it finds its own start
-            }
-            if (search) {
+            StartDecision start;  // without a distance buffer every ray searches
+            if (fc.corridor) start = corridorStart(*fc.corridorFrame, ray, buffer.take(px, py));
+            if (start.search) {
               // Integrated now: its first non-space cell fills the footprint of pixels still to come.
               ++local.raysTraversedSpace;
               auto project = [&](int64_t k, const Loc& l) {
                 if (!fc.corridor || k == 0) return;  // nothing skipped: neighbours gain nothing
-                projectCell(fc, rect, ray, l, entries, local);
+                projectCell(*fc.corridorFrame, ray, glm::ivec3(l.ix, l.iy, l.iz), buffer, local);
               };
               kernels::integrateExact<kShade>(g, ray, 0, fc.shading, acc, c, project);
               integrate = false;
             } else {
-              // A footprint start before the volume entry (guard, reuse) clamps to sample 0.
-              k0 = std::clamp<int64_t>(k0, 0, ray.count);
+              k0 = start.k0;
             }
             break;
           }
@@ -393,7 +258,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             kernels::integrateBasic<kShade>(g, ray, k0, fc.shading, acc, c);
         }
       } else if (fc.corridor) {
-        entries[lpix].kind = DistanceEntry::kDone;
+        buffer.markDone(px, py);
       }
       writePixel(out, pix, acc, fc.entryOut);
     }
@@ -556,26 +421,22 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .mode = mode,
                   // The corridor only pays off when rays can cross space cells.
                   .corridor = mode == RenderMode::Preview && cells_.spaceCells() > 0,
-                  .corridorSettings = settings.corridor,
-                  .guardMm = float(settings.corridor.guardVoxels *
-                                   std::cbrt(vol.spacing.x * vol.spacing.y * vol.spacing.z)),
-                  .blockRadius = std::clamp(settings.corridor.blockCells, 1, 7) / 2,
-                  .tmpl = {},
-                  .projector = CellProjector(frame, vol.origin, vol.spacing),
+                  .corridorFrame = nullptr,
                   .oracle = oracleDepth,
                   .hints = nullptr,
+                  .hintCheck = nullptr,
                   .hintStarts = nullptr,
                   .entryOut = nullptr,
-                  .prevFrame = nullptr,
-                  .prevEntry = nullptr,
                   .tileSize = tileSize,
                   .tilesX = (w + tileSize - 1) / tileSize,
                   .tilesY = (h + tileSize - 1) / tileSize,
                   .packetLanes = 0,
                   .invSpacing = 1.0 / vol.spacing};
-  if (fc.corridor && fc.frame.projection == Projection::Parallel) {
-    fc.tmpl.build(fc.frame, vol.spacing * double(2 * fc.blockRadius + 1));
-    stats.footprintTemplates = 1;
+  std::optional<CorridorFrame> corridorFrame;
+  if (fc.corridor) {
+    corridorFrame.emplace(fc.frame, vol, fc.box.lo, fc.box.hi, settings.corridor);
+    fc.corridorFrame = &*corridorFrame;
+    if (fc.frame.projection == Projection::Parallel) stats.footprintTemplates = 1;
   }
   fc.grid = kernels::makeGrid(vol, cells_, lut_, settings.shading ? &gradients_ : nullptr);
   const Grid& g = fc.grid;
@@ -590,11 +451,17 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   }
   const auto hintStart = std::chrono::steady_clock::now();
   std::optional<CameraFrame> prevFrame;
+  std::optional<HintCheck> hintCheck;
   if (reuse && buildHints(camera, frame, w, h, settings.threads)) {
     stats.hintBuildMs = elapsedMs(hintStart);
     prevFrame.emplace(hintSource_.camera, w, h);
-    fc.prevFrame = &*prevFrame;
-    fc.prevEntry = hintSource_.depth.data();
+    hintCheck.emplace(HintCheck{.frame = fc.frame,
+                                .previous = *prevFrame,
+                                .previousEntry = hintSource_.depth.data(),
+                                .grid = fc.grid,
+                                .guardMm = double(corridorFrame->guardMm),
+                                .invStep = fc.invStep});
+    fc.hintCheck = &*hintCheck;
     fc.hints = hints_.data();
     hintStarts_.assign(size_t(w) * size_t(h), std::numeric_limits<float>::quiet_NaN());
     fc.hintStarts = hintStarts_.data();
