@@ -41,15 +41,13 @@ void addRenderCommand(CLI::App& app) {
     Camera camera = cameraFromOptions(o->view, scene);
     settings.threads = o->threads;
     parseRenderMode(o->mode, settings.mode);
-    Image image, reference;
+    Image image;
     FrameStats stats;
-    if (settings.mode == RenderMode::Oracle) {
-      RenderSettings basic = settings;
-      basic.mode = RenderMode::Basic;
-      renderer.render(camera, basic, reference, stats);
-      renderer.render(camera, settings, image, stats, &reference);
-    } else {
-      for (int r = 0; r < o->repeat; ++r) renderer.render(camera, settings, image, stats);
+    for (int r = 0; r < o->repeat; ++r) {
+      if (settings.mode == RenderMode::Oracle)
+        renderer.renderOracle(camera, settings, image, stats);
+      else
+        renderer.render(camera, settings, image, stats);
     }
     writePng(o->output, image);
     std::cout << o->mode << " " << settings.width << "x" << settings.height << ": " << stats.ms << " ms, "

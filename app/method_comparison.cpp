@@ -16,7 +16,10 @@ ViewComparison compareMethods(Renderer& renderer, const Camera& camera, const Re
   out.basic.ms = out.basic.stats.ms;
   for (const Method& m : methods) {
     MethodResult r;
-    renderer.render(camera, m.settings, image, r.stats, &basic);
+    if (m.settings.mode == RenderMode::Oracle)
+      renderer.renderOracle(camera, m.settings, image, r.stats, &basic);
+    else
+      renderer.render(camera, m.settings, image, r.stats);
     r.ms = r.stats.ms;
     r.error = compareImages(image, basic);
     out.methods.push_back(r);

@@ -11,7 +11,7 @@ namespace corridor::app {
 
 struct Method {
   std::string name;
-  RenderSettings settings;  // mode Oracle gets the basic depth buffer
+  RenderSettings settings;  // mode Oracle starts from the view's basic frame (Renderer::renderOracle)
 };
 
 struct MethodResult {

@@ -14,6 +14,8 @@
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
+#include <string>
 
 #include "renderer/corridor.h"
 #include "renderer/footprint.h"
@@ -164,6 +166,12 @@ struct PacketQueue {
   int size = 0;
 };
 
+// FrameStats::raysTraversedSpace for one integrated ray: it started at the volume entry (sample 0) on a
+// skipping kernel, and its first non-space sample (acc.entry) is not sample 0.
+bool traversedSpace(bool skipping, int64_t k0, const Ray& ray, const Accum& acc) {
+  return skipping && k0 == 0 && !(acc.entry == ray.tEnter);
+}
+
 template <bool kShade>
 void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local) {
   const int tx = tile % fc.tilesX, ty = tile / fc.tilesX;
@@ -183,7 +191,10 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
     if (queue.size == 0) return;
     Accum acc[kernels::kMaxPacketLanes];
     kernels::integratePacket(g, queue.rays, queue.k0, queue.size, skipping, kShade, fc.shading, acc, c);
-    for (int i = 0; i < queue.size; ++i) writePixel(out, queue.pixel[i], acc[i], fc.entryOut);
+    for (int i = 0; i < queue.size; ++i) {
+      local.raysTraversedSpace += traversedSpace(skipping, queue.k0[i], queue.rays[i], acc[i]);
+      writePixel(out, queue.pixel[i], acc[i], fc.entryOut);
+    }
     queue.size = 0;
   };
 
@@ -202,7 +213,6 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
           case RenderMode::Basic:
             break;
           case RenderMode::Exact:
-            ++local.raysTraversedSpace;
             break;
           case RenderMode::Oracle: {
             float d = fc.oracle->depth[pix];
@@ -231,12 +241,12 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             if (fc.corridor) start = corridorStart(*fc.corridorFrame, ray, buffer.take(px, py));
             if (start.search) {
               // Integrated now: its first non-space cell fills the footprint of pixels still to come.
-              ++local.raysTraversedSpace;
               auto project = [&](int64_t k, const Loc& l) {
                 if (!fc.corridor || k == 0) return;  // nothing skipped: neighbours gain nothing
                 projectCell(*fc.corridorFrame, ray, glm::ivec3(l.ix, l.iy, l.iz), buffer, local);
               };
               kernels::integrateExact<kShade>(g, ray, 0, fc.shading, acc, c, project);
+              local.raysTraversedSpace += traversedSpace(true, 0, ray, acc);
               integrate = false;
             } else {
               k0 = start.k0;
@@ -256,6 +266,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             kernels::integrateExact<kShade>(g, ray, k0, fc.shading, acc, c, noop);
           else
             kernels::integrateBasic<kShade>(g, ray, k0, fc.shading, acc, c);
+          local.raysTraversedSpace += traversedSpace(skipping, k0, ray, acc);
         }
       } else if (fc.corridor) {
         buffer.markDone(px, py);
@@ -380,11 +391,34 @@ double Renderer::prepare(int threads, bool shading) {
   return ms;
 }
 
+bool Renderer::renderOracle(const Camera& camera, const RenderSettings& settings, Image& out,
+                            FrameStats& stats, const Image* basic, const RenderControl& control) {
+  RenderSettings s = settings;
+  const int w = std::max(1, s.width), h = std::max(1, s.height);
+  if (!basic || basic->width != w || basic->height != h) {
+    s.mode = RenderMode::Basic;
+    FrameStats basicStats;
+    if (!render(camera, s, oracleBasic_, basicStats, nullptr, control)) {
+      stats = basicStats;
+      return false;
+    }
+    basic = &oracleBasic_;
+  }
+  s.mode = RenderMode::Oracle;
+  return render(camera, s, out, stats, basic, control);
+}
+
 bool Renderer::render(const Camera& camera, const RenderSettings& settings, Image& out, FrameStats& stats,
                       const Image* oracleDepth, const RenderControl& control) {
   auto t0 = std::chrono::steady_clock::now();
   stats = FrameStats{};
   const int w = std::max(1, settings.width), h = std::max(1, settings.height);
+  if (settings.mode == RenderMode::Oracle &&
+      (!oracleDepth || oracleDepth->width != w || oracleDepth->height != h ||
+       oracleDepth->depth.size() != size_t(w) * size_t(h)))
+    throw std::invalid_argument(
+        "oracle render: needs the depth buffer of a Basic render of the same view at " + std::to_string(w) +
+        "x" + std::to_string(h) + " (Renderer::renderOracle renders it)");
   if (out.width != w || out.height != h || out.rgba.size() != size_t(w) * size_t(h) * 4) out.resize(w, h);
   if (!volume_) {
     std::fill(out.rgba.begin(), out.rgba.end(), 0);
@@ -405,9 +439,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
     stats.gradientBuildMs = gradientSetupMs_;
   }
 
-  RenderMode mode = settings.mode;
-  if (mode == RenderMode::Oracle && (!oracleDepth || oracleDepth->width != w || oracleDepth->height != h))
-    mode = RenderMode::Exact;  // no depth to start from: the oracle degenerates to exact
+  const RenderMode mode = settings.mode;
 
   CameraFrame frame(camera, w, h);
   const int tileSize = std::clamp(settings.tileSize, 8, 4096);

@@ -36,8 +36,9 @@ class Renderer {
   ~Renderer();
   // The volume is shared, never copied; classification reruns on the next frame.
   void setVolume(std::shared_ptr<const Volume> volume);
-  // Takes effect at the next frame; setting the same function again costs nothing, and cells are
-  // re-classified only if the opacity part changed.
+  // Takes effect at the next frame; setting the same function again costs nothing. Cells are
+  // re-classified only when TransferLut::transparentSetHash changes (which table entries have zero
+  // opacity), so editing colours, or opacities that stay above zero, never reclassifies.
   void setTransferFunction(const TransferFunction& tf);
   const Volume* volume() const { return volume_.get(); }
   const TransferFunction& transferFunction() const { return tf_; }
@@ -47,10 +48,18 @@ class Renderer {
   double prepare(int threads = 0, bool shading = false);
   const CellGrid& cells() const { return cells_; }
 
-  // Renders one frame. Oracle mode needs oracleDepth: the depth buffer of a Basic render of the same
-  // view. Returns false if cancelled (the image then holds the tiles finished so far).
+  // Renders one frame. Oracle mode needs oracleDepth, the depth buffer of a Basic render of the same
+  // view at the same size: without it render() throws std::invalid_argument (renderOracle provides
+  // it). Returns false if cancelled (the image then holds the tiles finished so far).
   bool render(const Camera& camera, const RenderSettings& settings, Image& out, FrameStats& stats,
               const Image* oracleDepth = nullptr, const RenderControl& control = {});
+
+  // The oracle frame (settings.mode is ignored): each ray starts at its true first hit, taken from the
+  // Basic frame of this camera and settings. Pass that frame as `basic` if the caller already rendered
+  // it (bench and report compare against it); otherwise it is rendered here first. stats and the
+  // returned value are the oracle frame's alone (its ms excludes the Basic frame).
+  bool renderOracle(const Camera& camera, const RenderSettings& settings, Image& out, FrameStats& stats,
+                    const Image* basic = nullptr, const RenderControl& control = {});
 
   // The step the frame will use for these settings, in mm.
   double effectiveStepMm(const RenderSettings& settings) const;
@@ -89,6 +98,7 @@ class Renderer {
   std::vector<float> hintStarts_;  // see lastHintStarts
   std::vector<float> entryDepth_;  // this frame's first non-space samples, becoming hintSource_.depth
   double gradientSetupMs_ = 0;
+  Image oracleBasic_;  // renderOracle: the Basic frame it renders when the caller has none
 };
 
 }  // namespace corridor

@@ -9,7 +9,8 @@ add_executable(corridor_renderer_tests
   ${CMAKE_CURRENT_LIST_DIR}/renderer/packet_kernel_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/gradient_bricks_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/reuse_hints_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/renderer/corridor_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/renderer/corridor_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/renderer/render_contract_test.cpp)
 target_include_directories(corridor_renderer_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/renderer)
 target_link_libraries(corridor_renderer_tests PRIVATE corridor_renderer corridor_io corridor_test_support
   GTest::gtest_main corridor_warnings)

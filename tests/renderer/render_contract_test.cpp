@@ -1,0 +1,100 @@
+// What render() promises beyond the pixels: the oracle refuses to run without its basic depth (and
+// renderOracle provides it), and raysTraversedSpace counts the rays that crossed space cells themselves
+// from the volume entry, in every mode.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "test_scenes.h"
+
+namespace corridor::test {
+namespace {
+
+// 32^3 voxels of air with a tissue wall at x >= 24 everywhere, and tissue at x < 4 in the upper half
+// (z >= 16): rays along +x meet tissue at their first sample in the upper half and cross air first in
+// the lower half.
+std::shared_ptr<Volume> halfCoveredWall() {
+  auto v = makeVolume({32, 32, 32}, {1.0, 1.0, 1.0}, -1000);
+  for (int z = 0; z < 32; ++z)
+    for (int y = 0; y < 32; ++y)
+      for (int x = 0; x < 32; ++x)
+        if (x >= 24 || (z >= 16 && x < 4)) v->hu[v->index(x, y, z)] = 40;
+  return v;
+}
+
+struct RenderContract : ::testing::Test {
+  std::shared_ptr<Volume> volume = halfCoveredWall();
+  Renderer renderer;
+  Camera camera = parallelLookAt({-5, 15.5, 15.5}, {0, 15.5, 15.5}, 31.0);
+  void SetUp() override {
+    renderer.setVolume(volume);
+    renderer.setTransferFunction(TransferFunction::colonoscopyPreset());
+  }
+  RenderSettings settings(RenderMode mode) const {
+    RenderSettings s;
+    s.mode = mode;
+    s.width = 128;  // 4 pixels per voxel: footprints of about 16 pixels
+    s.height = 128;
+    return s;
+  }
+};
+
+TEST_F(RenderContract, OracleWithoutABasicDepthBufferIsRefused) {
+  Image out, wrongSize;
+  FrameStats stats;
+  EXPECT_THROW(renderer.render(camera, settings(RenderMode::Oracle), out, stats), std::invalid_argument);
+  renderer.render(
+      camera,
+      [&] {
+        RenderSettings s = settings(RenderMode::Basic);
+        s.width = 64;
+        return s;
+      }(),
+      wrongSize, stats);
+  EXPECT_THROW(renderer.render(camera, settings(RenderMode::Oracle), out, stats, &wrongSize),
+               std::invalid_argument)
+      << "a depth buffer of another size is not this view's";
+}
+
+TEST_F(RenderContract, RenderOracleRendersItsOwnBasicDepthAndEqualsBasic) {
+  Image basic, oracle, oracleFromCaller;
+  FrameStats basicStats, oracleStats, callerStats;
+  renderer.render(camera, settings(RenderMode::Basic), basic, basicStats);
+  ASSERT_TRUE(renderer.renderOracle(camera, settings(RenderMode::Preview), oracle, oracleStats));
+  renderer.renderOracle(camera, settings(RenderMode::Oracle), oracleFromCaller, callerStats, &basic);
+  EXPECT_EQ(oracle.rgba, basic.rgba);
+  EXPECT_EQ(oracleFromCaller.rgba, basic.rgba);
+  EXPECT_LT(oracleStats.samples, basicStats.samples) << "the oracle starts at the first hit";
+  EXPECT_EQ(oracleStats.samples, callerStats.samples);
+}
+
+TEST_F(RenderContract, RaysTraversedSpaceCountsRaysThatCrossedSpaceCellsFromTheEntry) {
+  // Expected from the data: the rays whose first sample (at x = 0) lies in a space cell.
+  renderer.prepare();
+  const CameraFrame frame(camera, 128, 128);
+  uint64_t crossing = 0;
+  for (int py = 0; py < 128; ++py)
+    for (int px = 0; px < 128; ++px) {
+      glm::dvec3 o, d;
+      frame.ray(px + 0.5, py + 0.5, o, d);
+      crossing += renderer.cells().isSpace(0, std::min(int(o.y), 30), std::min(int(o.z), 30));
+    }
+  ASSERT_GT(crossing, 128u * 40u);
+  ASSERT_LT(crossing, 128u * 88u);
+
+  Image img;
+  FrameStats exact, basic, preview, oracle;
+  renderer.render(camera, settings(RenderMode::Exact), img, exact);
+  EXPECT_EQ(exact.raysTraversedSpace, crossing) << "an exact ray starting in tissue crossed no space";
+  EXPECT_LT(exact.spaceTraversalShare(), 0.9);
+  renderer.render(camera, settings(RenderMode::Basic), img, basic);
+  EXPECT_EQ(basic.raysTraversedSpace, 0u) << "basic never looks at cells";
+  renderer.renderOracle(camera, settings(RenderMode::Oracle), img, oracle);
+  EXPECT_EQ(oracle.raysTraversedSpace, 0u) << "oracle rays start at their first hit";
+  renderer.render(camera, settings(RenderMode::Preview), img, preview);
+  EXPECT_GT(preview.raysTraversedSpace, 0u) << "some rays search to fill the footprints";
+  EXPECT_LT(preview.raysTraversedSpace, crossing / 4) << "footprints spare most crossing rays the search";
+}
+
+}  // namespace
+}  // namespace corridor::test
