@@ -13,20 +13,6 @@ void DistanceBuffer::reset(const PixelRect& tile) {
   entries_.assign(size_t(tile.x1 - tile.x0) * size_t(tile.y1 - tile.y0), DistanceEntry{});
 }
 
-DistanceEntry DistanceBuffer::take(int px, int py) {
-  DistanceEntry& e = entries_[index(px, py)];
-  const DistanceEntry was = e;
-  e.kind = DistanceEntry::kDone;
-  return was;
-}
-
-bool DistanceBuffer::fillIfUnknown(int px, int py, const DistanceEntry& e) {
-  DistanceEntry& slot = entries_[index(px, py)];
-  if (slot.kind != DistanceEntry::kUnknown) return false;
-  slot = e;
-  return true;
-}
-
 CorridorFrame::CorridorFrame(const CameraFrame& cameraFrame, const Volume& volume, const glm::dvec3& lo,
                              const glm::dvec3& hi, const CorridorSettings& corridorSettings)
     : frame(cameraFrame),
@@ -40,14 +26,6 @@ CorridorFrame::CorridorFrame(const CameraFrame& cameraFrame, const Volume& volum
       blockRadius(std::clamp(corridorSettings.blockCells, 1, 7) / 2),
       projector(cameraFrame, volume.origin, volume.spacing) {
   if (frame.projection == Projection::Parallel) tmpl.build(frame, spacing * double(2 * blockRadius + 1));
-}
-
-void projectedBlockBox(const CorridorFrame& cf, int cx, int cy, int cz, float lo[3], float hi[3]) {
-  const int cell[3] = {cx, cy, cz};
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = std::max(float(cell[a] - cf.blockRadius), float(cf.boxLo[a]));
-    hi[a] = std::min(float(cell[a] + cf.blockRadius + 1), float(cf.boxHi[a]));
-  }
 }
 
 void projectCell(const CorridorFrame& cf, const Ray& ray, const glm::ivec3& cell, DistanceBuffer& buffer,
@@ -85,22 +63,31 @@ void projectCell(const CorridorFrame& cf, const Ray& ray, const glm::ivec3& cell
   });
 }
 
-StartDecision corridorStart(const CorridorFrame& cf, const Ray& ray, const DistanceEntry& entry) {
-  StartDecision d;
-  if (entry.kind == DistanceEntry::kReuse) {
-    d.search = false;
-    d.k0 = int64_t(std::floor((double(entry.startMm) - ray.tEnter) / double(ray.step)));
-  } else if (entry.kind == DistanceEntry::kOwnEntry) {
-    float lo[3], hi[3], t = 0;
-    projectedBlockBox(cf, entry.cx, entry.cy, entry.cz, lo, hi);
-    if (!kernels::entryInto(ray, lo, hi, t)) return d;  // the outline was a hair wide for this ray
-    d.search = false;
-    d.k0 = int64_t(std::floor((t - cf.guardMm) * ray.invStep));
-  } else {
-    return d;
+int64_t searchFirstNonSpace(const kernels::Grid& g, const Ray& ray, kernels::Loc& cell,
+                            kernels::Counters& c) {
+  for (int64_t k = 0; k < ray.count;) {
+    const float s = float(k) * ray.step;
+    const float x = ray.ox + s * ray.dx, y = ray.oy + s * ray.dy, z = ray.oz + s * ray.dz;
+    const kernels::Loc l = kernels::locate(g, x, y, z);
+    if (g.codes[kernels::cellOf(g, l)] != 0) {
+      cell = l;
+      return k;  // its check is the integrating kernel's first
+    }
+    ++c.cellChecks;
+    const uint8_t far =
+        g.brickDistance[size_t(l.ix >> CellGrid::kBrickShift) +
+                        size_t(g.bnx) * (size_t(l.iy >> CellGrid::kBrickShift) +
+                                         size_t(g.bny) * size_t(l.iz >> CellGrid::kBrickShift))];
+    // Leap to the exit of the brick grown by far-1 bricks, as integrateExact does.
+    const float jump = far ? kernels::leapExit(ray, l, x, y, z, far - 1) * ray.invStep : 0.f;
+    if (jump >= 1.f) {
+      k += std::min<int64_t>(int64_t(jump), ray.count) + 1;
+      ++c.leaps;
+    } else {
+      ++k;
+    }
   }
-  d.k0 = std::clamp<int64_t>(d.k0, 0, ray.count);  // a guard or reused start before the volume entry
-  return d;
+  return ray.count;
 }
 
 bool previousFrameSawSpace(const HintCheck& hc, int px, int py, double startMm) {

@@ -11,6 +11,8 @@
 //  - Frame-to-frame reuse: a start hint from the previous preview frame, used only once verified.
 // Units: distances along a ray are mm from the eye (perspective) or the image plane (parallel), as
 // kernels::Ray::tEnter; cells and boxes are in voxel coordinates; pixels are image coordinates.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <glm/vec3.hpp>
 #include <optional>
@@ -51,11 +53,22 @@ class DistanceBuffer {
   const PixelRect& tile() const { return tile_; }
   // (px, py) in image pixels, inside the tile.
   const DistanceEntry& at(int px, int py) const { return entries_[index(px, py)]; }
-  // The pixel's entry as it was, leaving kDone behind: the pixel is rendered now.
-  DistanceEntry take(int px, int py);
+  // The pixel's entry as it was, leaving kDone behind: the pixel is rendered now. Inline, as the
+  // other accessors: they run once per pixel.
+  DistanceEntry take(int px, int py) {
+    DistanceEntry& e = entries_[index(px, py)];
+    const DistanceEntry was = e;
+    e.kind = DistanceEntry::kDone;
+    return was;
+  }
   void markDone(int px, int py) { entries_[index(px, py)].kind = DistanceEntry::kDone; }
   // Stores `e` if the pixel's entry is still unknown; true if it did.
-  bool fillIfUnknown(int px, int py, const DistanceEntry& e);
+  bool fillIfUnknown(int px, int py, const DistanceEntry& e) {
+    DistanceEntry& slot = entries_[index(px, py)];
+    if (slot.kind != DistanceEntry::kUnknown) return false;
+    slot = e;
+    return true;
+  }
 
  private:
   size_t index(int px, int py) const {
@@ -83,7 +96,13 @@ struct CorridorFrame {
 
 // Voxel-space box of the projected block around cell (cx, cy, cz) (the cell itself for blockCells = 1),
 // limited to the clip box. Its bounds are whole or half voxels, exact in float.
-void projectedBlockBox(const CorridorFrame& cf, int cx, int cy, int cz, float lo[3], float hi[3]);
+inline void projectedBlockBox(const CorridorFrame& cf, int cx, int cy, int cz, float lo[3], float hi[3]) {
+  const int cell[3] = {cx, cy, cz};
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(float(cell[a] - cf.blockRadius), float(cf.boxLo[a]));
+    hi[a] = std::min(float(cell[a] + cf.blockRadius + 1), float(cf.boxHi[a]));
+  }
+}
 
 // Cell projection: `ray` (of a pixel in the buffer's tile) searched and reached its first non-space
 // cell `cell`. Projects the block around it and fills the still-unknown entries under the footprint,
@@ -92,6 +111,14 @@ void projectedBlockBox(const CorridorFrame& cf, int cx, int cy, int cz, float lo
 // A block with a corner at or behind the eye is not projected.
 void projectCell(const CorridorFrame& cf, const kernels::Ray& ray, const glm::ivec3& cell,
                  DistanceBuffer& buffer, FrameStats& stats);
+
+// The searching ray's walk (the paper: "cells along the ray are traversed while no non-space cell has
+// been encountered"): from sample 0, the index of the first sample in a non-space cell, whose cell goes
+// to `cell`, or ray.count if there is none. It visits the samples kernels::integrateExact visits before
+// that one (the same cell checks and brick leaps, counted in c), so integrating the ray from the
+// returned index with a skipping kernel gives integrateExact's pixel and counters from sample 0.
+int64_t searchFirstNonSpace(const kernels::Grid& g, const kernels::Ray& ray, kernels::Loc& cell,
+                            kernels::Counters& c);
 
 // The start rule's answer for one pixel: search (cast to its own first non-space cell, projecting it),
 // or integrate from sample k0 in [0, ray.count].
@@ -106,7 +133,25 @@ struct StartDecision {
 //  - kOwnEntry: the last sample at or before the ray's own entry into the projected block minus the
 //    guard; a ray that misses the block (the outline is a hair wide) searches.
 // A start before the volume entry clamps to sample 0.
-StartDecision corridorStart(const CorridorFrame& cf, const kernels::Ray& ray, const DistanceEntry& entry);
+// Inline: it runs once per pixel.
+inline StartDecision corridorStart(const CorridorFrame& cf, const kernels::Ray& ray,
+                                   const DistanceEntry& entry) {
+  StartDecision d;
+  if (entry.kind == DistanceEntry::kReuse) {
+    d.search = false;
+    d.k0 = int64_t(std::floor((double(entry.startMm) - ray.tEnter) / double(ray.step)));
+  } else if (entry.kind == DistanceEntry::kOwnEntry) {
+    float lo[3], hi[3], t = 0;
+    projectedBlockBox(cf, entry.cx, entry.cy, entry.cz, lo, hi);
+    if (!kernels::entryInto(ray, lo, hi, t)) return d;  // the outline was a hair wide for this ray
+    d.search = false;
+    d.k0 = int64_t(std::floor((t - cf.guardMm) * ray.invStep));
+  } else {
+    return d;
+  }
+  d.k0 = std::clamp<int64_t>(d.k0, 0, ray.count);  // a guard or reused start before the volume entry
+  return d;
+}
 
 // Frame-to-frame reuse (CorridorSettings::reuseHints): the previous preview frame and its first
 // non-space samples per pixel (mm from its eye, +inf where none), with the grid the checks look at.

@@ -163,13 +163,14 @@ struct PacketQueue {
   Ray rays[kernels::kMaxPacketLanes];
   int64_t k0[kernels::kMaxPacketLanes];
   size_t pixel[kernels::kMaxPacketLanes];
+  bool fromEntry[kernels::kMaxPacketLanes];  // started at sample 0 or searched from it
   int size = 0;
 };
 
-// FrameStats::raysTraversedSpace for one integrated ray: it started at the volume entry (sample 0) on a
-// skipping kernel, and its first non-space sample (acc.entry) is not sample 0.
-bool traversedSpace(bool skipping, int64_t k0, const Ray& ray, const Accum& acc) {
-  return skipping && k0 == 0 && !(acc.entry == ray.tEnter);
+// FrameStats::raysTraversedSpace for one integrated ray: it started at the volume entry (sample 0, or
+// searched from there) on a skipping kernel, and its first non-space sample (acc.entry) is not sample 0.
+bool traversedSpace(bool skipping, bool fromEntry, const Ray& ray, const Accum& acc) {
+  return skipping && fromEntry && !(acc.entry == ray.tEnter);
 }
 
 template <bool kShade>
@@ -192,7 +193,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
     Accum acc[kernels::kMaxPacketLanes];
     kernels::integratePacket(g, queue.rays, queue.k0, queue.size, skipping, kShade, fc.shading, acc, c);
     for (int i = 0; i < queue.size; ++i) {
-      local.raysTraversedSpace += traversedSpace(skipping, queue.k0[i], queue.rays[i], acc[i]);
+      local.raysTraversedSpace += traversedSpace(skipping, queue.fromEntry[i], queue.rays[i], acc[i]);
       writePixel(out, queue.pixel[i], acc[i], fc.entryOut);
     }
     queue.size = 0;
@@ -207,8 +208,9 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
       bool hit = fc.setupRay(px, py, ray);
       if (hit) {
         ++local.raysHitVolume;
-        bool integrate = true;  // from k0, with the mode's kernel and no first-hit callback
+        bool integrate = true;  // from k0, with the mode's kernel
         int64_t k0 = 0;
+        bool searched = false;  // k0 is where a search from sample 0 found the first non-space sample
         switch (fc.mode) {
           case RenderMode::Basic:
             break;
@@ -240,14 +242,13 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             StartDecision start;  // without a distance buffer every ray searches
             if (fc.corridor) start = corridorStart(*fc.corridorFrame, ray, buffer.take(px, py));
             if (start.search) {
-              // Integrated now: its first non-space cell fills the footprint of pixels still to come.
-              auto project = [&](int64_t k, const Loc& l) {
-                if (!fc.corridor || k == 0) return;  // nothing skipped: neighbours gain nothing
-                projectCell(*fc.corridorFrame, ray, glm::ivec3(l.ix, l.iy, l.iz), buffer, local);
-              };
-              kernels::integrateExact<kShade>(g, ray, 0, fc.shading, acc, c, project);
-              local.raysTraversedSpace += traversedSpace(true, 0, ray, acc);
-              integrate = false;
+              // The searching ray walks to its first non-space cell now, whose footprint fills the
+              // entries of pixels still to come, and is integrated from there like any other ray.
+              Loc first;
+              k0 = searchFirstNonSpace(g, ray, first, c);
+              searched = true;
+              if (fc.corridor && k0 > 0 && k0 < ray.count)  // k0 = 0: nothing skipped, nothing to share
+                projectCell(*fc.corridorFrame, ray, glm::ivec3(first.ix, first.iy, first.iz), buffer, local);
             } else {
               k0 = start.k0;
             }
@@ -259,6 +260,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             queue.rays[queue.size] = ray;
             queue.k0[queue.size] = k0;
             queue.pixel[queue.size] = pix;
+            queue.fromEntry[queue.size] = searched || k0 == 0;
             if (++queue.size == packetLanes) flush();
             continue;  // written by flush
           }
@@ -266,7 +268,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             kernels::integrateExact<kShade>(g, ray, k0, fc.shading, acc, c, noop);
           else
             kernels::integrateBasic<kShade>(g, ray, k0, fc.shading, acc, c);
-          local.raysTraversedSpace += traversedSpace(skipping, k0, ray, acc);
+          local.raysTraversedSpace += traversedSpace(skipping, searched || k0 == 0, ray, acc);
         }
       } else if (fc.corridor) {
         buffer.markDone(px, py);
