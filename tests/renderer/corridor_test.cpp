@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <glm/geometric.hpp>
 #include <limits>
+#include <random>
 #include <set>
 
 #include "test_scenes.h"
@@ -223,6 +226,74 @@ TEST_F(CorridorPieces, HintsAreRefusedWhereThePreviousFrameSawAWall) {
   HintCheck blocked{pf, pf, sawWall.data(), g, 1.0, 2.0};
   EXPECT_TRUE(previousFrameSawSpace(open, 16, 16, 5.0));
   EXPECT_FALSE(previousFrameSawSpace(blocked, 16, 16, 5.0)) << "the previous frame hit something at 0.5 mm";
+}
+
+// Random rays through random blobs: the search stops at integrateExact's first non-space sample, with
+// integrateExact's checks and leaps, so integrating from there gives integrateExact's ray from sample 0.
+TEST(SearchFirstNonSpace, StopsWhereIntegrateExactEntersAndSplitsItsWork) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> n(0, 1);
+  uint64_t leaps = 0, found = 0, none = 0;
+  for (int scene = 0; scene < 3; ++scene) {
+    auto vol = makeRandomBlobs(uint32_t(40 + scene), {40, 30, 26 + 4 * scene}, {0.7, 0.8, 1.0});
+    TransferLut lut;
+    lut.build(TransferFunction::colonoscopyPreset(), 0.35);
+    CellGrid cells;
+    cells.classify(*vol, lut, 1);
+    const kernels::Grid g = kernels::makeGrid(*vol, cells, lut, nullptr);
+    const kernels::Shading sh{0.98f};
+    for (int i = 0; i < 400; ++i) {
+      glm::dvec3 dir(n(rng), n(rng), n(rng));
+      if (rng() % 5 == 0) dir.z = 0;  // an axis the ray does not move along
+      dir /= std::sqrt(glm::dot(dir, dir));
+      const glm::dvec3 d = dir / vol->spacing;
+      kernels::Ray r{};
+      r.ox = float(u(rng) * (vol->dims.x - 1)), r.oy = float(u(rng) * (vol->dims.y - 1));
+      r.oz = float(u(rng) * (vol->dims.z - 1));
+      r.dx = float(d.x), r.dy = float(d.y), r.dz = float(d.z);
+      r.idx = d.x != 0 ? float(1 / d.x) : kInf, r.idy = d.y != 0 ? float(1 / d.y) : kInf;
+      r.idz = d.z != 0 ? float(1 / d.z) : kInf;
+      r.step = 0.35f, r.invStep = float(1.0 / 0.35);
+      r.lx = float(-dir.x), r.ly = float(-dir.y), r.lz = float(-dir.z);
+      r.tEnter = 5.0;
+      r.count = 1 + int64_t(rng() % 300);
+
+      kernels::Accum whole;
+      kernels::Counters wholeCount;
+      int64_t entered = r.count;
+      kernels::Loc enteredCell{};
+      kernels::integrateExact<false>(g, r, 0, sh, whole, wholeCount, [&](int64_t k, const kernels::Loc& l) {
+        entered = k;
+        enteredCell = l;
+      });
+
+      kernels::Loc cell{};
+      kernels::Counters searchCount, restCount;
+      const int64_t k = searchFirstNonSpace(g, r, cell, searchCount);
+      ASSERT_EQ(k, entered) << "ray " << i;
+      kernels::Accum rest;
+      kernels::integrateExact<false>(g, r, k, sh, rest, restCount, [](int64_t, const kernels::Loc&) {});
+      EXPECT_EQ(std::memcmp(&rest.argb, &whole.argb, sizeof rest.argb), 0) << "ray " << i;
+      EXPECT_TRUE(rest.depth == whole.depth || (std::isinf(rest.depth) && std::isinf(whole.depth)));
+      EXPECT_TRUE(rest.entry == whole.entry || (std::isinf(rest.entry) && std::isinf(whole.entry)));
+      EXPECT_EQ(searchCount.cellChecks + restCount.cellChecks, wholeCount.cellChecks) << "ray " << i;
+      EXPECT_EQ(searchCount.leaps + restCount.leaps, wholeCount.leaps) << "ray " << i;
+      EXPECT_EQ(searchCount.samples, 0u) << "the search samples nothing";
+      EXPECT_EQ(restCount.samples, wholeCount.samples);
+      if (k < r.count) {
+        EXPECT_EQ(glm::ivec3(cell.ix, cell.iy, cell.iz),
+                  glm::ivec3(enteredCell.ix, enteredCell.iy, enteredCell.iz));
+        ++found;
+      } else {
+        ++none;
+      }
+      leaps += searchCount.leaps;
+    }
+  }
+  EXPECT_GT(found, 100u);
+  EXPECT_GT(none, 20u) << "rays that meet no non-space cell";
+  EXPECT_GT(leaps, 50u) << "the searches should leap across empty bricks";
 }
 
 }  // namespace
