@@ -199,14 +199,19 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
     queue.size = 0;
   };
 
+  // A row's rays are set up first, in a loop of their own: their divisions and square roots then
+  // overlap from pixel to pixel instead of waiting behind each pixel's start logic.
+  std::vector<Ray> rowRays(size_t(rect.x1 - rect.x0));
+  std::vector<uint8_t> rowHits(rowRays.size());
   for (int py = rect.y0; py < rect.y1; ++py) {
+    for (int px = rect.x0; px < rect.x1; ++px)
+      rowHits[size_t(px - rect.x0)] = fc.setupRay(px, py, rowRays[size_t(px - rect.x0)]);
     for (int px = rect.x0; px < rect.x1; ++px) {
       const size_t pix = size_t(py) * size_t(out.width) + size_t(px);
       ++local.raysCast;
       Accum acc;
-      Ray ray;
-      bool hit = fc.setupRay(px, py, ray);
-      if (hit) {
+      const Ray& ray = rowRays[size_t(px - rect.x0)];
+      if (rowHits[size_t(px - rect.x0)]) {
         ++local.raysHitVolume;
         bool integrate = true;  // from k0, with the mode's kernel
         int64_t k0 = 0;
