@@ -27,7 +27,7 @@ target_include_directories(corridor_imgui_gl PUBLIC ${PROJECT_SOURCE_DIR} /usr/i
 target_compile_definitions(corridor_imgui_gl PUBLIC IMGUI_IMPL_OPENGL_LOADER_CUSTOM)
 target_link_libraries(corridor_imgui_gl PUBLIC PkgConfig::IMGUI ${CMAKE_DL_LIBS})
 
-add_library(corridor_ui STATIC viewer_app.cpp frame_presenter.cpp offscreen_session.cpp window_session.cpp
+add_library(corridor_ui STATIC viewer_app.cpp viewer_panel.cpp input_routing.cpp frame_presenter.cpp offscreen_session.cpp window_session.cpp
   viewer_run.cpp reading_view.cpp)
 target_link_libraries(corridor_ui PUBLIC corridor_ui_core corridor_reading corridor_imgui_gl corridor_io
   PRIVATE corridor_shaders PkgConfig::GLFW3 PkgConfig::OSMESA corridor_warnings)

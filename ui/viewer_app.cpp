@@ -7,22 +7,9 @@
 #include <cstdio>
 #include <glm/geometric.hpp>
 #include <numeric>
-#include <set>
 #include <sstream>
 
 namespace corridor::ui {
-
-namespace {
-
-bool isButtonOrKey(const InputEvent& e) {
-  return e.type == EventType::MouseDown || e.type == EventType::MouseUp || e.type == EventType::KeyDown ||
-         e.type == EventType::KeyUp;
-}
-
-const char* kModeNames[] = {"Auto", "Preview", "Exact", "Basic"};
-const char* kTfNames[] = {"Scene", "Colonoscopy preset", "Bronchoscopy preset"};
-
-}  // namespace
 
 ViewerApp::ViewerApp(ViewerScene scene, ViewerConfig config)
     : scene_(std::move(scene)), config_(std::move(config)), autopilot_(CenterlinePath(scene_.path)) {
@@ -43,22 +30,7 @@ ViewerApp::ViewerApp(ViewerScene scene, ViewerConfig config)
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;  // no imgui.ini: every run (and every screenshot) starts from the same layout
   ImGui::StyleColorsDark();
-  // Pre-1.87 input API: KeysDown[] is indexed by our (GLFW) key codes.
-  io.KeyMap[ImGuiKey_Tab] = keys::Tab;
-  io.KeyMap[ImGuiKey_LeftArrow] = keys::Left;
-  io.KeyMap[ImGuiKey_RightArrow] = keys::Right;
-  io.KeyMap[ImGuiKey_UpArrow] = keys::Up;
-  io.KeyMap[ImGuiKey_DownArrow] = keys::Down;
-  io.KeyMap[ImGuiKey_PageUp] = keys::PageUp;
-  io.KeyMap[ImGuiKey_PageDown] = keys::PageDown;
-  io.KeyMap[ImGuiKey_Home] = keys::Home;
-  io.KeyMap[ImGuiKey_End] = keys::End;
-  io.KeyMap[ImGuiKey_Insert] = keys::Insert;
-  io.KeyMap[ImGuiKey_Delete] = keys::Delete;
-  io.KeyMap[ImGuiKey_Backspace] = keys::Backspace;
-  io.KeyMap[ImGuiKey_Space] = keys::Space;
-  io.KeyMap[ImGuiKey_Enter] = keys::Enter;
-  io.KeyMap[ImGuiKey_Escape] = keys::Escape;
+  InputRouter::mapImGuiKeys();
 }
 
 ViewerApp::~ViewerApp() {
@@ -145,7 +117,7 @@ bool ViewerApp::settled(double nowS) const {
 }
 
 bool ViewerApp::wantsRedraw(double nowS) const {
-  if (!queued_.empty() || framesAfterInput_ > 0) return true;
+  if (input_.pending() || framesAfterInput_ > 0) return true;
   if (loader_ && nowS - lastNowS_ >= 0.1) return true;  // the loading bar moves at 10 Hz
   if (navigator_.steering() || autopilot_.playing()) return true;
   if (!worker_) return false;
@@ -214,69 +186,6 @@ void ViewerApp::jumpToArc(double s) {
   camera_.setPose(autopilot_.poseAt(autopilot_.arcLength(), autopilot_.direction(), camera_.pose().up));
 }
 
-void ViewerApp::handleEvent(const InputEvent& e) {
-  ImGuiIO& io = ImGui::GetIO();
-  switch (e.type) {
-    case EventType::MouseMove:
-      io.MousePos = ImVec2(float(e.x), float(e.y));
-      navigator_.mouseMove(e.x, e.y);
-      break;
-    case EventType::MouseDown:
-      if (e.button >= 0 && e.button < 5) io.MouseDown[e.button] = true;
-      if (!io.WantCaptureMouse) {
-        if (reading_) reading_->mouseDown(e.button, io.MousePos.x, io.MousePos.y);
-        navigator_.mouseDown(e.button, io.MousePos.x, io.MousePos.y);
-      }
-      break;
-    case EventType::MouseUp:
-      if (e.button >= 0 && e.button < 5) io.MouseDown[e.button] = false;
-      navigator_.mouseUp(e.button);  // always, so a drag never sticks
-      if (reading_ && !io.WantCaptureMouse) reading_->mouseUp(e.button, io.MousePos.x, io.MousePos.y);
-      break;
-    case EventType::Scroll:
-      io.MouseWheel += float(e.scroll);
-      if (!io.WantCaptureMouse) navigator_.scroll(e.scroll);
-      break;
-    case EventType::KeyDown:
-      if (e.key >= 0 && e.key < keys::Count) io.KeysDown[e.key] = true;
-      if (!io.WantCaptureKeyboard && !(reading_ && reading_->key(e.key, io.KeyCtrl))) {
-        navigator_.keyDown(e.key);
-        handleViewerKey(e.key);
-      }
-      break;
-    case EventType::KeyUp:
-      if (e.key >= 0 && e.key < keys::Count) io.KeysDown[e.key] = false;
-      navigator_.keyUp(e.key);
-      break;
-    case EventType::Character:
-      if (reading_ && !io.WantCaptureKeyboard && reading_->character(e.codepoint)) break;
-      io.AddInputCharacter(e.codepoint);
-      break;
-  }
-  io.KeyShift = io.KeysDown[keys::LeftShift] || io.KeysDown[keys::RightShift];
-  io.KeyCtrl = io.KeysDown[keys::LeftControl] || io.KeysDown[keys::RightControl];
-  io.KeyAlt = io.KeysDown[keys::LeftAlt] || io.KeysDown[keys::RightAlt];
-}
-
-void ViewerApp::applyInput() {
-  // ImGui 1.86 polls button state once per frame: a press and release in one frame would be lost, so
-  // the second change of a button or key waits for the next frame.
-  std::set<std::pair<int, int>> changed;
-  while (!queued_.empty()) {
-    const InputEvent& e = queued_.front();
-    if (isButtonOrKey(e)) {
-      bool mouse = e.type == EventType::MouseDown || e.type == EventType::MouseUp;
-      auto id = std::make_pair(mouse ? 0 : 1, mouse ? e.button : e.key);
-      if (changed.count(id)) break;
-      changed.insert(id);
-    } else if (e.type == EventType::MouseMove && !changed.empty()) {
-      break;
-    }
-    handleEvent(e);
-    queued_.pop_front();
-  }
-}
-
 void ViewerApp::frame(double nowS, int windowW, int windowH) {
   double dt = lastNowS_ < 0 ? 0.0 : std::max(0.0, nowS - lastNowS_);
   lastNowS_ = nowS;
@@ -288,11 +197,11 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   io.DisplaySize = ImVec2(float(windowW), float(windowH));
   io.DeltaTime = dt > 0 ? float(dt) : 1.0f / 60.0f;
   // ImGui shows the effect of an event (hover, click) a frame or two later: keep drawing that long.
-  if (!queued_.empty())
+  if (input_.pending())
     framesAfterInput_ = 3;
   else if (framesAfterInput_ > 0)
     --framesAfterInput_;
-  applyInput();
+  input_.applyFrameShare({&navigator_, reading_.get(), [this](int key) { handleViewerKey(key); }});
   bool wasLoading = loader_ != nullptr;
   pollLoader(nowS);
   ImGui::NewFrame();
@@ -411,7 +320,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   bool wasShowingTiles = showTilesBefore_;
   showTilesBefore_ = showTiles_;
   presentDue_ = presentDue_ || newFrame || tilesDue || wasShowingTiles != showTiles_;
-  settledLastFrame_ = queued_.empty() && !moved && settled(nowS) && !autopilot_.playing();
+  settledLastFrame_ = !input_.pending() && !moved && settled(nowS) && !autopilot_.playing();
 }
 
 void ViewerApp::notePictureShown(double nowS, bool flying) {
@@ -543,192 +452,6 @@ void ViewerApp::adoptScene(LoadedScene loaded, double nowS) {
     config_.loadFinished(scene_.name + ": " + loaded.summary + "; " + scene_.tfNote);
     for (const std::string& note : loaded.notes) config_.loadFinished("note: " + note);
   }
-}
-
-void ViewerApp::drawVolumeSection() {
-  if (!ImGui::CollapsingHeader("Volume", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  ImGui::TextWrapped("%s", scene_.volume ? scene_.name.c_str() : "(no volume yet)");
-  if (!scene_.tfNote.empty()) ImGui::TextWrapped("%s", scene_.tfNote.c_str());
-  bool enter = ImGui::InputText("##volume path", loadPathInput_, sizeof loadPathInput_,
-                                ImGuiInputTextFlags_EnterReturnsTrue);
-  ImGui::SameLine();
-  if ((ImGui::Button("Load") || enter) && loadPathInput_[0] != '\0') requestLoad(loadPathInput_);
-  if (!loader_ && loadError_.empty()) ImGui::TextDisabled("Type a path or drop a file on the window");
-}
-
-void ViewerApp::drawLoadState() {
-  // At the top of the panel, and only while there is something to say, so the controls below keep
-  // their place otherwise.
-  if (loader_) {
-    LoadProgressState lp = loader_->progress();
-    if (lp.stage != loadStage_) {
-      loadStage_ = lp.stage;
-      loadStageStartS_ = lastNowS_;
-    }
-    // The stage's own clock keeps the bar moving through stages that report no fractions (classifying).
-    char label[96];
-    std::snprintf(label, sizeof label, "%s %.0f%%  %.1f s", lp.stage.c_str(), 100.0 * lp.fraction,
-                  config_.freezeTimings ? 0.0 : std::max(0.0, lastNowS_ - loadStageStartS_));
-    ImGui::ProgressBar(float(lp.fraction), ImVec2(-1, 0), label);
-    ImGui::TextWrapped("%s", loader_->path().c_str());
-    if (!lp.known.empty()) ImGui::TextWrapped("%s", lp.known.c_str());
-    if (worker_ && loaderSceneAdopted_)
-      ImGui::TextWrapped("Fly by hand; the autopilot starts with the centerline");
-  } else if (!loadError_.empty()) {
-    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
-    ImGui::TextWrapped("%s", loadError_.c_str());
-    ImGui::PopStyleColor();
-  } else {
-    return;
-  }
-  ImGui::Separator();
-}
-
-std::string ViewerApp::onScreenLabel() const {
-  if (!shown_.image && !showTiles_) return "no frame yet";
-  char text[160] = "";
-  const FrameRequest& r = shown_.request;
-  if (shown_.image) {
-    if (r.moving)
-      std::snprintf(text, sizeof text, "%s %dx%d (flying, %.2fx)", toString(r.settings.mode),
-                    r.settings.width, r.settings.height, r.scale);
-    else
-      std::snprintf(text, sizeof text, "%s %dx%d - complete", toString(r.settings.mode), r.settings.width,
-                    r.settings.height);
-  }
-  std::string label = text;
-  if (showTiles_ && tiles_.tilesTotal > 0) {
-    char tiles[96];
-    std::snprintf(tiles, sizeof tiles, "%s %dx%d: %d/%d tiles", toString(tiles_.request.settings.mode),
-                  tiles_.width, tiles_.height, tiles_.tilesDone, tiles_.tilesTotal);
-    label = shown_.image ? std::string(tiles) + " over " + label : std::string(tiles);
-  }
-  return label;
-}
-
-void ViewerApp::drawModeOverlay(int windowW, int windowH) {
-  std::string text = onScreenLabel();
-  if (loader_) {
-    LoadProgressState lp = loader_->progress();
-    std::string loading = "Loading " + std::to_string(int(100 * lp.fraction)) + "% (" + lp.stage + ")";
-    text = worker_ && loaderSceneAdopted_ ? text + "  |  " + loading : loading;
-  }
-  ImDrawList* draw = ImGui::GetForegroundDrawList();
-  ImVec2 size = ImGui::CalcTextSize(text.c_str());
-  // Bottom right of the 3-D view (the whole window unless the reading layout shares it).
-  (void)windowW;
-  ImVec2 at(float(viewArea_.x + viewArea_.width) - size.x - 8.0f, float(windowH) - size.y - 6.0f);
-  draw->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + size.x + 4, at.y + size.y + 2),
-                      IM_COL32(0, 0, 0, 170));
-  draw->AddText(at, IM_COL32(255, 255, 120, 255), text.c_str());
-}
-
-void ViewerApp::drawPanel() {
-  float width = panelWidth();
-  ImGui::SetNextWindowPos(ImVec2(0, 0), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(width, float(windowH_)), ImGuiCond_Always);
-  ImGui::SetNextWindowBgAlpha(0.75f);
-  ImGui::Begin("Corridor", nullptr,
-               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
-  ImGui::PushItemWidth(width * 0.5f);
-
-  const FrameStats& st = shown_.stats;
-  drawLoadState();
-  if (reading_) reading_->drawPanelSection(readingFrame(lastNowS_));  // the reader's tools first
-  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 1, 0.5f, 1));
-  ImGui::TextWrapped("On screen: %s", onScreenLabel().c_str());
-  ImGui::PopStyleColor();
-  int mode = int(config_.mode);
-  if (ImGui::Combo("Mode", &mode, kModeNames, 4)) config_.mode = ViewMode(mode);
-  int delayMs = int(std::lround(autoSwitch_.delayS * 1000));
-  if (ImGui::SliderInt("Still after ms", &delayMs, 0, 1000)) autoSwitch_.delayS = delayMs / 1000.0;
-  if (config_.movingScale <= 0) {
-    int target = int(std::lround(budget_.settings.targetPicturesPerS));
-    if (ImGui::SliderInt("Pictures/s", &target, 5, 60)) budget_.settings.targetPicturesPerS = target;
-  }
-  if (showTiles_ && tiles_.tilesTotal > 0) {
-    char label[64];
-    std::snprintf(label, sizeof label, "%s %d/%d tiles", toString(tiles_.request.settings.mode),
-                  tiles_.tilesDone, tiles_.tilesTotal);
-    ImGui::ProgressBar(float(tiles_.tilesDone) / float(tiles_.tilesTotal), ImVec2(-1, 0), label);
-  }
-
-  ImGui::Separator();
-  if (config_.freezeTimings) {
-    ImGui::Text("Flying -- pictures/s  UI -- fps");
-    ImGui::Text("Stop to sharp -- ms  Render -- ms");
-  } else {
-    ImGui::Text("Flying %.1f pictures/s  UI %.0f fps", budget_.picturesPerS(), fps_);
-    ImGui::Text("Stop to sharp %.0f ms (last)",
-                report_.stopToSharpS.empty() ? 0.0 : 1000.0 * report_.stopToSharpS.back());
-    for (RenderMode m : {RenderMode::Preview, RenderMode::Exact, RenderMode::Basic}) {
-      const LastRender& r = lastRender_[int(m) & 3];
-      if (r.width > 0) ImGui::Text("%s %.1f ms at %dx%d", toString(m), r.ms, r.width, r.height);
-    }
-  }
-  ImGui::Text("Rays through space %.1f%%", 100.0 * st.spaceTraversalShare());
-  ImGui::Text("Cells projected %llu", static_cast<unsigned long long>(st.cellsProjected));
-  ImGui::Text("Enlargement %.2f", st.enlargementFactor);
-  std::vector<float> history(frameMsHistory_.begin(), frameMsHistory_.end());
-  if (config_.freezeTimings || history.empty()) history.assign(1, 0.0f);
-  ImGui::PlotLines("##frame ms", history.data(), int(history.size()), 0, "render ms", 0.0f, FLT_MAX,
-                   ImVec2(-1, 36));
-
-  if (ImGui::CollapsingHeader("Rendering", ImGuiTreeNodeFlags_DefaultOpen)) {
-    ImGui::Combo("Transfer fn", &tfChoice_, kTfNames, 3);
-    ImGui::SliderFloat("Ramp shift HU", &tfShiftHu_, -300.0f, 300.0f, "%.0f");
-    ImGui::Checkbox("Shading", &config_.render.shading);
-    int parallel = lens_.projection == Projection::Parallel ? 1 : 0;
-    ImGui::RadioButton("Perspective", &parallel, 0);
-    ImGui::SameLine();
-    ImGui::RadioButton("Parallel", &parallel, 1);
-    lens_.projection = parallel ? Projection::Parallel : Projection::Perspective;
-    if (parallel) {
-      float w = float(lens_.viewWidthMm);
-      if (ImGui::SliderFloat("View width mm", &w, 5.0f, 250.0f, "%.0f")) lens_.viewWidthMm = w;
-    } else {
-      float fov = float(lens_.verticalFovDeg);
-      if (ImGui::SliderFloat("Field of view", &fov, 20.0f, 140.0f, "%.0f deg")) lens_.verticalFovDeg = fov;
-    }
-    float scale = float(config_.renderScale);
-    if (ImGui::SliderFloat("Still scale", &scale, 0.1f, 1.0f, "%.2f")) {
-      config_.renderScale = scale;
-      config_.renderWidth = config_.renderHeight = 0;
-    }
-    float step = float(config_.render.stepMm);
-    if (ImGui::SliderFloat("Step mm", &step, 0.0f, 2.0f, step <= 0 ? "auto" : "%.2f"))
-      config_.render.stepMm = step;
-  }
-  if (ImGui::CollapsingHeader("Autopilot", ImGuiTreeNodeFlags_DefaultOpen)) {
-    if (ImGui::Button(autopilot_.playing() ? "Pause" : "Play")) handleViewerKey(keys::Space);
-    ImGui::SameLine();
-    if (ImGui::Button("Home")) goHome();
-    int direction = autopilot_.direction();
-    ImGui::SameLine();
-    ImGui::RadioButton("Fwd", &direction, 1);
-    ImGui::SameLine();
-    ImGui::RadioButton("Back", &direction, -1);
-    autopilot_.setDirection(direction);
-    float speed = float(autopilot_.settings.speedMmPerS);
-    if (ImGui::SliderFloat("Pilot mm/s", &speed, 1.0f, 100.0f, "%.0f"))
-      autopilot_.settings.speedMmPerS = speed;
-    float s = float(autopilot_.arcLength());
-    if (ImGui::SliderFloat("Path mm", &s, 0.0f, float(autopilot_.path().length()), "%.0f")) jumpToArc(s);
-  }
-  if (ImGui::CollapsingHeader("Flight", ImGuiTreeNodeFlags_DefaultOpen)) {
-    float fly = float(navigator_.settings.speedMmPerS);
-    if (ImGui::SliderFloat("Fly mm/s", &fly, 1.0f, 200.0f, "%.0f")) navigator_.settings.speedMmPerS = fly;
-    ImGui::TextWrapped(
-        "Drag: look  W/S A/D R/F: fly  Q/E: roll  Shift: fast  Wheel: speed  Space: autopilot"
-        "  B: reverse  Home: start  Tab: panel");
-  }
-  ImGui::Checkbox("With panel", &screenshotWithPanel_);
-  ImGui::SameLine();
-  if (ImGui::Button("Screenshot")) screenshotRequested_ = true;
-  drawVolumeSection();
-  if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
-  ImGui::PopItemWidth();
-  ImGui::End();
 }
 
 }  // namespace corridor::ui

@@ -1,8 +1,10 @@
 #pragma once
-// The viewer without a window: input handling, navigation and autopilot, Auto-mode timing, the ImGui
-// panel, and the requests it hands the render worker. The GLFW window and the OSMesa screenshots both
-// drive this one class and then draw what it says (frame_presenter), so they cannot drift apart.
-// Time is passed in (seconds), so headless runs and tests are deterministic.
+// The viewer without a window: the frame loop and its state (navigation and autopilot, Auto-mode
+// timing, the frame budget, the requests it hands the render worker, the report). Input routing is in
+// ui/input_routing, the ImGui panel in ui/viewer_panel.cpp, the report's numbers in ui/viewer_report. The
+// GLFW window and the OSMesa screenshots both drive this one class and then draw what it says
+// (frame_presenter), so they cannot drift apart. Time is passed in (seconds), so headless runs and tests are
+// deterministic.
 #include <deque>
 #include <functional>
 #include <glm/vec3.hpp>
@@ -20,6 +22,7 @@
 #include "ui/fly_camera.h"
 #include "ui/frame_budget.h"
 #include "ui/input_events.h"
+#include "ui/input_routing.h"
 #include "ui/lumen_guard.h"
 #include "ui/navigator.h"
 #include "ui/reading_view.h"
@@ -66,7 +69,7 @@ class ViewerApp {
 
   // Queued and applied at the start of the next frame(); a button or key that changes twice is split
   // across frames so ImGui (which polls state) sees every click.
-  void pushEvent(const InputEvent& event) { queued_.push_back(event); }
+  void pushEvent(const InputEvent& event) { input_.push(event); }
   // One UI frame at nowS: applies input, flies, builds the panel (ImGui::NewFrame .. ImGui::Render)
   // and submits the frame request. windowW/H are the framebuffer size in pixels.
   void frame(double nowS, int windowW, int windowH);
@@ -137,15 +140,14 @@ class ViewerApp {
   FrameRequest stillRequest(int windowW, int windowH) const;
 
  private:
-  void applyInput();
   void pollLoader(double nowS);
   void adoptScene(LoadedScene loaded, double nowS);
   void adoptPath(LoadedPath loaded);
+  void handleViewerKey(int key);
+  // The panel and the on-screen label (viewer_panel.cpp).
+  void drawPanel();
   void drawVolumeSection();
   void drawLoadState();
-  void handleEvent(const InputEvent& e);
-  void handleViewerKey(int key);
-  void drawPanel();
   void drawModeOverlay(int windowW, int windowH);
   std::string onScreenLabel() const;
   void notePictureShown(double nowS, bool flying);
@@ -194,7 +196,7 @@ class ViewerApp {
   LastRender lastRender_[4];  // by RenderMode
   LumenGuard guard_;
   std::shared_ptr<const CellGrid> guardCells_;
-  std::deque<InputEvent> queued_;
+  InputRouter input_;
   FinishedFrame shown_;  // its serial counts frames shown (across render workers), for the presenter
   uint64_t workerSerial_ = 0;
   bool awaitingFirstImage_ = true;
