@@ -18,6 +18,11 @@ namespace {
 const char* kModeNames[] = {"Auto", "Preview", "Exact", "Basic"};
 const char* kTfNames[] = {"Scene", "Colonoscopy preset", "Bronchoscopy preset"};
 
+// The hover text of the control just drawn.
+void tip(const char* text) {
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
+}
+
 }  // namespace
 
 void ViewerApp::drawVolumeSection() {
@@ -26,8 +31,11 @@ void ViewerApp::drawVolumeSection() {
   if (!scene_.tfNote.empty()) ImGui::TextWrapped("%s", scene_.tfNote.c_str());
   bool enter = ImGui::InputText("##volume path", loadPathInput_, sizeof loadPathInput_,
                                 ImGuiInputTextFlags_EnterReturnsTrue);
+  tip("Path of a scan to open: a DICOM folder, .mha/.mhd, .nii/.nii.gz or .vtk");
   ImGui::SameLine();
-  if ((ImGui::Button("Load") || enter) && loadPathInput_[0] != '\0') requestLoad(loadPathInput_);
+  bool load = ImGui::Button("Load");
+  tip("Open the scan at this path; the current one stays on screen until it is ready");
+  if ((load || enter) && loadPathInput_[0] != '\0') requestLoad(loadPathInput_);
   if (!loader_ && loadError_.empty()) ImGui::TextDisabled("Type a path or drop a file on the window");
 }
 
@@ -115,11 +123,15 @@ void ViewerApp::drawPanel() {
   ImGui::PopStyleColor();
   int mode = int(config_.mode);
   if (ImGui::Combo("Mode", &mode, kModeNames, 4)) config_.mode = ViewMode(mode);
+  tip("Auto: quick preview while moving, exact picture when still. Preview, Exact, Basic: always that "
+      "renderer (Basic samples every step and defines the correct image)");
   int delayMs = int(std::lround(autoSwitch_.delayS * 1000));
   if (ImGui::SliderInt("Still after ms", &delayMs, 0, 1000)) autoSwitch_.delayS = delayMs / 1000.0;
+  tip("How long the camera must be still before the sharp full-resolution picture is rendered");
   if (config_.movingScale <= 0) {
     int target = int(std::lround(budget_.settings.targetPicturesPerS));
     if (ImGui::SliderInt("Pictures/s", &target, 5, 60)) budget_.settings.targetPicturesPerS = target;
+    tip("New pictures per second to hold while moving: the preview resolution drops to keep this rate");
   }
   if (showTiles_ && tiles_.tilesTotal > 0) {
     char label[64];
@@ -136,70 +148,97 @@ void ViewerApp::drawPanel() {
     ImGui::Text("Flying %.1f pictures/s  UI %.0f fps", budget_.picturesPerS(), fps_);
     ImGui::Text("Stop to sharp %.0f ms (last)",
                 report_.stopToSharpS.empty() ? 0.0 : 1000.0 * report_.stopToSharpS.back());
-    for (RenderMode m : {RenderMode::Preview, RenderMode::Exact, RenderMode::Basic}) {
-      const LastRender& r = lastRender_[int(m) & 3];
-      if (r.width > 0) ImGui::Text("%s %.1f ms at %dx%d", toString(m), r.ms, r.width, r.height);
-    }
   }
-  ImGui::Text("Rays through space %.1f%%", 100.0 * st.spaceTraversalShare());
-  ImGui::Text("Cells projected %llu", static_cast<unsigned long long>(st.cellsProjected));
-  ImGui::Text("Enlargement %.2f", st.enlargementFactor);
-  std::vector<float> history(frameMsHistory_.begin(), frameMsHistory_.end());
-  if (config_.freezeTimings || history.empty()) history.assign(1, 0.0f);
-  ImGui::PlotLines("##frame ms", history.data(), int(history.size()), 0, "render ms", 0.0f, FLT_MAX,
-                   ImVec2(-1, 36));
+  tip("New pictures per second while moving, window redraws per second, and the time from the camera "
+      "stopping to the sharp picture");
+  if (ImGui::CollapsingHeader("Renderer statistics", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (!config_.freezeTimings)
+      for (RenderMode m : {RenderMode::Preview, RenderMode::Exact, RenderMode::Basic}) {
+        const LastRender& r = lastRender_[int(m) & 3];
+        if (r.width > 0) ImGui::Text("%s %.1f ms at %dx%d", toString(m), r.ms, r.width, r.height);
+      }
+    ImGui::Text("Rays through space %.1f%%", 100.0 * st.spaceTraversalShare());
+    tip("Share of rays of the last picture that crossed empty space the corridor could skip");
+    ImGui::Text("Cells projected %llu", static_cast<unsigned long long>(st.cellsProjected));
+    tip("Cells whose footprint was projected into the distance buffer (preview)");
+    ImGui::Text("Enlargement %.2f", st.enlargementFactor);
+    tip("Voxel size over pixel size at the median wall distance: above 1 a voxel covers several pixels");
+    std::vector<float> history(frameMsHistory_.begin(), frameMsHistory_.end());
+    if (config_.freezeTimings || history.empty()) history.assign(1, 0.0f);
+    ImGui::PlotLines("##frame ms", history.data(), int(history.size()), 0, "render ms", 0.0f, FLT_MAX,
+                     ImVec2(-1, 36));
+    tip("Render time of the recent pictures");
+  }
 
   if (ImGui::CollapsingHeader("Rendering", ImGuiTreeNodeFlags_DefaultOpen)) {
     ImGui::Combo("Transfer fn", &tfChoice_, kTfNames, 3);
+    tip("Colours and opacities by CT value: the scan's automatic choice or a preset");
     ImGui::SliderFloat("Ramp shift HU", &tfShiftHu_, -300.0f, 300.0f, "%.0f");
+    tip("Moves the wall's opacity ramp in Hounsfield units: negative shows the wall earlier");
     ImGui::Checkbox("Shading", &config_.render.shading);
+    tip("Light the walls by their surface direction");
     int parallel = lens_.projection == Projection::Parallel ? 1 : 0;
     ImGui::RadioButton("Perspective", &parallel, 0);
+    tip("Endoscope-like view: near walls look large");
     ImGui::SameLine();
     ImGui::RadioButton("Parallel", &parallel, 1);
+    tip("Orthographic view: sizes do not change with distance");
     lens_.projection = parallel ? Projection::Parallel : Projection::Perspective;
     if (parallel) {
       float w = float(lens_.viewWidthMm);
       if (ImGui::SliderFloat("View width mm", &w, 5.0f, 250.0f, "%.0f")) lens_.viewWidthMm = w;
+      tip("Width of the parallel view in millimetres");
     } else {
       float fov = float(lens_.verticalFovDeg);
       if (ImGui::SliderFloat("Field of view", &fov, 20.0f, 140.0f, "%.0f deg")) lens_.verticalFovDeg = fov;
+      tip("Vertical opening angle of the camera");
     }
     float scale = float(config_.renderScale);
     if (ImGui::SliderFloat("Still scale", &scale, 0.1f, 1.0f, "%.2f")) {
       config_.renderScale = scale;
       config_.renderWidth = config_.renderHeight = 0;
     }
+    tip("Resolution of the still picture as a share of the window (1: every window pixel)");
     float step = float(config_.render.stepMm);
     if (ImGui::SliderFloat("Step mm", &step, 0.0f, 2.0f, step <= 0 ? "auto" : "%.2f"))
       config_.render.stepMm = step;
+    tip("Sampling distance along each ray in millimetres (auto: half the smallest voxel spacing)");
   }
   if (ImGui::CollapsingHeader("Autopilot", ImGuiTreeNodeFlags_DefaultOpen)) {
     if (ImGui::Button(autopilot_.playing() ? "Pause" : "Play")) handleViewerKey(keys::Space);
+    tip("Fly along the centerline, or stop (Space)");
     ImGui::SameLine();
     if (ImGui::Button("Home")) goHome();
+    tip("Back to the start of the centerline (Home)");
     int direction = autopilot_.direction();
     ImGui::SameLine();
     ImGui::RadioButton("Fwd", &direction, 1);
+    tip("Fly toward the end of the centerline");
     ImGui::SameLine();
     ImGui::RadioButton("Back", &direction, -1);
+    tip("Fly back toward the start (B reverses)");
     autopilot_.setDirection(direction);
     float speed = float(autopilot_.settings.speedMmPerS);
     if (ImGui::SliderFloat("Pilot mm/s", &speed, 1.0f, 100.0f, "%.0f"))
       autopilot_.settings.speedMmPerS = speed;
+    tip("Autopilot speed in millimetres per second");
     float s = float(autopilot_.arcLength());
     if (ImGui::SliderFloat("Path mm", &s, 0.0f, float(autopilot_.path().length()), "%.0f")) jumpToArc(s);
+    tip("Position along the centerline in millimetres from its start: drag to jump");
   }
   if (ImGui::CollapsingHeader("Flight", ImGuiTreeNodeFlags_DefaultOpen)) {
     float fly = float(navigator_.settings.speedMmPerS);
     if (ImGui::SliderFloat("Fly mm/s", &fly, 1.0f, 200.0f, "%.0f")) navigator_.settings.speedMmPerS = fly;
+    tip("Speed of flying by hand (W/S, A/D, R/F); Shift is faster, the wheel changes it");
     ImGui::TextWrapped(
         "Drag: look  W/S A/D R/F: fly  Q/E: roll  Shift: fast  Wheel: speed  Space: autopilot"
         "  B: reverse  Home: start  Tab: panel");
   }
   ImGui::Checkbox("With panel", &screenshotWithPanel_);
+  tip("Screenshots show the whole window with this panel, or only the rendered picture");
   ImGui::SameLine();
   if (ImGui::Button("Screenshot")) screenshotRequested_ = true;
+  tip("Save the window as a PNG file in the working folder");
   drawVolumeSection();
   if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
   ImGui::PopItemWidth();

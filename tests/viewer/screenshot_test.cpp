@@ -131,7 +131,7 @@ TEST(ViewerScreenshot, AfterScriptedKeyAndMouseEvents) {
       "0.80 mouse_move 330 190\n"
       "0.90 mouse_up left\n"
       "1.00 scroll 2\n"
-      "1.10 mouse_move 16 310\n"  // the Shading checkbox
+      "1.10 mouse_move 16 333\n"  // the Shading checkbox (below the Renderer statistics)
       "1.10 click left\n");
   std::unique_ptr<ViewerApp> app;
   Rgba8Image image = take(s, &app);
