@@ -1,10 +1,15 @@
 #include "ui/render_worker.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include "renderer/renderer.h"
 
 namespace corridor::ui {
+
+double steadyNowS() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 bool FrameRequest::sameImageAs(const FrameRequest& other) const {
   return camera == other.camera && settings == other.settings && tf == other.tf;
@@ -55,6 +60,7 @@ void RenderWorker::submit(const FrameRequest& request) {
   bool keepMoving = inProgress_ && inProgress_->moving && (request.moving || !latest_.image);
   if (inProgress_ && !inProgress_->sameImageAs(request) && !keepMoving) cancel_ = true;
   pending_ = request;
+  pendingSinceS_ = steadyNowS();
   wake_.notify_all();
 }
 
@@ -120,9 +126,13 @@ void RenderWorker::run() {
   Renderer& renderer = box_->renderer;
   uint64_t classifiedFor = renderer.transferFunction().opacityHash();
   std::unique_lock lock(mutex_);
+  double idleSinceS = steadyNowS();
   while (true) {
     wake_.wait(lock, [this] { return stop_ || pending_.has_value(); });
     if (stop_) return;
+    const double startS = steadyNowS();
+    const double idleBeforeMs = 1000.0 * (startS - idleSinceS);
+    const double requestWaitMs = 1000.0 * std::max(0.0, startS - pendingSinceS_);
     FrameRequest request = std::move(*pending_);
     pending_.reset();
     inProgress_ = request;
@@ -184,6 +194,9 @@ void RenderWorker::run() {
       latest_.image = std::move(image);
       latest_.stats = stats;
       latest_.request = std::move(request);
+      latest_.idleBeforeMs = idleBeforeMs;
+      latest_.requestWaitMs = requestWaitMs;
+      latest_.publishedAtS = steadyNowS();
       ++latest_.serial;
     }
     if (unshadedStandIn && complete) {
@@ -197,6 +210,7 @@ void RenderWorker::run() {
       if (!pending_) pending_ = latest_.request;
     }
     inProgress_.reset();
+    idleSinceS = steadyNowS();
     if (!pending_) idle_.notify_all();
     if (complete && onChange) {
       lock.unlock();

@@ -59,7 +59,15 @@ struct FinishedFrame {
   FrameStats stats;
   FrameRequest request;  // what it shows
   uint64_t serial = 0;   // grows with every finished frame
+  // Where the time between pictures goes (the report): the worker's idle time before it started this
+  // frame (no request pending), how long its request had waited for the worker, and when the frame
+  // was published (steadyNowS).
+  double idleBeforeMs = 0, requestWaitMs = 0;
+  double publishedAtS = 0;
 };
+
+// Seconds on std::chrono::steady_clock: the clock of FinishedFrame's timings.
+double steadyNowS();
 
 // What the worker is doing now, for the panel.
 struct WorkerProgress {
@@ -107,6 +115,7 @@ class RenderWorker {
   mutable std::mutex mutex_;
   std::condition_variable wake_, idle_;
   std::optional<FrameRequest> pending_;
+  double pendingSinceS_ = 0;  // when pending_ was last replaced
   std::optional<FrameRequest> inProgress_;
   FinishedFrame latest_;
   std::shared_ptr<const CellGrid> cells_;

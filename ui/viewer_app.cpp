@@ -133,12 +133,15 @@ double ViewerApp::idleTimeoutS() const {
   return loader_ || (worker_ && worker_->progress().busy) ? 0.1 : 0.5;
 }
 
-void ViewerApp::notePresented(double nowS, int windowW, int windowH) {
+void ViewerApp::notePresented(double nowS, int windowW, int windowH, double drawMs) {
   tiles_.tiles.clear();  // uploaded into the tile sheet texture
   lastPresentS_ = nowS;
   presentedW_ = windowW;
   presentedH_ = windowH;
-  if (lastFlying_) ++report_.flyingPresents;
+  if (lastFlying_) {
+    ++report_.flyingPresents;
+    if (drawMs >= 0) report_.flyingPresentMs.push_back(drawMs);
+  }
 }
 
 void ViewerApp::setWake(std::function<void()> wake) {
@@ -277,7 +280,10 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   }
   bool flying = !autoSwitch_.stillEnough(nowS);
   lastFlying_ = flying;
-  if (!flying && !stillPhase_) budget_.noteStopped();
+  if (!flying && !stillPhase_) {
+    budget_.noteStopped();
+    lastFlyingPictureS_ = -1;
+  }
   stillPhase_ = !flying;
   FrameRequest request = currentRequest(nowS, viewArea_.width, viewArea_.height);
   WorkerProgress before = worker_->progress();
@@ -342,6 +348,12 @@ void ViewerApp::notePictureShown(double nowS, bool flying) {
     if (flying) {
       ++report_.flyingPictures;
       report_.flyingScales.push_back(r.scale);
+      report_.flyingRenderMs.push_back(ms);
+      report_.flyingWorkerIdleMs.push_back(shown_.idleBeforeMs);
+      report_.flyingRequestWaitMs.push_back(shown_.requestWaitMs);
+      report_.flyingPickupMs.push_back(1000.0 * std::max(0.0, steadyNowS() - shown_.publishedAtS));
+      if (lastFlyingPictureS_ >= 0) report_.flyingIntervalMs.push_back(1000.0 * (nowS - lastFlyingPictureS_));
+      lastFlyingPictureS_ = nowS;
     }
   }
 }

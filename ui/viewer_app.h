@@ -108,7 +108,8 @@ class ViewerApp {
   // panel is due a refresh). Whoever draws calls notePresented afterwards (the drawn tiles are then
   // dropped from tiles()); offscreen runs draw every frame.
   bool presentDue() const { return presentDue_; }
-  void notePresented(double nowS, int windowW, int windowH);
+  // drawMs: the draw and swap's wall time, when measured (the report's flying.present_ms).
+  void notePresented(double nowS, int windowW, int windowH, double drawMs = -1);
   // Screenshot button: true once per click; withPanel says whether to grab the composed window.
   bool takeScreenshotRequest(bool& withPanel);
   std::string nextScreenshotPath();
@@ -188,6 +189,7 @@ class ViewerApp {
   bool settledLastFrame_ = false;
   bool presentDue_ = true, showTilesBefore_ = false, lastFlying_ = false;
   double lastPresentS_ = -1;
+  double lastFlyingPictureS_ = -1;  // UI clock; -1 after a stop
   int presentedW_ = 0, presentedH_ = 0;
   struct LastRender {
     double ms = 0;

@@ -76,6 +76,10 @@ std::string ViewerReport::summary() const {
       << flyingFrameS.size() << " frames over " << flyingS << " s, slowest " << 1000.0 * maxOf(flyingFrameS)
       << " ms; " << (flyingS > 0 ? flyingPresents / flyingS : 0.0) << " presented/s), median preview scale "
       << std::setprecision(2) << medianOf(flyingScales) << std::setprecision(1) << "\n";
+  out << "flying picture (medians): interval " << medianOf(flyingIntervalMs) << " ms = render "
+      << medianOf(flyingRenderMs) << " ms + worker idle " << medianOf(flyingWorkerIdleMs)
+      << " ms (+ UI pickup " << medianOf(flyingPickupMs) << " ms); request age at start "
+      << medianOf(flyingRequestWaitMs) << " ms; window draw + swap " << medianOf(flyingPresentMs) << " ms\n";
   out << "still: camera stopped -> complete full-resolution frame on screen "
       << 1000.0 * medianOf(stopToSharpS) << " ms median, " << 1000.0 * maxOf(stopToSharpS) << " ms max over "
       << stopToSharpS.size() << " stops (" << stopsLeftUnsharp << " more left before sharp); "
@@ -106,7 +110,13 @@ std::string ViewerReport::json() const {
       << ", \"frames\": " << flyingFrameS.size()
       << ", \"presents_per_s\": " << number(sum(flyingFrameS) > 0 ? flyingPresents / sum(flyingFrameS) : 0.0)
       << ", \"rendered_per_s\": " << number(sum(flyingFrameS) > 0 ? flyingRendered / sum(flyingFrameS) : 0.0)
-      << ", \"pictures\": " << flyingPictures << ", \"seconds\": " << number(sum(flyingFrameS)) << "},\n";
+      << ", \"pictures\": " << flyingPictures << ", \"seconds\": " << number(sum(flyingFrameS))
+      << ", \"interval_ms_median\": " << number(medianOf(flyingIntervalMs))
+      << ", \"render_ms_median\": " << number(medianOf(flyingRenderMs))
+      << ", \"worker_idle_ms_median\": " << number(medianOf(flyingWorkerIdleMs))
+      << ", \"pickup_ms_median\": " << number(medianOf(flyingPickupMs))
+      << ", \"request_age_ms_median\": " << number(medianOf(flyingRequestWaitMs))
+      << ", \"present_ms_median\": " << number(medianOf(flyingPresentMs)) << "},\n";
   out << "  \"still\": {\"stop_to_sharp_ms_median\": "
       << (stopToSharpS.empty() ? "null" : number(1000.0 * medianOf(stopToSharpS)))
       << ", \"stop_to_sharp_ms_max\": "

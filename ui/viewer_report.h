@@ -17,6 +17,12 @@ struct ViewerReport {
   int flyingPictures = 0;            // new pictures shown in those frames
   int flyingRendered = 0;  // frames the worker finished in those frames (a UI frame shows the newest)
   int flyingPresents = 0;  // window draws + swaps in those frames (the other frames only ticked)
+  // Where a flight picture's time goes, ms, one entry per flight picture shown while flying: its render,
+  // the worker's idle time before it started (no request pending), how long its request had waited for
+  // the worker, from the worker publishing it to the UI frame that takes it, and the interval since
+  // the flight picture before (same flight); and each window draw + swap while flying.
+  std::vector<double> flyingRenderMs, flyingWorkerIdleMs, flyingRequestWaitMs, flyingPickupMs;
+  std::vector<double> flyingIntervalMs, flyingPresentMs;
   // Still: from the camera stopping to the complete still frame of that view on screen.
   std::vector<double> stopToSharpS;
   int stopsLeftUnsharp = 0;  // stops the camera left before their still was complete (not in stopToSharpS)

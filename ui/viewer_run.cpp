@@ -150,11 +150,14 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
     }
     app.frame(t, w, h);
     if (app.presentDue() || last) {
+      auto drawStart = std::chrono::steady_clock::now();
       presenter.draw(screenOf(app), w, h, app.panelVisible());
       handleScreenshotButton(app, presenter, w, h);
       if (last && !options.grabPath.empty()) writeWindowPng(presenter, w, h, options.grabPath);
       window.swapBuffers();
-      app.notePresented(t, w, h);
+      app.notePresented(
+          t, w, h,
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - drawStart).count());
     }
     if (last) break;
     // Pacing: wait out the rest of the frame period, but wake at once for input or a finished

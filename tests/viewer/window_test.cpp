@@ -71,7 +71,8 @@ TEST(ViewerWindow, TheLoopSleepsWhenNothingChanges) {
   };
   for (const char* key :
        {"\"pictures_per_s\": ", "\"preview_scale_median\": ", "\"stop_to_sharp_ms_median\": ",
-        "\"stop_to_sharp_ms_max\": ", "\"read_s\": ", "\"first_image_s\": ", "\"autopilot_s\": "})
+        "\"stop_to_sharp_ms_max\": ", "\"read_s\": ", "\"first_image_s\": ", "\"autopilot_s\": ",
+        "\"render_ms_median\": ", "\"worker_idle_ms_median\": ", "\"present_ms_median\": "})
     EXPECT_NE(json.find(key), std::string::npos) << key;
   double idleFps = numberAfter("\"idle\": {\"ui_fps\": ");
   size_t secondsAt = json.find("\"seconds\": ", json.find("\"idle\""));
