@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <glm/geometric.hpp>
 
 #include "renderer/renderer.h"
 
@@ -13,6 +14,24 @@ double steadyNowS() {
 
 bool FrameRequest::sameImageAs(const FrameRequest& other) const {
   return camera == other.camera && settings == other.settings && tf == other.tf;
+}
+
+FrameRequest predictedFlightFrame(const FrameRequest& request, double atS, double maxAheadS) {
+  FrameRequest out = request;
+  const double ahead = std::clamp(atS - request.cameraAtS, 0.0, std::max(0.0, maxAheadS));
+  const bool moves = request.positionPerS != glm::dvec3(0.0) || request.forwardPerS != glm::dvec3(0.0) ||
+                     request.upPerS != glm::dvec3(0.0);
+  if (!moves || ahead <= 0) return out;
+  Camera& c = out.camera;
+  const glm::dvec3 forward = c.forward + request.forwardPerS * ahead;
+  const glm::dvec3 up = c.up + request.upPerS * ahead;
+  if (glm::length(forward) < 1e-9) return out;
+  c.position += request.positionPerS * ahead;
+  c.forward = glm::normalize(forward);
+  const glm::dvec3 upOrtho = up - glm::dot(up, c.forward) * c.forward;
+  if (glm::length(upOrtho) > 1e-9) c.up = glm::normalize(upOrtho);
+  out.cameraAtS = request.cameraAtS + ahead;
+  return out;
 }
 
 struct RenderWorker::RendererBox {
@@ -42,6 +61,7 @@ RenderWorker::~RenderWorker() {
 
 void RenderWorker::submit(const FrameRequest& request) {
   std::lock_guard lock(mutex_);
+  lastSubmitted_ = request;
   if (pending_ && pending_->sameImageAs(request)) return;
   if (!pending_ && inProgress_ && inProgress_->sameImageAs(request)) return;
   if (!pending_ && !inProgress_ && latest_.image && latest_.request.sameImageAs(request)) {
@@ -208,6 +228,18 @@ void RenderWorker::run() {
       gradientsReady_ = true;
       lock.lock();
       if (!pending_) pending_ = latest_.request;
+    }
+    if (complete && predictFlight_ && !pending_ && !stop_ && latest_.request.moving && lastSubmitted_ &&
+        lastSubmitted_->moving) {
+      // The UI is still drawing the last picture: render the next one now, where its camera will be.
+      const double nowS = steadyNowS();
+      if (nowS - lastSubmitted_->cameraAtS <= kMaxPredictionS) {
+        FrameRequest ahead = predictedFlightFrame(*lastSubmitted_, nowS, kMaxPredictionS);
+        if (!ahead.sameImageAs(latest_.request)) {
+          pending_ = std::move(ahead);
+          pendingSinceS_ = nowS;
+        }
+      }
     }
     inProgress_.reset();
     idleSinceS = steadyNowS();

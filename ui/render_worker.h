@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <glm/vec3.hpp>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -37,9 +38,19 @@ struct FrameRequest {
   bool moving = false;       // a flight frame: finishes even when the next flight frame is requested
   bool progressive = false;  // publish finished tiles to the tile sheet while it renders
   double scale = 1.0;        // settings' size as a share of the window's (for the presenter and reports)
+  // Flight frames: how the camera moves (world mm and unit vectors per second, from the UI's last
+  // frames) and when it was at `camera` (steadyNowS). The worker extrapolates from them to render the
+  // next flight picture at once (see setFlightPrediction). They do not change the image.
+  glm::dvec3 positionPerS{0.0}, forwardPerS{0.0}, upPerS{0.0};
+  double cameraAtS = 0;
   // Same camera, settings and transfer function (moving, progressive and scale do not change pixels).
   bool sameImageAs(const FrameRequest& other) const;
 };
+
+// The flight frame `request` with its camera carried on along its rates to atS (at most maxAheadS
+// past request.cameraAtS, and not before it); forward and up stay unit and orthogonal. The request
+// itself when it has no rates.
+FrameRequest predictedFlightFrame(const FrameRequest& request, double atS, double maxAheadS);
 
 // Finished tiles of the progressive frame in progress, copied out of the tile sheet.
 struct TileUpdate {
@@ -104,6 +115,13 @@ class RenderWorker {
   // nothing changes (not per tile: the UI picks tiles up at its own pace). Takes effect from the next
   // frame.
   void setOnChange(std::function<void()> onChange);
+  // Flight prediction (off by default; the window turns it on): when a flight frame finishes and the UI
+  // has not asked for the next one yet (it is still drawing the last), the worker renders the next at
+  // once, with the camera of the UI's newest flight request carried on to that moment
+  // (predictedFlightFrame), at most kMaxPredictionS ahead of it, instead of waiting idle for the UI.
+  // The UI's own request, when it comes, replaces the prediction as the next frame.
+  void setFlightPrediction(bool on) { predictFlight_ = on; }
+  static constexpr double kMaxPredictionS = 0.1;
   // Blocks until nothing is pending or rendering (headless runs use this to be deterministic).
   void waitIdle();
   // Space classification of the current transfer function, copied out after each reclassification.
@@ -122,7 +140,9 @@ class RenderWorker {
   std::atomic<bool> cancel_{false};
   std::atomic<int> tilesDone_{0}, tilesTotal_{0};
   std::atomic<int> tileLimit_{0};
-  bool gradientsReady_ = true;  // render thread only
+  std::atomic<bool> predictFlight_{false};
+  std::optional<FrameRequest> lastSubmitted_;  // the UI's newest request
+  bool gradientsReady_ = true;                 // render thread only
   std::function<void()> onChange_;
   struct TileSheet {
     uint64_t frameId = 0;

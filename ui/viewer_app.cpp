@@ -153,6 +153,7 @@ void ViewerApp::adoptWorker(std::unique_ptr<RenderWorker> worker) {
   worker_ = std::move(worker);
   if (!worker_) return;
   worker_->setProgressiveTileLimitForTests(config_.progressiveTileLimitForTests);
+  worker_->setFlightPrediction(config_.predictFlight && !config_.synchronous);
   worker_->setOnChange(wake_);
   tiles_ = TileUpdate{};
 }
@@ -286,6 +287,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   }
   stillPhase_ = !flying;
   FrameRequest request = currentRequest(nowS, viewArea_.width, viewArea_.height);
+  noteFlightRates(request);
   WorkerProgress before = worker_->progress();
   worker_->submit(request);
   if (config_.synchronous) worker_->waitIdle();
@@ -327,6 +329,31 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   showTilesBefore_ = showTiles_;
   presentDue_ = presentDue_ || newFrame || tilesDue || wasShowingTiles != showTiles_;
   settledLastFrame_ = !input_.pending() && !moved && settled(nowS) && !autopilot_.playing();
+}
+
+void ViewerApp::noteFlightRates(FrameRequest& request) {
+  if (!request.moving) {
+    lastFlightCamera_.reset();
+    positionPerS_ = forwardPerS_ = upPerS_ = glm::dvec3(0.0);
+    return;
+  }
+  const double atS = steadyNowS();
+  const Camera& c = request.camera;
+  // Rates from UI frames at least 5 ms apart (closer ones would make a noisy quotient); else the last.
+  if (lastFlightCamera_ && atS - lastFlightCameraAtS_ >= 0.005) {
+    const double dt = atS - lastFlightCameraAtS_;
+    positionPerS_ = (c.position - lastFlightCamera_->position) / dt;
+    forwardPerS_ = (c.forward - lastFlightCamera_->forward) / dt;
+    upPerS_ = (c.up - lastFlightCamera_->up) / dt;
+  }
+  if (!lastFlightCamera_ || atS - lastFlightCameraAtS_ >= 0.005) {
+    lastFlightCamera_ = c;
+    lastFlightCameraAtS_ = atS;
+  }
+  request.positionPerS = positionPerS_;
+  request.forwardPerS = forwardPerS_;
+  request.upPerS = upPerS_;
+  request.cameraAtS = atS;
 }
 
 void ViewerApp::notePictureShown(double nowS, bool flying) {

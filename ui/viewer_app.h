@@ -44,7 +44,10 @@ struct ViewerConfig {
   FrameBudgetSettings budget;
   RenderSettings render;  // step, shading, threads; mode and size are set per frame
   bool showPanel = true;
-  bool synchronous = false;    // wait for each requested frame (headless: deterministic images)
+  bool synchronous = false;  // wait for each requested frame (headless: deterministic images)
+  // The worker renders the next flight picture while the window draws the last one, at the camera
+  // carried on from the newest request (RenderWorker::setFlightPrediction); never when synchronous.
+  bool predictFlight = true;
   bool freezeTimings = false;  // panel shows no wall-clock numbers (stable screenshot baselines)
   bool autopilotPlaying = false;
   int progressiveTileLimitForTests = 0;  // see RenderWorker::setProgressiveTileLimitForTests
@@ -190,6 +193,12 @@ class ViewerApp {
   bool presentDue_ = true, showTilesBefore_ = false, lastFlying_ = false;
   double lastPresentS_ = -1;
   double lastFlyingPictureS_ = -1;  // UI clock; -1 after a stop
+  // The camera of the last flight request and when (steadyNowS), for the next request's rates.
+  std::optional<Camera> lastFlightCamera_;
+  double lastFlightCameraAtS_ = 0;
+  glm::dvec3 positionPerS_{0.0}, forwardPerS_{0.0}, upPerS_{0.0};
+  // Sets request's camera rates (FrameRequest::positionPerS ..) from the last flight request's camera.
+  void noteFlightRates(FrameRequest& request);
   int presentedW_ = 0, presentedH_ = 0;
   struct LastRender {
     double ms = 0;

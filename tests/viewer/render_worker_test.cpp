@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <glm/geometric.hpp>
+
 #include "renderer/renderer.h"
 #include "small_colon_scene.h"
 
@@ -72,6 +74,73 @@ TEST(RenderWorkerTiles, FinishedTilesComeFromTheSecondBufferAndEqualTheCompleteF
   ASSERT_TRUE(worker.latest().image);
   ASSERT_TRUE(worker.collectTiles(update));  // a new progressive frame: its own tiles only
   EXPECT_EQ(update.tiles.size(), 12u);
+}
+
+}  // namespace
+}  // namespace corridor::ui
+
+namespace corridor::ui {
+namespace {
+
+FrameRequest flightFrame(const ViewerScene& scene) {
+  FrameRequest r;
+  r.camera = scene.startCamera;
+  r.camera.forward = glm::normalize(r.camera.forward);
+  r.tf = scene.tf;
+  r.settings.mode = RenderMode::Preview;
+  r.settings.width = 32;
+  r.settings.height = 24;
+  r.settings.threads = 1;
+  r.moving = true;
+  r.scale = 0.5;
+  return r;
+}
+
+TEST(FlightPrediction, CarriesTheCameraOnAlongItsRatesWithinTheHorizon) {
+  ViewerScene scene = makeSmallColonScene();
+  FrameRequest r = flightFrame(scene);
+  r.cameraAtS = 10.0;
+  EXPECT_TRUE(predictedFlightFrame(r, 10.05, 0.1).camera == r.camera) << "no rates: nothing to predict";
+  r.positionPerS = glm::dvec3(20, 0, 0);  // mm/s
+  r.forwardPerS = glm::dvec3(0, 0.5, 0);  // turning
+  FrameRequest ahead = predictedFlightFrame(r, 10.05, 0.1);
+  EXPECT_NEAR(ahead.camera.position.x - r.camera.position.x, 1.0, 1e-9);  // 20 mm/s for 50 ms
+  EXPECT_NEAR(ahead.cameraAtS, 10.05, 1e-12);
+  EXPECT_NEAR(glm::length(ahead.camera.forward), 1.0, 1e-12);
+  EXPECT_NEAR(glm::dot(ahead.camera.forward, ahead.camera.up), 0.0, 1e-12);
+  EXPECT_GT(glm::dot(ahead.camera.forward, glm::dvec3(0, 1, 0)),
+            glm::dot(r.camera.forward, glm::dvec3(0, 1, 0)));  // turned toward +y
+  FrameRequest far = predictedFlightFrame(r, 11.0, 0.1);
+  EXPECT_NEAR(far.camera.position.x - r.camera.position.x, 2.0, 1e-9) << "at most 0.1 s ahead";
+  FrameRequest before = predictedFlightFrame(r, 9.0, 0.1);
+  EXPECT_TRUE(before.camera == r.camera) << "never backwards";
+  EXPECT_TRUE(ahead.sameImageAs(ahead) && !ahead.sameImageAs(r));
+}
+
+// With prediction on, the worker keeps rendering flight pictures after the UI's request, each further
+// along the camera's rates, until the prediction horizon runs out; with it off, it renders the one.
+TEST(FlightPrediction, TheWorkerRendersAheadOnlyWhenPredicting) {
+  ViewerScene scene = makeSmallColonScene();
+  for (bool predict : {false, true}) {
+    RenderWorker worker(scene.volume, scene.tf);
+    worker.setFlightPrediction(predict);
+    FrameRequest r = flightFrame(scene);
+    r.positionPerS = 5.0 * r.camera.forward;  // 5 mm/s along the view
+    r.cameraAtS = steadyNowS();
+    worker.submit(r);
+    worker.waitIdle();  // with prediction: until the horizon (0.1 s) is used up
+    FinishedFrame last = worker.latest();
+    ASSERT_TRUE(last.image);
+    double along = glm::dot(last.request.camera.position - r.camera.position, r.camera.forward);
+    if (!predict) {
+      EXPECT_EQ(last.serial, 1u);
+      EXPECT_TRUE(last.request.sameImageAs(r));
+    } else {
+      EXPECT_GT(last.serial, 1u) << "nothing was rendered ahead";
+      EXPECT_GT(along, 0.0);
+      EXPECT_LE(along, 5.0 * RenderWorker::kMaxPredictionS + 1e-9);
+    }
+  }
 }
 
 }  // namespace
