@@ -86,6 +86,7 @@ void RenderWorker::submit(const FrameRequest& request) {
 
 FinishedFrame RenderWorker::latest() const {
   std::lock_guard lock(mutex_);
+  takenSerial_ = latest_.serial;
   return latest_;
 }
 
@@ -230,7 +231,7 @@ void RenderWorker::run() {
       if (!pending_) pending_ = latest_.request;
     }
     if (complete && predictFlight_ && !pending_ && !stop_ && latest_.request.moving && lastSubmitted_ &&
-        lastSubmitted_->moving) {
+        lastSubmitted_->moving && takenSerial_ + 1 >= latest_.serial) {
       // The UI is still drawing the last picture: render the next one now, where its camera will be.
       const double nowS = steadyNowS();
       if (nowS - lastSubmitted_->cameraAtS <= kMaxPredictionS) {

@@ -119,7 +119,9 @@ class RenderWorker {
   // has not asked for the next one yet (it is still drawing the last), the worker renders the next at
   // once, with the camera of the UI's newest flight request carried on to that moment
   // (predictedFlightFrame), at most kMaxPredictionS ahead of it, instead of waiting idle for the UI.
-  // The UI's own request, when it comes, replaces the prediction as the next frame.
+  // The UI's own request, when it comes, replaces the prediction as the next frame. Only one frame
+  // ahead: not when the UI has not taken (latest()) the frame before the one just finished, since a
+  // second frame ahead would be replaced unseen and take the cores from the window's drawing.
   void setFlightPrediction(bool on) { predictFlight_ = on; }
   static constexpr double kMaxPredictionS = 0.1;
   // Blocks until nothing is pending or rendering (headless runs use this to be deterministic).
@@ -141,6 +143,7 @@ class RenderWorker {
   std::atomic<int> tilesDone_{0}, tilesTotal_{0};
   std::atomic<int> tileLimit_{0};
   std::atomic<bool> predictFlight_{false};
+  mutable uint64_t takenSerial_ = 0;           // the newest serial latest() has returned
   std::optional<FrameRequest> lastSubmitted_;  // the UI's newest request
   bool gradientsReady_ = true;                 // render thread only
   std::function<void()> onChange_;

@@ -117,8 +117,8 @@ TEST(FlightPrediction, CarriesTheCameraOnAlongItsRatesWithinTheHorizon) {
   EXPECT_TRUE(ahead.sameImageAs(ahead) && !ahead.sameImageAs(r));
 }
 
-// With prediction on, the worker keeps rendering flight pictures after the UI's request, each further
-// along the camera's rates, until the prediction horizon runs out; with it off, it renders the one.
+// With prediction on, the worker renders one flight picture ahead of the UI's request, further along the
+// camera's rates (and no more while the UI has not taken the pictures); with it off, only the one asked.
 TEST(FlightPrediction, TheWorkerRendersAheadOnlyWhenPredicting) {
   ViewerScene scene = makeSmallColonScene();
   for (bool predict : {false, true}) {
@@ -136,7 +136,8 @@ TEST(FlightPrediction, TheWorkerRendersAheadOnlyWhenPredicting) {
       EXPECT_EQ(last.serial, 1u);
       EXPECT_TRUE(last.request.sameImageAs(r));
     } else {
-      EXPECT_GT(last.serial, 1u) << "nothing was rendered ahead";
+      // One frame ahead of what the UI took (nothing here): a second would be replaced unseen.
+      EXPECT_EQ(last.serial, 2u) << "not exactly one frame rendered ahead";
       EXPECT_GT(along, 0.0);
       EXPECT_LE(along, 5.0 * RenderWorker::kMaxPredictionS + 1e-9);
     }
