@@ -27,7 +27,7 @@ struct ViewerCommandOptions {
   double movingScale = 0;
   double targetPicturesPerS = 30;
   std::string mode = "auto";
-  int delayMs = 50;
+  int delayMs = 20;
   bool noFlightPrediction = false;
   std::string scriptPath;
   double seconds = 0;

@@ -284,6 +284,8 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   if (!flying && !stillPhase_) {
     budget_.noteStopped();
     lastFlyingPictureS_ = -1;
+    stillRequestedS_ = nowS;
+    firstTilesNoted_ = false;
   }
   stillPhase_ = !flying;
   FrameRequest request = currentRequest(nowS, viewArea_.width, viewArea_.height);
@@ -320,8 +322,13 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   if (awaitingSharp_ && !flying) {
     report_.stillUpdateS += dt;
     if (newFrame || tilesDue) ++report_.stillPictures;
+    if (tilesDue && !firstTilesNoted_) {
+      report_.stopToFirstTilesS.push_back(nowS - autoSwitch_.lastChangeS());
+      firstTilesNoted_ = true;
+    }
     if (newFrame && !shown_.request.moving && shown_.request.sameImageAs(request)) {
       report_.stopToSharpS.push_back(nowS - autoSwitch_.lastChangeS());
+      report_.stillRequestToSharpS.push_back(nowS - stillRequestedS_);
       awaitingSharp_ = false;
     }
   }

@@ -35,7 +35,7 @@ namespace corridor::ui {
 
 struct ViewerConfig {
   ViewMode mode = ViewMode::Auto;
-  double autoDelayS = 0.050;              // stillness before the still frame is cast
+  double autoDelayS = 0.020;              // stillness before the still frame is cast
   double renderScale = 1.0;               // still frame size = window size * scale ...
   int renderWidth = 0, renderHeight = 0;  // ... unless both are > 0
   // Flight frames: this share of the still's width and height when > 0; 0: the frame budget chooses
@@ -193,6 +193,8 @@ class ViewerApp {
   bool presentDue_ = true, showTilesBefore_ = false, lastFlying_ = false;
   double lastPresentS_ = -1;
   double lastFlyingPictureS_ = -1;  // UI clock; -1 after a stop
+  double stillRequestedS_ = 0;      // UI clock: the delay ran out and the still was requested
+  bool firstTilesNoted_ = false;
   // The camera of the last flight request and when (steadyNowS), for the next request's rates.
   std::optional<Camera> lastFlightCamera_;
   double lastFlightCameraAtS_ = 0;

@@ -84,6 +84,9 @@ std::string ViewerReport::summary() const {
       << 1000.0 * medianOf(stopToSharpS) << " ms median, " << 1000.0 * maxOf(stopToSharpS) << " ms max over "
       << stopToSharpS.size() << " stops (" << stopsLeftUnsharp << " more left before sharp); "
       << (stillUpdateS > 0 ? stillPictures / stillUpdateS : 0.0) << " screen updates/s while it renders\n";
+  out << "still (medians): requested (Auto delay over) -> complete "
+      << 1000.0 * medianOf(stillRequestToSharpS) << " ms; stop -> first tiles on screen "
+      << 1000.0 * medianOf(stopToFirstTilesS) << " ms\n";
   out << "UI fps while an exact frame renders: " << fpsOf(exactBusyFrameS) << " (" << exactBusyFrameS.size()
       << " frames)\n";
   out << "idle: " << (idleS > 0 ? idleFrames / idleS : 0.0) << " UI frames/s while nothing changed ("
@@ -123,7 +126,11 @@ std::string ViewerReport::json() const {
       << (stopToSharpS.empty() ? "null" : number(1000.0 * maxOf(stopToSharpS)))
       << ", \"stops\": " << stopToSharpS.size() << ", \"stops_left_unsharp\": " << stopsLeftUnsharp
       << ", \"pictures_per_s\": " << number(stillUpdateS > 0 ? stillPictures / stillUpdateS : 0.0)
-      << ", \"ui_fps_while_exact_renders\": " << number(fpsOf(exactBusyFrameS)) << "},\n";
+      << ", \"ui_fps_while_exact_renders\": " << number(fpsOf(exactBusyFrameS))
+      << ", \"request_to_sharp_ms_median\": "
+      << (stillRequestToSharpS.empty() ? "null" : number(1000.0 * medianOf(stillRequestToSharpS)))
+      << ", \"first_tiles_ms_median\": "
+      << (stopToFirstTilesS.empty() ? "null" : number(1000.0 * medianOf(stopToFirstTilesS))) << "},\n";
   out << "  \"idle\": {\"ui_fps\": " << number(idleS > 0 ? idleFrames / idleS : 0.0)
       << ", \"frames\": " << idleFrames << ", \"seconds\": " << number(idleS) << "},\n";
   out << "  \"render_ms\": {";

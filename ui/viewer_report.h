@@ -25,6 +25,9 @@ struct ViewerReport {
   std::vector<double> flyingIntervalMs, flyingPresentMs;
   // Still: from the camera stopping to the complete still frame of that view on screen.
   std::vector<double> stopToSharpS;
+  // Of those stops: from the still's request (the Auto delay over) to the complete still, and from the
+  // stop to its first tiles on screen.
+  std::vector<double> stillRequestToSharpS, stopToFirstTilesS;
   int stopsLeftUnsharp = 0;  // stops the camera left before their still was complete (not in stopToSharpS)
   int stillPictures = 0;     // screen updates (new tiles or frames) during those intervals
   double stillUpdateS = 0;   // the intervals' total length
