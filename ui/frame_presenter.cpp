@@ -138,8 +138,15 @@ void FramePresenter::draw(const Screen& screen, int framebufferW, int framebuffe
       // Row 0 of the image (its top) becomes texture row v = 0; blit.vert flips v accordingly.
       glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
       glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image->width, image->height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                   image->rgba.data());
+      if (image->width == uploadedW_ && image->height == uploadedH_) {
+        glExtra.texSubImage2D(GL_TEXTURE_2D, 0, 0, 0, image->width, image->height, GL_RGBA, GL_UNSIGNED_BYTE,
+                              image->rgba.data());
+      } else {
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image->width, image->height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                     image->rgba.data());
+        uploadedW_ = image->width;
+        uploadedH_ = image->height;
+      }
       uploadedSerial_ = screen.serial;
     }
     GLint filter = screen.smooth ? GL_LINEAR : GL_NEAREST;

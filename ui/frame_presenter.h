@@ -58,6 +58,7 @@ class FramePresenter {
   unsigned program_ = 0, texture_ = 0, sheetTexture_ = 0, vertexArray_ = 0;
   int samplerLocation_ = -1, keepAlphaLocation_ = -1;
   uint64_t uploadedSerial_ = ~uint64_t(0);
+  int uploadedW_ = 0, uploadedH_ = 0;  // texture_'s storage: replaced in place while the size stays
   uint64_t sheetFrameId_ = 0;
   int sheetW_ = 0, sheetH_ = 0;
   struct OverlaySlot {
