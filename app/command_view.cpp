@@ -28,7 +28,7 @@ struct ViewerCommandOptions {
   double targetPicturesPerS = 30;
   std::string mode = "auto";
   int delayMs = 20;
-  bool noFlightPrediction = false;
+  bool flightPrediction = false;
   std::string scriptPath;
   double seconds = 0;
   std::string grabPath;
@@ -60,8 +60,8 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
       ->check(CLI::IsMember({"auto", "preview", "exact", "basic"}));
   cmd.add_option("--delay-ms", o.delayMs, "Stillness before the full-resolution still frame")
       ->check(CLI::Range(0, 10000));
-  cmd.add_flag("--no-flight-prediction", o.noFlightPrediction,
-               "Render each flight picture only when the UI asks (not ahead, while it draws the last)");
+  cmd.add_flag("--flight-prediction", o.flightPrediction,
+               "Render the next flight picture ahead, while the window draws the last (docs/viewer.md)");
   cmd.add_option("--script", o.scriptPath, "Replay key/mouse events from this file (see docs/viewer.md)");
   cmd.add_option("--seconds", o.seconds,
                  headless ? "Virtual seconds to run (default: the script's length)"
@@ -176,7 +176,7 @@ PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headle
   }
   config.showPanel = !o.noPanel;
   config.synchronous = headless;
-  config.predictFlight = !o.noFlightPrediction;
+  config.predictFlight = o.flightPrediction;
   config.freezeTimings = o.freezeTimings;
   config.autopilotPlaying = o.autopilot;
   config.reading = o.reading || !o.sessionPath.empty();

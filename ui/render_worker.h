@@ -115,8 +115,8 @@ class RenderWorker {
   // nothing changes (not per tile: the UI picks tiles up at its own pace). Takes effect from the next
   // frame.
   void setOnChange(std::function<void()> onChange);
-  // Flight prediction (off by default; the window turns it on): when a flight frame finishes and the UI
-  // has not asked for the next one yet (it is still drawing the last), the worker renders the next at
+  // Flight prediction (off by default; `corridor view --flight-prediction`): when a flight frame finishes and
+  // the UI has not asked for the next one yet (it is still drawing the last), the worker renders the next at
   // once, with the camera of the UI's newest flight request carried on to that moment
   // (predictedFlightFrame), at most kMaxPredictionS ahead of it, instead of waiting idle for the UI.
   // The UI's own request, when it comes, replaces the prediction as the next frame. Only one frame

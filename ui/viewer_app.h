@@ -47,7 +47,9 @@ struct ViewerConfig {
   bool synchronous = false;  // wait for each requested frame (headless: deterministic images)
   // The worker renders the next flight picture while the window draws the last one, at the camera
   // carried on from the newest request (RenderWorker::setFlightPrediction); never when synchronous.
-  bool predictFlight = true;
+  // Off by default: at load 10-13 on 2 cores it showed fewer pictures per second than without it
+  // (docs/viewer.md); --flight-prediction turns it on.
+  bool predictFlight = false;
   bool freezeTimings = false;  // panel shows no wall-clock numbers (stable screenshot baselines)
   bool autopilotPlaying = false;
   int progressiveTileLimitForTests = 0;  // see RenderWorker::setProgressiveTileLimitForTests
