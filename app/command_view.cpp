@@ -29,6 +29,7 @@ struct ViewerCommandOptions {
   std::string mode = "auto";
   int delayMs = 20;
   bool flightPrediction = false;
+  bool noPanelCache = false;
   std::string scriptPath;
   double seconds = 0;
   std::string grabPath;
@@ -62,6 +63,8 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
       ->check(CLI::Range(0, 10000));
   cmd.add_flag("--flight-prediction", o.flightPrediction,
                "Render the next flight picture ahead, while the window draws the last (docs/viewer.md)");
+  cmd.add_flag("--no-panel-cache", o.noPanelCache,
+               "Draw the panel into every window frame (not from its cached texture while flying)");
   cmd.add_option("--script", o.scriptPath, "Replay key/mouse events from this file (see docs/viewer.md)");
   cmd.add_option("--seconds", o.seconds,
                  headless ? "Virtual seconds to run (default: the script's length)"
@@ -177,6 +180,7 @@ PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headle
   config.showPanel = !o.noPanel;
   config.synchronous = headless;
   config.predictFlight = o.flightPrediction;
+  config.cachePanel = !o.noPanelCache;
   config.freezeTimings = o.freezeTimings;
   config.autopilotPlaying = o.autopilot;
   config.reading = o.reading || !o.sessionPath.empty();

@@ -56,6 +56,7 @@ FramePresenter::FramePresenter(GlProcLookup lookup) {
   if (!ok) throw std::runtime_error("blit shaders do not link");
   samplerLocation_ = glGetUniformLocation(program_, "frame");
   keepAlphaLocation_ = glGetUniformLocation(program_, "keepAlpha");
+  glRowsLocation_ = glGetUniformLocation(program_, "glRows");
   glGenVertexArrays(1, &vertexArray_);
   for (unsigned* t : {&texture_, &sheetTexture_}) {
     glGenTextures(1, t);
@@ -74,6 +75,8 @@ FramePresenter::~FramePresenter() {
   ImGui_ImplOpenGL3_Shutdown();
   glDeleteTextures(1, &texture_);
   glDeleteTextures(1, &sheetTexture_);
+  if (panelTexture_) glDeleteTextures(1, &panelTexture_);
+  if (panelFramebuffer_) glExtra.deleteFramebuffers(1, &panelFramebuffer_);
   for (const OverlaySlot& s : overlaySlots_) glDeleteTextures(1, &s.texture);
   glDeleteVertexArrays(1, &vertexArray_);
   glDeleteProgram(program_);
@@ -100,10 +103,49 @@ void FramePresenter::blit(unsigned texture, bool keepAlpha, int imageW, int imag
   glUseProgram(program_);
   glUniform1i(samplerLocation_, 0);
   glUniform1i(keepAlphaLocation_, keepAlpha ? 1 : 0);
+  glUniform1i(glRowsLocation_, 0);
   glBindVertexArray(vertexArray_);
   glExtra.drawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
   glDisable(GL_BLEND);
+  glViewport(0, 0, framebufferW, framebufferH);
+}
+
+void FramePresenter::renderPanelTexture(uint64_t serial, int framebufferW, int framebufferH) {
+  if (!panelFramebuffer_) {
+    glExtra.genFramebuffers(1, &panelFramebuffer_);
+    glGenTextures(1, &panelTexture_);
+    glBindTexture(GL_TEXTURE_2D, panelTexture_);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
+  glExtra.bindFramebuffer(GL_FRAMEBUFFER, panelFramebuffer_);
+  if (panelW_ != framebufferW || panelH_ != framebufferH) {
+    glBindTexture(GL_TEXTURE_2D, panelTexture_);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, framebufferW, framebufferH, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 nullptr);
+    glExtra.framebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, panelTexture_, 0);
+    if (glExtra.checkFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      glExtra.bindFramebuffer(GL_FRAMEBUFFER, 0);
+      throw std::runtime_error("the panel's framebuffer object is incomplete");
+    }
+    panelW_ = framebufferW;
+    panelH_ = framebufferH;
+    serial = ~serial;  // new storage: draw whatever the serial says
+  }
+  if (serial != panelSerial_) {
+    // ImGui blends colour with (alpha, 1 - alpha) and alpha with (1, 1 - alpha): over a transparent
+    // texture that leaves the premultiplied colour and the coverage, which compositePanel puts over
+    // the frame.
+    glViewport(0, 0, framebufferW, framebufferH);
+    glClearColor(0, 0, 0, 0);
+    glClear(GL_COLOR_BUFFER_BIT);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    panelSerial_ = serial;
+  }
+  glExtra.bindFramebuffer(GL_FRAMEBUFFER, 0);
   glViewport(0, 0, framebufferW, framebufferH);
 }
 
@@ -161,7 +203,25 @@ void FramePresenter::draw(const Screen& screen, int framebufferW, int framebuffe
     blit(sheetTexture_, true, sheetW_, sheetH_, framebufferW, framebufferH, screen.area);
   if (withPanel) {
     if (screen.overlays && !screen.overlays->empty()) useOverlayTextures(*screen.overlays);
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (!screen.cachePanel) {
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    } else {
+      renderPanelTexture(screen.panelSerial, framebufferW, framebufferH);
+      glViewport(0, 0, framebufferW, framebufferH);
+      glDisable(GL_SCISSOR_TEST);
+      glEnable(GL_BLEND);
+      glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      glActiveTexture(GL_TEXTURE0);
+      glBindTexture(GL_TEXTURE_2D, panelTexture_);
+      glUseProgram(program_);
+      glUniform1i(samplerLocation_, 0);
+      glUniform1i(keepAlphaLocation_, 1);
+      glUniform1i(glRowsLocation_, 1);
+      glBindVertexArray(vertexArray_);
+      glExtra.drawArrays(GL_TRIANGLES, 0, 3);
+      glBindVertexArray(0);
+      glDisable(GL_BLEND);
+    }
   }
 }
 

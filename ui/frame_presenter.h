@@ -42,6 +42,11 @@ class FramePresenter {
     ViewportRect area{};
     // The panel's images (overlay_texture.h), uploaded when their serial changes; may be null.
     const std::vector<OverlayTexture>* overlays = nullptr;
+    // Draw the panel (ImGui's output) from a cached texture, redrawn into it only when panelSerial
+    // changes, instead of drawing it into every frame: half the CPU of a 1024x1024 present in llvmpipe
+    // while flying. The composite equals the direct drawing up to 8-bit rounding. False: drawn directly.
+    bool cachePanel = false;
+    uint64_t panelSerial = 0;
   };
   // withPanel draws ImGui's last ImGui::Render() output.
   void draw(const Screen& screen, int framebufferW, int framebufferH, bool withPanel);
@@ -54,9 +59,14 @@ class FramePresenter {
             const ViewportRect& area);
   void useOverlayTextures(const std::vector<OverlayTexture>& overlays);
   void uploadTiles(const TileUpdate& tiles);
+  // Draws ImGui's output into the panel texture (transparent elsewhere) when serial is new.
+  void renderPanelTexture(uint64_t serial, int framebufferW, int framebufferH);
 
   unsigned program_ = 0, texture_ = 0, sheetTexture_ = 0, vertexArray_ = 0;
-  int samplerLocation_ = -1, keepAlphaLocation_ = -1;
+  int samplerLocation_ = -1, keepAlphaLocation_ = -1, glRowsLocation_ = -1;
+  unsigned panelTexture_ = 0, panelFramebuffer_ = 0;
+  int panelW_ = 0, panelH_ = 0;
+  uint64_t panelSerial_ = ~uint64_t(0);
   uint64_t uploadedSerial_ = ~uint64_t(0);
   int uploadedW_ = 0, uploadedH_ = 0;  // texture_'s storage: replaced in place while the size stays
   uint64_t sheetFrameId_ = 0;

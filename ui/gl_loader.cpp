@@ -17,8 +17,18 @@ bool loadGlFunctions(GlProcLookup lookup, std::string& error) {
   glExtra.drawArrays = reinterpret_cast<decltype(glExtra.drawArrays)>(lookup("glDrawArrays"));
   glExtra.finish = reinterpret_cast<decltype(glExtra.finish)>(lookup("glFinish"));
   glExtra.texSubImage2D = reinterpret_cast<decltype(glExtra.texSubImage2D)>(lookup("glTexSubImage2D"));
-  if (!glExtra.drawArrays || !glExtra.finish || !glExtra.texSubImage2D) {
-    error = "OpenGL functions glDrawArrays/glFinish/glTexSubImage2D are not available";
+  glExtra.genFramebuffers = reinterpret_cast<decltype(glExtra.genFramebuffers)>(lookup("glGenFramebuffers"));
+  glExtra.deleteFramebuffers =
+      reinterpret_cast<decltype(glExtra.deleteFramebuffers)>(lookup("glDeleteFramebuffers"));
+  glExtra.bindFramebuffer = reinterpret_cast<decltype(glExtra.bindFramebuffer)>(lookup("glBindFramebuffer"));
+  glExtra.framebufferTexture2D =
+      reinterpret_cast<decltype(glExtra.framebufferTexture2D)>(lookup("glFramebufferTexture2D"));
+  glExtra.checkFramebufferStatus =
+      reinterpret_cast<decltype(glExtra.checkFramebufferStatus)>(lookup("glCheckFramebufferStatus"));
+  if (!glExtra.drawArrays || !glExtra.finish || !glExtra.texSubImage2D || !glExtra.genFramebuffers ||
+      !glExtra.deleteFramebuffers || !glExtra.bindFramebuffer || !glExtra.framebufferTexture2D ||
+      !glExtra.checkFramebufferStatus) {
+    error = "OpenGL functions glDrawArrays/glFinish/glTexSubImage2D/framebuffer objects are not available";
     return false;
   }
   if (status != GL3W_OK || !imgl3wIsSupported(3, 3)) {

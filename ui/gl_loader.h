@@ -34,6 +34,15 @@
 #ifndef GL_RENDERER
 #define GL_RENDERER 0x1F01
 #endif
+#ifndef GL_FRAMEBUFFER
+#define GL_FRAMEBUFFER 0x8D40
+#endif
+#ifndef GL_COLOR_ATTACHMENT0
+#define GL_COLOR_ATTACHMENT0 0x8CE0
+#endif
+#ifndef GL_FRAMEBUFFER_COMPLETE
+#define GL_FRAMEBUFFER_COMPLETE 0x8CD5
+#endif
 
 namespace corridor::ui {
 
@@ -43,6 +52,13 @@ struct GlExtraFunctions {
   void (*finish)() = nullptr;
   void (*texSubImage2D)(GLenum target, GLint level, GLint x, GLint y, GLsizei width, GLsizei height,
                         GLenum format, GLenum type, const void* pixels) = nullptr;
+  // Framebuffer objects (the cached panel texture).
+  void (*genFramebuffers)(GLsizei n, GLuint* framebuffers) = nullptr;
+  void (*deleteFramebuffers)(GLsizei n, const GLuint* framebuffers) = nullptr;
+  void (*bindFramebuffer)(GLenum target, GLuint framebuffer) = nullptr;
+  void (*framebufferTexture2D)(GLenum target, GLenum attachment, GLenum textarget, GLuint texture,
+                               GLint level) = nullptr;
+  GLenum (*checkFramebufferStatus)(GLenum target) = nullptr;
 };
 extern GlExtraFunctions glExtra;
 

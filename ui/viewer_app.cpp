@@ -332,6 +332,13 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
       awaitingSharp_ = false;
     }
   }
+  // The cached panel: only while flying; its content follows at 4 Hz, and at once on input or resize.
+  panelCacheable_ = config_.cachePanel && flying && !reading_;
+  if (!panelCacheable_ || inputThisFrame || panelDrawnS_ < 0 || nowS - panelDrawnS_ >= 0.25 ||
+      windowW != presentedW_ || windowH != presentedH_) {
+    ++panelSerial_;
+    panelDrawnS_ = nowS;
+  }
   bool wasShowingTiles = showTilesBefore_;
   showTilesBefore_ = showTiles_;
   presentDue_ = presentDue_ || newFrame || tilesDue || wasShowingTiles != showTiles_;

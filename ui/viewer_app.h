@@ -50,6 +50,8 @@ struct ViewerConfig {
   // Off by default: at load 10-13 on 2 cores it showed fewer pictures per second than without it
   // (docs/viewer.md); --flight-prediction turns it on.
   bool predictFlight = false;
+  // The window draws the panel from a cached texture while flying (panelCacheable).
+  bool cachePanel = true;
   bool freezeTimings = false;  // panel shows no wall-clock numbers (stable screenshot baselines)
   bool autopilotPlaying = false;
   int progressiveTileLimitForTests = 0;  // see RenderWorker::setProgressiveTileLimitForTests
@@ -113,6 +115,11 @@ class ViewerApp {
   // panel is due a refresh). Whoever draws calls notePresented afterwards (the drawn tiles are then
   // dropped from tiles()); offscreen runs draw every frame.
   bool presentDue() const { return presentDue_; }
+  // While flying (no input, no reading layout) the window may draw the panel from a cached texture
+  // that is redrawn only when panelSerial changes: at 4 Hz, on input and when the window's size changes
+  // (FramePresenter::Screen::cachePanel).
+  bool panelCacheable() const { return panelCacheable_; }
+  uint64_t panelSerial() const { return panelSerial_; }
   // drawMs: the draw and swap's wall time, when measured (the report's flying.present_ms).
   void notePresented(double nowS, int windowW, int windowH, double drawMs = -1);
   // Screenshot button: true once per click; withPanel says whether to grab the composed window.
@@ -197,6 +204,9 @@ class ViewerApp {
   double lastFlyingPictureS_ = -1;  // UI clock; -1 after a stop
   double stillRequestedS_ = 0;      // UI clock: the delay ran out and the still was requested
   bool firstTilesNoted_ = false;
+  bool panelCacheable_ = false;
+  uint64_t panelSerial_ = 0;
+  double panelDrawnS_ = -1;  // UI clock: the panel serial last changed
   // The camera of the last flight request and when (steadyNowS), for the next request's rates.
   std::optional<Camera> lastFlightCamera_;
   double lastFlightCameraAtS_ = 0;

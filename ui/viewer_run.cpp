@@ -37,7 +37,9 @@ void handleScreenshotButton(ViewerApp& app, FramePresenter& presenter, int w, in
   }
 }
 
-FramePresenter::Screen screenOf(const ViewerApp& app) {
+// window: the real window, which may draw the panel from its cache while flying; offscreen runs always
+// draw it directly.
+FramePresenter::Screen screenOf(const ViewerApp& app, bool window) {
   FramePresenter::Screen screen;
   screen.image = app.shown().image.get();
   screen.serial = app.shown().serial;
@@ -47,6 +49,8 @@ FramePresenter::Screen screenOf(const ViewerApp& app) {
   const WindowRect& a = app.viewArea();
   screen.area = ViewportRect{a.x, a.y, a.width, a.height};  // top-left origin, as Screen::area takes it
   screen.overlays = app.overlayTextures();
+  screen.cachePanel = window && app.panelCacheable();
+  screen.panelSerial = app.panelSerial();
   return screen;
 }
 
@@ -64,7 +68,7 @@ Rgba8Image runOffscreen(ViewerApp& app, const RunOptions& options) {
     while (next < options.script.size() && options.script[next].timeS <= t + 1e-9)
       app.pushEvent(options.script[next++].event);
     app.frame(t, w, h);
-    presenter.draw(screenOf(app), w, h, app.panelVisible());
+    presenter.draw(screenOf(app, false), w, h, app.panelVisible());
     app.notePresented(t, w, h);
     handleScreenshotButton(app, presenter, w, h);
     // OSMesa has no swap to end a frame: without this, the buffers ImGui's backend re-specifies
@@ -151,7 +155,7 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
     app.frame(t, w, h);
     if (app.presentDue() || last) {
       auto drawStart = std::chrono::steady_clock::now();
-      presenter.draw(screenOf(app), w, h, app.panelVisible());
+      presenter.draw(screenOf(app, true), w, h, app.panelVisible());
       handleScreenshotButton(app, presenter, w, h);
       if (last && !options.grabPath.empty()) writeWindowPng(presenter, w, h, options.grabPath);
       window.swapBuffers();

@@ -3,6 +3,7 @@
 // Runs are on a virtual clock with synchronous rendering, so every frame is deterministic.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <glm/geometric.hpp>
 #include <memory>
@@ -10,6 +11,8 @@
 #include "baseline_compare.h"
 #include "io/phantom_colon.h"
 #include "small_colon_scene.h"
+#include "ui/frame_presenter.h"
+#include "ui/offscreen_session.h"
 #include "ui/viewer_app.h"
 #include "ui/viewer_run.h"
 
@@ -244,6 +247,53 @@ TEST(ViewerIdle, NoRedrawWhenNothingChanges) {
   t += 0.1;
   EXPECT_TRUE(app->autopilot().playing());
   EXPECT_TRUE(app->wantsRedraw(t));
+}
+
+}  // namespace
+}  // namespace corridor::ui
+
+namespace corridor::ui {
+namespace {
+
+// The window's cached panel (drawn into a texture, then put over the frame) looks like the panel
+// drawn straight into the frame, up to 8-bit rounding of the premultiplied texture.
+TEST(ViewerScreenshot, CachedPanelMatchesThePanelDrawnDirectly) {
+  const int w = 320, h = 240;
+  ViewerConfig config;
+  config.synchronous = true;
+  config.freezeTimings = true;
+  ViewerApp app(colonScene(), config);
+  OffscreenContext context(w, h);
+  FramePresenter presenter(OffscreenContext::procLookup());
+  for (int i = 0; i < 4; ++i) app.frame(i / 30.0, w, h);  // the still on screen, the panel laid out
+  FramePresenter::Screen screen;
+  screen.image = app.shown().image.get();
+  screen.serial = app.shown().serial;
+  ASSERT_TRUE(screen.image);
+  std::vector<uint8_t> direct, cached;
+  presenter.draw(screen, w, h, true);
+  presenter.readPixels(w, h, direct);
+  screen.cachePanel = true;
+  screen.panelSerial = 1;
+  presenter.draw(screen, w, h, true);
+  presenter.readPixels(w, h, cached);
+  ASSERT_EQ(direct.size(), cached.size());
+  size_t differing = 0, panelPixels = 0;
+  int worst = 0;
+  for (size_t p = 0; p < direct.size(); p += 4) {
+    int d = 0;
+    for (size_t c = 0; c < 3; ++c) d = std::max(d, std::abs(int(direct[p + c]) - int(cached[p + c])));
+    worst = std::max(worst, d);
+    if (d > 2) ++differing;
+    if ((p / 4) % size_t(w) < 100) ++panelPixels;
+  }
+  EXPECT_LE(worst, 3) << "largest channel difference";
+  EXPECT_LE(double(differing), 0.002 * double(panelPixels)) << differing << " pixels differ by more than 2";
+  // A second draw with the same serial reuses the texture: the same picture.
+  std::vector<uint8_t> again;
+  presenter.draw(screen, w, h, true);
+  presenter.readPixels(w, h, again);
+  EXPECT_EQ(again, cached);
 }
 
 }  // namespace
