@@ -332,8 +332,9 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
       awaitingSharp_ = false;
     }
   }
-  // The cached panel: only while flying; its content follows at 4 Hz, and at once on input or resize.
-  panelCacheable_ = config_.cachePanel && flying && !reading_;
+  // The cached panel: while flying or a still is being cast (its tiles are presented at 10 Hz); its
+  // content follows at 4 Hz, and at once on input or resize.
+  panelCacheable_ = config_.cachePanel && !reading_ && (flying || worker_->progress().busy);
   if (!panelCacheable_ || inputThisFrame || panelDrawnS_ < 0 || nowS - panelDrawnS_ >= 0.25 ||
       windowW != presentedW_ || windowH != presentedH_) {
     ++panelSerial_;

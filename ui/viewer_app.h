@@ -115,7 +115,7 @@ class ViewerApp {
   // panel is due a refresh). Whoever draws calls notePresented afterwards (the drawn tiles are then
   // dropped from tiles()); offscreen runs draw every frame.
   bool presentDue() const { return presentDue_; }
-  // While flying (no input, no reading layout) the window may draw the panel from a cached texture
+  // While flying or casting a still (no reading layout) the window may draw the panel from a cached texture
   // that is redrawn only when panelSerial changes: at 4 Hz, on input and when the window's size changes
   // (FramePresenter::Screen::cachePanel).
   bool panelCacheable() const { return panelCacheable_; }
