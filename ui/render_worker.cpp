@@ -1,13 +1,37 @@
 #include "ui/render_worker.h"
 
 #include <algorithm>
+#include <chrono>
+#include <glm/geometric.hpp>
 
 #include "renderer/renderer.h"
 
 namespace corridor::ui {
 
+double steadyNowS() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 bool FrameRequest::sameImageAs(const FrameRequest& other) const {
   return camera == other.camera && settings == other.settings && tf == other.tf;
+}
+
+FrameRequest predictedFlightFrame(const FrameRequest& request, double atS, double maxAheadS) {
+  FrameRequest out = request;
+  const double ahead = std::clamp(atS - request.cameraAtS, 0.0, std::max(0.0, maxAheadS));
+  const bool moves = request.positionPerS != glm::dvec3(0.0) || request.forwardPerS != glm::dvec3(0.0) ||
+                     request.upPerS != glm::dvec3(0.0);
+  if (!moves || ahead <= 0) return out;
+  Camera& c = out.camera;
+  const glm::dvec3 forward = c.forward + request.forwardPerS * ahead;
+  const glm::dvec3 up = c.up + request.upPerS * ahead;
+  if (glm::length(forward) < 1e-9) return out;
+  c.position += request.positionPerS * ahead;
+  c.forward = glm::normalize(forward);
+  const glm::dvec3 upOrtho = up - glm::dot(up, c.forward) * c.forward;
+  if (glm::length(upOrtho) > 1e-9) c.up = glm::normalize(upOrtho);
+  out.cameraAtS = request.cameraAtS + ahead;
+  return out;
 }
 
 struct RenderWorker::RendererBox {
@@ -37,6 +61,7 @@ RenderWorker::~RenderWorker() {
 
 void RenderWorker::submit(const FrameRequest& request) {
   std::lock_guard lock(mutex_);
+  lastSubmitted_ = request;
   if (pending_ && pending_->sameImageAs(request)) return;
   if (!pending_ && inProgress_ && inProgress_->sameImageAs(request)) return;
   if (!pending_ && !inProgress_ && latest_.image && latest_.request.sameImageAs(request)) {
@@ -55,11 +80,13 @@ void RenderWorker::submit(const FrameRequest& request) {
   bool keepMoving = inProgress_ && inProgress_->moving && (request.moving || !latest_.image);
   if (inProgress_ && !inProgress_->sameImageAs(request) && !keepMoving) cancel_ = true;
   pending_ = request;
+  pendingSinceS_ = steadyNowS();
   wake_.notify_all();
 }
 
 FinishedFrame RenderWorker::latest() const {
   std::lock_guard lock(mutex_);
+  takenSerial_ = latest_.serial;
   return latest_;
 }
 
@@ -120,9 +147,13 @@ void RenderWorker::run() {
   Renderer& renderer = box_->renderer;
   uint64_t classifiedFor = renderer.transferFunction().opacityHash();
   std::unique_lock lock(mutex_);
+  double idleSinceS = steadyNowS();
   while (true) {
     wake_.wait(lock, [this] { return stop_ || pending_.has_value(); });
     if (stop_) return;
+    const double startS = steadyNowS();
+    const double idleBeforeMs = 1000.0 * (startS - idleSinceS);
+    const double requestWaitMs = 1000.0 * std::max(0.0, startS - pendingSinceS_);
     FrameRequest request = std::move(*pending_);
     pending_.reset();
     inProgress_ = request;
@@ -184,6 +215,9 @@ void RenderWorker::run() {
       latest_.image = std::move(image);
       latest_.stats = stats;
       latest_.request = std::move(request);
+      latest_.idleBeforeMs = idleBeforeMs;
+      latest_.requestWaitMs = requestWaitMs;
+      latest_.publishedAtS = steadyNowS();
       ++latest_.serial;
     }
     if (unshadedStandIn && complete) {
@@ -196,7 +230,20 @@ void RenderWorker::run() {
       lock.lock();
       if (!pending_) pending_ = latest_.request;
     }
+    if (complete && predictFlight_ && !pending_ && !stop_ && latest_.request.moving && lastSubmitted_ &&
+        lastSubmitted_->moving && takenSerial_ + 1 >= latest_.serial) {
+      // The UI is still drawing the last picture: render the next one now, where its camera will be.
+      const double nowS = steadyNowS();
+      if (nowS - lastSubmitted_->cameraAtS <= kMaxPredictionS) {
+        FrameRequest ahead = predictedFlightFrame(*lastSubmitted_, nowS, kMaxPredictionS);
+        if (!ahead.sameImageAs(latest_.request)) {
+          pending_ = std::move(ahead);
+          pendingSinceS_ = nowS;
+        }
+      }
+    }
     inProgress_.reset();
+    idleSinceS = steadyNowS();
     if (!pending_) idle_.notify_all();
     if (complete && onChange) {
       lock.unlock();

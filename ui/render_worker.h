@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <glm/vec3.hpp>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -37,9 +38,19 @@ struct FrameRequest {
   bool moving = false;       // a flight frame: finishes even when the next flight frame is requested
   bool progressive = false;  // publish finished tiles to the tile sheet while it renders
   double scale = 1.0;        // settings' size as a share of the window's (for the presenter and reports)
+  // Flight frames: how the camera moves (world mm and unit vectors per second, from the UI's last
+  // frames) and when it was at `camera` (steadyNowS). The worker extrapolates from them to render the
+  // next flight picture at once (see setFlightPrediction). They do not change the image.
+  glm::dvec3 positionPerS{0.0}, forwardPerS{0.0}, upPerS{0.0};
+  double cameraAtS = 0;
   // Same camera, settings and transfer function (moving, progressive and scale do not change pixels).
   bool sameImageAs(const FrameRequest& other) const;
 };
+
+// The flight frame `request` with its camera carried on along its rates to atS (at most maxAheadS
+// past request.cameraAtS, and not before it); forward and up stay unit and orthogonal. The request
+// itself when it has no rates.
+FrameRequest predictedFlightFrame(const FrameRequest& request, double atS, double maxAheadS);
 
 // Finished tiles of the progressive frame in progress, copied out of the tile sheet.
 struct TileUpdate {
@@ -59,7 +70,15 @@ struct FinishedFrame {
   FrameStats stats;
   FrameRequest request;  // what it shows
   uint64_t serial = 0;   // grows with every finished frame
+  // Where the time between pictures goes (the report): the worker's idle time before it started this
+  // frame (no request pending), how long its request had waited for the worker, and when the frame
+  // was published (steadyNowS).
+  double idleBeforeMs = 0, requestWaitMs = 0;
+  double publishedAtS = 0;
 };
+
+// Seconds on std::chrono::steady_clock: the clock of FinishedFrame's timings.
+double steadyNowS();
 
 // What the worker is doing now, for the panel.
 struct WorkerProgress {
@@ -96,6 +115,15 @@ class RenderWorker {
   // nothing changes (not per tile: the UI picks tiles up at its own pace). Takes effect from the next
   // frame.
   void setOnChange(std::function<void()> onChange);
+  // Flight prediction (off by default; `corridor view --flight-prediction`): when a flight frame finishes and
+  // the UI has not asked for the next one yet (it is still drawing the last), the worker renders the next at
+  // once, with the camera of the UI's newest flight request carried on to that moment
+  // (predictedFlightFrame), at most kMaxPredictionS ahead of it, instead of waiting idle for the UI.
+  // The UI's own request, when it comes, replaces the prediction as the next frame. Only one frame
+  // ahead: not when the UI has not taken (latest()) the frame before the one just finished, since a
+  // second frame ahead would be replaced unseen and take the cores from the window's drawing.
+  void setFlightPrediction(bool on) { predictFlight_ = on; }
+  static constexpr double kMaxPredictionS = 0.1;
   // Blocks until nothing is pending or rendering (headless runs use this to be deterministic).
   void waitIdle();
   // Space classification of the current transfer function, copied out after each reclassification.
@@ -107,13 +135,17 @@ class RenderWorker {
   mutable std::mutex mutex_;
   std::condition_variable wake_, idle_;
   std::optional<FrameRequest> pending_;
+  double pendingSinceS_ = 0;  // when pending_ was last replaced
   std::optional<FrameRequest> inProgress_;
   FinishedFrame latest_;
   std::shared_ptr<const CellGrid> cells_;
   std::atomic<bool> cancel_{false};
   std::atomic<int> tilesDone_{0}, tilesTotal_{0};
   std::atomic<int> tileLimit_{0};
-  bool gradientsReady_ = true;  // render thread only
+  std::atomic<bool> predictFlight_{false};
+  mutable uint64_t takenSerial_ = 0;           // the newest serial latest() has returned
+  std::optional<FrameRequest> lastSubmitted_;  // the UI's newest request
+  bool gradientsReady_ = true;                 // render thread only
   std::function<void()> onChange_;
   struct TileSheet {
     uint64_t frameId = 0;

@@ -1,8 +1,10 @@
 #pragma once
-// The viewer without a window: input handling, navigation and autopilot, Auto-mode timing, the ImGui
-// panel, and the requests it hands the render worker. The GLFW window and the OSMesa screenshots both
-// drive this one class and then draw what it says (frame_presenter), so they cannot drift apart.
-// Time is passed in (seconds), so headless runs and tests are deterministic.
+// The viewer without a window: the frame loop and its state (navigation and autopilot, Auto-mode
+// timing, the frame budget, the requests it hands the render worker, the report). Input routing is in
+// ui/input_routing, the ImGui panel in ui/viewer_panel.cpp, the report's numbers in ui/viewer_report. The
+// GLFW window and the OSMesa screenshots both drive this one class and then draw what it says
+// (frame_presenter), so they cannot drift apart. Time is passed in (seconds), so headless runs and tests are
+// deterministic.
 #include <deque>
 #include <functional>
 #include <glm/vec3.hpp>
@@ -20,6 +22,7 @@
 #include "ui/fly_camera.h"
 #include "ui/frame_budget.h"
 #include "ui/input_events.h"
+#include "ui/input_routing.h"
 #include "ui/lumen_guard.h"
 #include "ui/navigator.h"
 #include "ui/reading_view.h"
@@ -32,7 +35,7 @@ namespace corridor::ui {
 
 struct ViewerConfig {
   ViewMode mode = ViewMode::Auto;
-  double autoDelayS = 0.050;              // stillness before the still frame is cast
+  double autoDelayS = 0.020;              // stillness before the still frame is cast
   double renderScale = 1.0;               // still frame size = window size * scale ...
   int renderWidth = 0, renderHeight = 0;  // ... unless both are > 0
   // Flight frames: this share of the still's width and height when > 0; 0: the frame budget chooses
@@ -41,7 +44,14 @@ struct ViewerConfig {
   FrameBudgetSettings budget;
   RenderSettings render;  // step, shading, threads; mode and size are set per frame
   bool showPanel = true;
-  bool synchronous = false;    // wait for each requested frame (headless: deterministic images)
+  bool synchronous = false;  // wait for each requested frame (headless: deterministic images)
+  // The worker renders the next flight picture while the window draws the last one, at the camera
+  // carried on from the newest request (RenderWorker::setFlightPrediction); never when synchronous.
+  // Off by default: at load 10-13 on 2 cores it showed fewer pictures per second than without it
+  // (docs/viewer.md); --flight-prediction turns it on.
+  bool predictFlight = false;
+  // The window draws the panel from a cached texture while flying (panelCacheable).
+  bool cachePanel = true;
   bool freezeTimings = false;  // panel shows no wall-clock numbers (stable screenshot baselines)
   bool autopilotPlaying = false;
   int progressiveTileLimitForTests = 0;  // see RenderWorker::setProgressiveTileLimitForTests
@@ -66,7 +76,7 @@ class ViewerApp {
 
   // Queued and applied at the start of the next frame(); a button or key that changes twice is split
   // across frames so ImGui (which polls state) sees every click.
-  void pushEvent(const InputEvent& event) { queued_.push_back(event); }
+  void pushEvent(const InputEvent& event) { input_.push(event); }
   // One UI frame at nowS: applies input, flies, builds the panel (ImGui::NewFrame .. ImGui::Render)
   // and submits the frame request. windowW/H are the framebuffer size in pixels.
   void frame(double nowS, int windowW, int windowH);
@@ -105,7 +115,13 @@ class ViewerApp {
   // panel is due a refresh). Whoever draws calls notePresented afterwards (the drawn tiles are then
   // dropped from tiles()); offscreen runs draw every frame.
   bool presentDue() const { return presentDue_; }
-  void notePresented(double nowS, int windowW, int windowH);
+  // While flying or casting a still (no reading layout) the window may draw the panel from a cached texture
+  // that is redrawn only when panelSerial changes: at 4 Hz, on input and when the window's size changes
+  // (FramePresenter::Screen::cachePanel).
+  bool panelCacheable() const { return panelCacheable_; }
+  uint64_t panelSerial() const { return panelSerial_; }
+  // drawMs: the draw and swap's wall time, when measured (the report's flying.present_ms).
+  void notePresented(double nowS, int windowW, int windowH, double drawMs = -1);
   // Screenshot button: true once per click; withPanel says whether to grab the composed window.
   bool takeScreenshotRequest(bool& withPanel);
   std::string nextScreenshotPath();
@@ -137,15 +153,14 @@ class ViewerApp {
   FrameRequest stillRequest(int windowW, int windowH) const;
 
  private:
-  void applyInput();
   void pollLoader(double nowS);
   void adoptScene(LoadedScene loaded, double nowS);
   void adoptPath(LoadedPath loaded);
+  void handleViewerKey(int key);
+  // The panel and the on-screen label (viewer_panel.cpp).
+  void drawPanel();
   void drawVolumeSection();
   void drawLoadState();
-  void handleEvent(const InputEvent& e);
-  void handleViewerKey(int key);
-  void drawPanel();
   void drawModeOverlay(int windowW, int windowH);
   std::string onScreenLabel() const;
   void notePictureShown(double nowS, bool flying);
@@ -186,6 +201,18 @@ class ViewerApp {
   bool settledLastFrame_ = false;
   bool presentDue_ = true, showTilesBefore_ = false, lastFlying_ = false;
   double lastPresentS_ = -1;
+  double lastFlyingPictureS_ = -1;  // UI clock; -1 after a stop
+  double stillRequestedS_ = 0;      // UI clock: the delay ran out and the still was requested
+  bool firstTilesNoted_ = false;
+  bool panelCacheable_ = false;
+  uint64_t panelSerial_ = 0;
+  double panelDrawnS_ = -1;  // UI clock: the panel serial last changed
+  // The camera of the last flight request and when (steadyNowS), for the next request's rates.
+  std::optional<Camera> lastFlightCamera_;
+  double lastFlightCameraAtS_ = 0;
+  glm::dvec3 positionPerS_{0.0}, forwardPerS_{0.0}, upPerS_{0.0};
+  // Sets request's camera rates (FrameRequest::positionPerS ..) from the last flight request's camera.
+  void noteFlightRates(FrameRequest& request);
   int presentedW_ = 0, presentedH_ = 0;
   struct LastRender {
     double ms = 0;
@@ -194,7 +221,7 @@ class ViewerApp {
   LastRender lastRender_[4];  // by RenderMode
   LumenGuard guard_;
   std::shared_ptr<const CellGrid> guardCells_;
-  std::deque<InputEvent> queued_;
+  InputRouter input_;
   FinishedFrame shown_;  // its serial counts frames shown (across render workers), for the presenter
   uint64_t workerSerial_ = 0;
   bool awaitingFirstImage_ = true;

@@ -76,10 +76,17 @@ std::string ViewerReport::summary() const {
       << flyingFrameS.size() << " frames over " << flyingS << " s, slowest " << 1000.0 * maxOf(flyingFrameS)
       << " ms; " << (flyingS > 0 ? flyingPresents / flyingS : 0.0) << " presented/s), median preview scale "
       << std::setprecision(2) << medianOf(flyingScales) << std::setprecision(1) << "\n";
+  out << "flying picture (medians): interval " << medianOf(flyingIntervalMs) << " ms = render "
+      << medianOf(flyingRenderMs) << " ms + worker idle " << medianOf(flyingWorkerIdleMs)
+      << " ms (+ UI pickup " << medianOf(flyingPickupMs) << " ms); request age at start "
+      << medianOf(flyingRequestWaitMs) << " ms; window draw + swap " << medianOf(flyingPresentMs) << " ms\n";
   out << "still: camera stopped -> complete full-resolution frame on screen "
       << 1000.0 * medianOf(stopToSharpS) << " ms median, " << 1000.0 * maxOf(stopToSharpS) << " ms max over "
       << stopToSharpS.size() << " stops (" << stopsLeftUnsharp << " more left before sharp); "
       << (stillUpdateS > 0 ? stillPictures / stillUpdateS : 0.0) << " screen updates/s while it renders\n";
+  out << "still (medians): requested (Auto delay over) -> complete "
+      << 1000.0 * medianOf(stillRequestToSharpS) << " ms; stop -> first tiles on screen "
+      << 1000.0 * medianOf(stopToFirstTilesS) << " ms\n";
   out << "UI fps while an exact frame renders: " << fpsOf(exactBusyFrameS) << " (" << exactBusyFrameS.size()
       << " frames)\n";
   out << "idle: " << (idleS > 0 ? idleFrames / idleS : 0.0) << " UI frames/s while nothing changed ("
@@ -106,14 +113,24 @@ std::string ViewerReport::json() const {
       << ", \"frames\": " << flyingFrameS.size()
       << ", \"presents_per_s\": " << number(sum(flyingFrameS) > 0 ? flyingPresents / sum(flyingFrameS) : 0.0)
       << ", \"rendered_per_s\": " << number(sum(flyingFrameS) > 0 ? flyingRendered / sum(flyingFrameS) : 0.0)
-      << ", \"pictures\": " << flyingPictures << ", \"seconds\": " << number(sum(flyingFrameS)) << "},\n";
+      << ", \"pictures\": " << flyingPictures << ", \"seconds\": " << number(sum(flyingFrameS))
+      << ", \"interval_ms_median\": " << number(medianOf(flyingIntervalMs))
+      << ", \"render_ms_median\": " << number(medianOf(flyingRenderMs))
+      << ", \"worker_idle_ms_median\": " << number(medianOf(flyingWorkerIdleMs))
+      << ", \"pickup_ms_median\": " << number(medianOf(flyingPickupMs))
+      << ", \"request_age_ms_median\": " << number(medianOf(flyingRequestWaitMs))
+      << ", \"present_ms_median\": " << number(medianOf(flyingPresentMs)) << "},\n";
   out << "  \"still\": {\"stop_to_sharp_ms_median\": "
       << (stopToSharpS.empty() ? "null" : number(1000.0 * medianOf(stopToSharpS)))
       << ", \"stop_to_sharp_ms_max\": "
       << (stopToSharpS.empty() ? "null" : number(1000.0 * maxOf(stopToSharpS)))
       << ", \"stops\": " << stopToSharpS.size() << ", \"stops_left_unsharp\": " << stopsLeftUnsharp
       << ", \"pictures_per_s\": " << number(stillUpdateS > 0 ? stillPictures / stillUpdateS : 0.0)
-      << ", \"ui_fps_while_exact_renders\": " << number(fpsOf(exactBusyFrameS)) << "},\n";
+      << ", \"ui_fps_while_exact_renders\": " << number(fpsOf(exactBusyFrameS))
+      << ", \"request_to_sharp_ms_median\": "
+      << (stillRequestToSharpS.empty() ? "null" : number(1000.0 * medianOf(stillRequestToSharpS)))
+      << ", \"first_tiles_ms_median\": "
+      << (stopToFirstTilesS.empty() ? "null" : number(1000.0 * medianOf(stopToFirstTilesS))) << "},\n";
   out << "  \"idle\": {\"ui_fps\": " << number(idleS > 0 ? idleFrames / idleS : 0.0)
       << ", \"frames\": " << idleFrames << ", \"seconds\": " << number(idleS) << "},\n";
   out << "  \"render_ms\": {";
