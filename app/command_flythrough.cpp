@@ -45,8 +45,7 @@ std::vector<FlightFrame> flight(const std::vector<glm::dvec3>& path, int frames,
       view.up.size() == 3 ? glm::dvec3(view.up[0], view.up[1], view.up[2]) : glm::dvec3(0, 0, 1);
   const double dt = frames > 1 ? pilot.path().length() / speedMmPerS / double(frames - 1) : 0.0;
   const int substeps = std::max(1, int(std::ceil(dt / kViewerFrameS)));
-  Camera lens;
-  applyLens(view, lens);
+  const Lens lens = lensFromOptions(view);
   std::vector<FlightFrame> out;
   ui::Pose pose = pilot.poseAt(0.0, +1, upHint);
   pilot.setArcLength(0.0);
@@ -54,11 +53,7 @@ std::vector<FlightFrame> flight(const std::vector<glm::dvec3>& path, int frames,
   for (int f = 0; f < frames; ++f) {
     if (f > 0)  // the viewer's pilot advances once per displayed frame: integrate at that rate
       for (int k = 0; k < substeps; ++k) pose = pilot.update(dt / substeps, pose);
-    Camera c = lens;
-    c.position = pose.position;
-    c.forward = pose.forward;
-    c.up = pose.up;
-    out.push_back({c, pilot.arcLength()});
+    out.push_back({Camera(pose, lens), pilot.arcLength()});
   }
   return out;
 }

@@ -89,13 +89,6 @@ ui::ViewMode parseViewMode(const std::string& text) {
   return ui::ViewMode::Auto;
 }
 
-// Projection and field of view from the command line; the pose comes from the scan once it is in.
-Camera lensFromOptions(const ViewOptions& view) {
-  Camera lens;
-  applyLens(view, lens);
-  return lens;
-}
-
 // Loading progress on stderr when it is a terminal, one percentage per change, on the loading thread.
 std::function<void(const ui::LoadProgressState&)> terminalLoadProgress() {
   if (!isatty(fileno(stderr))) return {};

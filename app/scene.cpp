@@ -193,9 +193,7 @@ Camera cameraOnPath(const std::vector<glm::dvec3>& path, size_t i, glm::dvec3& u
   glm::dvec3 u = up - glm::dot(up, fwd) * fwd;
   if (glm::length(u) < 1e-6) u = std::abs(fwd.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
   up = glm::normalize(u);
-  Camera c = Camera::lookAt(path[i], path[i] + fwd, up);
-  applyLens(view, c);
-  return c;
+  return Camera(Camera::lookAt(path[i], path[i] + fwd, up).pose(), lensFromOptions(view));
 }
 
 std::vector<Camera> camerasAlongPath(const std::vector<glm::dvec3>& path, int frames,
@@ -223,19 +221,19 @@ Camera cameraFromOptions(const ViewOptions& v, const Scene& scene) {
       if (!std::isfinite(c)) throw std::runtime_error("--camera, --look and --up need finite numbers");
   glm::dvec3 eye(v.camera[0], v.camera[1], v.camera[2]), look(v.look[0], v.look[1], v.look[2]);
   if (glm::length(look - eye) == 0) throw std::runtime_error("--camera and --look must differ");
-  Camera c = Camera::lookAt(eye, look, up);
-  applyLens(v, c);
-  return c;
+  return Camera(CameraPose{eye, look - eye, up}, lensFromOptions(v));
 }
 
-void applyLens(const ViewOptions& view, Camera& c) {
+Lens lensFromOptions(const ViewOptions& view) {
+  Lens lens;
   if (view.parallelWidthMm > 0) {
-    c.projection = Projection::Parallel;
-    c.viewWidthMm = view.parallelWidthMm;
+    lens.projection = Projection::Parallel;
+    lens.viewWidthMm = view.parallelWidthMm;
   } else {
-    c.projection = Projection::Perspective;
-    c.verticalFovDeg = view.fovDeg;
+    lens.projection = Projection::Perspective;
+    lens.verticalFovDeg = view.fovDeg;
   }
+  return lens;
 }
 
 RenderSettings boundFrameWork(RenderSettings settings, const Renderer& renderer, std::ostream& notes) {

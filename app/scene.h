@@ -83,8 +83,8 @@ Camera cameraFromOptions(const ViewOptions& view, const Scene& scene);
 // still looks down the lumen; the up vector is carried from frame to frame (from --up, else +z).
 std::vector<Camera> camerasAlongPath(const std::vector<glm::dvec3>& path, int frames,
                                      const ViewOptions& view);
-// Sets the projection and its field of view (or parallel width) from the options; the pose is untouched.
-void applyLens(const ViewOptions& view, Camera& camera);
+// The projection and its field of view (or parallel width) from the options.
+Lens lensFromOptions(const ViewOptions& view);
 RenderSettings settingsFromOptions(const ViewOptions& view);
 
 }  // namespace corridor::app

@@ -15,6 +15,10 @@ Camera Camera::lookAt(const glm::dvec3& eye, const glm::dvec3& target, const glm
   return c;
 }
 
+glm::dvec3 CameraPose::right() const {
+  return glm::normalize(glm::cross(forward, up));
+}
+
 namespace {
 
 bool finite(const glm::dvec3& v) {

@@ -9,13 +9,32 @@ namespace corridor {
 
 enum class Projection { Perspective, Parallel };
 
-struct Camera {
+// Where the camera is and where it looks, in world mm.
+struct CameraPose {
   glm::dvec3 position{0.0};     // world mm; for parallel, the centre of the image plane
   glm::dvec3 forward{0, 0, 1};  // viewing direction (need not be normalised)
   glm::dvec3 up{0, -1, 0};      // approximate up; orthogonalised against forward
+  glm::dvec3 right() const;     // unit forward x up: the image's +x direction
+  bool operator==(const CameraPose&) const = default;
+};
+
+// How the camera projects, independent of where it is: what a viewer keeps while the pose moves.
+struct Lens {
   Projection projection = Projection::Perspective;
   double verticalFovDeg = 90.0;  // perspective only, in (0, 180)
   double viewWidthMm = 100.0;    // parallel only: image width in world mm
+  bool operator==(const Lens&) const = default;
+};
+
+// A pose seen through a lens: what the renderer casts. The members of both are members of Camera
+// (camera.position, camera.projection), and pose() / lens() give either part alone.
+struct Camera : CameraPose, Lens {
+  Camera() = default;
+  Camera(const CameraPose& pose, const Lens& lens) : CameraPose(pose), Lens(lens) {}
+  const CameraPose& pose() const { return *this; }
+  CameraPose& pose() { return *this; }
+  const Lens& lens() const { return *this; }
+  Lens& lens() { return *this; }
 
   static Camera lookAt(const glm::dvec3& eye, const glm::dvec3& target, const glm::dvec3& up);
   bool operator==(const Camera&) const = default;

@@ -15,10 +15,6 @@ glm::dvec3 rotate(const glm::dvec3& v, const glm::dvec3& axis, double radians) {
 
 }  // namespace
 
-glm::dvec3 Pose::right() const {
-  return glm::normalize(glm::cross(forward, up));
-}
-
 void FlyCamera::setPose(const glm::dvec3& position, const glm::dvec3& forward, const glm::dvec3& up) {
   pose_.position = position;
   pose_.forward = glm::length(forward) > 0 ? forward : glm::dvec3(0, 0, 1);
@@ -57,14 +53,6 @@ void FlyCamera::roll(double radians) {
 
 glm::dvec3 FlyCamera::toWorld(const glm::dvec3& local) const {
   return pose_.right() * local.x + pose_.up * local.y + pose_.forward * local.z;
-}
-
-Camera FlyCamera::toCamera(const Camera& lens) const {
-  Camera c = lens;
-  c.position = pose_.position;
-  c.forward = pose_.forward;
-  c.up = pose_.up;
-  return c;
 }
 
 }  // namespace corridor::ui

@@ -7,12 +7,8 @@
 
 namespace corridor::ui {
 
-struct Pose {
-  glm::dvec3 position{0.0};     // world mm
-  glm::dvec3 forward{0, 0, 1};  // unit
-  glm::dvec3 up{0, -1, 0};      // unit, orthogonal to forward
-  glm::dvec3 right() const;
-};
+// The fly camera's pose: forward and up are kept unit and orthogonal.
+using Pose = CameraPose;
 
 class FlyCamera {
  public:
@@ -31,8 +27,8 @@ class FlyCamera {
   // Camera-local offset (x right, y up, z forward), mm, as a world vector.
   glm::dvec3 toWorld(const glm::dvec3& local) const;
 
-  // The renderer's camera for this pose; projection and fov/width come from `lens`.
-  Camera toCamera(const Camera& lens) const;
+  // The renderer's camera: this pose seen through `lens`.
+  Camera toCamera(const Lens& lens) const { return Camera(pose_, lens); }
 
  private:
   void reorthonormalise();

@@ -30,26 +30,20 @@ double nowS() {
 // Shares of the overall fraction, from the chest CT: reading and the centerline take about the
 // same time, classification (cells and gradients) a little less.
 
-Camera cameraAtPathStart(const std::vector<glm::dvec3>& path, const Camera& lens) {
+Camera cameraAtPathStart(const std::vector<glm::dvec3>& path, const Lens& lens) {
   Autopilot pilot{CenterlinePath(path)};
   // Anterior up (-y in LPS) when the path runs head-to-foot, as a bronchoscopist holds the scope;
   // otherwise +z up, as for the colon.
   glm::dvec3 along = pilot.path().at(std::min(10.0, pilot.path().length())) - pilot.path().at(0);
   bool vertical = glm::length(along) > 0 && std::abs(glm::normalize(along).z) > 0.8;
   Pose start = pilot.poseAt(0, 1, vertical ? glm::dvec3(0, -1, 0) : glm::dvec3(0, 0, 1));
-  Camera c = lens;
-  c.position = start.position;
-  c.forward = start.forward;
-  c.up = start.up;
-  return c;
+  return Camera(start, lens);
 }
 
-Camera cameraAtVolumeCentre(const Volume& volume, const Camera& lens) {
-  Camera c = lens;
-  c.position = 0.5 * (volume.worldMin() + volume.worldMax());
-  c.forward = glm::dvec3(0, 1, 0);
-  c.up = glm::dvec3(0, 0, 1);
-  return c;
+Camera cameraAtVolumeCentre(const Volume& volume, const Lens& lens) {
+  return Camera(
+      CameraPose{0.5 * (volume.worldMin() + volume.worldMax()), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1)},
+      lens);
 }
 
 // The path without its leading and trailing points that fail keep; unchanged when fewer than 2 remain.
@@ -159,10 +153,7 @@ std::unique_ptr<LoadedPath> loadProgressively(
   } else if (vs.path.size() >= 2) {
     vs.startCamera = cameraAtPathStart(vs.path, request.lens);
   } else if (gas.found) {
-    vs.startCamera = request.lens;
-    vs.startCamera.position = gas.position;
-    vs.startCamera.forward = gas.forward;
-    vs.startCamera.up = gas.up;
+    vs.startCamera = Camera(CameraPose{gas.position, gas.forward, gas.up}, request.lens);
   } else {
     vs.startCamera = cameraAtVolumeCentre(*volume, request.lens);
   }

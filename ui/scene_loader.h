@@ -28,7 +28,7 @@ struct SceneLoadRequest {
   std::string tfPath;                 // transfer-function file; empty: a preset
   std::string preset;                 // "colon" | "bronchus"; empty: chosen by choosePreset()
   std::string pathFile;               // centerline file (world mm); empty: computed with an automatic seed
-  Camera lens;                        // projection and field of view of the start camera
+  Lens lens;                          // projection and field of view of the start camera
   std::optional<Camera> startCamera;  // user's --camera/--look; none: at the start of the centerline
   // The autopilot path is trimmed to where the camera keeps this clearance.
   double wallClearanceMm = LumenGuard::kDefaultClearanceMm;

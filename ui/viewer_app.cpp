@@ -449,8 +449,7 @@ void ViewerApp::startLoading(SceneLoadRequest request) {
 void ViewerApp::requestLoad(const std::string& path) {
   SceneLoadRequest request = config_.loadDefaults;
   request.volumePath = path;
-  request.lens = lens_;
-  request.lens.position = glm::dvec3(0);
+  request.lens = lens_.lens();
   startLoading(std::move(request));
 }
 
