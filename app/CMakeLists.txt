@@ -10,15 +10,8 @@ add_library(corridor_app_core STATIC cli_validators.cpp command_line.cpp scene.c
   command_segments.cpp method_comparison.cpp command_report.cpp report_sweep.cpp report_writers.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/report_plots_template.cpp)
 target_include_directories(corridor_app_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(corridor_app_core PUBLIC corridor_renderer corridor_io corridor_vtk_reference CLI11::CLI11
+target_link_libraries(corridor_app_core PUBLIC corridor_renderer corridor_io corridor_scene corridor_vtk_reference CLI11::CLI11
   nlohmann_json::nlohmann_json PRIVATE corridor_warnings)
-
-# flythrough flies the viewer's autopilot (plain C++ in corridor_ui_core) where the viewer is built;
-# without it (e.g. the sanitizer build) it falls back to evenly spaced waypoints.
-if(CORRIDOR_BUILD_VIEWER)
-  target_link_libraries(corridor_app_core PRIVATE corridor_ui_core)
-  target_compile_definitions(corridor_app_core PRIVATE CORRIDOR_HAS_AUTOPILOT)
-endif()
 
 add_executable(corridor main.cpp)
 target_link_libraries(corridor PRIVATE corridor_app_core corridor_warnings)

@@ -1,9 +1,8 @@
 // corridor flythrough: the headless main job. Flies the path and writes one PNG per frame.
-// Where the viewer is built, the flight is the viewer's own: its autopilot (ui/autopilot.h) follows
-// the centerline by arc length at --speed mm/s, aiming at the mean of the next 20 mm of path and
-// turning with the same time constants, sampled at --frames instants evenly spread over the flight.
-// Without the viewer (CORRIDOR_BUILD_VIEWER=OFF) the frames sit on evenly spaced waypoints
-// (camerasAlongPath), as before.
+// The flight is the viewer's own, with or without the viewer built: the scene module's centerline
+// follower (io/scene/centerline_follower.h, the viewer's autopilot) follows the path by arc length at
+// --speed mm/s, aiming at the mean of the next 20 mm of path and turning with the same time
+// constants, sampled at --frames instants evenly spread over the flight.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -15,58 +14,28 @@
 #include "app/commands.h"
 #include "app/scene.h"
 #include "io/png_image.h"
+#include "io/scene/centerline_follower.h"
 #include "renderer/renderer.h"
-#ifdef CORRIDOR_HAS_AUTOPILOT
-#include "ui/autopilot.h"
-#endif
 
 namespace corridor::app {
 namespace {
 
 struct FlightFrame {
   Camera camera;
-  double arcMm = -1;  // arc length along the path, mm; < 0 where unknown (no autopilot)
+  double arcMm = 0;  // arc length along the path, mm
 };
 
-#ifdef CORRIDOR_HAS_AUTOPILOT
-constexpr double kDefaultSpeedMmPerS = ui::AutopilotSettings{}.speedMmPerS;
-constexpr double kViewerFrameS = 1.0 / 60.0;  // the pilot's update interval, as in a 60 Hz viewer
-
-// The autopilot's flight over the whole path, forward from its start, at `speedMmPerS`: frame 0 is the
-// settled pose at the start, then the frames follow at equal time steps until the path's end. Between
-// frames the pilot is updated at 60 Hz, so frame k is the viewer's pose k * dt seconds into the flight
-// whatever --frames is.
+// The scene module's flight (flightPoses): frame 0 is the start pose on the path, then the frames
+// follow at equal time steps until the path's end, the follower updated at 60 Hz in between.
 std::vector<FlightFrame> flight(const std::vector<glm::dvec3>& path, int frames, double speedMmPerS,
                                 const ViewOptions& view) {
-  ui::Autopilot pilot{ui::CenterlinePath(path)};
-  if (pilot.path().empty()) throw std::runtime_error("flythrough needs a path of non-zero length");
-  pilot.settings.speedMmPerS = speedMmPerS;
-  const glm::dvec3 upHint =
-      view.up.size() == 3 ? glm::dvec3(view.up[0], view.up[1], view.up[2]) : glm::dvec3(0, 0, 1);
-  const double dt = frames > 1 ? pilot.path().length() / speedMmPerS / double(frames - 1) : 0.0;
-  const int substeps = std::max(1, int(std::ceil(dt / kViewerFrameS)));
+  if (CenterlinePath(path).empty()) throw std::runtime_error("flythrough needs a path of non-zero length");
   const Lens lens = lensFromOptions(view);
   std::vector<FlightFrame> out;
-  ui::Pose pose = pilot.poseAt(0.0, +1, upHint);
-  pilot.setArcLength(0.0);
-  pilot.setPlaying(true);
-  for (int f = 0; f < frames; ++f) {
-    if (f > 0)  // the viewer's pilot advances once per displayed frame: integrate at that rate
-      for (int k = 0; k < substeps; ++k) pose = pilot.update(dt / substeps, pose);
-    out.push_back({Camera(pose, lens), pilot.arcLength()});
-  }
+  for (const FlightPose& f : flightPoses(path, frames, speedMmPerS, upFromOptions(view)))
+    out.push_back({Camera(f.pose, lens), f.arcMm});
   return out;
 }
-#else
-constexpr double kDefaultSpeedMmPerS = 15.0;  // unused without the autopilot
-
-std::vector<FlightFrame> flight(const std::vector<glm::dvec3>& path, int frames, double /*speedMmPerS*/,
-                                const ViewOptions& view) {
-  std::vector<FlightFrame> out;
-  for (const Camera& c : camerasAlongPath(path, frames, view)) out.push_back({c, -1.0});
-  return out;
-}
-#endif
 
 }  // namespace
 
@@ -75,7 +44,7 @@ void addFlythroughCommand(CLI::App& app) {
     SceneOptions scene;
     ViewOptions view;
     int frames = 24;
-    double speedMmPerS = kDefaultSpeedMmPerS;
+    double speedMmPerS = FollowerSettings{}.speedMmPerS;
     std::string mode = "preview", outDir = "out/flythrough";
   };
   auto o = std::make_shared<Options>();
@@ -108,7 +77,7 @@ void addFlythroughCommand(CLI::App& app) {
       writePng(name.str(), image);
       std::cout << name.str() << ": " << std::fixed << std::setprecision(1) << stats.ms << " ms, "
                 << 100.0 * stats.spaceTraversalShare() << "% rays traversed space";
-      if (frames[f].arcMm >= 0) std::cout << ", " << frames[f].arcMm << " mm along the path";
+      std::cout << ", " << frames[f].arcMm << " mm along the path";
       std::cout << '\n';
     }
   });

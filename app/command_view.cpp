@@ -139,6 +139,7 @@ PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headle
     vs.volume = scene.volume;
     vs.path = scene.path;
     vs.tf = scene.tf;
+    vs.tfNote = scene.tfReason;
     vs.name = scene.name;
   }
   ui::ViewerConfig config;

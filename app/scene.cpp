@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <glm/geometric.hpp>
@@ -13,8 +12,8 @@
 
 #include "app/cli_validators.h"
 #include "io/dicom_series.h"
-#include "io/path_file.h"
 #include "io/phantom_colon.h"
+#include "io/scene/scene_source.h"
 #include "io/volume_io.h"
 
 namespace corridor::app {
@@ -35,7 +34,9 @@ void addSceneOptions(CLI::App& cmd, SceneOptions& o, bool volumeRequired) {
   cmd.add_option("--series", o.seriesUid,
                  "DICOM SeriesInstanceUID to load (default: the series with most slices)");
   cmd.add_flag("--list-series", o.listSeries, "List the DICOM series in the volume directory and exit");
-  cmd.add_option("--preset", o.preset, "Built-in transfer function when no --tf: colon (default) or bronchus")
+  cmd.add_option("--preset", o.preset,
+                 "Built-in transfer function when no --tf: colon or bronchus (default: bronchus when the "
+                 "lumen reaches the top of the scan, else colon)")
       ->check(CLI::IsMember({"colon", "bronchus"}));
 }
 
@@ -132,47 +133,60 @@ std::string formatMm(const glm::dvec3& p) {
 }
 
 Scene loadScene(const SceneOptions& o) {
-  Scene s;
-  if (!o.phantom.empty() || o.volumePath.empty()) {
+  SceneRequest request;
+  const bool phantom = !o.phantom.empty() || o.volumePath.empty();
+  if (phantom) {
     auto d = parsePhantomDims(o.phantomDims);
-    ColonPhantomOptions po;
-    po.dims = glm::ivec3(d[0], d[1], d[2]);
-    po.seed = o.seed;
-    ColonPhantom ph = makeColonPhantom(po);
-    s.path = ph.centerline;
-    s.volume = std::make_shared<Volume>(std::move(ph.volume));
-    s.name = "phantom colon " + o.phantomDims;
+    request.phantom.dims = glm::ivec3(d[0], d[1], d[2]);
+    request.phantom.seed = o.seed;
   } else {
     if (o.listSeries) {
       printDicomSeries(o.volumePath, std::cout);
       throw CLI::Success();
     }
-    LoadReport report;
-    LoadOptions load;
-    load.seriesUid = o.seriesUid;
-    const bool terminal = o.showProgress && isatty(fileno(stderr));
-    if (terminal)
-      load.progress = [path = o.volumePath](double f) {
-        std::cerr << "\rloading " << path << ": " << int(f * 100) << "%" << std::flush;
-      };
-    auto start = std::chrono::steady_clock::now();
-    s.volume = std::make_shared<Volume>(loadVolume(o.volumePath, &report, load));
-    if (terminal) std::cerr << "\r\033[K";
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    for (const std::string& note : report.notes)
-      std::cerr << "corridor: note: " << o.volumePath << ": " << note << "\n";
-    if (seconds > 1.0 || report.format == "DICOM series")
-      std::cerr << "corridor: loaded " << o.volumePath << " (" << report.format << ", " << s.volume->dims.x
-                << "x" << s.volume->dims.y << "x" << s.volume->dims.z << ", " << s.volume->spacing.x << "x"
-                << s.volume->spacing.y << "x" << s.volume->spacing.z << " mm) in " << seconds << " s\n";
-    s.name = o.volumePath;
+    request.volumePath = o.volumePath;
+    request.seriesUid = o.seriesUid;
   }
-  if (!o.pathFile.empty()) s.path = loadPath(o.pathFile);
-  if (!o.tfPath.empty())
-    s.tf = TransferFunction::load(o.tfPath);
-  else
-    s.tf = TransferFunction::presetNamed(o.preset);
+  request.pathFile = o.pathFile;
+  request.tfPath = o.tfPath;
+  request.preset = o.preset;
+  const bool terminal = !phantom && o.showProgress && isatty(fileno(stderr));
+  LoadProgress progress;
+  if (terminal)
+    progress = [path = o.volumePath](double f) {
+      std::cerr << "\rloading " << path << ": " << int(f * 100) << "%" << std::flush;
+    };
+  OpenedScene opened = openScene(request, progress);
+  if (terminal) std::cerr << "\r\033[K";
+  Scene s;
+  s.volume = opened.volume;
+  s.path = std::move(opened.path);
+  s.tf = std::move(opened.transfer.tf);
+  s.tfReason = opened.transfer.reason;
+  s.tfUserChosen = opened.transfer.userChosen;
+  s.gas = opened.gas;
+  if (phantom) {
+    s.name = "phantom colon " + o.phantomDims;
+    return s;
+  }
+  s.name = o.volumePath;
+  const LoadReport& report = opened.report;
+  for (const std::string& note : report.notes)
+    std::cerr << "corridor: note: " << o.volumePath << ": " << note << "\n";
+  if (opened.readS > 1.0 || report.format == "DICOM series")
+    std::cerr << "corridor: loaded " << o.volumePath << " (" << report.format << ", " << s.volume->dims.x
+              << "x" << s.volume->dims.y << "x" << s.volume->dims.z << ", " << s.volume->spacing.x << "x"
+              << s.volume->spacing.y << "x" << s.volume->spacing.z << " mm) in " << opened.readS << " s\n";
+  if (!s.tfUserChosen) std::cerr << "corridor: note: " << o.volumePath << ": " << s.tfReason << "\n";
   return s;
+}
+
+void adoptPath(Scene& scene, std::vector<glm::dvec3> path) {
+  scene.path = std::move(path);
+  if (scene.tfUserChosen) return;
+  TransferChoice choice = chooseTransferFunction("", "", *scene.volume, scene.path, scene.gas);
+  scene.tf = std::move(choice.tf);
+  scene.tfReason = choice.reason;
 }
 
 Camera cameraOnPath(const std::vector<glm::dvec3>& path, size_t i, glm::dvec3& up, const ViewOptions& view) {
@@ -209,19 +223,35 @@ std::vector<Camera> camerasAlongPath(const std::vector<glm::dvec3>& path, int fr
   return cameras;
 }
 
+std::optional<glm::dvec3> upFromOptions(const ViewOptions& v) {
+  if (v.up.size() != 3) return std::nullopt;
+  return glm::dvec3(v.up[0], v.up[1], v.up[2]);
+}
+
 Camera cameraFromOptions(const ViewOptions& v, const Scene& scene) {
-  glm::dvec3 up = v.up.size() == 3 ? glm::dvec3(v.up[0], v.up[1], v.up[2]) : glm::dvec3(0, 0, 1);
   if (v.camera.size() != 3 || v.look.size() != 3) {
-    if (scene.path.size() < 2)
-      throw std::runtime_error("--camera and --look are needed (no path to start on)");
-    return cameraOnPath(scene.path, 0, up, v);
+    if (!scene.volume) throw std::runtime_error("--camera and --look are needed (no scene to start in)");
+    SceneRequest request;
+    request.up = upFromOptions(v);
+    request.lens = lensFromOptions(v);
+    return startCamera(request, *scene.volume, scene.path, scene.gas);
   }
+  const glm::dvec3 up = upFromOptions(v).value_or(glm::dvec3(0, 0, 1));
   for (const std::vector<double>* vec : {&v.camera, &v.look, &v.up})
     for (double c : *vec)
       if (!std::isfinite(c)) throw std::runtime_error("--camera, --look and --up need finite numbers");
   glm::dvec3 eye(v.camera[0], v.camera[1], v.camera[2]), look(v.look[0], v.look[1], v.look[2]);
   if (glm::length(look - eye) == 0) throw std::runtime_error("--camera and --look must differ");
   return Camera(CameraPose{eye, look - eye, up}, lensFromOptions(v));
+}
+
+std::vector<Camera> flightCameras(const std::vector<glm::dvec3>& path, int frames, const ViewOptions& view,
+                                  double speedMmPerS) {
+  const Lens lens = lensFromOptions(view);
+  std::vector<Camera> cameras;
+  for (const FlightPose& f : flightPoses(path, frames, speedMmPerS, upFromOptions(view)))
+    cameras.emplace_back(f.pose, lens);
+  return cameras;
 }
 
 Lens lensFromOptions(const ViewOptions& view) {

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "io/scene/centerline_follower.h"
+#include "io/scene/scan_start.h"
 #include "io/volume_header.h"
 #include "renderer/camera.h"
 #include "renderer/render_settings.h"
@@ -31,10 +33,14 @@ struct SceneOptions {
   bool showProgress = true;  // loading progress on stderr when it is a terminal
 };
 
+// The scene module's scene (io/scene/scene_source.h) as the commands use it.
 struct Scene {
   std::shared_ptr<const Volume> volume;
   std::vector<glm::dvec3> path;  // centerline, may be empty for files without --path
   TransferFunction tf;
+  std::string tfReason;       // why this transfer function (the scene rule); a note on stderr for scans
+  bool tfUserChosen = false;  // --tf or --preset
+  ScanStart gas;              // the largest gas region, looked for when there is no path
   std::string name;
 };
 
@@ -53,9 +59,13 @@ struct ViewOptions {
 
 void addSceneOptions(CLI::App& cmd, SceneOptions& options, bool volumeRequired = false);
 void addViewOptions(CLI::App& cmd, ViewOptions& options);
-// Loads the volume (progress on stderr when it is a terminal; notes from the loader on stderr).
-// With listSeries set, prints the DICOM series and throws CLI::Success.
+// Opens the scene by the scene module's rule (openScene: volume, path, transfer function and why),
+// with progress on stderr when it is a terminal and the loader's notes on stderr. With listSeries set,
+// prints the DICOM series and throws CLI::Success.
 Scene loadScene(const SceneOptions& options);
+// Gives the scene a path found after loading (e.g. a computed centerline) and, unless the user chose
+// the transfer function, applies the rule again with it, as the viewer does when its centerline is in.
+void adoptPath(Scene& scene, std::vector<glm::dvec3> path);
 void printDicomSeries(const std::string& directory, std::ostream& out);
 // Loads one volume file or DICOM directory (seriesUid empty: the largest series), printing the
 // loader's notes as `corridor: note: <path>: ...` lines on stderr. For commands that need no scene.
@@ -78,11 +88,20 @@ std::vector<int> parsePhantomDims(const std::string& text);
 RenderSettings boundFrameWork(RenderSettings settings, const Renderer& renderer, std::ostream& notes);
 // Camera at path point i, looking ahead along the path; `up` is carried from frame to frame.
 Camera cameraOnPath(const std::vector<glm::dvec3>& path, size_t i, glm::dvec3& up, const ViewOptions& view);
+// --camera/--look (and --up) when given; otherwise the scene rule's start camera (startCamera: the
+// start of the path, else the largest gas region, else the volume's centre) through the options' lens.
 Camera cameraFromOptions(const ViewOptions& view, const Scene& scene);
+// The flight every command shares (flightPoses: the viewer's autopilot at speedMmPerS, `frames`
+// poses at equal time steps from the path's start to its end), through the options' lens and --up.
+// This is what bench can fly instead of camerasAlongPath.
+std::vector<Camera> flightCameras(const std::vector<glm::dvec3>& path, int frames, const ViewOptions& view,
+                                  double speedMmPerS = FollowerSettings{}.speedMmPerS);
 // `frames` cameras spread evenly along the path, stopping about 12 mm before its end so the last view
 // still looks down the lumen; the up vector is carried from frame to frame (from --up, else +z).
 std::vector<Camera> camerasAlongPath(const std::vector<glm::dvec3>& path, int frames,
                                      const ViewOptions& view);
+// --up, when given.
+std::optional<glm::dvec3> upFromOptions(const ViewOptions& view);
 // The projection and its field of view (or parallel width) from the options.
 Lens lensFromOptions(const ViewOptions& view);
 RenderSettings settingsFromOptions(const ViewOptions& view);

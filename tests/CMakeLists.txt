@@ -12,6 +12,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.cmake)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/CMakeLists.txt)
   add_subdirectory(io)
 endif()
+add_subdirectory(scene)  # the scene module: the follower, the scene rule, the no-viewer build
 if(CORRIDOR_BUILD_VIEWER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/CMakeLists.txt)
   add_subdirectory(viewer)
 endif()

@@ -24,10 +24,9 @@ add_test(NAME cli.report_folder COMMAND ${CMAKE_COMMAND} -DDIR=${CLI_OUT}/report
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_report_folder.cmake)
 set_tests_properties(cli.report_folder PROPERTIES LABELS "cli;report" FIXTURES_REQUIRED report_folder)
 # flythrough: three frames from the path's start to its end; `sh -c` so the exit status is checked too.
-# With the viewer built the autopilot flies, and each frame reports its arc length along the path.
-if(CORRIDOR_BUILD_VIEWER)
-  set(FLIGHT_ARC ", 0.0 mm along the path\n.*frame_0001.png: .*, [1-9][0-9.]* mm along the path\n")
-endif()
+# The scene module's follower (the viewer's autopilot) flies, with or without the viewer built, and
+# each frame reports its arc length along the path.
+set(FLIGHT_ARC ", 0.0 mm along the path\n.*frame_0001.png: .*, [1-9][0-9.]* mm along the path\n")
 add_test(NAME cli.flythrough COMMAND sh -c "\"$0\" \"$@\" && echo 'flythrough exit 0'" ${CORRIDOR_EXE} flythrough
   --phantom colon --dims 64x40x52 --frames 3 --size 48x48 -o ${CLI_OUT}/flythrough)
 set_tests_properties(cli.flythrough PROPERTIES LABELS "cli"

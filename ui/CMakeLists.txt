@@ -1,6 +1,6 @@
-# The viewer. corridor_ui_core is plain C++ (navigation, autopilot, Auto-mode timing, the render
-# worker, the scan loader thread) and is tested headless; corridor_ui adds ImGui, the GL frame path, the GLFW window and the
-# OSMesa offscreen context.
+# The viewer. corridor_ui_core is plain C++ (navigation, the autopilot, which is corridor_scene's
+# centerline follower, Auto-mode timing, the render worker, the scan loader thread) and is tested
+# headless; corridor_ui adds ImGui, the GL frame path, the GLFW window and the OSMesa offscreen context.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
@@ -8,10 +8,10 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(Threads REQUIRED)
 
 add_library(corridor_ui_core STATIC
-  input_events.cpp fly_camera.cpp lumen_guard.cpp autopilot.cpp auto_mode.cpp render_worker.cpp
-  navigator.cpp scene_loader.cpp frame_budget.cpp viewer_report.cpp scan_start.cpp)
+  input_events.cpp fly_camera.cpp lumen_guard.cpp auto_mode.cpp render_worker.cpp
+  navigator.cpp scene_loader.cpp frame_budget.cpp viewer_report.cpp)
 target_include_directories(corridor_ui_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(corridor_ui_core PUBLIC corridor_renderer corridor_io Threads::Threads
+target_link_libraries(corridor_ui_core PUBLIC corridor_renderer corridor_io corridor_scene Threads::Threads
   PRIVATE corridor_warnings)
 
 # Our own build of the ImGui OpenGL3 backend: the prebuilt one in libimgui.a finds GL through GLX

@@ -7,11 +7,11 @@
 #include <stdexcept>
 
 #include "io/lumen_centerline.h"
-#include "io/path_file.h"
+#include "io/scene/centerline_follower.h"
+#include "io/scene/scan_start.h"
+#include "io/scene/scene_source.h"
 #include "io/volume_io.h"
-#include "ui/autopilot.h"
 #include "ui/lumen_guard.h"
-#include "ui/scan_start.h"
 
 namespace corridor::ui {
 
@@ -25,25 +25,6 @@ double secondsSince(Clock::time_point start) {
 
 double nowS() {
   return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
-}
-
-// Shares of the overall fraction, from the chest CT: reading and the centerline take about the
-// same time, classification (cells and gradients) a little less.
-
-Camera cameraAtPathStart(const std::vector<glm::dvec3>& path, const Lens& lens) {
-  Autopilot pilot{CenterlinePath(path)};
-  // Anterior up (-y in LPS) when the path runs head-to-foot, as a bronchoscopist holds the scope;
-  // otherwise +z up, as for the colon.
-  glm::dvec3 along = pilot.path().at(std::min(10.0, pilot.path().length())) - pilot.path().at(0);
-  bool vertical = glm::length(along) > 0 && std::abs(glm::normalize(along).z) > 0.8;
-  Pose start = pilot.poseAt(0, 1, vertical ? glm::dvec3(0, -1, 0) : glm::dvec3(0, 0, 1));
-  return Camera(start, lens);
-}
-
-Camera cameraAtVolumeCentre(const Volume& volume, const Lens& lens) {
-  return Camera(
-      CameraPose{0.5 * (volume.worldMin() + volume.worldMax()), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1)},
-      lens);
 }
 
 // The path without its leading and trailing points that fail keep; unchanged when fewer than 2 remain.
@@ -71,16 +52,6 @@ std::string knownAbout(const Volume& v, const LoadReport& report) {
 
 }  // namespace
 
-std::string choosePreset(const Volume& volume, const std::vector<glm::dvec3>& path, std::string* why) {
-  constexpr double kNearFaceMm = 5.0;
-  double top = volume.worldMax().z;
-  bool airway = path.size() >= 2 && (top - path.front().z < kNearFaceMm || top - path.back().z < kNearFaceMm);
-  if (why)
-    *why = airway ? "bronchoscopy preset: the lumen leaves the top of the scan (an airway)"
-                  : "colonoscopy preset: the lumen is closed inside the scan";
-  return airway ? "bronchus" : "colon";
-}
-
 std::vector<glm::dvec3> trimToWallDistance(const Centerline& centerline, double clearanceMm) {
   const std::vector<glm::dvec3>& path = centerline.points;
   if (centerline.wallDistanceMm.size() != path.size()) return path;
@@ -106,57 +77,39 @@ std::unique_ptr<LoadedPath> loadProgressively(
   if (request.volumePath.empty()) throw std::runtime_error("no volume path given");
   auto scene = std::make_unique<LoadedScene>();
   ViewerScene& vs = scene->scene;
-  vs.name = request.volumePath;
+  // The scene module's steps (io/scene/scene_source.h), with this loader's classification between
+  // them: the same rule for the transfer function and the start camera as every command.
+  SceneRequest sceneRequest;
+  sceneRequest.volumePath = request.volumePath;
+  sceneRequest.seriesUid = request.seriesUid;
+  sceneRequest.pathFile = request.pathFile;
+  sceneRequest.tfPath = request.tfPath;
+  sceneRequest.preset = request.preset;
+  if (request.startCamera) sceneRequest.startPose = request.startCamera->pose();
+  sceneRequest.lens = request.lens;
 
-  auto start = Clock::now();
   report("reading", 0.0);
-  LoadReport loadReport;
-  LoadOptions load;
-  load.seriesUid = request.seriesUid;
-  load.progress = [&](double f) { report("reading", kRead * f); };
-  auto volume = std::make_shared<Volume>(loadVolume(request.volumePath, &loadReport, load));
-  scene->readS = secondsSince(start);
-  for (const std::string& note : loadReport.notes) scene->notes.push_back(request.volumePath + ": " + note);
+  SceneVolume read = readSceneVolume(sceneRequest, [&](double f) { report("reading", kRead * f); });
+  scene->readS = read.readS;
+  for (const std::string& note : read.report.notes) scene->notes.push_back(request.volumePath + ": " + note);
+  const std::shared_ptr<const Volume> volume = read.volume;
   vs.volume = volume;
-  known = knownAbout(*volume, loadReport);
+  vs.name = request.volumePath;
+  vs.path = std::move(read.path);
+  known = knownAbout(*volume, read.report);
   report("classifying", kRead);
 
-  start = Clock::now();
-  const bool userTf = !request.tfPath.empty() || !request.preset.empty();
+  auto start = Clock::now();
   ScanStart gas;
-  if (!request.pathFile.empty()) {
-    vs.path = loadPath(request.pathFile);
-  } else {
-    gas = findScanStart(*volume);
-  }
-  if (!request.tfPath.empty()) {
-    vs.tf = TransferFunction::load(request.tfPath);
-    vs.tfNote = "transfer function from " + request.tfPath;
-  } else if (!request.preset.empty()) {
-    vs.tf = TransferFunction::presetNamed(request.preset);
-    vs.tfNote = request.preset + " preset (chosen by the user)";
-  } else if (!vs.path.empty()) {
-    vs.tf = TransferFunction::presetNamed(choosePreset(*volume, vs.path, &vs.tfNote));
-  } else {
-    // Until the centerline is in: the same airway rule on the largest gas region.
-    bool airway = gas.found && gas.touchesTop;
-    vs.tf = TransferFunction::presetNamed(airway ? "bronchus" : "colon");
-    vs.tfNote = airway ? "bronchoscopy preset: the largest gas region leaves the top of the scan (an airway)"
-                       : "colonoscopy preset: the largest gas region is closed inside the scan";
-  }
+  if (vs.path.empty()) gas = findScanStart(*volume);
+  TransferChoice transfer = chooseTransferFunction(request.tfPath, request.preset, *volume, vs.path, gas);
+  vs.tf = transfer.tf;
+  vs.tfNote = transfer.reason;
   scene->worker = std::make_unique<RenderWorker>(volume, vs.tf, /*deferGradients=*/true);
   std::shared_ptr<const CellGrid> cells = scene->worker->cells();
   scene->classifyS = secondsSince(start);
   if (vs.path.size() >= 2) vs.path = trimToFreeSpace(vs.path, LumenGuard(volume, cells, 0.0));
-  if (request.startCamera) {
-    vs.startCamera = *request.startCamera;
-  } else if (vs.path.size() >= 2) {
-    vs.startCamera = cameraAtPathStart(vs.path, request.lens);
-  } else if (gas.found) {
-    vs.startCamera = Camera(CameraPose{gas.position, gas.forward, gas.up}, request.lens);
-  } else {
-    vs.startCamera = cameraAtVolumeCentre(*volume, request.lens);
-  }
+  vs.startCamera = startCamera(sceneRequest, *volume, vs.path, gas);
   const bool findCenterline = request.pathFile.empty();
   scene->centerlinePending = findCenterline;
   std::ostringstream line;
@@ -188,9 +141,12 @@ std::unique_ptr<LoadedPath> loadProgressively(
   }
   out->centerlineS = secondsSince(start);
   if (out->path.size() >= 2) {
-    out->startCamera =
-        request.startCamera ? *request.startCamera : cameraAtPathStart(out->path, request.lens);
-    if (!userTf) out->preset = choosePreset(*volume, out->path, &out->tfNote);
+    out->startCamera = startCamera(sceneRequest, *volume, out->path, gas);
+    if (!transfer.userChosen) {
+      transfer = chooseTransferFunction("", "", *volume, out->path, gas);
+      out->preset = transfer.preset;
+      out->tfNote = transfer.reason;
+    }
   }
   std::ostringstream summary;
   summary.setf(std::ios::fixed);

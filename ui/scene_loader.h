@@ -1,10 +1,12 @@
 #pragma once
-// Opening a scan for the viewer off the UI thread: read the volume (io/loadVolume), choose the
-// transfer function, build the render worker (classification) for it, and find its lumen centerline
-// when no path file is given (io/findLumenCenterline, automatic seed). The window keeps drawing
-// meanwhile; the old volume stays usable until the new one is ready and stays loaded when it fails.
-// SceneLoader hands the scene over as soon as the volume can be rendered, flyable by hand from the
-// centre of its largest gas region (ui/scan_start), and the centerline later, when it is found.
+// Opening a scan for the viewer off the UI thread, by the scene module's steps and rule
+// (io/scene/scene_source.h: the same transfer function and start camera as every command): read the
+// volume, choose the transfer function (chooseTransferFunction, with its reason), build the render
+// worker (classification) for it, and find its lumen centerline when no path file is given
+// (io/findLumenCenterline, automatic seed). The window keeps drawing meanwhile; the old volume stays
+// usable until the new one is ready and stays loaded when it fails. SceneLoader hands the scene over
+// as soon as the volume can be rendered, flyable by hand from the centre of its largest gas region
+// (io/scene/scan_start.h), and the centerline later, when it is found.
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -15,6 +17,7 @@
 #include <vector>
 
 #include "io/lumen_centerline.h"
+#include "io/scene/transfer_choice.h"
 #include "renderer/camera.h"
 #include "ui/lumen_guard.h"
 #include "ui/render_worker.h"
@@ -26,7 +29,7 @@ struct SceneLoadRequest {
   std::string volumePath;             // DICOM directory or volume file (see io/volume_io.h)
   std::string seriesUid;              // DICOM: series to load; empty: the largest
   std::string tfPath;                 // transfer-function file; empty: a preset
-  std::string preset;                 // "colon" | "bronchus"; empty: chosen by choosePreset()
+  std::string preset;                 // "colon" | "bronchus"; empty: chosen by chooseTransferFunction()
   std::string pathFile;               // centerline file (world mm); empty: computed with an automatic seed
   Lens lens;                          // projection and field of view of the start camera
   std::optional<Camera> startCamera;  // user's --camera/--look; none: at the start of the centerline
@@ -50,13 +53,6 @@ struct LoadedScene {
   std::string summary;                               // one line: what was loaded, size, times
 };
 
-// Which preset a scan gets when the user chose none. The airway rule: a lumen whose centerline ends
-// within 5 mm of the superior face of the scan (largest world z; +z is superior in both DICOM LPS
-// and NIfTI RAS) is the trachea leaving the chest toward the neck, so "bronchus"; a colon is closed
-// inside the abdomen, so everything else is "colon". `why` gets one line for the panel.
-std::string choosePreset(const Volume& volume, const std::vector<glm::dvec3>& path,
-                         std::string* why = nullptr);
-
 // The autopilot flies only where the camera keeps its wall clearance: a computed centerline loses the
 // ends whose distance to the lumen wall (the centerline's own distance transform, true mm) is below
 // clearanceMm, e.g. a bronchus tip narrower than that, so a flight ends looking down the lumen rather
@@ -71,9 +67,9 @@ struct LoadCancelled {};
 
 // The centerline found after the scene was handed over.
 struct LoadedPath {
-  std::vector<glm::dvec3> path;    // trimmed to the wall clearance and free space; empty when none was found
-  Camera startCamera;              // at the start of the path (the lens of the request)
-  std::string preset, tfNote;      // choosePreset on the path; empty when the user chose the function
+  std::vector<glm::dvec3> path;  // trimmed to the wall clearance and free space; empty when none was found
+  Camera startCamera;            // at the start of the path (the lens of the request)
+  std::string preset, tfNote;    // chooseTransferFunction on the path; empty when the user chose the function
   std::vector<std::string> notes;  // e.g. why there is no centerline
   double centerlineS = 0;
   std::string summary;  // one line

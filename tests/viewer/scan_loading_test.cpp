@@ -16,10 +16,10 @@
 
 #include "air_box.h"
 #include "io/phantom_colon.h"
+#include "io/scene/scan_start.h"
 #include "io/volume_io.h"
 #include "small_colon_scene.h"
 #include "ui/lumen_guard.h"
-#include "ui/scan_start.h"
 #include "ui/scene_loader.h"
 #include "ui/viewer_app.h"
 #include "ui/viewer_run.h"

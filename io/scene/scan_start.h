@@ -7,7 +7,7 @@
 
 #include "renderer/volume.h"
 
-namespace corridor::ui {
+namespace corridor {
 
 struct ScanStart {
   bool found = false;        // false: no gas region inside the body; position is the volume's centre
@@ -22,4 +22,4 @@ struct ScanStart {
 // of the volume (the air around the body does) and its mean is below -900 HU.
 ScanStart findScanStart(const Volume& volume, double airBelowHu = -800);
 
-}  // namespace corridor::ui
+}  // namespace corridor

@@ -1,10 +1,11 @@
-#include "ui/autopilot.h"
+#include "io/scene/centerline_follower.h"
 
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <stdexcept>
 
-namespace corridor::ui {
+namespace corridor {
 
 CenterlinePath::CenterlinePath(const std::vector<glm::dvec3>& points) {
   for (const glm::dvec3& p : points) {
@@ -44,7 +45,7 @@ double CenterlinePath::nearestArcLength(const glm::dvec3& p) const {
   return best;
 }
 
-void Autopilot::setPlaying(bool playing) {
+void CenterlineFollower::setPlaying(bool playing) {
   // Play at the end of the path in the current direction starts over from the other end.
   if (playing && !playing_) {
     if (direction_ > 0 && s_ >= path_.length()) s_ = 0;
@@ -53,7 +54,7 @@ void Autopilot::setPlaying(bool playing) {
   playing_ = playing && !path_.empty();
 }
 
-void Autopilot::setArcLength(double s) {
+void CenterlineFollower::setArcLength(double s) {
   s_ = std::clamp(s, 0.0, path_.length());
 }
 
@@ -70,8 +71,8 @@ glm::dvec3 perpendicularUp(const glm::dvec3& forward, const glm::dvec3& hint) {
 
 }  // namespace
 
-Pose Autopilot::poseAt(double s, int direction, const glm::dvec3& upHint) const {
-  Pose p;
+CameraPose CenterlineFollower::poseAt(double s, int direction, const glm::dvec3& upHint) const {
+  CameraPose p;
   p.position = path_.at(s);
   glm::dvec3 aim = path_.lookAheadMean(s, direction, settings.lookAheadMm) - p.position;
   if (glm::length(aim) < 1e-6) aim = p.position - path_.lookAheadMean(s, -direction, settings.lookAheadMm);
@@ -80,13 +81,13 @@ Pose Autopilot::poseAt(double s, int direction, const glm::dvec3& upHint) const 
   return p;
 }
 
-Pose Autopilot::update(double dt, const Pose& current) {
+CameraPose CenterlineFollower::update(double dt, const CameraPose& current) {
   if (!playing_ || dt <= 0) return current;
   glm::dvec3 offset = current.position - path_.at(s_);
   s_ = std::clamp(s_ + direction_ * settings.speedMmPerS * dt, 0.0, path_.length());
   if ((direction_ > 0 && s_ >= path_.length()) || (direction_ < 0 && s_ <= 0)) playing_ = false;
 
-  Pose next;
+  CameraPose next;
   // Exponential approach with time constants, so the motion is the same at any frame rate.
   double keep = std::exp(-dt / settings.returnTimeS);
   next.position = path_.at(s_) + offset * keep;
@@ -106,4 +107,46 @@ Pose Autopilot::update(double dt, const Pose& current) {
   return next;
 }
 
-}  // namespace corridor::ui
+glm::dvec3 defaultUpForPath(const CenterlinePath& path) {
+  const glm::dvec3 along = path.at(std::min(10.0, path.length())) - path.at(0);
+  const bool vertical = glm::length(along) > 0 && std::abs(glm::normalize(along).z) > 0.8;
+  return vertical ? glm::dvec3(0, -1, 0) : glm::dvec3(0, 0, 1);
+}
+
+namespace {
+
+CenterlineFollower followerOn(const std::vector<glm::dvec3>& path) {
+  CenterlineFollower follower{CenterlinePath(path)};
+  if (follower.path().empty())
+    throw std::runtime_error("path: it needs two distinct waypoints (zero length)");
+  return follower;
+}
+
+}  // namespace
+
+CameraPose startPoseOnPath(const std::vector<glm::dvec3>& path, std::optional<glm::dvec3> up) {
+  const CenterlineFollower follower = followerOn(path);
+  return follower.poseAt(0.0, +1, up.value_or(defaultUpForPath(follower.path())));
+}
+
+std::vector<FlightPose> flightPoses(const std::vector<glm::dvec3>& path, int frames, double speedMmPerS,
+                                    std::optional<glm::dvec3> up, double updateHz) {
+  CenterlineFollower follower = followerOn(path);
+  if (!(speedMmPerS > 0) || !(updateHz > 0))
+    throw std::runtime_error("flight: speed and rate must be positive");
+  follower.settings.speedMmPerS = speedMmPerS;
+  const double dt = frames > 1 ? follower.path().length() / speedMmPerS / double(frames - 1) : 0.0;
+  const int substeps = std::max(1, int(std::ceil(dt / (1.0 / updateHz))));
+  std::vector<FlightPose> out;
+  CameraPose pose = follower.poseAt(0.0, +1, up.value_or(defaultUpForPath(follower.path())));
+  follower.setArcLength(0.0);
+  follower.setPlaying(true);
+  for (int f = 0; f < frames; ++f) {
+    if (f > 0)  // the viewer's follower advances once per displayed frame: integrate at that rate
+      for (int k = 0; k < substeps; ++k) pose = follower.update(dt / substeps, pose);
+    out.push_back({pose, follower.arcLength(), dt * f});
+  }
+  return out;
+}
+
+}  // namespace corridor

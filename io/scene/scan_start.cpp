@@ -1,4 +1,4 @@
-#include "ui/scan_start.h"
+#include "io/scene/scan_start.h"
 
 #include <algorithm>
 #include <array>
@@ -7,7 +7,7 @@
 #include <glm/geometric.hpp>
 #include <vector>
 
-namespace corridor::ui {
+namespace corridor {
 
 namespace {
 
@@ -159,4 +159,4 @@ ScanStart findScanStart(const Volume& volume, double airBelowHu) {
   return out;
 }
 
-}  // namespace corridor::ui
+}  // namespace corridor

@@ -1,0 +1,6 @@
+# The scene module: one request (scan or phantom, path, transfer function, camera) to one scene, and
+# the centerline follower every flight uses. Below ui/ and app/, so the viewer and every command share
+# it, also in builds without the viewer. Plain C++ on io's public loaders; no VTK here.
+add_library(corridor_scene STATIC scene_source.cpp transfer_choice.cpp scan_start.cpp centerline_follower.cpp)
+target_include_directories(corridor_scene PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(corridor_scene PUBLIC corridor_io corridor_renderer PRIVATE corridor_warnings)

@@ -1,0 +1,73 @@
+#include "io/scene/scene_source.h"
+
+#include <chrono>
+#include <iomanip>
+#include <sstream>
+
+#include "io/path_file.h"
+#include "io/scene/centerline_follower.h"
+
+namespace corridor {
+
+namespace {
+
+std::string phantomName(const glm::ivec3& dims) {
+  return "phantom colon " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+         std::to_string(dims.z);
+}
+
+}  // namespace
+
+SceneVolume readSceneVolume(const SceneRequest& request, const LoadProgress& progress) {
+  SceneVolume out;
+  const auto start = std::chrono::steady_clock::now();
+  if (request.volumePath.empty()) {
+    ColonPhantom phantom = makeColonPhantom(request.phantom);
+    out.path = std::move(phantom.centerline);
+    out.volume = std::make_shared<Volume>(std::move(phantom.volume));
+    out.name = phantomName(request.phantom.dims);
+  } else {
+    LoadOptions load;
+    load.seriesUid = request.seriesUid;
+    load.progress = progress;
+    out.volume = std::make_shared<Volume>(loadVolume(request.volumePath, &out.report, load));
+    out.name = request.volumePath;
+  }
+  out.readS = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!request.pathFile.empty()) out.path = loadPath(request.pathFile);
+  return out;
+}
+
+Camera startCamera(const SceneRequest& request, const Volume& volume, const std::vector<glm::dvec3>& path,
+                   const ScanStart& gas) {
+  if (request.startPose) return Camera(*request.startPose, request.lens);
+  if (!CenterlinePath(path).empty()) return Camera(startPoseOnPath(path, request.up), request.lens);
+  if (gas.found) return Camera(CameraPose{gas.position, gas.forward, gas.up}, request.lens);
+  return Camera(
+      CameraPose{0.5 * (volume.worldMin() + volume.worldMax()), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1)},
+      request.lens);
+}
+
+std::string startCameraReason(const SceneRequest& request, const std::vector<glm::dvec3>& path,
+                              const ScanStart& gas) {
+  if (request.startPose) return "camera from the command line";
+  if (!CenterlinePath(path).empty()) return "camera at the start of the path, looking along it";
+  if (gas.found) {
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(1) << "camera in the largest gas region (" << gas.regionMl << " ml)";
+    return s.str();
+  }
+  return "camera at the centre of the volume (no path and no gas region inside the scan)";
+}
+
+OpenedScene openScene(const SceneRequest& request, const LoadProgress& progress) {
+  OpenedScene out;
+  static_cast<SceneVolume&>(out) = readSceneVolume(request, progress);
+  if (CenterlinePath(out.path).empty()) out.gas = findScanStart(*out.volume);
+  out.transfer = chooseTransferFunction(request.tfPath, request.preset, *out.volume, out.path, out.gas);
+  out.start = startCamera(request, *out.volume, out.path, out.gas);
+  out.startReason = startCameraReason(request, out.path, out.gas);
+  return out;
+}
+
+}  // namespace corridor
