@@ -81,7 +81,7 @@ void addBenchCommand(CLI::App& app) {
         for (size_t i = 0; i < all.size() && int(cameras.size()) < o->frames; i += size_t(o->stride))
           cameras.push_back(all[i]);
       } else {
-        cameras = camerasAlongPath(scene.path, o->frames, o->view);
+        cameras = flightCameras(scene.path, o->frames, o->view);  // the viewer's autopilot flight
       }
       if (cameras.empty()) throw std::runtime_error("bench needs --path or --camera/--look");
     }
