@@ -64,6 +64,8 @@ add_subdirectory(io/scene)  # corridor_scene: one scene and one flight for the v
 if(CORRIDOR_BUILD_VIEWER)
   add_subdirectory(shaders)
   add_subdirectory(ui)
+else()
+  add_subdirectory(ui/reading)  # window-free: `corridor coverage` flies without the viewer too
 endif()
 add_subdirectory(app)
 

@@ -16,8 +16,8 @@ int main(int argc, char** argv) {
 #ifdef CORRIDOR_HAS_VIEWER
   corridor::app::addViewCommand(app);
   corridor::app::addScreenshotCommand(app);
-  corridor::app::addCoverageCommand(app);
 #endif
+  corridor::app::addCoverageCommand(app);
   corridor::app::addFlythroughCommand(app);
   corridor::app::addReportCommand(app);
   return corridor::app::runCommandLine(app, argc, argv, std::cerr);
