@@ -17,6 +17,7 @@
 #include "air_box.h"
 #include "io/phantom_colon.h"
 #include "io/scene/scan_start.h"
+#include "io/scene/scene_source.h"
 #include "io/volume_io.h"
 #include "small_colon_scene.h"
 #include "ui/lumen_guard.h"
@@ -193,6 +194,36 @@ TEST(ViewerLoad, TheSceneComesBeforeItsCenterline) {
   ASSERT_TRUE(path);
   EXPECT_GE(path->path.size(), 50u);
   EXPECT_EQ(path->preset, "colon");
+}
+
+// One rule: the viewer's loader and the commands' openScene give the same transfer function, reason
+// and start camera for the same scan (the small colon written to disk), before and after its centerline.
+TEST(ViewerLoad, TheLoaderAndTheCommandsApplyOneSceneRule) {
+  fs::path file = tempDir() / "one-rule.mha";
+  saveVolumeMha(file.string(), *makeSmallColonScene().volume);
+  SceneLoadRequest request;
+  request.volumePath = file.string();
+  request.lens.verticalFovDeg = 60.0;
+  SceneLoader loader(request);
+  while (!loader.finished()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_TRUE(loader.error().empty()) << loader.error();
+  std::unique_ptr<LoadedScene> scene = loader.takeScene();
+  std::unique_ptr<LoadedPath> path = loader.takePath();
+  ASSERT_TRUE(scene && path);
+
+  SceneRequest commands;
+  commands.volumePath = file.string();
+  commands.lens.verticalFovDeg = 60.0;
+  const OpenedScene opened = openScene(commands);  // what render, bench, flythrough, report use
+  EXPECT_EQ(scene->scene.tfNote, opened.transfer.reason);
+  EXPECT_EQ(scene->scene.tf.points().size(), opened.transfer.tf.points().size());
+  EXPECT_EQ(scene->scene.startCamera, opened.start);
+  // With the centerline in, both apply the rule to the path.
+  ASSERT_GE(path->path.size(), 2u);
+  const TransferChoice onPath = chooseTransferFunction("", "", *opened.volume, path->path, opened.gas);
+  EXPECT_EQ(path->preset, onPath.preset);
+  EXPECT_EQ(path->tfNote, onPath.reason);
+  EXPECT_EQ(path->startCamera, startCamera(commands, *opened.volume, path->path, opened.gas));
 }
 
 TEST(ViewerLoad, ScanStartIsTheDeepestPointOfTheLargestEnclosedGasRegion) {
