@@ -60,9 +60,12 @@ endif()
 
 add_subdirectory(renderer)
 add_subdirectory(io)
+add_subdirectory(io/scene)  # corridor_scene: one scene and one flight for the viewer and every command
 if(CORRIDOR_BUILD_VIEWER)
   add_subdirectory(shaders)
   add_subdirectory(ui)
+else()
+  add_subdirectory(ui/reading)  # window-free: `corridor coverage` flies without the viewer too
 endif()
 add_subdirectory(app)
 
