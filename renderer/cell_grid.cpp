@@ -69,13 +69,19 @@ void CellGrid::classify(const Volume& volume, const TransferLut& lut, int thread
     runs.emplace_back(i - TransferLut::kOffset, end - TransferLut::kOffset);
     i = end + 1;
   }
+  // The margin m (TransferLut::classifyMarginHu) widens it to [lo - m, hi + m]: lo > first + m - 1 and
+  // hi < last - m + 1, the table's own ends clamping as before.
+  const int grow = lut.classifyMarginHu - 1;
   int runLo[kMaxRuns], runHi[kMaxRuns];
   for (size_t r2 = 0; r2 < kMaxRuns; ++r2) {
     const bool used = r2 < runs.size();
     runLo[r2] = !used                                     ? 0
                 : runs[r2].first == -TransferLut::kOffset ? std::numeric_limits<int>::min()
-                                                          : runs[r2].first;
-    runHi[r2] = used ? runs[r2].second : std::numeric_limits<int>::min();  // unused: no hi is below
+                                                          : runs[r2].first + grow;
+    runHi[r2] = !used ? std::numeric_limits<int>::min()
+                : runs[r2].second == TransferLut::kSize - 1 - TransferLut::kOffset
+                    ? std::numeric_limits<int>::max()
+                    : runs[r2].second - grow;
   }
 
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
@@ -100,8 +106,8 @@ void CellGrid::classify(const Volume& volume, const TransferLut& lut, int thread
           for (int i = 0; i < cellDims_.x; ++i) {
             int lo = std::min(rowMin[i], rowMin[i + sx]);
             int hi = std::max(rowMax[i], rowMax[i + sx]);
-            // Margin of 1 HU: the interpolated value's LUT neighbour may sit one entry beyond max.
-            bool isSpace = lut.transparentOver(lo - 1, hi + 1);
+            // The margin covers the segment table's nodes around a value (at least 1 HU).
+            bool isSpace = lut.transparentOver(lo - lut.classifyMarginHu, hi + lut.classifyMarginHu);
             out[i] = isSpace ? 0 : 1;
             space += isSpace;
           }

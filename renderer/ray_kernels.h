@@ -2,6 +2,11 @@
 // Private to the renderer: the per-sample code every mode shares. Basic and the skipping modes call
 // the same locate/trilinear/composite functions on the same sample positions, which (with
 // -ffp-contract=off) is what makes exact mode bit-identical to basic casting.
+//
+// Compositing is by segments (pre-integrated classification): the stretch from sample k to sample
+// k + 1 contributes the segment table's opacity and colour for the pair of values (v_k, v_k+1),
+// shaded with the gradient at the segment's centroid (TransferLut::segmentCentres); a ray integrated
+// from k0 composites the segments that start at k0 or later.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -30,8 +35,15 @@ struct Grid {
   int bnx = 1, bny = 1;                   // brick dims (x, y)
   const uint8_t* codes = nullptr;
   const uint8_t* brickDistance = nullptr;     // CellGrid::brickDistance
-  const float* lut = nullptr;                 // TransferLut::entries: alpha, red, green, blue per value
   const GradientBricks* gradients = nullptr;  // shading directions, built lazily per brick; shading only
+  // TransferLut::segments (alpha, opacity-weighted red, green, blue per node pair) and its node mapping.
+  const float* segments = nullptr;
+  const float* segmentCentres = nullptr;  // TransferLut::segmentCentres
+  int segmentNodes = 2;
+  float segmentLo = 0, segmentHi = 1, segmentScale = 1;
+  // False when a segment between two space cells may be visible (several transparent runs and a step
+  // longer than a voxel): then the skipping kernel composites every segment, as basic does.
+  bool spaceSegmentsVanish = true;
 };
 
 // The kernels' view of a classified volume; gradient may be null (no shading).
@@ -49,8 +61,15 @@ inline Grid makeGrid(const Volume& vol, const CellGrid& cells, const TransferLut
   g.bnx = cells.brickDims().x, g.bny = cells.brickDims().y;
   g.codes = cells.codes();
   g.brickDistance = cells.brickDistances();
-  g.lut = &lut.entries.data()->alpha;
   g.gradients = gradients;
+  g.segments = &lut.segments.data()->alpha;
+  g.segmentCentres = lut.segmentCentres.data();
+  g.segmentNodes = TransferLut::kSegmentNodes;
+  g.segmentLo = lut.segmentLoHu, g.segmentHi = lut.segmentHiHu, g.segmentScale = lut.segmentNodesPerHu;
+  // Two consecutive samples lie in cells that share a voxel when the step is under a voxel on every
+  // axis; then two space cells in a row belong to one transparent run, whose segments are all zero.
+  const double voxelMm = std::min({vol.spacing.x, vol.spacing.y, vol.spacing.z});
+  g.spaceSegmentsVanish = lut.transparentRuns <= 1 || lut.builtStepMm < 0.99 * voxelMm;
   return g;
 }
 
@@ -178,22 +197,56 @@ inline F4 interpolatedGradient(const Grid& g, const Loc& l) {
   return lerp4(lerp4(c00, c10, l.fy), lerp4(c01, c11, l.fy), l.fz);
 }
 
-// Classifies, shades and composites sample k with value v in cell l. Returns true when the ray
-// is opaque enough to stop.
+// Node coordinate of value v in the segment table: lower node and weight of the next one.
+struct SegmentNode {
+  int i;
+  float f;
+};
+
+inline SegmentNode segmentNode(const Grid& g, float v) {
+  const float x = std::min(std::max(v, g.segmentLo), g.segmentHi);
+  const float u = (x - g.segmentLo) * g.segmentScale;
+  const int i = std::min(int(u), g.segmentNodes - 2);
+  return {i, u - float(i)};
+}
+
+// The segment table at nodes (a, b), bilinear: alpha, then opacity-weighted red, green, blue. Zero
+// exactly when the four nodes around the pair are zero.
+inline F4 segmentSample(const Grid& g, const SegmentNode& a, const SegmentNode& b) {
+  const float* e = g.segments + (size_t(a.i) * size_t(g.segmentNodes) + size_t(b.i)) * 4;
+  const float* e1 = e + size_t(g.segmentNodes) * 4;
+  const F4 nearRow = lerp4(load4(e), load4(e + 4), b.f);
+  const F4 farRow = lerp4(load4(e1), load4(e1 + 4), b.f);
+  return lerp4(nearRow, farRow, a.f);
+}
+
+inline F4 segmentSample(const Grid& g, float front, float back) {
+  return segmentSample(g, segmentNode(g, front), segmentNode(g, back));
+}
+
+// The segment's centroid (0 front .. 1 back) at nodes (a, b), bilinear.
+inline float segmentCentre(const Grid& g, const SegmentNode& a, const SegmentNode& b) {
+  const float* e = g.segmentCentres + size_t(a.i) * size_t(g.segmentNodes) + size_t(b.i);
+  const float* e1 = e + size_t(g.segmentNodes);
+  return lerp(lerp(e[0], e[1], b.f), lerp(e1[0], e1[1], b.f), a.f);
+}
+
+// Classifies, shades and composites the segment from sample kFront (value front) to the next sample
+// (value back). Returns true when the ray is opaque enough to stop.
 template <bool kShade>
-inline bool composite(const Grid& g, const Ray& ray, int64_t k, const Loc& l, float v, const Shading& sh,
-                      Accum& acc, Counters& c) {
-  float idx = v + 32768.f;
-  int i = int(idx);
-  float f = idx - float(i);
-  const float* e = g.lut + size_t(i) * 4;
-  F4 sample = lerp4(load4(e), load4(e + 4), f);  // alpha, red, green, blue
-  float a = sample[0];
+inline bool composite(const Grid& g, const Ray& ray, int64_t kFront, float front, float back,
+                      const Shading& sh, Accum& acc, Counters& c) {
+  const SegmentNode na = segmentNode(g, front), nb = segmentNode(g, back);
+  F4 segment = segmentSample(g, na, nb);  // alpha, red, green, blue (opacity-weighted)
+  const float a = segment[0];
   if (!(a > 0.f)) return false;  // transparent: contributes exactly nothing
-  if (acc.argb[0] == 0.f) acc.depth = ray.tEnter + double(k) * double(ray.step);
-  ++c.composited;  // colour used: only for visible samples in front of the termination point
+  if (acc.argb[0] == 0.f) acc.depth = ray.tEnter + double(kFront) * double(ray.step);
+  ++c.composited;  // colour used: only for visible segments in front of the termination point
   if constexpr (kShade) {
-    F4 n = interpolatedGradient(g, l);
+    // Lit where the segment's colour comes from (its centroid): there lies the surface it crosses.
+    const float sm = (float(kFront) + segmentCentre(g, na, nb)) * ray.step;
+    F4 n =
+        interpolatedGradient(g, locate(g, ray.ox + sm * ray.dx, ray.oy + sm * ray.dy, ray.oz + sm * ray.dz));
     float gx = n[0], gy = n[1], gz = n[2];
     float len2 = gx * gx + gy * gy + gz * gz;
     float diffuse = 1.f, specular = 0.f;
@@ -204,28 +257,39 @@ inline bool composite(const Grid& g, const Ray& ray, int64_t k, const Loc& l, fl
       specular = pow24(ndl);
     }
     float lit = Shading::ka + Shading::kd * diffuse;
-    F4 shaded = sample * lit + Shading::ks * specular;
-    sample = shaded < 1.f ? shaded : F4{1.f, 1.f, 1.f, 1.f};  // std::min(1, x), NaN -> 1 included
+    const float highlight = (Shading::ks * specular) * a;
+    F4 shaded = segment * lit + highlight;
+    // min(a, x): a weighted colour of at most 1, NaN -> a included.
+    segment = shaded < a ? shaded : F4{a, a, a, a};
     ++c.shaded;
   }
-  // Lane 0 weighs 1 so alpha accumulates with the colours in one multiply-add.
-  sample[0] = 1.f;
-  float w = (1.f - acc.argb[0]) * a;
-  acc.argb += w * sample;
-  return acc.argb[0] >= sh.cutoff;
+  segment[0] = a;
+  float w = 1.f - acc.argb[0];
+  acc.argb += w * segment;
+  if (!(acc.argb[0] >= sh.cutoff)) return false;
+  // Early termination: the transmittance left (under 1 - cutoff) is filled with the colour seen so far
+  // rather than dropped, so where a ray stops within its last step does not show (wood grain).
+  acc.argb = acc.argb / acc.argb[0];
+  return true;
 }
 
-// Basic ray casting: every sample from k0 on, no skipping of any kind.
+// Location of sample k.
+inline Loc sampleAt(const Grid& g, const Ray& ray, int64_t k) {
+  float s = float(k) * ray.step;
+  return locate(g, ray.ox + s * ray.dx, ray.oy + s * ray.dy, ray.oz + s * ray.dz);
+}
+
+// Basic ray casting: every sample from k0 on, every segment between them, no skipping of any kind.
 template <bool kShade>
 inline void integrateBasic(const Grid& g, const Ray& ray, int64_t k0, const Shading& sh, Accum& acc,
                            Counters& c) {
+  float front = 0.f;
   for (int64_t k = k0; k < ray.count; ++k) {
-    float s = float(k) * ray.step;
-    float x = ray.ox + s * ray.dx, y = ray.oy + s * ray.dy, z = ray.oz + s * ray.dz;
-    Loc l = locate(g, x, y, z);
+    Loc l = sampleAt(g, ray, k);
     float v = trilinear(g, l);
     ++c.samples;
-    if (composite<kShade>(g, ray, k, l, v, sh, acc, c)) break;
+    if (k > k0 && composite<kShade>(g, ray, k - 1, front, v, sh, acc, c)) break;
+    front = v;
   }
 }
 
@@ -265,18 +329,26 @@ inline float leapExit(const Ray& ray, const Loc& l, float x, float y, float z, i
   return t;
 }
 
-// Samples from k0 on, skipping those in space cells (which contribute exactly nothing) and leaping
-// across empty bricks. onFirstNonSpace(k, loc) runs once, at the first sample in a non-space cell.
+// Samples from k0 on, skipping segments between two samples in space cells (which contribute exactly
+// nothing) and leaping across empty bricks. The segment into the first non-space sample after a skip
+// re-evaluates the skipped sample before it, and the segment out of a non-space sample into a space
+// cell is composited, so the segments composited are basic's visible ones. onFirstNonSpace(k, loc)
+// runs once, at the first sample in a non-space cell.
 template <bool kShade, class OnFirst>
 inline void integrateExact(const Grid& g, const Ray& ray, int64_t k0, const Shading& sh, Accum& acc,
                            Counters& c, OnFirst&& onFirstNonSpace) {
   bool first = true;
+  bool held = false;     // front holds the value of sample k - 1
+  bool closing = false;  // sample k - 1 lies in a non-space cell: the segment to sample k is composited
+  float front = 0.f;
   for (int64_t k = k0; k < ray.count;) {
     float s = float(k) * ray.step;
     float x = ray.ox + s * ray.dx, y = ray.oy + s * ray.dy, z = ray.oz + s * ray.dz;
     Loc l = locate(g, x, y, z);
     ++c.cellChecks;
-    if (g.codes[cellOf(g, l)] == 0) {
+    const bool space = g.codes[cellOf(g, l)] == 0;
+    if (space && !closing && g.spaceSegmentsVanish) {
+      held = false;
       uint8_t far = g.brickDistance[size_t(l.ix >> CellGrid::kBrickShift) +
                                     size_t(g.bnx) * (size_t(l.iy >> CellGrid::kBrickShift) +
                                                      size_t(g.bny) * size_t(l.iz >> CellGrid::kBrickShift))];
@@ -295,14 +367,23 @@ inline void integrateExact(const Grid& g, const Ray& ray, int64_t k0, const Shad
       }
       continue;
     }
-    if (first) {
+    if (first && !space) {
       first = false;
       acc.entry = ray.tEnter + double(k) * double(ray.step);
       onFirstNonSpace(k, l);
     }
     float v = trilinear(g, l);
     ++c.samples;
-    if (composite<kShade>(g, ray, k, l, v, sh, acc, c)) break;
+    if (k > k0) {
+      if (!held) {
+        front = trilinear(g, sampleAt(g, ray, k - 1));
+        ++c.samples;
+      }
+      if (composite<kShade>(g, ray, k - 1, front, v, sh, acc, c)) break;
+    }
+    front = v;
+    held = true;
+    closing = !space;
     ++k;
   }
 }

@@ -52,12 +52,59 @@ HWY_INLINE VF HighSample(VI w) {
   return hn::ConvertTo(DF(), hn::ShiftRight<16>(w));
 }
 
-// Table channel ch (0 = opacity) of entries e (float index of the lower entry), interpolated by f.
-HWY_INLINE VF LutChannel(const float* lut, VI e, VF f, int ch) {
+// Node coordinate of v in the segment table (segmentNode): lower node i and weight f of the next.
+HWY_INLINE void SegmentCoordinate(VF v, VF lo, VF hi, VF scale, VI lastLower, VI& i, VF& f) {
+  const VF u = hn::Mul(hn::Sub(StdMin(StdMax(v, lo), hi), lo), scale);
+  i = hn::Min(hn::ConvertTo(DI(), u), lastLower);
+  f = hn::Sub(u, hn::ConvertTo(DF(), i));
+}
+
+// Channel ch (0 = opacity) of the segment table, bilinear as segmentSample: e is the float index of
+// the (front, back) node pair, row the floats per front node, fb and fa the back and front weights.
+HWY_INLINE VF SegmentChannel(const float* table, VI e, VI row, VF fb, VF fa, int ch) {
   const DF df;
   const DI di;
-  return Lerp(hn::GatherIndex(df, lut, hn::Add(e, hn::Set(di, ch))),
-              hn::GatherIndex(df, lut, hn::Add(e, hn::Set(di, ch + 4))), f);
+  const VI e0 = hn::Add(e, hn::Set(di, ch)), e1 = hn::Add(e0, row);
+  const VI four = hn::Set(di, 4);
+  const VF nearRow = Lerp(hn::GatherIndex(df, table, e0), hn::GatherIndex(df, table, hn::Add(e0, four)), fb);
+  const VF farRow = Lerp(hn::GatherIndex(df, table, e1), hn::GatherIndex(df, table, hn::Add(e1, four)), fb);
+  return Lerp(nearRow, farRow, fa);
+}
+
+// segmentCentre(): the centroid table at the (front, back) node pair with float index e, bilinear.
+HWY_INLINE VF SegmentCentre(const float* table, VI e, VI row, VF fb, VF fa) {
+  const DF df;
+  const VI one = hn::Set(DI(), 1), e1 = hn::Add(e, row);
+  const VF nearRow = Lerp(hn::GatherIndex(df, table, e), hn::GatherIndex(df, table, hn::Add(e, one)), fb);
+  const VF farRow = Lerp(hn::GatherIndex(df, table, e1), hn::GatherIndex(df, table, hn::Add(e1, one)), fb);
+  return Lerp(nearRow, farRow, fa);
+}
+
+// Value of sample k (locate() and trilinear()) where only the value is needed.
+HWY_INLINE VF SampleValue(const Grid& g, VI k, VF step, VF ox, VF oy, VF oz, VF dx, VF dy, VF dz) {
+  const DF df;
+  const DI di;
+  const VF s = hn::Mul(hn::ConvertTo(df, k), step);
+  const VF x = hn::Add(ox, hn::Mul(s, dx)), y = hn::Add(oy, hn::Mul(s, dy)), z = hn::Add(oz, hn::Mul(s, dz));
+  const VF zero = hn::Zero(df);
+  const VF cx = StdMin(StdMax(x, zero), hn::Set(df, g.maxX)),
+           cy = StdMin(StdMax(y, zero), hn::Set(df, g.maxY));
+  const VF cz = StdMin(StdMax(z, zero), hn::Set(df, g.maxZ));
+  const VI lix = hn::Min(hn::ConvertTo(di, cx), hn::Set(di, g.cnx - 1));
+  const VI liy = hn::Min(hn::ConvertTo(di, cy), hn::Set(di, g.cny - 1));
+  const VI liz = hn::Min(hn::ConvertTo(di, cz), hn::Set(di, g.cnz - 1));
+  const VF fx = hn::Sub(cx, hn::ConvertTo(df, lix)), fy = hn::Sub(cy, hn::ConvertTo(df, liy));
+  const VF fz = hn::Sub(cz, hn::ConvertTo(df, liz));
+  const VI voxel = hn::Add(lix, hn::Add(hn::Mul(hn::Set(di, int32_t(g.rowStride)), liy),
+                                        hn::Mul(hn::Set(di, int32_t(g.sliceStride)), liz)));
+  const VI huOffset = hn::ShiftLeft<1>(voxel);
+  const VI w00 = WordsAt(g.hu, huOffset),
+           w10 = WordsAt(g.hu, hn::Add(huOffset, hn::Set(di, int32_t(2 * g.sy))));
+  const VI w01 = WordsAt(g.hu, hn::Add(huOffset, hn::Set(di, int32_t(2 * g.sz))));
+  const VI w11 = WordsAt(g.hu, hn::Add(huOffset, hn::Set(di, int32_t(2 * (g.sy + g.sz)))));
+  const VF c00 = Lerp(LowSample(w00), HighSample(w00), fx), c10 = Lerp(LowSample(w10), HighSample(w10), fx);
+  const VF c01 = Lerp(LowSample(w01), HighSample(w01), fx), c11 = Lerp(LowSample(w11), HighSample(w11), fx);
+  return Lerp(Lerp(c00, c10, fy), Lerp(c01, c11, fy), fz);
 }
 
 // One gradient component (byte kByte of each corner word), interpolated as interpolatedGradient does.
@@ -70,11 +117,10 @@ HWY_INLINE VF GradientAxis(const VI q[8], VF fx, VF fy, VF fz) {
   return Lerp(Lerp(e00, e10, fy), Lerp(e01, e11, fy), fz);
 }
 
-// composite()'s lit colour: min(1, colour * light + ks * specular), NaN -> 1 included.
-HWY_INLINE VF Shade(VF colour, VF light, VF highlight) {
-  const VF one = hn::Set(DF(), 1.f);
+// composite()'s lit weighted colour: min(a, colour * light + highlight), NaN -> a included.
+HWY_INLINE VF Shade(VF colour, VF light, VF highlight, VF a) {
   const VF s = hn::Add(hn::Mul(colour, light), highlight);
-  return hn::IfThenElse(hn::Lt(s, one), s, one);
+  return hn::IfThenElse(hn::Lt(s, a), s, a);
 }
 
 HWY_INLINE VF Pow24(VF x) {
@@ -141,13 +187,22 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
   const VI huY = hn::Set(di, int32_t(2 * g.sy)), huZ = hn::Set(di, int32_t(2 * g.sz));
   const VI huYZ = hn::Set(di, int32_t(2 * (g.sy + g.sz)));
   const VF cutoff = hn::Set(df, sh.cutoff);
-  const VF lutOffset = hn::Set(df, 32768.f);
+  const VF segLo = hn::Set(df, g.segmentLo), segHi = hn::Set(df, g.segmentHi);
+  const VF segScale = hn::Set(df, g.segmentScale);
+  const VI segLastLower = hn::Set(di, g.segmentNodes - 2), segNodes = hn::Set(di, g.segmentNodes);
+  const VI segRow = hn::Set(di, 4 * g.segmentNodes);
+  const VI kStart = k;
   const VF ka = hn::Set(df, Shading::ka), kd = hn::Set(df, Shading::kd), ks = hn::Set(df, Shading::ks);
   const VF jumpCap = hn::Set(df, float(1 << 30));  // at least any packet ray's sample count
 
   uint64_t samples = 0, shaded = 0, composited = 0, checks = 0, leaps = 0;
-  auto live = hn::Lt(k, count);         // neither ended nor terminated
-  auto entered = hn::Lt(count, zeroI);  // none yet: the lanes' first non-space sample is still to come
+  auto live = hn::Lt(k, count);            // neither ended nor terminated
+  const auto none = hn::Lt(count, zeroI);  // all false: counts are never negative
+  auto entered = none;                     // the lanes' first non-space sample is still to come
+  // integrateExact's state per lane: front holds sample k - 1 (held), which lies in a non-space cell
+  // (closing). Basic holds every sample after the first.
+  VF front = zero;
+  auto held = none, closing = none;
   while (!hn::AllFalse(di, live)) {
     const VF s = hn::Mul(hn::ConvertTo(df, k), vstep);
     const VF x = hn::Add(vox, hn::Mul(s, vdx)), y = hn::Add(voy, hn::Mul(s, vdy)),
@@ -161,18 +216,20 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
     const VF fz = hn::Sub(cz, hn::ConvertTo(df, liz));
 
     auto sampling = live;
+    auto space = none;  // basic never asks
     if constexpr (kSkip) {
       checks += hn::CountTrue(di, live);
       const VI cell = hn::Add(lix, hn::Mul(cnx, hn::Add(liy, hn::Mul(cny, liz))));
       const VI code = hn::And(WordsAt(g.codes, cell), byteMask);
-      const auto space = hn::And(live, hn::Eq(code, zeroI));
-      if (!hn::AllFalse(di, space)) {
+      space = hn::And(live, hn::Eq(code, zeroI));
+      const auto skip = g.spaceSegmentsVanish ? hn::AndNot(closing, space) : none;
+      if (!hn::AllFalse(di, skip)) {
         const VI brick =
             hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(lix),
                     hn::Mul(bnx, hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(liy),
                                          hn::Mul(bny, hn::ShiftRight<CellGrid::kBrickShift>(liz)))));
         const VI far = hn::And(WordsAt(g.brickDistance, brick), byteMask);
-        const auto leapable = hn::And(space, hn::Gt(far, zeroI));
+        const auto leapable = hn::And(skip, hn::Gt(far, zeroI));
         VI next = hn::Add(k, oneI);
         if (!hn::AllFalse(di, leapable)) {
           const VI grow = hn::Sub(far, oneI);
@@ -188,15 +245,16 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
           next = hn::IfThenElse(leap, jumped, next);
           leaps += hn::CountTrue(di, leap);
         }
-        k = hn::IfThenElse(space, next, k);
-        sampling = hn::AndNot(space, live);
+        k = hn::IfThenElse(skip, next, k);
+        held = hn::AndNot(skip, held);
+        sampling = hn::AndNot(skip, live);
       }
       if (hn::AllFalse(di, sampling)) {
         live = hn::And(live, hn::Lt(k, count));
         continue;
       }
       // integrateExact's first sample in a non-space cell (once per call and ray).
-      const auto entering = hn::AndNot(entered, sampling);
+      const auto entering = hn::AndNot(entered, hn::AndNot(space, sampling));
       if (!hn::AllFalse(di, entering)) {
         HWY_ALIGN int32_t kNow[kL], lane[kL];
         hn::Store(k, di, kNow);
@@ -217,13 +275,25 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
     const VF v = Lerp(Lerp(c00, c10, fy), Lerp(c01, c11, fy), fz);
     samples += hn::CountTrue(di, sampling);
 
-    // composite(): table entry pair, opacity first.
-    const VF lutIndex = hn::Add(v, lutOffset);
-    const VI entry = hn::ConvertTo(di, lutIndex);
-    const VF f = hn::Sub(lutIndex, hn::ConvertTo(df, entry));
-    const VI e = hn::ShiftLeft<2>(entry);
-    const VF a = LutChannel(g.lut, e, f, 0);
-    const auto visible = hn::And(sampling, hn::RebindMask(di, hn::Gt(a, zero)));
+    // The segment from sample k - 1, re-evaluated where it was skipped (integrateExact's !held).
+    const auto segment = hn::And(sampling, hn::Gt(k, kStart));
+    if constexpr (kSkip) {
+      const auto reevaluate = hn::AndNot(held, segment);
+      if (!hn::AllFalse(di, reevaluate)) {
+        const VF previous = SampleValue(g, hn::Sub(k, oneI), vstep, vox, voy, voz, vdx, vdy, vdz);
+        front = hn::IfThenElse(hn::RebindMask(df, reevaluate), previous, front);
+        samples += hn::CountTrue(di, reevaluate);
+      }
+    }
+
+    // composite(): the segment table at (front, v), opacity first.
+    VI ia, ib;
+    VF fa, fb;
+    SegmentCoordinate(front, segLo, segHi, segScale, segLastLower, ia, fa);
+    SegmentCoordinate(v, segLo, segHi, segScale, segLastLower, ib, fb);
+    const VI e = hn::ShiftLeft<2>(hn::Add(hn::Mul(ia, segNodes), ib));
+    const VF a = SegmentChannel(g.segments, e, segRow, fb, fa, 0);
+    const auto visible = hn::And(segment, hn::RebindMask(di, hn::Gt(a, zero)));
     if (!hn::AllFalse(di, visible)) {
       composited += hn::CountTrue(di, visible);
       const auto visibleF = hn::RebindMask(df, visible);
@@ -234,17 +304,30 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         hn::Store(k, di, kNow);
         hn::Store(hn::VecFromMask(di, hn::RebindMask(di, firstHit)), di, hitLane);
         for (int i = 0; i < lanes; ++i)
-          if (hitLane[i]) depth[i] = rays[i].tEnter + double(kNow[i]) * double(rays[i].step);
+          if (hitLane[i]) depth[i] = rays[i].tEnter + double(kNow[i] - 1) * double(rays[i].step);
       }
-      VF red = LutChannel(g.lut, e, f, 1), green = LutChannel(g.lut, e, f, 2),
-         blue = LutChannel(g.lut, e, f, 3);
+      VF red = SegmentChannel(g.segments, e, segRow, fb, fa, 1),
+         green = SegmentChannel(g.segments, e, segRow, fb, fa, 2),
+         blue = SegmentChannel(g.segments, e, segRow, fb, fa, 3);
       if constexpr (kShade) {
+        // composite()'s centroid of the segment, located as locate() does.
+        const VF centre =
+            SegmentCentre(g.segmentCentres, hn::Add(hn::Mul(ia, segNodes), ib), segNodes, fb, fa);
+        const VF sm = hn::Mul(hn::Add(hn::ConvertTo(df, hn::Sub(k, oneI)), centre), vstep);
+        const VF mx = StdMin(StdMax(hn::Add(vox, hn::Mul(sm, vdx)), zero), maxX);
+        const VF my = StdMin(StdMax(hn::Add(voy, hn::Mul(sm, vdy)), zero), maxY);
+        const VF mz = StdMin(StdMax(hn::Add(voz, hn::Mul(sm, vdz)), zero), maxZ);
+        const VI mix = hn::Min(hn::ConvertTo(di, mx), cellMaxX),
+                 miy = hn::Min(hn::ConvertTo(di, my), cellMaxY);
+        const VI miz = hn::Min(hn::ConvertTo(di, mz), cellMaxZ);
+        const VF mfx = hn::Sub(mx, hn::ConvertTo(df, mix)), mfy = hn::Sub(my, hn::ConvertTo(df, miy));
+        const VF mfz = hn::Sub(mz, hn::ConvertTo(df, miz));
         // interpolatedGradient(): the cell's gradient brick, built first where a lane needs it; each
         // corner's int8 x, y, z in one word.
         const VI brick =
-            hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(lix),
-                    hn::Mul(bnx, hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(liy),
-                                         hn::Mul(bny, hn::ShiftRight<CellGrid::kBrickShift>(liz)))));
+            hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(mix),
+                    hn::Mul(bnx, hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(miy),
+                                         hn::Mul(bny, hn::ShiftRight<CellGrid::kBrickShift>(miz)))));
         const int32_t* states = reinterpret_cast<const int32_t*>(g.gradients->states());
         VI state = hn::GatherIndex(di, states, brick);
         const VI firstSlot = hn::Set(di, int32_t(GradientBricks::kFirstSlot));
@@ -261,9 +344,9 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
                  voxelsPerAxis = hn::Set(di, GradientBricks::kVoxelsPerAxis),
                  cellInBrick = hn::Set(di, CellGrid::kBrickMask);
         const VI local = hn::Add(
-            hn::And(lix, cellInBrick),
+            hn::And(mix, cellInBrick),
             hn::Mul(voxelsPerAxis,
-                    hn::Add(hn::And(liy, cellInBrick), hn::Mul(voxelsPerAxis, hn::And(liz, cellInBrick)))));
+                    hn::Add(hn::And(miy, cellInBrick), hn::Mul(voxelsPerAxis, hn::And(miz, cellInBrick)))));
         const VI slotBytes =
             hn::Mul(hn::Sub(state, firstSlot), hn::Set(di, int32_t(GradientBricks::kBrickBytes)));
         // Lanes without a visible sample may see an unbuilt brick: they read the pool's first word.
@@ -275,9 +358,9 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         VI q[8];
         for (int i = 0; i < 8; ++i)
           q[i] = WordsAt(g.gradients->pool(), hn::Add(gBase, hn::Set(di, offsets[i])));
-        const VF gx = GradientAxis<0>(q, fx, fy, fz);
-        const VF gy = GradientAxis<1>(q, fx, fy, fz);
-        const VF gz = GradientAxis<2>(q, fx, fy, fz);
+        const VF gx = GradientAxis<0>(q, mfx, mfy, mfz);
+        const VF gy = GradientAxis<1>(q, mfx, mfy, mfz);
+        const VF gz = GradientAxis<2>(q, mfx, mfy, mfz);
         const VF len2 = hn::Add(hn::Add(hn::Mul(gx, gx), hn::Mul(gy, gy)), hn::Mul(gz, gz));
         const auto lit = hn::Gt(len2, one);
         const VF dot = hn::Add(hn::Add(hn::Mul(gx, vlx), hn::Mul(gy, vly)), hn::Mul(gz, vlz));
@@ -285,18 +368,31 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         const VF diffuse = hn::IfThenElse(lit, ndl, one);
         const VF specular = hn::IfThenElse(lit, Pow24(ndl), zero);
         const VF light = hn::Add(ka, hn::Mul(kd, diffuse));
-        const VF highlight = hn::Mul(ks, specular);
-        red = Shade(red, light, highlight), green = Shade(green, light, highlight);
-        blue = Shade(blue, light, highlight);
+        const VF highlight = hn::Mul(hn::Mul(ks, specular), a);
+        red = Shade(red, light, highlight, a), green = Shade(green, light, highlight, a);
+        blue = Shade(blue, light, highlight, a);
         shaded += hn::CountTrue(di, visible);
       }
-      const VF w = hn::Mul(hn::Sub(one, accA), a);
-      accA = hn::IfThenElse(visibleF, hn::Add(accA, w), accA);
+      const VF w = hn::Sub(one, accA);
+      accA = hn::IfThenElse(visibleF, hn::Add(accA, hn::Mul(w, a)), accA);
       accR = hn::IfThenElse(visibleF, hn::Add(accR, hn::Mul(w, red)), accR);
       accG = hn::IfThenElse(visibleF, hn::Add(accG, hn::Mul(w, green)), accG);
       accB = hn::IfThenElse(visibleF, hn::Add(accB, hn::Mul(w, blue)), accB);
       const auto opaque = hn::And(visible, hn::RebindMask(di, hn::Ge(accA, cutoff)));
+      if (!hn::AllFalse(di, opaque)) {
+        // composite()'s termination: every lane divided by the alpha reached (IEEE division).
+        const auto opaqueF = hn::RebindMask(df, opaque);
+        accR = hn::IfThenElse(opaqueF, hn::Div(accR, accA), accR);
+        accG = hn::IfThenElse(opaqueF, hn::Div(accG, accA), accG);
+        accB = hn::IfThenElse(opaqueF, hn::Div(accB, accA), accB);
+        accA = hn::IfThenElse(opaqueF, hn::Div(accA, accA), accA);
+      }
       live = hn::AndNot(opaque, live);
+    }
+    front = hn::IfThenElse(hn::RebindMask(df, sampling), v, front);
+    if constexpr (kSkip) {
+      held = hn::Or(held, sampling);
+      closing = hn::Or(hn::AndNot(space, sampling), hn::AndNot(sampling, closing));
     }
     k = hn::IfThenElse(sampling, hn::Add(k, oneI), k);
     live = hn::And(live, hn::Lt(k, count));

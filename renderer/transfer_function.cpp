@@ -1,5 +1,9 @@
 #include "renderer/transfer_function.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -141,10 +145,172 @@ uint64_t TransferFunction::opacityHash() const {
   return h;
 }
 
-void TransferLut::build(const TransferFunction& tf, double stepMm) {
+namespace {
+
+// Opacity is capped just below 1 so that its extinction -ln(1 - opacity) stays finite: a segment
+// through the cap over 0.35 mm is 0.99 opaque.
+constexpr double kMaxOpacity = 1.0 - 1e-6;
+
+// The transfer function as the segment table integrates it: extinction -ln(1 - opacity) per mm and
+// colour sampled at whole HU over [lo, hi], linear in between and constant outside.
+class SampledFunction {
+ public:
+  SampledFunction(const TransferFunction& tf, int lo, int hi) : lo_(lo) {
+    for (int h = lo; h <= hi; ++h) {
+      extinction_.push_back(-std::log1p(-std::min(tf.opacityAt(h), kMaxOpacity)));
+      colour_.push_back(tf.colourAt(h));
+    }
+    depth_.assign(extinction_.size(), 0.0);
+    emission_.assign(extinction_.size(), {0, 0, 0});
+    for (size_t j = 1; j < depth_.size(); ++j) {
+      depth_[j] = depth_[j - 1] + 0.5 * (extinction_[j - 1] + extinction_[j]);
+      for (int k = 0; k < 3; ++k) emission_[j][k] = emission_[j - 1][k] + emissionWithin(j - 1, k, 1.0);
+    }
+  }
+  // Extinction (1/mm) at HU h.
+  double extinction(double h) const {
+    size_t j;
+    const double t = locate(h, j);
+    return extinction_[j] + t * (extinction_[j + 1] - extinction_[j]);
+  }
+  std::array<double, 3> colour(double h) const {
+    size_t j;
+    const double t = locate(h, j);
+    std::array<double, 3> c;
+    for (int k = 0; k < 3; ++k) c[k] = colour_[j][k] + t * (colour_[j + 1][k] - colour_[j][k]);
+    return c;
+  }
+  // Integral of colour times extinction over HU from lo to h, per channel (exact, as depth).
+  std::array<double, 3> emission(double h) const {
+    const double x = h - lo_;
+    const double last = double(extinction_.size() - 1);
+    std::array<double, 3> e;
+    for (int k = 0; k < 3; ++k) {
+      if (x <= 0)
+        e[k] = x * extinction_.front() * colour_.front()[k];
+      else if (x >= last)
+        e[k] = emission_.back()[k] + (x - last) * extinction_.back() * colour_.back()[k];
+      else {
+        size_t j;
+        const double t = locate(h, j);
+        e[k] = emission_[j][k] + emissionWithin(j, k, t);
+      }
+    }
+    return e;
+  }
+  // Integral of the extinction over HU from lo to h (exact for the piecewise-linear extinction; HU
+  // below lo and above hi count at the end values).
+  double depth(double h) const {
+    const double x = h - lo_;
+    const double last = double(extinction_.size() - 1);
+    if (x <= 0) return x * extinction_.front();
+    if (x >= last) return depth_.back() + (x - last) * extinction_.back();
+    size_t j;
+    const double t = locate(h, j);
+    return depth_[j] + t * extinction_[j] + 0.5 * t * t * (extinction_[j + 1] - extinction_[j]);
+  }
+
+ private:
+  // Interval [j, j + 1] (whole HU from lo) holding h, clamped to the samples, and the weight of j + 1.
+  double locate(double h, size_t& j) const {
+    const size_t n = extinction_.size();
+    const double x = std::clamp(h - lo_, 0.0, double(n - 1));
+    j = std::min(size_t(x), n - 2);
+    return x - double(j);
+  }
+  // Integral over [j, j + t] of the product of the linear colour channel k and linear extinction.
+  double emissionWithin(size_t j, int k, double t) const {
+    const double c0 = colour_[j][k], dc = colour_[j + 1][k] - c0;
+    const double e0 = extinction_[j], de = extinction_[j + 1] - e0;
+    return c0 * e0 * t + 0.5 * (c0 * de + e0 * dc) * t * t + dc * de * t * t * t / 3.0;
+  }
+  int lo_;
+  std::vector<double> extinction_, depth_;       // depth_[j]: integral from lo to lo + j
+  std::vector<std::array<double, 3>> emission_;  // emission_[j]: colour-weighted integral to lo + j
+  std::vector<std::array<double, 3>> colour_;
+};
+
+TransferLut::Entry clampedEntry(double opacity, const std::array<double, 3>& weighted) {
+  opacity = std::clamp(opacity, 0.0, 1.0);
+  auto channel = [opacity](double v) { return float(std::clamp(v, 0.0, opacity)); };
+  return {float(opacity), channel(weighted[0]), channel(weighted[1]), channel(weighted[2])};
+}
+
+// The reference integral: front-to-back compositing of `pieces` equal pieces of a segment of stepMm
+// whose value runs linearly from front to back, each at its midpoint's extinction and colour.
+TransferLut::Entry integrateByPieces(const SampledFunction& f, double front, double back, double stepMm,
+                                     int pieces) {
+  const double piece = stepMm / pieces;
+  double transmittance = 1.0;
+  std::array<double, 3> sum{0, 0, 0};
+  for (int m = 0; m < pieces; ++m) {
+    const double h = front + (back - front) * ((m + 0.5) / pieces);
+    const double alpha = -std::expm1(-f.extinction(h) * piece);
+    const std::array<double, 3> c = f.colour(h);
+    for (int k = 0; k < 3; ++k) sum[k] += transmittance * alpha * c[k];
+    transmittance *= 1.0 - alpha;
+  }
+  return clampedEntry(1.0 - transmittance, sum);
+}
+
+// The table's integral: the transmittance at the ends of `pieces` equal pieces exactly (from the
+// extinction's integral, so the opacity is exact whatever the pieces), each piece's drop in
+// transmittance weighting the colour and the position at its midpoint. centre: the centroid of the
+// contribution along the segment (0 front, 1 back), 0.5 when there is none.
+TransferLut::Entry integrateByTransmittance(const SampledFunction& f, double front, double back,
+                                            double stepMm, int pieces, float& centre) {
+  // Optical depth from the front to value s: stepMm * (depth(s) - depth(front)) / (back - front), or
+  // the constant extinction times the distance when back == front; never negative.
+  const double constant = f.extinction(front) * stepMm;
+  const double perHu = back == front ? 0.0 : stepMm / (back - front), start = f.depth(front);
+  auto opticalDepth = [&](double u) {
+    return back == front ? constant * u : perHu * (f.depth(front + (back - front) * u) - start);
+  };
+  std::array<double, 3> sum{0, 0, 0};
+  double before = 1.0, moment = 0.0;
+  double d0 = f.depth(front);
+  std::array<double, 3> e0 = f.emission(front);
+  for (int m = 1; m <= pieces; ++m) {
+    const double after = std::exp(-opticalDepth(double(m) / pieces));
+    const double mid = (m - 0.5) / pieces;
+    // The piece's colour: its extinction-weighted mean, so a window narrower than a piece keeps its own.
+    const double h1 = front + (back - front) * (double(m) / pieces), d1 = f.depth(h1);
+    const std::array<double, 3> e1 = f.emission(h1);
+    std::array<double, 3> c = f.colour(front + (back - front) * mid);
+    if (std::fabs(d1 - d0) > 1e-12)
+      for (int k = 0; k < 3; ++k) c[k] = (e1[k] - e0[k]) / (d1 - d0);
+    for (int k = 0; k < 3; ++k) sum[k] += (before - after) * c[k];
+    moment += (before - after) * mid;
+    before = after;
+    d0 = d1, e0 = e1;
+  }
+  const double alpha = -std::expm1(-opticalDepth(1.0));
+  const double drop = 1.0 - before;
+  centre = drop > 0 ? float(std::clamp(moment / drop, 0.0, 1.0)) : 0.5f;
+  return clampedEntry(alpha, sum);
+}
+
+// Pieces per table entry: at least 16, and one per 16 HU the segment spans (they place the colour and
+// the centroid; the opacity does not depend on them). Within 1e-3 of a 20000-piece reference for the
+// presets and for windows a few HU wide (segment_table_test).
+int tablePieces(double front, double back) {
+  return std::max(16, int(std::ceil(std::fabs(back - front) / 16.0)));
+}
+
+}  // namespace
+
+TransferLut::Entry TransferLut::integrateSegment(const TransferFunction& tf, double front, double back,
+                                                 double stepMm, int substeps) {
+  const int lo = int(std::floor(std::min(front, back))), hi = int(std::ceil(std::max(front, back))) + 1;
+  return integrateByPieces(SampledFunction(tf, lo, hi), front, back, stepMm, substeps);
+}
+
+void TransferLut::build(const TransferFunction& tf, double stepMm, int threads) {
+  builtStepMm = stepMm;
   entries.assign(kSize, Entry{});
   nonZeroPrefix.assign(kSize + 1, 0);
   transparentSetHash = 1469598103934665603ull;
+  transparentRuns = 0;
   for (int i = 0; i < kSize; ++i) {
     double hu = double(std::min(i - kOffset, 32767));
     double op = tf.opacityAt(hu);
@@ -155,7 +321,42 @@ void TransferLut::build(const TransferFunction& tf, double stepMm) {
     const bool visible = entries[i].alpha > 0.f;
     nonZeroPrefix[i + 1] = nonZeroPrefix[i] + (visible ? 1u : 0u);
     transparentSetHash = (transparentSetHash ^ (visible ? 1u : 0u)) * 1099511628211ull;  // FNV-1a
+    if (!visible && (i == 0 || entries[i - 1].alpha > 0.f)) ++transparentRuns;
   }
+
+  // The span outside which the function is constant: leading and trailing equal control points dropped.
+  const std::vector<ControlPoint>& pts = tf.points();
+  auto same = [](const ControlPoint& a, const ControlPoint& b) {
+    return a.opacity == b.opacity && a.r == b.r && a.g == b.g && a.b == b.b;
+  };
+  size_t first = 0, last = pts.empty() ? 0 : pts.size() - 1;
+  while (first < last && same(pts[first], pts[first + 1])) ++first;
+  while (last > first && same(pts[last], pts[last - 1])) --last;
+  const int lo = pts.empty() ? 0 : int(std::clamp(std::floor(pts[first].hu), -32768.0, 32766.0));
+  const int hi = pts.empty() ? 1 : int(std::clamp(std::ceil(pts[last].hu), double(lo + 1), 32767.0));
+  constexpr int n = kSegmentNodes;
+  segmentLoHu = float(lo);
+  segmentHiHu = float(hi);
+  float scale = float(double(n - 1) / double(hi - lo));
+  while ((segmentHiHu - segmentLoHu) * scale > float(n - 1)) scale = std::nextafter(scale, 0.f);
+  segmentNodesPerHu = scale;
+  const double spacing = double(hi - lo) / double(n - 1);
+  classifyMarginHu = int(std::ceil(spacing)) + 1;
+  transparentSetHash = (transparentSetHash ^ uint64_t(classifyMarginHu)) * 1099511628211ull;
+
+  const SampledFunction f(tf, lo, hi);
+  segments.assign(size_t(n) * size_t(n), Entry{});
+  segmentCentres.assign(size_t(n) * size_t(n), 0.5f);
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, n, 8), [&](const tbb::blocked_range<int>& rows) {
+      for (int i = rows.begin(); i != rows.end(); ++i)
+        for (int j = 0; j < n; ++j)
+          segments[size_t(i) * n + size_t(j)] = integrateByTransmittance(
+              f, lo + i * spacing, lo + j * spacing, stepMm, tablePieces(i * spacing, j * spacing),
+              segmentCentres[size_t(i) * n + size_t(j)]);
+    });
+  });
 }
 
 bool TransferLut::transparentOver(int lo, int hi) const {

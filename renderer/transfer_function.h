@@ -49,21 +49,50 @@ class TransferFunction {
 };
 
 // One entry per int16 HU value, with opacity already corrected for the ray step so that a
-// sample's alpha is 1 - (1 - opacity)^(step / 1 mm). Ray casters interpolate between entries.
+// sample's alpha is 1 - (1 - opacity)^(step / 1 mm); it defines the transparent set classification
+// uses. The ray casters composite segments from `segments`.
+//
+// `segments` is the pre-integrated table (Engel, Kraus and Ertl 2001): for one ray step whose value
+// runs linearly from a front value to a back value (HU), the segment's opacity and opacity-weighted
+// colour, integrated front to back through the transfer function: opacity per mm read as extinction
+// -ln(1 - opacity) per mm (opacity capped at 1 - 1e-6), extinction and colour sampled at whole HU and
+// linear in between. Nodes are spaced evenly over [segmentLoHu, segmentHiHu], the span outside which
+// the function is constant; values outside are clamped to it. Casters interpolate bilinearly between
+// the four nodes around (front, back).
 struct TransferLut {
   static constexpr int kOffset = 32768;
-  static constexpr int kSize = 65536 + 1;  // one extra so interpolation at 32767 reads in range
+  static constexpr int kSize = 65536 + 1;    // one extra so interpolation at 32767 reads in range
+  static constexpr int kSegmentNodes = 256;  // per axis of `segments`
   // One 16-byte entry per value so a sample's opacity and colour come from one cache line.
   struct alignas(16) Entry {
     float alpha, red, green, blue;  // alpha step-corrected
   };
   std::vector<Entry> entries;
   std::vector<uint32_t> nonZeroPrefix;  // nonZeroPrefix[i] = count of entries[j].alpha > 0 for j < i
-  uint64_t transparentSetHash = 0;      // of which entries have zero alpha: classification's input
+  uint64_t transparentSetHash = 0;      // of the zero-alpha entries and the margin: classification's input
 
-  void build(const TransferFunction& tf, double stepMm);
+  // Segment table, kSegmentNodes^2 entries, front-major: segments[front * kSegmentNodes + back] holds
+  // the segment's opacity and its opacity-weighted red, green, blue (each at most the opacity).
+  std::vector<Entry> segments;
+  // Per node pair, where along the segment (0 front .. 1 back) its colour comes from: the centroid of
+  // its contribution, 0.5 where it is transparent. Shading is evaluated there.
+  std::vector<float> segmentCentres;
+  float segmentLoHu = 0, segmentHiHu = 1;  // HU of node 0 and of the last node
+  float segmentNodesPerHu = 1;             // (kSegmentNodes - 1) / span, rounded so the last node is reached
+  // A bilinear lookup reads nodes up to one node spacing from its values, so a cell is space only when
+  // the per-value table is transparent over [min - margin, max + margin] of its voxels (HU, > spacing).
+  int classifyMarginHu = 1;
+  int transparentRuns = 0;  // maximal runs of zero-alpha entries
+  double builtStepMm = 0;   // the step the tables were built for
+
+  // Builds both tables; the segment table on `threads` threads (0: all).
+  void build(const TransferFunction& tf, double stepMm, int threads = 0);
   // True when every entry in [lo, hi] HU has zero alpha.
   bool transparentOver(int lo, int hi) const;
+  // The segment integral for values front -> back over stepMm, composited from `substeps` equal pieces
+  // at their midpoints' extinction and colour: the reference tests compare the table against.
+  static Entry integrateSegment(const TransferFunction& tf, double front, double back, double stepMm,
+                                int substeps);
 };
 
 }  // namespace corridor

@@ -54,9 +54,9 @@ TEST(Classification, ConservativeOnRandomVolumesAndTransferFunctions) {
   EXPECT_GT(nonSpaceSeen, 100u);
 }
 
-// The codes follow the definition exactly (no cell is space that transparentOver(lo - 1, hi + 1) calls
-// visible, and none the other way), with 1 to 6 transparent runs in the table: classify compares
-// against up to 4 runs directly and falls back to the table for more. Values reach both int16 ends.
+// The codes follow the definition exactly (no cell is space that transparentOver(lo - m, hi + m), m the
+// margin, calls visible, and none the other way), with 1 to 6 transparent runs in the table: classify
+// compares against up to 4 runs directly and falls back to the table for more. Values reach both int16 ends.
 TEST(Classification, CodesFollowTheDefinitionForAnyNumberOfTransparentRuns) {
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> u(0, 1);
@@ -91,7 +91,7 @@ TEST(Classification, CodesFollowTheDefinitionForAnyNumberOfTransparentRuns) {
             lo = std::min(lo, v);
             hi = std::max(hi, v);
           }
-          const bool expected = lut.transparentOver(lo - 1, hi + 1);
+          const bool expected = lut.transparentOver(lo - lut.classifyMarginHu, hi + lut.classifyMarginHu);
           ASSERT_EQ(cells.isSpace(i, j, k), expected) << "trial " << trial << " cell " << i << "," << j << ","
                                                       << k << " range [" << lo << "," << hi << "]";
           space += expected;

@@ -28,10 +28,10 @@ TEST(Compositing, UniformSlabFollowsBeerLambert) {
       Image img;
       FrameStats st;
       r.render(c, s, img, st);
-      // Samples sit at k * step over [0, L]; the integrated length is their count times the step.
+      // Samples sit at k * step over [0, L]; the integrated length is the n - 1 segments between them.
       double L = double(thicknessVoxels);
       double n = std::floor(L / step + 1e-9) + 1;
-      double expectedAlpha = 1.0 - std::exp(-mu * n * step);
+      double expectedAlpha = 1.0 - std::exp(-mu * (n - 1) * step);
       double got = img.rgba[0] / 255.0;  // white emission over black: value = accumulated alpha
       EXPECT_NEAR(got, expectedAlpha, 1.0 / 255.0 + 1e-3) << "L=" << L << " step=" << step;
       // And the step-independent limit exp(-mu L) within one step's worth of absorption.
