@@ -41,6 +41,7 @@ struct Grid {
   const float* segmentCentres = nullptr;  // TransferLut::segmentCentres
   int segmentNodes = 2;
   float segmentLo = 0, segmentHi = 1, segmentScale = 1;
+  float segmentClearBelow = -std::numeric_limits<float>::infinity();  // TransferLut::segmentClearBelowHu
   // False when a segment between two space cells may be visible (several transparent runs and a step
   // longer than a voxel): then the skipping kernel composites every segment, as basic does.
   bool spaceSegmentsVanish = true;
@@ -66,6 +67,7 @@ inline Grid makeGrid(const Volume& vol, const CellGrid& cells, const TransferLut
   g.segmentCentres = lut.segmentCentres.data();
   g.segmentNodes = TransferLut::kSegmentNodes;
   g.segmentLo = lut.segmentLoHu, g.segmentHi = lut.segmentHiHu, g.segmentScale = lut.segmentNodesPerHu;
+  g.segmentClearBelow = lut.segmentClearBelowHu;
   // Two consecutive samples lie in cells that share a voxel when the step is under a voxel on every
   // axis; then two space cells in a row belong to one transparent run, whose segments are all zero.
   const double voxelMm = std::min({vol.spacing.x, vol.spacing.y, vol.spacing.z});
@@ -236,6 +238,7 @@ inline float segmentCentre(const Grid& g, const SegmentNode& a, const SegmentNod
 template <bool kShade>
 inline bool composite(const Grid& g, const Ray& ray, int64_t kFront, float front, float back,
                       const Shading& sh, Accum& acc, Counters& c) {
+  if (std::max(front, back) < g.segmentClearBelow) return false;  // its nodes are zero: no lookup
   const SegmentNode na = segmentNode(g, front), nb = segmentNode(g, back);
   F4 segment = segmentSample(g, na, nb);  // alpha, red, green, blue (opacity-weighted)
   const float a = segment[0];

@@ -192,6 +192,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
   const VI segLastLower = hn::Set(di, g.segmentNodes - 2), segNodes = hn::Set(di, g.segmentNodes);
   const VI segRow = hn::Set(di, 4 * g.segmentNodes);
   const VI kStart = k;
+  const VF clearBelow = hn::Set(df, g.segmentClearBelow);
   const VF ka = hn::Set(df, Shading::ka), kd = hn::Set(df, Shading::kd), ks = hn::Set(df, Shading::ks);
   const VF jumpCap = hn::Set(df, float(1 << 30));  // at least any packet ray's sample count
 
@@ -286,14 +287,19 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
       }
     }
 
-    // composite(): the segment table at (front, v), opacity first.
-    VI ia, ib;
-    VF fa, fb;
-    SegmentCoordinate(front, segLo, segHi, segScale, segLastLower, ia, fa);
-    SegmentCoordinate(v, segLo, segHi, segScale, segLastLower, ib, fb);
-    const VI e = hn::ShiftLeft<2>(hn::Add(hn::Mul(ia, segNodes), ib));
-    const VF a = SegmentChannel(g.segments, e, segRow, fb, fa, 0);
-    const auto visible = hn::And(segment, hn::RebindMask(di, hn::Gt(a, zero)));
+    // composite(): segments below the clear value are transparent without a lookup; then the segment
+    // table at (front, v), opacity first.
+    const auto looked = hn::AndNot(hn::RebindMask(di, hn::Lt(hn::Max(front, v), clearBelow)), segment);
+    VI ia = zeroI, ib = zeroI;
+    VF fa = zero, fb = zero, a = zero;
+    VI e = zeroI;
+    if (!hn::AllFalse(di, looked)) {
+      SegmentCoordinate(front, segLo, segHi, segScale, segLastLower, ia, fa);
+      SegmentCoordinate(v, segLo, segHi, segScale, segLastLower, ib, fb);
+      e = hn::ShiftLeft<2>(hn::Add(hn::Mul(ia, segNodes), ib));
+      a = SegmentChannel(g.segments, e, segRow, fb, fa, 0);
+    }
+    const auto visible = hn::And(looked, hn::RebindMask(di, hn::Gt(a, zero)));
     if (!hn::AllFalse(di, visible)) {
       composited += hn::CountTrue(di, visible);
       const auto visibleF = hn::RebindMask(df, visible);
@@ -311,8 +317,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
          blue = SegmentChannel(g.segments, e, segRow, fb, fa, 3);
       if constexpr (kShade) {
         // composite()'s centroid of the segment, located as locate() does.
-        const VF centre =
-            SegmentCentre(g.segmentCentres, hn::Add(hn::Mul(ia, segNodes), ib), segNodes, fb, fa);
+        const VF centre = SegmentCentre(g.segmentCentres, hn::ShiftRight<2>(e), segNodes, fb, fa);
         const VF sm = hn::Mul(hn::Add(hn::ConvertTo(df, hn::Sub(k, oneI)), centre), vstep);
         const VF mx = StdMin(StdMax(hn::Add(vox, hn::Mul(sm, vdx)), zero), maxX);
         const VF my = StdMin(StdMax(hn::Add(voy, hn::Mul(sm, vdy)), zero), maxY);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -344,6 +345,13 @@ void TransferLut::build(const TransferFunction& tf, double stepMm, int threads) 
   classifyMarginHu = int(std::ceil(spacing)) + 1;
   transparentSetHash = (transparentSetHash ^ uint64_t(classifyMarginHu)) * 1099511628211ull;
 
+  // The first whole HU of the table's span with non-zero opacity: nodes up to one below it are zero.
+  segmentClearBelowHu = -std::numeric_limits<float>::infinity();
+  for (int h = lo; h <= hi; ++h)
+    if (tf.opacityAt(h) > 0) {
+      if (h > lo) segmentClearBelowHu = float(h - 1 - classifyMarginHu);
+      break;
+    }
   const SampledFunction f(tf, lo, hi);
   segments.assign(size_t(n) * size_t(n), Entry{});
   segmentCentres.assign(size_t(n) * size_t(n), 0.5f);

@@ -82,6 +82,9 @@ struct TransferLut {
   // A bilinear lookup reads nodes up to one node spacing from its values, so a cell is space only when
   // the per-value table is transparent over [min - margin, max + margin] of its voxels (HU, > spacing).
   int classifyMarginHu = 1;
+  // Segments whose values both lie below this (HU) read only zero nodes: transparent without a lookup
+  // (the air below the first visible value, less the margin); -infinity when there is no such range.
+  float segmentClearBelowHu = 0;
   int transparentRuns = 0;  // maximal runs of zero-alpha entries
   double builtStepMm = 0;   // the step the tables were built for
 
