@@ -243,7 +243,8 @@ inline bool composite(const Grid& g, const Ray& ray, int64_t kFront, float front
   F4 segment = segmentSample(g, na, nb);  // alpha, red, green, blue (opacity-weighted)
   const float a = segment[0];
   if (!(a > 0.f)) return false;  // transparent: contributes exactly nothing
-  if (acc.argb[0] == 0.f) acc.depth = ray.tEnter + double(kFront) * double(ray.step);
+  // First-hit depth: the back sample of the first visible segment (the first sample past the surface).
+  if (acc.argb[0] == 0.f) acc.depth = ray.tEnter + double(kFront + 1) * double(ray.step);
   ++c.composited;  // colour used: only for visible segments in front of the termination point
   if constexpr (kShade) {
     // Lit where the segment's colour comes from (its centroid): there lies the surface it crosses.

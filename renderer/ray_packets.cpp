@@ -310,7 +310,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         hn::Store(k, di, kNow);
         hn::Store(hn::VecFromMask(di, hn::RebindMask(di, firstHit)), di, hitLane);
         for (int i = 0; i < lanes; ++i)
-          if (hitLane[i]) depth[i] = rays[i].tEnter + double(kNow[i] - 1) * double(rays[i].step);
+          if (hitLane[i]) depth[i] = rays[i].tEnter + double(kNow[i]) * double(rays[i].step);
       }
       VF red = SegmentChannel(g.segments, e, segRow, fb, fa, 1),
          green = SegmentChannel(g.segments, e, segRow, fb, fa, 2),

@@ -326,7 +326,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
           case RenderMode::Oracle: {
             float d = fc.oracle->depth[pix];
             if (std::isfinite(d)) {
-              k0 = int64_t(std::floor((double(d) - ray.tEnter) * fc.invStep + 0.5));
+              k0 = int64_t(std::floor((double(d) - ray.tEnter) * fc.invStep + 0.5)) - 1;  // segment into d
               k0 = std::clamp<int64_t>(k0, 0, ray.count);
             } else {
               integrate = false;
