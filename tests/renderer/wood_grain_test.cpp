@@ -122,13 +122,15 @@ Banding differenceBanding(const Image& a, const Image& b) {
   return imageBanding(d);
 }
 
-// Limits in grey levels, from runs of this test (README / docs/sampling.md):
-//   one opacity sample per step (before): face-on 1.04 RMS (shaded), step-induced 0.93-1.35 RMS;
-//   the segment table: face-on 0.39 RMS, step-induced 0.27-0.45 RMS. Rounding to 8 bits alone leaves
-//   about 0.29 RMS; the tilted wall's shading also varies with the voxel grid at any step (0.54 RMS at
-//   step/16), which the step-induced measure (against the same view at step/16) leaves out.
-constexpr double kMaxRms = 0.65, kMaxPeak = 0.6;          // face-on, absolute
-constexpr double kMaxStepRms = 0.65, kMaxStepPeak = 0.6;  // default step against step/16
+// Limits in grey levels, from runs of this test (docs/sampling.md), shaded / unshaded:
+//   one opacity sample per step (before): face-on RMS 1.04 / 1.00, peak 0.55 / 0.45; against step/16
+//   face-on RMS 1.06 / 1.03, peak 0.47 / 0.50, tilted RMS 1.17 / 0.85, peak 1.28 / 0.89.
+//   segment table (after): face-on RMS 0.39 / 0.26, peak 0.36 / 0.11; against step/16 face-on RMS
+//   0.28 / 0.29, peak 0.11 / 0.17, tilted RMS 0.25 / 0.15, peak 0.21 / 0.06.
+// Rounding to 8 bits alone leaves about 0.29 RMS. The tilted wall's shading also varies with the voxel
+// grid at any step (0.54 RMS at step/16), which the measure against step/16 leaves out.
+constexpr double kMaxRms = 0.6, kMaxPeak = 0.45;         // face-on, absolute
+constexpr double kMaxStepRms = 0.5, kMaxStepPeak = 0.4;  // default step against step/16
 
 void expectNoBanding(const std::shared_ptr<Volume>& vol, const Camera& cam, bool absolute, const char* what) {
   Renderer r;
