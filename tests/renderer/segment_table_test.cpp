@@ -212,5 +212,29 @@ TEST(SegmentTable, SegmentsBetweenSpaceCellsAreTransparent) {
   EXPECT_GT(nonSpace, 20000u);
 }
 
+// Below segmentClearBelowHu the kernels skip the lookup: every pair there must read zero from the table.
+TEST(SegmentTable, NothingBelowTheClearValueIsVisible) {
+  std::mt19937 rng(23);
+  size_t checked = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const TransferFunction tf = trial == 0 ? TransferFunction::colonoscopyPreset() : randomWindows(rng);
+    TransferLut lut;
+    lut.build(tf, 0.35);
+    ASSERT_TRUE(std::isfinite(lut.segmentClearBelowHu)) << "these functions start transparent";
+    CellGrid cells;
+    const Volume none;
+    const kernels::Grid g = kernels::makeGrid(none, cells, lut, nullptr);
+    std::uniform_real_distribution<float> below(lut.segmentLoHu - 200.f, lut.segmentClearBelowHu);
+    for (int pair = 0; pair < 5000; ++pair) {
+      float a = below(rng), b = below(rng);
+      if (!(std::max(a, b) < lut.segmentClearBelowHu)) continue;
+      ++checked;
+      const kernels::F4 s = kernels::segmentSample(g, a, b);
+      ASSERT_EQ(s[0], 0.f) << "pair " << a << "," << b << " below " << lut.segmentClearBelowHu;
+    }
+  }
+  EXPECT_GT(checked, 30000u);
+}
+
 }  // namespace
 }  // namespace corridor::test
