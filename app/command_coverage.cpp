@@ -1,6 +1,7 @@
-// corridor coverage VOLUME [--path FILE] [--both-directions] [--fov DEG] [--size WxH] [--json FILE]:
-// flies the centerline as the viewer's autopilot does and reports the share of the colon wall seen
-// and the largest unseen patches (ui/reading/wall_coverage.h).
+// corridor coverage VOLUME [--path FILE | --segment N] [--both-directions] [--fov DEG] [--size WxH]
+// [--json FILE]: flies the centerline (or the N-th gas segment's, as `corridor segments` lists them)
+// as the viewer's autopilot does and reports the share of the colon wall seen and the largest unseen
+// patches (ui/reading/wall_coverage.h).
 #include <unistd.h>
 
 #include <chrono>
@@ -14,6 +15,7 @@
 
 #include "app/commands.h"
 #include "app/scene.h"
+#include "io/gas_segments.h"
 #include "io/lumen_centerline.h"
 #include "renderer/renderer.h"
 #include "ui/reading/coverage_flight.h"
@@ -26,6 +28,27 @@ nlohmann::json vec(const glm::dvec3& p) {
   return nlohmann::json::array({p.x, p.y, p.z});
 }
 
+// The centerline of gas segment `number` (1 = the largest), found as `corridor segments` finds them.
+std::vector<glm::dvec3> segmentPath(const Scene& scene, int number) {
+  if (number < 1)
+    throw std::runtime_error(
+        "--segment: " + std::to_string(number) +
+        " is not a segment number (1 is the largest, as `corridor segments` lists them)");
+  std::cerr << "corridor: finding the gas segments\n";
+  const GasSegmentOptions options;
+  const std::vector<GasSegment> segments = findGasSegments(*scene.volume, options);
+  if (size_t(number) > segments.size()) {
+    std::ostringstream text;
+    text << "--segment: " << number << " is not a gas segment of " << scene.name << " (it has "
+         << segments.size() << " over " << options.minMl << " ml; `corridor segments` lists them)";
+    throw std::runtime_error(text.str());
+  }
+  const GasSegment& segment = segments[size_t(number - 1)];
+  std::cerr << "corridor: segment " << number << ": " << std::fixed << std::setprecision(1)
+            << segment.volumeMl << " ml, " << segment.lengthMm << " mm; computing its centerline\n";
+  return segmentCenterline(*scene.volume, segment, options).points;
+}
+
 }  // namespace
 
 void addCoverageCommand(CLI::App& app) {
@@ -35,11 +58,21 @@ void addCoverageCommand(CLI::App& app) {
     double fovDeg = 90, frameSpacingMm = 2.0, maxAngleDeg = reading::CoverageSettings{}.maxViewAngleDeg;
     std::string size = "128x128", json;
     int patches = 5;
+    int segment = 0;
+    bool segmentGiven = false;  // false: the scene's path or the automatic centerline
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "coverage", "Fly the centerline as the autopilot does and report the share of the colon wall seen");
   addSceneOptions(*cmd, o->scene);
+  cmd->add_option_function<int>(
+         "--segment",
+         [o](const int& n) {
+           o->segment = n;
+           o->segmentGiven = true;
+         },
+         "Fly the centerline of this gas segment (1 = the largest, as `corridor segments` lists them)")
+      ->excludes("--path");
   cmd->add_flag("--both-directions", o->bothDirections,
                 "Fly to the end and back (seen_pct_forward is the first leg)");
   cmd->add_option("--fov", o->fovDeg, "Vertical field of view, degrees")->check(CLI::Range(1.0, 179.0));
@@ -56,7 +89,7 @@ void addCoverageCommand(CLI::App& app) {
     const std::vector<int> wh = parseSize(o->size, 2, 2048);
     using Clock = std::chrono::steady_clock;
     Scene scene = loadScene(o->scene);
-    std::vector<glm::dvec3> path = scene.path;
+    std::vector<glm::dvec3> path = o->segmentGiven ? segmentPath(scene, o->segment) : scene.path;
     if (path.size() < 2) {
       std::cerr << "corridor: computing the centerline (no --path)\n";
       path = findLumenCenterline(*scene.volume).points;
@@ -88,9 +121,10 @@ void addCoverageCommand(CLI::App& app) {
     const std::vector<reading::UnseenPatch> patches = coverage.unseenPatches(size_t(o->patches));
     const std::optional<Camera> next = coverage.nextUnseenView();
 
-    std::cout << std::fixed << std::setprecision(1) << "coverage of " << scene.name << ": path "
-              << r.pathLengthMm << " mm " << (o->bothDirections ? "both directions" : "forward") << ", "
-              << r.frames << " frames " << wh[0] << "x" << wh[1] << " fov " << o->fovDeg
+    std::cout << std::fixed << std::setprecision(1) << "coverage of " << scene.name;
+    if (o->segmentGiven) std::cout << " segment " << o->segment;
+    std::cout << ": path " << r.pathLengthMm << " mm " << (o->bothDirections ? "both directions" : "forward")
+              << ", " << r.frames << " frames " << wh[0] << "x" << wh[1] << " fov " << o->fovDeg
               << ", view angle <= " << o->maxAngleDeg << " deg\n"
               << "wall " << coverage.wallCells() << " cells, " << coverage.wallAreaMm2() << " mm2; seen_pct "
               << std::setprecision(2) << 100.0 * r.seenShare;
@@ -105,6 +139,7 @@ void addCoverageCommand(CLI::App& app) {
 
     if (!o->json.empty()) {
       nlohmann::json j = {{"volume", scene.name},
+                          {"segment", o->segmentGiven ? o->segment : 0},
                           {"path_length_mm", r.pathLengthMm},
                           {"both_directions", o->bothDirections},
                           {"frames", r.frames},

@@ -117,7 +117,60 @@ double centredLengthMm(const LocalGrid& g) {
   return length + (cell.x + cell.y + cell.z) / 3.0;
 }
 
+// Volume, moments, principal axis, extent, length and seed of region `id`.
+GasSegment describeRegion(const Volume& vol, const AirRegions& regions, uint32_t id) {
+  const AirRegion& r = regions.regions[id];
+  const double voxelMl = vol.spacing.x * vol.spacing.y * vol.spacing.z / 1000.0;
+  GasSegment s;
+  s.voxels = r.voxels;
+  s.volumeMl = double(r.voxels) * voxelMl;
+  s.meanHu = r.meanHu;
+  s.lo = r.lo;
+  s.hi = r.hi;
+  // Covariance of the voxel positions in mm, from the region's moments.
+  const double n = double(r.voxels);
+  const glm::dvec3 mean = r.sum / n, sp = vol.spacing;
+  const double xx = r.sumXX / n - mean.x * mean.x, yy = r.sumYY / n - mean.y * mean.y;
+  const double zz = r.sumZZ / n - mean.z * mean.z, xy = r.sumXY / n - mean.x * mean.y;
+  const double xz = r.sumXZ / n - mean.x * mean.z, yz = r.sumYZ / n - mean.y * mean.z;
+  const glm::dvec3 cov[3] = {glm::dvec3(xx * sp.x * sp.x, xy * sp.x * sp.y, xz * sp.x * sp.z),
+                             glm::dvec3(xy * sp.x * sp.y, yy * sp.y * sp.y, yz * sp.y * sp.z),
+                             glm::dvec3(xz * sp.x * sp.z, yz * sp.y * sp.z, zz * sp.z * sp.z)};
+  s.principalAxis = principalDirection(cov);
+  // Extent along it: each run's end voxels bound its projection; plus one voxel box's shadow.
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  regions.forEachRun(id, [&](const AirRun& run) {
+    for (int x : {run.x0, run.x1 - 1}) {
+      const double t = glm::dot(vol.worldOf(glm::dvec3(x, run.y, run.z)), s.principalAxis);
+      lo = std::min(lo, t), hi = std::max(hi, t);
+    }
+  });
+  s.extentMm = hi - lo + glm::dot(glm::abs(s.principalAxis), sp);
+  // The deepest voxel: the maximum of the region's distance transform.
+  const LocalGrid g = localGrid(vol, regions, id);
+  s.lengthMm = centredLengthMm(g);
+  const size_t deepest = size_t(std::max_element(g.wallMm.begin(), g.wallMm.end()) - g.wallMm.begin());
+  const size_t gx = size_t(g.dims.x), gy = size_t(g.dims.y);
+  s.seedVoxel = g.lo + glm::ivec3(int(deepest % gx), int(deepest / gx % gy), int(deepest / (gx * gy)));
+  s.seedMm = vol.worldOf(glm::dvec3(s.seedVoxel));
+  s.seedWallMm = g.wallMm[deepest];
+  return s;
+}
+
+int16_t airThreshold(const GasSegmentOptions& options) {
+  return int16_t(std::clamp(options.airBelowHu, -32768.0, 32767.0));
+}
+
 }  // namespace
+
+Centerline segmentCenterline(const Volume& vol, const GasSegment& segment, const GasSegmentOptions& options) {
+  CenterlineOptions c;
+  c.airBelowHu = options.airBelowHu;
+  c.seedMm = segment.seedMm;
+  c.endToEnd = true;
+  c.cancel = options.cancel;
+  return findLumenCenterline(vol, c);
+}
 
 std::vector<GasSegment> findGasSegments(const Volume& vol, const GasSegmentOptions& options) {
   if (!(options.minMl >= 0) || !std::isfinite(options.minMl))
@@ -127,8 +180,7 @@ std::vector<GasSegment> findGasSegments(const Volume& vol, const GasSegmentOptio
     if (options.progress) options.progress(f);
   };
   progress(0.0);
-  const auto threshold = int16_t(std::clamp(options.airBelowHu, -32768.0, 32767.0));
-  const AirRegions regions = labelAirRegions(vol, threshold, options.cancel);
+  const AirRegions regions = labelAirRegions(vol, airThreshold(options), options.cancel);
   progress(0.4);
   const double voxelMl = vol.spacing.x * vol.spacing.y * vol.spacing.z / 1000.0;
   std::vector<uint32_t> chosen;
@@ -144,56 +196,36 @@ std::vector<GasSegment> findGasSegments(const Volume& vol, const GasSegmentOptio
 
   std::vector<GasSegment> out;
   for (size_t k = 0; k < chosen.size(); ++k) {
-    const uint32_t id = chosen[k];
-    const AirRegion& r = regions.regions[id];
-    GasSegment s;
-    s.voxels = r.voxels;
-    s.volumeMl = double(r.voxels) * voxelMl;
-    s.meanHu = r.meanHu;
-    s.lo = r.lo;
-    s.hi = r.hi;
-    // Covariance of the voxel positions in mm, from the region's moments.
-    const double n = double(r.voxels);
-    const glm::dvec3 mean = r.sum / n, sp = vol.spacing;
-    const double xx = r.sumXX / n - mean.x * mean.x, yy = r.sumYY / n - mean.y * mean.y;
-    const double zz = r.sumZZ / n - mean.z * mean.z, xy = r.sumXY / n - mean.x * mean.y;
-    const double xz = r.sumXZ / n - mean.x * mean.z, yz = r.sumYZ / n - mean.y * mean.z;
-    const glm::dvec3 cov[3] = {glm::dvec3(xx * sp.x * sp.x, xy * sp.x * sp.y, xz * sp.x * sp.z),
-                               glm::dvec3(xy * sp.x * sp.y, yy * sp.y * sp.y, yz * sp.y * sp.z),
-                               glm::dvec3(xz * sp.x * sp.z, yz * sp.y * sp.z, zz * sp.z * sp.z)};
-    s.principalAxis = principalDirection(cov);
-    // Extent along it: each run's end voxels bound its projection; plus one voxel box's shadow.
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    regions.forEachRun(id, [&](const AirRun& run) {
-      for (int x : {run.x0, run.x1 - 1}) {
-        const double t = glm::dot(vol.worldOf(glm::dvec3(x, run.y, run.z)), s.principalAxis);
-        lo = std::min(lo, t), hi = std::max(hi, t);
-      }
-    });
-    s.extentMm = hi - lo + glm::dot(glm::abs(s.principalAxis), sp);
-    // The deepest voxel: the maximum of the region's distance transform.
-    const LocalGrid g = localGrid(vol, regions, id);
-    s.lengthMm = centredLengthMm(g);
-    const size_t deepest = size_t(std::max_element(g.wallMm.begin(), g.wallMm.end()) - g.wallMm.begin());
-    const size_t gx = size_t(g.dims.x), gy = size_t(g.dims.y);
-    s.seedVoxel = g.lo + glm::ivec3(int(deepest % gx), int(deepest / gx % gy), int(deepest / (gx * gy)));
-    s.seedMm = vol.worldOf(glm::dvec3(s.seedVoxel));
-    s.seedWallMm = g.wallMm[deepest];
-    out.push_back(std::move(s));
+    out.push_back(describeRegion(vol, regions, chosen[k]));
     progress(0.4 + 0.2 * double(k + 1) / double(chosen.size()));
   }
   if (options.centerlines) {
     for (size_t k = 0; k < out.size(); ++k) {
-      CenterlineOptions c;
-      c.airBelowHu = options.airBelowHu;
-      c.seedMm = out[k].seedMm;
-      c.endToEnd = true;
-      c.cancel = options.cancel;
-      out[k].centerline = findLumenCenterline(vol, c);
+      out[k].centerline = segmentCenterline(vol, out[k], options);
       progress(0.6 + 0.4 * double(k + 1) / double(out.size()));
     }
   }
   progress(1.0);
+  return out;
+}
+
+SeededSegment gasSegmentAt(const Volume& vol, const glm::ivec3& voxel, const GasSegmentOptions& options) {
+  SeededSegment out;
+  if (glm::any(glm::lessThan(voxel, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(voxel, vol.dims)))
+    return out;
+  out.hu = vol.at(voxel.x, voxel.y, voxel.z);
+  out.outcome = SeededSegment::Outcome::NotAir;
+  if (!(out.hu < options.airBelowHu)) return out;
+  const AirRegions regions = labelAirRegions(vol, airThreshold(options), options.cancel);
+  const int64_t id = regions.regionAt(voxel);
+  if (id < 0) return out;  // below the HU threshold but not below its int16 rounding
+  if (regions.regions[size_t(id)].touchesSides) {
+    out.outcome = SeededSegment::Outcome::OutsideBody;
+    return out;
+  }
+  out.outcome = SeededSegment::Outcome::Segment;
+  out.segment = describeRegion(vol, regions, uint32_t(id));
+  if (options.centerlines) out.segment->centerline = segmentCenterline(vol, *out.segment, options);
   return out;
 }
 

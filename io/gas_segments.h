@@ -42,11 +42,39 @@ struct GasSegment {
   double seedWallMm = 0;          // its distance to the nearest voxel outside the region
   glm::ivec3 lo{0}, hi{0};        // inclusive voxel bounding box
   std::optional<Centerline> centerline;  // with options.centerlines
+
+  // The same region of the same scan (regions do not overlap, so voxel count and box identify it).
+  bool sameRegionAs(const GasSegment& o) const { return voxels == o.voxels && lo == o.lo && hi == o.hi; }
+};
+
+// What a click on one voxel seeds (the viewer's "seed a segment" on a slice).
+struct SeededSegment {
+  enum class Outcome {
+    Segment,        // `segment` holds the gas region of the voxel
+    OutsideVolume,  // the voxel index is outside the volume
+    NotAir,         // the voxel is tissue (or fluid): at or above options.airBelowHu
+    OutsideBody,    // the voxel is in the air around the body (its region reaches an x or y face)
+  };
+  Outcome outcome = Outcome::OutsideVolume;
+  double hu = 0;  // at the voxel, when it is inside the volume
+  std::optional<GasSegment> segment;
 };
 
 // Regions touching the volume's x or y faces are the air around the body and are left out (a scan's
 // z ends may cut through a colon, so those faces do not count). Throws SearchCancelled when
 // options.cancel turns true; std::invalid_argument for a negative or non-finite minMl.
 std::vector<GasSegment> findGasSegments(const Volume& volume, const GasSegmentOptions& options = {});
+
+// The gas region (6-connected voxels below options.airBelowHu) holding `voxel`, described as
+// findGasSegments describes its segments but whatever its size or mean HU (the reader chose it),
+// with its centerline when options.centerlines is set. minMl and gasMeanBelowHu are not used.
+// Throws SearchCancelled when options.cancel turns true; std::runtime_error when the centerline fails.
+SeededSegment gasSegmentAt(const Volume& volume, const glm::ivec3& voxel,
+                           const GasSegmentOptions& options = {});
+
+// The segment's centerline end to end (findLumenCenterline from its seed, options.airBelowHu and
+// options.cancel), as findGasSegments computes it with options.centerlines.
+Centerline segmentCenterline(const Volume& volume, const GasSegment& segment,
+                             const GasSegmentOptions& options = {});
 
 }  // namespace corridor

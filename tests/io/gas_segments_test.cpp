@@ -116,5 +116,39 @@ TEST(GasSegments, PhantomHasItsColonAndASecondSegment) {
   EXPECT_EQ(findGasSegments(makeColonPhantom(o).volume).size(), 1u);
 }
 
+// Seeding by a click: the voxel's gas region is the listed segment it lies in, whatever its size;
+// tissue, the air around the body and voxels outside the volume say what they are.
+TEST(GasSegments, VoxelSeedsTheSegmentHoldingIt) {
+  TwoSegmentColon colon;
+  GasSegmentOptions opt;
+  opt.minMl = 1.0;
+  const std::vector<GasSegment> listed = findGasSegments(colon.volume, opt);
+  ASSERT_EQ(listed.size(), 2u);
+  const SeededSegment inA = gasSegmentAt(colon.volume, {50, 40, 45}, opt);
+  ASSERT_EQ(inA.outcome, SeededSegment::Outcome::Segment);
+  EXPECT_TRUE(inA.segment->sameRegionAs(listed[0]));
+  EXPECT_FALSE(inA.segment->sameRegionAs(listed[1]));
+  EXPECT_EQ(inA.segment->seedVoxel, listed[0].seedVoxel);
+  EXPECT_FALSE(inA.segment->centerline);
+  opt.centerlines = true;
+  const SeededSegment inB = gasSegmentAt(colon.volume, {72, 80, 10}, opt);
+  ASSERT_EQ(inB.outcome, SeededSegment::Outcome::Segment);
+  EXPECT_TRUE(inB.segment->sameRegionAs(listed[1]));
+  ASSERT_TRUE(inB.segment->centerline);
+  EXPECT_NEAR(inB.segment->centerline->lengthMm, 60.0, 10.0);
+  EXPECT_NEAR(inB.hu, -990, 0.5);
+  // The 0.1 ml bubble is not listed at 1 ml but a click in it still seeds it.
+  const SeededSegment bubble = gasSegmentAt(colon.volume, {30, 75, 20}, GasSegmentOptions{});
+  ASSERT_EQ(bubble.outcome, SeededSegment::Outcome::Segment);
+  EXPECT_LT(bubble.segment->volumeMl, 0.2);
+  const SeededSegment tissue = gasSegmentAt(colon.volume, {69, 20, 80}, opt);
+  EXPECT_EQ(tissue.outcome, SeededSegment::Outcome::NotAir);
+  EXPECT_EQ(tissue.hu, 40);
+  EXPECT_FALSE(tissue.segment);
+  EXPECT_EQ(gasSegmentAt(colon.volume, {0, 0, 0}, opt).outcome, SeededSegment::Outcome::OutsideBody);
+  EXPECT_EQ(gasSegmentAt(colon.volume, {-1, 5, 5}, opt).outcome, SeededSegment::Outcome::OutsideVolume);
+  EXPECT_EQ(gasSegmentAt(colon.volume, {5, 5, 90}, opt).outcome, SeededSegment::Outcome::OutsideVolume);
+}
+
 }  // namespace
 }  // namespace corridor

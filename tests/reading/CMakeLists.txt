@@ -12,6 +12,21 @@ if(TARGET corridor)
   add_test(NAME reading.cli_coverage_bad_size COMMAND corridor coverage --phantom colon --dims 64x40x52 --size 0x4)
   set_tests_properties(reading.cli_coverage_bad_size PROPERTIES LABELS "reading;cli"
     PASS_REGULAR_EXPRESSION "^corridor: error: size '0x4': [^\n]*\n$")
+  # --segment N flies the N-th gas segment as `corridor segments` lists them (the phantom has two: the
+  # colon and a separate pocket); a number it does not have is one error line and exit 2.
+  corridor_cli_test(reading.cli_coverage_segment 0
+    "segment 2: [0-9.]+ ml, [0-9.]+ mm; computing its centerline\n.*coverage of [^\n]* segment 2: path [1-9][0-9.]* mm forward.*seen_pct [0-9.]+"
+    coverage --phantom colon --dims 125x75x100 --segment 2 --size 32x32 --frame-spacing 4)
+  corridor_cli_test(reading.cli_coverage_segment_missing 2
+    "^corridor: finding the gas segments\ncorridor: error: --segment: 3 is not a gas segment of [^\n]* \\(it has 2 over 20 ml; `corridor segments` lists them\\)\n"
+    coverage --phantom colon --dims 125x75x100 --segment 3 --size 32x32)
+  corridor_cli_test(reading.cli_coverage_segment_zero 2
+    "^corridor: error: --segment: 0 is not a segment number \\(1 is the largest[^\n]*\n"
+    coverage --phantom colon --dims 64x40x52 --segment 0)
+  corridor_cli_test(reading.cli_coverage_segment_with_path 2 "^corridor: error: --path excludes --segment "
+    coverage --phantom colon --dims 64x40x52 --segment 1 --path ${CMAKE_CURRENT_BINARY_DIR}/none.txt)
+  set_tests_properties(reading.cli_coverage_segment reading.cli_coverage_segment_missing
+    reading.cli_coverage_segment_zero reading.cli_coverage_segment_with_path PROPERTIES LABELS "reading;cli")
   # A session file of another version stops the viewer before it opens, with one line.
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/session_v7.json "{\"format\": \"corridor-reading-session\", \"version\": 7}\n")
   add_test(NAME reading.cli_session_other_version COMMAND corridor screenshot --phantom colon --dims 64x40x52
