@@ -41,6 +41,11 @@ WindowRect letterbox(int imageW, int imageH, const WindowRect& area) {
 
 }  // namespace
 
+ReadingView::~ReadingView() {
+  stopSegmentWork();
+  if (coverageBuild_.valid()) coverageBuild_.wait();
+}
+
 ReadingView::ReadingView(ReadingOptions options) : options_(std::move(options)) {
   tint_ = options_.tintUnseen;
   if (!options_.sessionPath.empty() && std::filesystem::exists(options_.sessionPath)) {
@@ -51,11 +56,8 @@ ReadingView::ReadingView(ReadingOptions options) : options_(std::move(options)) 
       if (session_.view.windowPreset == reading::windowPresets()[i].name) windowPreset_ = int(i);
     showSlices_ = session_.view.showSlices;
     tint_ = session_.view.showCoverageTint;
-    cameraMove_ = session_.camera;
     pendingCoverage_ = session_.coverage;
-    restoredPanel_ =
-        ViewerPanelSettings{session_.view.renderMode, session_.view.shading, session_.view.renderScale,
-                            session_.transfer.name, session_.transfer.shiftHu};
+    restorePending_ = true;  // the camera, panel and segment once the scan is on screen
   }
   lastSaved_ = session_;
   if (!options_.autosavePath.empty())
@@ -90,14 +92,26 @@ void ReadingView::ensureCoverage(const ReadingFrame& frame) {
       pendingCoverage_.reset();
     }
   }
-  if (frame.cells.get() == coverageCells_) return;
+  const std::vector<glm::dvec3>& path = frame.scene->path;
+  const bool newPath =
+      !path.empty() && std::find(coveragePaths_.begin(), coveragePaths_.end(), path) == coveragePaths_.end();
+  if (frame.cells.get() == coverageCells_ && !newPath) return;
+  if (newPath) {
+    // Another path (the centerline arrived, or a segment is flown): its lumen joins the coverage, and
+    // the wall seen so far stays seen.
+    coveragePaths_.push_back(path);
+    if (coverage_ && frame.cells.get() == coverageCells_ && !pendingCoverage_)
+      pendingCoverage_ = coverage_->record();
+  }
   // New cells (a new scan or transfer function): the wall is another one, coverage starts again.
   coverageCells_ = frame.cells.get();
   coverage_.reset();
   tintStateAsOf_.clear();
+  std::vector<glm::dvec3> seeds;
+  for (const std::vector<glm::dvec3>& p : coveragePaths_) seeds.insert(seeds.end(), p.begin(), p.end());
   coverageBuild_ = std::async(std::launch::async,
-                              [volume = frame.scene->volume, cells = frame.cells, path = frame.scene->path] {
-                                return std::make_unique<reading::WallCoverage>(*volume, *cells, path);
+                              [volume = frame.scene->volume, cells = frame.cells, seeds = std::move(seeds)] {
+                                return std::make_unique<reading::WallCoverage>(*volume, *cells, seeds);
                               });
   if (options_.synchronous) ensureCoverage(frame);  // adopt it now
 }
@@ -140,7 +154,36 @@ void ReadingView::draw(const ReadingFrame& frame) {
     picked_.reset();
     measurement_.clear();
     for (int& o : sliceOffset_) o = 0;
+    coveragePaths_.clear();
+    stopSegmentWork();
+    segments_.clear();
+    activeSegment_ = -1;
+    pathChange_.reset();
+    if (restorePending_) {  // the session's scan is on screen: its camera, panel and segment
+      restorePending_ = false;
+      cameraMove_ = session_.camera;
+      ViewerPanelSettings p;
+      p.renderMode = session_.view.renderMode;
+      p.shading = session_.view.shading;
+      p.renderScale = session_.view.renderScale;
+      p.transfer = session_.transfer.name;
+      p.shiftHu = session_.transfer.shiftHu;
+      p.showPanel = session_.view.showPanel;
+      p.autopilotSpeedMmPerS = session_.view.autopilotSpeedMmPerS;
+      p.sceneTfPoints = session_.transfer.points;
+      p.sceneTfNote = "transfer function from the session" +
+                      (session_.transfer.file.empty() ? std::string() : " (" + session_.transfer.file + ")");
+      p.lens = session_.camera;
+      restoredPanel_ = p;
+      if (session_.segment.chosen) restoreSegmentVoxel_ = session_.segment.voxel;
+    }
+    if (options_.listSegments) startSegmentSearch();
+    if (restoreSegmentVoxel_ && !segmentSearch_.valid()) {
+      startSeedJob(*restoreSegmentVoxel_, false);
+      restoreSegmentVoxel_.reset();
+    }
   }
+  pollSegmentWork();
   ensureCoverage(frame);
   const WindowRect area = viewArea(frame.windowW, frame.windowH, frame.panelWidth);
   if (shownImage_) shownRect_ = letterbox(shownImage_->width, shownImage_->height, area);
@@ -235,7 +278,12 @@ void ReadingView::drawSlice(int i, const ReadingFrame& frame, const WindowRect& 
       ImGui::Text("HU %d at voxel %d, %d, %d", int(v->hu), v->voxel.x, v->voxel.y, v->voxel.z);
     else
       ImGui::Text(" ");
-    if (ImGui::IsMouseClicked(0)) {
+    if (ImGui::IsMouseClicked(0) && (seeding_ || io.KeyShift)) {
+      if (auto v = reading::voxelUnder(volume, g, pixel))
+        seedSegment(v->voxel);
+      else
+        message_ = "Outside the scan: click gas inside it to seed a segment";
+    } else if (ImGui::IsMouseClicked(0)) {
       sliceOffset_[0] = sliceOffset_[1] = sliceOffset_[2] = 0;
       moveToSlicePoint(frame, g, g.toWorld(pixel));
     }
@@ -244,7 +292,11 @@ void ReadingView::drawSlice(int i, const ReadingFrame& frame, const WindowRect& 
       window_ = window_.dragged(io.MouseDelta.x, io.MouseDelta.y);
       windowPreset_ = -1;
     }
-    ImGui::SetTooltip("Click: move the camera here\nWheel: next slice\nRight-drag: window (width) and level");
+    ImGui::SetTooltip(seeding_
+                          ? "Click gas: fly the gas region there as a segment (Esc: stop seeding)\n"
+                            "Wheel: next slice\nRight-drag: window (width) and level"
+                          : "Click: move the camera here\nShift+click gas: fly the gas region there as a "
+                            "segment\nWheel: next slice\nRight-drag: window (width) and level");
   } else {
     ImGui::Text("W %.0f L %.0f", window_.width, window_.level);
   }
@@ -308,10 +360,11 @@ void ReadingView::drawHelp() {
       {"Click a slice", "move the camera there (kept in the lumen)"},
       {"Wheel on a slice", "next or previous slice"},
       {"Right-drag on a slice", "window width (sideways) and level (up-down)"},
+      {"Shift+click gas on a slice", "fly that gas region as a segment, with its own centerline"},
       {"V", "show or hide the slices (full-window 3-D view)"},
       {"Tab", "show or hide the panel"},
       {"F1 or ?", "this help"},
-      {"Esc", "close this help, stop measuring, clear the pick"},
+      {"Esc", "close this help or the quit question, stop measuring or seeding, clear the pick"},
       {"Ctrl+Q", "quit (asks first when findings are not saved)"},
   };
   if (ImGui::BeginTable("help", 2, ImGuiTableFlags_RowBg)) {
@@ -402,6 +455,7 @@ void ReadingView::drawPanelSection(const ReadingFrame& frame) {
   } else if (options_.trackCoverage) {
     ImGui::TextDisabled("Wall coverage starts when the scan is classified");
   }
+  drawSegmentList();
   if (ImGui::Button("Save session")) saveSession();
   tooltip("Write findings, bookmarks, coverage, camera and view settings to the session file");
   ImGui::SameLine();
@@ -504,6 +558,8 @@ bool ReadingView::key(int key, bool ctrl) {
         quitAsked_ = false;
       } else if (measuring_) {
         measuring_ = false;
+      } else if (seeding_) {
+        seeding_ = false;
       } else {
         picked_.reset();
         measurement_.clear();
@@ -532,6 +588,214 @@ std::optional<ViewerPanelSettings> ReadingView::takeRestoredPanel() {
   return restored;
 }
 
+std::optional<PathChange> ReadingView::takePathChange() {
+  std::optional<PathChange> change = std::move(pathChange_);
+  pathChange_.reset();
+  return change;
+}
+
+std::string ReadingView::segmentLabel(size_t index) const {
+  const GasSegment& s = segments_[index].segment;
+  char text[96];
+  std::snprintf(text, sizeof text, "Segment %zu: %.1f ml, %.0f mm%s", index + 1, s.volumeMl, s.lengthMm,
+                segments_[index].seeded ? " (seeded)" : "");
+  return text;
+}
+
+void ReadingView::startSegmentSearch() {
+  searchCancel_ = std::make_shared<std::atomic<bool>>(false);
+  segmentSearch_ = std::async(std::launch::async, [volume = volume_, cancel = searchCancel_] {
+    GasSegmentOptions o;
+    o.cancel = cancel.get();
+    return findGasSegments(*volume, o);
+  });
+  if (options_.synchronous) pollSegmentWork();
+}
+
+void ReadingView::stopSegmentJob() {
+  if (!segmentJob_.valid()) return;
+  jobCancel_->store(true);
+  segmentJob_.wait();
+  segmentJob_ = {};
+}
+
+void ReadingView::stopSegmentWork() {
+  stopSegmentJob();
+  if (segmentSearch_.valid()) {
+    searchCancel_->store(true);
+    segmentSearch_.wait();
+    segmentSearch_ = {};
+  }
+}
+
+void ReadingView::flySegment(size_t index) {
+  if (index >= segments_.size() || !volume_) return;
+  if (segments_[index].centerline) {
+    activeSegment_ = int(index);
+    pathChange_ = PathChange{segments_[index].centerline->points, true, segmentLabel(index)};
+    message_ = "Flying " + segmentLabel(index);
+    return;
+  }
+  stopSegmentJob();
+  jobCancel_ = std::make_shared<std::atomic<bool>>(false);
+  segmentJob_ = std::async(
+      std::launch::async, [volume = volume_, segment = segments_[index].segment, cancel = jobCancel_] {
+        SegmentJobResult r;
+        r.seeded = SeededSegment{SeededSegment::Outcome::Segment, 0.0, segment};
+        try {
+          GasSegmentOptions o;
+          o.cancel = cancel.get();
+          r.centerline = std::make_shared<Centerline>(segmentCenterline(*volume, segment, o));
+        } catch (const SearchCancelled&) {
+          r.error = "cancelled";
+        } catch (const std::exception& e) {
+          r.error = e.what();
+        }
+        return r;
+      });
+  message_ = "Computing the centerline of " + segmentLabel(index) + " ...";
+  if (options_.synchronous) pollSegmentWork();
+}
+
+void ReadingView::seedSegment(const glm::ivec3& voxel) {
+  if (!volume_) return;
+  const GasSegmentOptions defaults;
+  if (glm::any(glm::lessThan(voxel, glm::ivec3(0))) ||
+      glm::any(glm::greaterThanEqual(voxel, volume_->dims))) {
+    message_ = "Outside the scan: click gas inside it to seed a segment";
+    return;
+  }
+  const int hu = volume_->at(voxel.x, voxel.y, voxel.z);
+  if (!(hu < defaults.airBelowHu)) {  // said at once, without a search
+    char text[160];
+    std::snprintf(text, sizeof text, "Voxel %d, %d, %d is tissue (HU %d), not gas: no segment to seed there",
+                  voxel.x, voxel.y, voxel.z, hu);
+    message_ = text;
+    return;
+  }
+  startSeedJob(voxel, true);
+}
+
+void ReadingView::startSeedJob(const glm::ivec3& voxel, bool fly) {
+  stopSegmentJob();
+  jobCancel_ = std::make_shared<std::atomic<bool>>(false);
+  segmentJob_ = std::async(std::launch::async, [volume = volume_, cancel = jobCancel_, voxel, fly] {
+    SegmentJobResult r;
+    r.fly = fly;
+    try {
+      GasSegmentOptions o;
+      o.cancel = cancel.get();
+      o.centerlines = true;
+      r.seeded = gasSegmentAt(*volume, voxel, o);
+    } catch (const SearchCancelled&) {
+      r.error = "cancelled";
+    } catch (const std::exception& e) {
+      r.error = e.what();
+    }
+    return r;
+  });
+  message_ = "Finding the gas region and its centerline ...";
+  if (options_.synchronous) pollSegmentWork();
+}
+
+void ReadingView::pollSegmentWork() {
+  auto ready = [this](auto& future) {
+    if (!future.valid()) return false;
+    if (options_.synchronous) future.wait();
+    return future.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+  };
+  if (ready(segmentSearch_)) {
+    try {
+      std::vector<SegmentEntry> listed;
+      for (GasSegment& s : segmentSearch_.get()) listed.push_back({std::move(s), false, nullptr});
+      // Seeded while the list was being made: kept after it unless the list has them.
+      for (SegmentEntry& e : segments_) {
+        auto same = std::find_if(listed.begin(), listed.end(),
+                                 [&](const SegmentEntry& l) { return l.segment.sameRegionAs(e.segment); });
+        if (same != listed.end())
+          same->centerline = e.centerline;
+        else
+          listed.push_back(std::move(e));
+      }
+      const std::optional<GasSegment> active =
+          activeSegment_ >= 0 ? std::optional<GasSegment>(segments_[size_t(activeSegment_)].segment)
+                              : std::nullopt;
+      segments_ = std::move(listed);
+      activeSegment_ = -1;
+      for (size_t i = 0; active && i < segments_.size(); ++i)
+        if (segments_[i].segment.sameRegionAs(*active)) activeSegment_ = int(i);
+    } catch (const SearchCancelled&) {
+    } catch (const std::exception& e) {
+      message_ = std::string("Gas segments: ") + e.what();
+    }
+    segmentSearch_ = {};
+    if (restoreSegmentVoxel_) {
+      startSeedJob(*restoreSegmentVoxel_, false);
+      restoreSegmentVoxel_.reset();
+    }
+  }
+  if (!ready(segmentJob_)) return;
+  SegmentJobResult r = segmentJob_.get();
+  segmentJob_ = {};
+  if (r.error == "cancelled") return;
+  if (!r.error.empty()) {
+    message_ = "No centerline: " + r.error;
+    return;
+  }
+  if (!r.seeded) return;
+  switch (r.seeded->outcome) {
+    case SeededSegment::Outcome::OutsideVolume:
+      message_ = "Outside the scan: click gas inside it to seed a segment";
+      return;
+    case SeededSegment::Outcome::NotAir:
+      message_ = "Tissue (HU " + std::to_string(int(r.seeded->hu)) + "), not gas: no segment to seed there";
+      return;
+    case SeededSegment::Outcome::OutsideBody:
+      message_ = "That is the air around the body, not a gas segment";
+      return;
+    case SeededSegment::Outcome::Segment:
+      break;
+  }
+  GasSegment& seeded = *r.seeded->segment;
+  if (seeded.centerline) {
+    r.centerline = std::make_shared<Centerline>(std::move(*seeded.centerline));
+    seeded.centerline.reset();
+  }
+  if (!r.centerline) return;
+  auto same = std::find_if(segments_.begin(), segments_.end(),
+                           [&](const SegmentEntry& e) { return e.segment.sameRegionAs(seeded); });
+  if (same == segments_.end()) {
+    segments_.push_back({std::move(seeded), true, nullptr});
+    same = segments_.end() - 1;
+  }
+  const size_t index = size_t(same - segments_.begin());
+  segments_[index].centerline = r.centerline;
+  activeSegment_ = int(index);
+  pathChange_ = PathChange{r.centerline->points, r.fly, segmentLabel(index)};
+  message_ = (r.fly ? "Flying " : "Restored ") + segmentLabel(index);
+}
+
+void ReadingView::drawSegmentList() {
+  ImGui::Text("Gas segments");
+  tooltip(
+      "Gas-filled parts of the colon over 20 ml, largest first: a collapsed segment splits the colon into "
+      "several, each flown on its own centerline");
+  if (segmentSearch_.valid()) ImGui::TextDisabled("Finding the gas segments ...");
+  if (!segmentSearch_.valid() && segments_.empty() && options_.listSegments)
+    ImGui::TextDisabled("No gas segment over 20 ml");
+  for (size_t i = 0; i < segments_.size(); ++i) {
+    const std::string label = segmentLabel(i) + "##segment" + std::to_string(i);
+    if (ImGui::Selectable(label.c_str(), activeSegment_ == int(i))) flySegment(i);
+    tooltip(segments_[i].centerline
+                ? "Fly this segment's centerline with the autopilot"
+                : "Find this segment's centerline (a few seconds) and fly it with the autopilot");
+  }
+  ImGui::Checkbox("Seed a segment on a slice", &seeding_);
+  tooltip(
+      "Then click gas on a slice (or Shift+click at any time): the gas region there becomes a segment "
+      "with its own centerline. Esc leaves this mode");
+}
+
 std::optional<Camera> ReadingView::takeCameraMove() {
   std::optional<Camera> move = cameraMove_;
   cameraMove_.reset();
@@ -552,6 +816,12 @@ void ReadingView::syncSession(const ReadingFrame& frame) {
       windowPreset_ < 0 ? "custom" : reading::windowPresets()[size_t(windowPreset_)].name;
   session_.view.showSlices = showSlices_;
   session_.view.showCoverageTint = tint_;
+  session_.view.showPanel = frame.panel.showPanel;
+  session_.view.autopilotSpeedMmPerS = frame.panel.autopilotSpeedMmPerS;
+  if (!options_.transferFile.empty()) session_.transfer.file = options_.transferFile;  // else the session's
+  session_.segment = activeSegment_ >= 0
+                         ? reading::SegmentChoice{true, segments_[size_t(activeSegment_)].segment.seedVoxel}
+                         : reading::SegmentChoice{};
   if (!autosaver_ || nowS_ - lastAutosaveS_ < 2.0) return;
   lastAutosaveS_ = nowS_;
   if (coverage_) session_.coverage = coverage_->record();

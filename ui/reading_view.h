@@ -4,12 +4,14 @@
 // tint, the help overlay, and the session file. The logic lives in corridor_reading (ui/reading/);
 // this class is its ImGui face. ViewerApp owns one when ViewerConfig::reading is set and calls it at
 // fixed points of its frame; it never makes a GL call (slice images go out as OverlayTextures).
+#include <atomic>
 #include <future>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "io/gas_segments.h"
 #include "renderer/camera.h"
 #include "renderer/cell_grid.h"
 #include "ui/fly_camera.h"
@@ -35,6 +37,8 @@ struct ReadingOptions {
   // "Mark finding" also writes the 3-D view on screen to <report base>-finding-<id>.png, which the
   // exported report shows.
   bool findingScreenshots = true;
+  bool listSegments = true;  // find the scan's gas segments (in the background) for the panel's list
+  std::string transferFile;  // the --tf file of the scene's transfer function, for the session; "" preset
 };
 
 // Window pixels, origin top-left.
@@ -52,6 +56,27 @@ struct ViewerPanelSettings {
   double renderScale = 0.5;
   std::string transfer = "scene";  // scene | colon | bronchus
   double shiftHu = 0;
+  bool showPanel = true;
+  double autopilotSpeedMmPerS = 15.0;
+  // Restoring only: the scene's transfer function as the session recorded it (from its --tf file or
+  // preset); empty: keep the scene's. The viewer makes it the scene's function ("Scene" in the panel).
+  std::vector<ControlPoint> sceneTfPoints;
+  std::string sceneTfNote;     // why, for the panel: "transfer function from the session (FILE)"
+  std::optional<Camera> lens;  // restoring only: projection and field of view to use
+};
+
+// A centerline for the autopilot: a gas segment picked in the list, seeded on a slice, or restored.
+struct PathChange {
+  std::vector<glm::dvec3> path;  // world mm, start to end
+  bool fly = true;               // place the camera at its start and play; false: keep the camera
+  std::string label;             // "segment 2 (64.1 ml, 110 mm)"
+};
+
+// One entry of the segment list: a segment of the scan's list or one seeded by a click.
+struct SegmentEntry {
+  GasSegment segment;
+  bool seeded = false;                           // seeded by a click, not in the automatic list
+  std::shared_ptr<const Centerline> centerline;  // once computed
 };
 
 // What the viewer hands the reading tools each UI frame.
@@ -71,6 +96,9 @@ struct ReadingFrame {
 class ReadingView {
  public:
   explicit ReadingView(ReadingOptions options);
+  ~ReadingView();  // cancels the segment searches and waits for them
+  ReadingView(const ReadingView&) = delete;
+  ReadingView& operator=(const ReadingView&) = delete;
 
   // Where the 3-D image goes: between the panel and the slice column, or the whole window right of
   // the panel when the slices are hidden (V).
@@ -95,9 +123,20 @@ class ReadingView {
   // screenshot taken when each was marked. The outcome goes to message().
   void exportFindings();
 
+  // Segments. Fly list entry `index` (its centerline is computed in the background the first time),
+  // or seed the gas region holding `voxel` as a segment (tissue and the air around the body are
+  // refused in message()). Both return at once; the path arrives through takePathChange().
+  void flySegment(size_t index);
+  void seedSegment(const glm::ivec3& voxel);
+  const std::vector<SegmentEntry>& segments() const { return segments_; }
+  int activeSegment() const { return activeSegment_; }  // index into segments(), -1: the scan's centerline
+  bool segmentWorkRunning() const { return segmentSearch_.valid() || segmentJob_.valid(); }
+  bool seeding() const { return seeding_; }  // "seed" mode: a click on a slice seeds instead of moving
+
   // Set by the tools; the viewer applies and clears them.
   std::optional<Camera> takeCameraMove();
-  // Once, after a session file was restored: the panel settings it holds.
+  std::optional<PathChange> takePathChange();
+  // Once, when the first scan is on screen after a session file was read: the panel settings it holds.
   std::optional<ViewerPanelSettings> takeRestoredPanel();
   bool quitRequested() const { return quitConfirmed_; }
   bool quitPending() const { return quitAsked_ && !quitConfirmed_; }  // the "Quit?" question is open
@@ -118,6 +157,13 @@ class ReadingView {
 
  private:
   void ensureCoverage(const ReadingFrame& frame);
+  void startSegmentSearch();
+  void pollSegmentWork();
+  void stopSegmentWork();  // cancels and waits
+  void stopSegmentJob();
+  void startSeedJob(const glm::ivec3& voxel, bool fly);
+  void drawSegmentList();
+  std::string segmentLabel(size_t index) const;
   void drawSlice(int index, const ReadingFrame& frame, const WindowRect& rect);
   void draw3dOverlay();
   void drawHelp();
@@ -132,7 +178,7 @@ class ReadingView {
 
   ReadingOptions options_;
   reading::ReadingSession session_;
-  std::optional<reading::ReadingSession> loadedFromFile_;  // applied to the camera at the first frame
+  bool restorePending_ = false;  // a session file was read: apply its camera and panel with the first scan
   reading::ReadingSession lastSaved_;
   std::unique_ptr<reading::Autosaver> autosaver_;
   double lastAutosaveS_ = -1e9;
@@ -175,6 +221,9 @@ class ReadingView {
   // Built off the UI thread (a full-size scan takes a few hundred ms); adopted when ready.
   std::future<std::unique_ptr<reading::WallCoverage>> coverageBuild_;
   std::optional<reading::CoverageRecord> pendingCoverage_;
+  // Every path the viewer has flown on this scan (its centerline, each segment's): coverage_'s lumen
+  // is the space connected to any of them, so flying another segment adds its wall to the count.
+  std::vector<std::vector<glm::dvec3>> coveragePaths_;
   // The 3-D frame on screen, for picking: its camera frame and where it was drawn.
   std::shared_ptr<const Image> shownImage_;
   Camera shownCamera_;
@@ -184,6 +233,23 @@ class ReadingView {
   std::optional<glm::dvec2> pressAt_;
   std::string message_;
   double nowS_ = 0;
+
+  // Gas segments of volume_: listed once in the background; one job at a time computes a centerline
+  // (a list pick) or seeds a region (a click). They poll searchCancel_ and jobCancel_.
+  struct SegmentJobResult {
+    bool fly = true;
+    std::optional<SeededSegment> seeded;           // the region clicked, or the entry picked
+    std::shared_ptr<const Centerline> centerline;  // of a pick
+    std::string error;                             // one line
+  };
+  std::vector<SegmentEntry> segments_;
+  int activeSegment_ = -1;
+  std::future<std::vector<GasSegment>> segmentSearch_;
+  std::future<SegmentJobResult> segmentJob_;
+  std::shared_ptr<std::atomic<bool>> searchCancel_, jobCancel_;
+  std::optional<glm::ivec3> restoreSegmentVoxel_;  // from the session: seeded once the scan is in
+  std::optional<PathChange> pathChange_;
+  bool seeding_ = false;
 };
 
 }  // namespace corridor::ui

@@ -66,8 +66,13 @@ ReadingFrame ViewerApp::readingFrame(double nowS) const {
   f.nowS = nowS;
   const char* modes[] = {"auto", "preview", "exact", "basic"};
   const char* transfers[] = {"scene", "colon", "bronchus"};
-  f.panel = {modes[int(config_.mode)], config_.render.shading, config_.renderScale, transfers[tfChoice_],
-             tfShiftHu_};
+  f.panel.renderMode = modes[int(config_.mode)];
+  f.panel.shading = config_.render.shading;
+  f.panel.renderScale = config_.renderScale;
+  f.panel.transfer = transfers[tfChoice_];
+  f.panel.shiftHu = tfShiftHu_;
+  f.panel.showPanel = config_.showPanel;
+  f.panel.autopilotSpeedMmPerS = autopilot_.settings.speedMmPerS;
   return f;
 }
 
@@ -120,6 +125,7 @@ bool ViewerApp::wantsRedraw(double nowS) const {
   if (input_.pending() || framesAfterInput_ > 0) return true;
   if (loader_ && nowS - lastNowS_ >= 0.1) return true;  // the loading bar moves at 10 Hz
   if (navigator_.steering() || autopilot_.playing()) return true;
+  if (reading_ && reading_->segmentWorkRunning() && nowS - lastNowS_ >= 0.1) return true;  // its result
   if (!worker_) return false;
   if (worker_->latest().serial != workerSerial_) return true;
   if (!autoSwitch_.stillEnough(nowS)) return true;  // the still is due when the delay is over
@@ -130,7 +136,8 @@ bool ViewerApp::wantsRedraw(double nowS) const {
 }
 
 double ViewerApp::idleTimeoutS() const {
-  return loader_ || (worker_ && worker_->progress().busy) ? 0.1 : 0.5;
+  const bool readingWork = reading_ && reading_->segmentWorkRunning();
+  return loader_ || readingWork || (worker_ && worker_->progress().busy) ? 0.1 : 0.5;
 }
 
 void ViewerApp::notePresented(double nowS, int windowW, int windowH) {
@@ -254,7 +261,19 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
       config_.renderWidth = config_.renderHeight = 0;
       tfChoice_ = restored->transfer == "colon" ? 1 : restored->transfer == "bronchus" ? 2 : 0;
       tfShiftHu_ = float(restored->shiftHu);
+      config_.showPanel = restored->showPanel;
+      autopilot_.settings.speedMmPerS = restored->autopilotSpeedMmPerS;
+      if (restored->lens) {
+        lens_.projection = restored->lens->projection;
+        lens_.verticalFovDeg = restored->lens->verticalFovDeg;
+        lens_.viewWidthMm = restored->lens->viewWidthMm;
+      }
+      if (!restored->sceneTfPoints.empty()) {  // the scene's function as the reading had it (its --tf)
+        TransferFunction tf(restored->sceneTfPoints);
+        if (!(tf == scene_.tf)) scene_.tf = tf, scene_.tfNote = restored->sceneTfNote;
+      }
     }
+    if (std::optional<PathChange> change = reading_->takePathChange()) flyReadingPath(std::move(*change));
   }
 
   if (config_.showPanel) drawPanel();
@@ -420,6 +439,20 @@ void ViewerApp::adoptPath(LoadedPath loaded) {
   if (config_.loadFinished) {
     config_.loadFinished(scene_.name + ": " + loaded.summary + "; " + scene_.tfNote);
     for (const std::string& note : loaded.notes) config_.loadFinished("note: " + note);
+  }
+}
+
+void ViewerApp::flyReadingPath(PathChange change) {
+  scene_.path = std::move(change.path);
+  AutopilotSettings pilotSettings = autopilot_.settings;
+  autopilot_ = Autopilot(CenterlinePath(scene_.path));
+  autopilot_.settings = pilotSettings;
+  if (change.fly && !autopilot_.path().empty()) {  // from the segment's start, flying
+    const Pose start = autopilot_.poseAt(0, 1, camera_.pose().up);
+    camera_.setPose(start.position, start.forward, start.up);
+    autopilot_.setPlaying(true);
+  } else {
+    autopilot_.resumeFrom(camera_.pose().position);
   }
 }
 

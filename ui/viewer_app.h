@@ -143,6 +143,8 @@ class ViewerApp {
   void pollLoader(double nowS);
   void adoptScene(LoadedScene loaded, double nowS);
   void adoptPath(LoadedPath loaded);
+  // A centerline from the reading tools (a gas segment): the autopilot's path from now on.
+  void flyReadingPath(PathChange change);
   void handleViewerKey(int key);
   // The panel and the on-screen label (viewer_panel.cpp).
   void drawPanel();

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "baseline_compare.h"
+#include "io/phantom_colon.h"
 #include "small_colon_scene.h"
 #include "ui/reading/session_file.h"
 #include "ui/viewer_app.h"
@@ -222,6 +223,19 @@ TEST(ReadingViewer, SessionRestoresTheViewerPanelSettings) {
   s.view.windowPreset = "lung";
   s.transfer.name = "bronchus";
   s.transfer.shiftHu = 25;
+  // The scene's own function as a --tf file had it (not the scene's preset), the panel hidden, a
+  // slower autopilot, a narrower lens and the phantom's second gas segment (a voxel on its axis).
+  const std::vector<ControlPoint> fileTf = {
+      {-1000, 0, 0, 0, 0}, {-600, 0, 0.9, 0.5, 0.4}, {-300, 1, 0.9, 0.6, 0.5}};
+  s.transfer.file = "soft.tf";
+  s.transfer.points = fileTf;
+  s.view.showPanel = false;
+  s.view.autopilotSpeedMmPerS = 7.5;
+  s.camera.verticalFovDeg = 60;
+  ColonPhantomOptions o;
+  o.dims = {125, 75, 100};
+  const GasPocket pocket = *makeColonPhantom(o).gasPocket;
+  s.segment = {true, glm::ivec3(glm::round(colonScene().volume->voxelOf(0.5 * (pocket.a + pocket.b))))};
   reading::saveSession(path, s);
   ViewerConfig config = readingConfig();
   config.readingOptions.sessionPath = path;
@@ -234,12 +248,28 @@ TEST(ReadingViewer, SessionRestoresTheViewerPanelSettings) {
   EXPECT_FALSE(r.settings.shading);
   EXPECT_EQ(r.settings.width, int(std::lround(app->viewArea().width * 0.25)));
   EXPECT_EQ(r.tf, TransferFunction::bronchoscopyPreset().shifted(25));
+  EXPECT_EQ(app->scene().tf, TransferFunction(fileTf));
+  EXPECT_NE(app->scene().tfNote.find("soft.tf"), std::string::npos) << app->scene().tfNote;
+  EXPECT_FALSE(app->reading()->session().view.showPanel);
+  EXPECT_EQ(app->viewArea().x, 0);  // no panel left of the 3-D view
+  EXPECT_EQ(app->autopilot().settings.speedMmPerS, 7.5);
+  EXPECT_EQ(r.camera.verticalFovDeg, 60);
+  // The segment is found again and its centerline is the autopilot's path; the camera stays put.
+  ASSERT_EQ(app->reading()->activeSegment(), 1);
+  EXPECT_EQ(app->scene().path, app->reading()->segments()[1].centerline->points);
+  EXPECT_FALSE(app->autopilot().playing());
+  EXPECT_NEAR(glm::length(app->pose().position - s.camera.position), 0.0, 1e-9);
   // And what the viewer now shows is what the session says again.
   const reading::ReadingSession& now = app->reading()->session();
   EXPECT_EQ(now.view.renderMode, "preview");
   EXPECT_EQ(now.transfer.name, "bronchus");
   EXPECT_EQ(now.view.windowPreset, "lung");
   EXPECT_EQ(now.view.window, s.view.window);
+  EXPECT_EQ(now.transfer.points, fileTf);
+  EXPECT_EQ(now.transfer.file, "soft.tf");  // this run had no --tf of its own: the session's is kept
+  EXPECT_TRUE(now.segment.chosen);
+  EXPECT_EQ(now.segment.voxel, app->reading()->segments()[1].segment.seedVoxel);
+  EXPECT_EQ(now.view.autopilotSpeedMmPerS, 7.5);
 }
 
 TEST(ReadingViewer, MarkingAFindingSavesItsViewAndTheReportShowsIt) {
@@ -283,6 +313,82 @@ TEST(ReadingViewer, AutosaveWritesTheSessionWhileFlying) {
   EXPECT_FALSE(saved.coverage.seenRuns.empty());
   EXPECT_EQ(saved.scanPath, colonScene().name);
   std::filesystem::remove(path);
+}
+
+// Distance from p to the segment a-b.
+double distanceToSegment(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
+  const glm::dvec3 ab = b - a;
+  const double t = std::clamp(glm::dot(p - a, ab) / glm::dot(ab, ab), 0.0, 1.0);
+  return glm::length(p - (a + t * ab));
+}
+
+// The panel lists the phantom's two gas segments, largest first; clicking the second computes its
+// centerline and the autopilot flies it: the camera is in the separate pocket, on its axis.
+TEST(ReadingScreenshot, SegmentListFliesTheSecondSegment) {
+  ColonPhantomOptions o;
+  o.dims = {125, 75, 100};
+  const GasPocket pocket = *makeColonPhantom(o).gasPocket;
+  Rgba8Image image;
+  // "Segment 2" is the second row under "Gas segments" at this window size (left column).
+  auto app =
+      run(readingConfig(),
+          window("0.1 mouse_move 60 245\n0.2 click\n1.2 key_press SPACE\n1.3 mouse_move 400 300\n"), image);
+  const ReadingView& r = *app->reading();
+  ASSERT_EQ(r.segments().size(), 2u);
+  EXPECT_GT(r.segments()[0].segment.volumeMl, r.segments()[1].segment.volumeMl);
+  EXPECT_NEAR(r.segments()[1].segment.volumeMl, pocket.volumeMl(), 0.2 * pocket.volumeMl());
+  EXPECT_EQ(r.activeSegment(), 1);
+  ASSERT_TRUE(r.segments()[1].centerline);
+  EXPECT_EQ(app->scene().path, r.segments()[1].centerline->points);
+  for (const glm::dvec3& p : app->scene().path)
+    EXPECT_LT(distanceToSegment(p, pocket.a, pocket.b), pocket.radiusMm);
+  EXPECT_LT(distanceToSegment(app->pose().position, pocket.a, pocket.b), pocket.radiusMm);
+  EXPECT_GT(app->autopilot().arcLength(), 5.0);  // it flew a second before Space paused it
+  EXPECT_FALSE(app->autopilot().playing());
+  EXPECT_TRUE(r.session().segment.chosen);
+  expectMatchesBaseline(image, "reading_segments.png");
+}
+
+// Shift+click in gas on a slice seeds the region there (here the colon the camera is in: the list's
+// first segment); Shift+click on tissue only says so in the status line, the path stays.
+TEST(ReadingViewer, ShiftClickOnASliceSeedsTheGasRegionThereAndRefusesTissue) {
+  Rgba8Image image;
+  auto app = run(readingConfig(), window(), image);
+  const reading::SliceGeometry g = app->reading()->sliceGeometry(0);
+  const WindowRect rect = app->reading()->sliceRect(0);
+  ASSERT_GT(rect.width, 0);
+  const Volume& volume = *colonScene().volume;
+  auto windowPoint = [&](const glm::dvec2& pixel) {
+    return glm::dvec2(rect.x + (pixel.x + 0.5) * rect.width / g.width,
+                      rect.y + (pixel.y + 0.5) * rect.height / g.height);
+  };
+  const glm::dvec2 inGas = windowPoint(g.toPixel(app->pose().position));
+  // Tissue: walk right along the slice's row from the camera until the HU is soft tissue.
+  std::optional<glm::dvec2> inTissue;
+  for (glm::dvec2 p = g.toPixel(app->pose().position); p.x < g.width && !inTissue; p.x += 1.0)
+    if (auto v = reading::voxelUnder(volume, g, p); v && v->hu > -100 && v->hu < 200)
+      inTissue = windowPoint(p);
+  ASSERT_TRUE(inTissue);
+  app.reset();
+  char script[256];
+  std::snprintf(script, sizeof script,
+                "0.1 key_down SHIFT\n0.2 mouse_move %.1f %.1f\n0.3 click\n0.4 key_up SHIFT\n", inTissue->x,
+                inTissue->y);
+  app = run(readingConfig(), window(script), image);
+  EXPECT_NE(app->reading()->message().find("tissue"), std::string::npos) << app->reading()->message();
+  EXPECT_EQ(app->reading()->activeSegment(), -1);
+  EXPECT_EQ(app->scene().path, colonScene().path);
+  app.reset();
+  std::snprintf(script, sizeof script,
+                "0.1 key_down SHIFT\n0.2 mouse_move %.1f %.1f\n0.3 click\n0.4 key_up SHIFT\n", inGas.x,
+                inGas.y);
+  app = run(readingConfig(), window(script), image);
+  EXPECT_EQ(app->reading()->activeSegment(), 0) << app->reading()->message();
+  ASSERT_EQ(app->reading()->segments().size(), 2u);  // the seeded region is the listed colon, not a third
+  EXPECT_FALSE(app->reading()->segments()[0].seeded);
+  ASSERT_TRUE(app->reading()->segments()[0].centerline);
+  EXPECT_EQ(app->scene().path, app->reading()->segments()[0].centerline->points);
+  EXPECT_TRUE(app->autopilot().playing());
 }
 
 }  // namespace

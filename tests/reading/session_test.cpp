@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "ui/reading/findings_report.h"
@@ -59,7 +60,8 @@ ReadingSession sampleSession() {
   s.bookmarks.push_back({"splenic flexure", Camera::lookAt({130, 50, 128}, {128, 45, 156}, {0, -1, 0})});
   s.coverage.cellDims = {249, 149, 199};
   s.coverage.seenRuns = {{12, 4}, {300, 1}, {7000000, 250}};
-  s.transfer.name = "custom";
+  s.transfer.name = "scene";
+  s.transfer.file = "../shared/tf/colon soft.txt";
   s.transfer.shiftHu = -35.5;
   s.transfer.points = TransferFunction::colonoscopyPreset().points();
   s.view.renderMode = "exact";
@@ -68,6 +70,9 @@ ReadingSession sampleSession() {
   s.view.window = {1234.5, -321};
   s.view.windowPreset = "custom";
   s.view.showCoverageTint = true;
+  s.view.showPanel = false;
+  s.view.autopilotSpeedMmPerS = 22.5;
+  s.segment = {true, {140, 60, 71}};
   return s;
 }
 
@@ -100,7 +105,7 @@ TEST(SessionFile, OtherVersionsTruncatedAndMalformedFilesAreRefusedWithOneLineAn
   const ReadingSession original = sampleSession();
   const std::string good = sessionToJson(original);
   std::string otherVersion = good;
-  otherVersion.replace(otherVersion.find("\"version\": 1"), 12, "\"version\": 2");
+  otherVersion.replace(otherVersion.find("\"version\": 2"), 12, "\"version\": 3");
   std::string wrongType = good;
   wrongType.replace(wrongType.find("\"size_mm\": 7.35"), 15, "\"size_mm\": \"7\"");
   std::string missing = good;
@@ -112,7 +117,7 @@ TEST(SessionFile, OtherVersionsTruncatedAndMalformedFilesAreRefusedWithOneLineAn
     std::string text;
     const char* reason;  // part of the message
   } cases[] = {
-      {"version2.json", otherVersion, "version 2 is not understood"},
+      {"version3.json", otherVersion, "version 3 is not understood"},
       {"truncated.json", good.substr(0, good.size() / 2), "truncated"},
       {"malformed.json", "{\"format\": \"corridor-reading-session\", version: 1}", "malformed"},
       {"empty.json", "", "malformed or truncated"},
@@ -141,6 +146,29 @@ TEST(SessionFile, OtherVersionsTruncatedAndMalformedFilesAreRefusedWithOneLineAn
   }
   EXPECT_THROW(loadSession(dir.file("absent.json"), into), std::runtime_error);
   EXPECT_EQ(into, before);
+}
+
+// A version-1 file (before the transfer-function file, panel, autopilot speed and segment were kept)
+// is still read: those fields take their defaults, everything else is as written.
+TEST(SessionFile, VersionOneFilesAreReadWithDefaultsForLaterFields) {
+  ReadingSession s = sampleSession();
+  nlohmann::json j = nlohmann::json::parse(sessionToJson(s));
+  j["version"] = 1;
+  j["transfer_function"].erase("file");
+  j["view"].erase("show_panel");
+  j["view"].erase("autopilot_speed_mm_s");
+  j.erase("segment");
+  const ReadingSession back = sessionFromJson(j.dump());
+  ReadingSession expected = s;
+  expected.transfer.file.clear();
+  expected.view.showPanel = ViewSettings{}.showPanel;
+  expected.view.autopilotSpeedMmPerS = ViewSettings{}.autopilotSpeedMmPerS;
+  expected.segment = {};
+  EXPECT_EQ(back, expected);
+  EXPECT_EQ(back.transfer.points, s.transfer.points);
+  // Version 2 needs them: a file that says 2 without the segment is refused.
+  j["version"] = 2;
+  EXPECT_THROW(sessionFromJson(j.dump()), std::runtime_error);
 }
 
 TEST(SessionFile, AutosaverWritesEachChangeOnce) {

@@ -39,10 +39,12 @@ struct CoverageRecord {
 };
 
 // The transfer function by the viewer's choice ("scene": the scan's own, from --tf or the automatic
-// preset; "colon"; "bronchus") with the ramp shift of the panel; the scene's control points are kept
-// too, for the record.
+// preset; "colon"; "bronchus") with the ramp shift of the panel. The scene's control points are kept
+// too and restored as the scene's function, so a reading made with a --tf file looks the same when
+// the session is opened without it.
 struct TransferSetting {
   std::string name = "colon";
+  std::string file;  // the --tf file the scene's function was read from; empty: a built-in preset
   double shiftHu = 0;
   std::vector<ControlPoint> points;
   bool operator==(const TransferSetting&) const = default;
@@ -56,11 +58,24 @@ struct ViewSettings {
   std::string windowPreset = "colon";  // or "custom" after dragging
   bool showSlices = true;
   bool showCoverageTint = false;
+  bool showPanel = true;
+  double autopilotSpeedMmPerS = 15.0;  // AutopilotSettings::speedMmPerS
   bool operator==(const ViewSettings&) const = default;
 };
 
+// The gas segment being flown (corridor segments, or seeded by a click on a slice): a voxel inside
+// it; restoring finds its region and centerline again. Empty: the scan's own centerline.
+struct SegmentChoice {
+  bool chosen = false;
+  glm::ivec3 voxel{0};
+  bool operator==(const SegmentChoice&) const = default;
+};
+
 struct ReadingSession {
-  static constexpr int kVersion = 1;
+  // Version 2 added transfer_function.file, view.show_panel, view.autopilot_speed_mm_s and segment;
+  // version 1 files are still read (those fields take their defaults).
+  static constexpr int kVersion = 2;
+  static constexpr int kOldestReadableVersion = 1;
   std::string scanPath;  // file or DICOM directory as given; empty for the built-in phantom
   std::string seriesUid;
   std::vector<Finding> findings;
@@ -69,6 +84,7 @@ struct ReadingSession {
   Camera camera;
   TransferSetting transfer;
   ViewSettings view;
+  SegmentChoice segment;
   bool operator==(const ReadingSession&) const = default;
 
   // Adds a finding with the next id (one above the largest so far) and returns it.

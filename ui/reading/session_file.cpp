@@ -136,7 +136,11 @@ std::string sessionToJson(const ReadingSession& s) {
                   {"bookmarks", bookmarks},
                   {"coverage", {{"cell_dims", ivec3(s.coverage.cellDims)}, {"seen_runs", runs}}},
                   {"transfer_function",
-                   {{"name", s.transfer.name}, {"shift_hu", s.transfer.shiftHu}, {"points", points}}},
+                   {{"name", s.transfer.name},
+                    {"file", s.transfer.file},
+                    {"shift_hu", s.transfer.shiftHu},
+                    {"points", points}}},
+                  {"segment", s.segment.chosen ? json{{"voxel", ivec3(s.segment.voxel)}} : json()},
                   {"view",
                    {{"render_mode", s.view.renderMode},
                     {"shading", s.view.shading},
@@ -145,7 +149,9 @@ std::string sessionToJson(const ReadingSession& s) {
                     {"window_level", s.view.window.level},
                     {"window_preset", s.view.windowPreset},
                     {"show_slices", s.view.showSlices},
-                    {"show_coverage_tint", s.view.showCoverageTint}}}};
+                    {"show_coverage_tint", s.view.showCoverageTint},
+                    {"show_panel", s.view.showPanel},
+                    {"autopilot_speed_mm_s", s.view.autopilotSpeedMmPerS}}}};
   return j.dump(2) + "\n";
 }
 
@@ -162,10 +168,13 @@ ReadingSession sessionFromJson(const std::string& text) {
   if (!j.contains("format") || !j["format"].is_string() || j["format"].get<std::string>() != kFormat)
     throw std::runtime_error(std::string("not a reading session (\"format\" is not \"") + kFormat + "\")");
   const json& version = r.at(j, "version", top);
-  if (!version.is_number_integer() || version.get<long long>() != ReadingSession::kVersion)
+  if (!version.is_number_integer() || version.get<long long>() < ReadingSession::kOldestReadableVersion ||
+      version.get<long long>() > ReadingSession::kVersion)
     throw std::runtime_error("session version " + version.dump() +
-                             " is not understood (this build reads version " +
+                             " is not understood (this build reads versions " +
+                             std::to_string(ReadingSession::kOldestReadableVersion) + " to " +
                              std::to_string(ReadingSession::kVersion) + ")");
+  const bool v2 = version.get<long long>() >= 2;
   ReadingSession s;
   const json& scan = r.at(j, "scan", top);
   s.scanPath = r.text(scan, "path", "scan");
@@ -210,6 +219,7 @@ ReadingSession sessionFromJson(const std::string& text) {
   }
   const json& tf = r.at(j, "transfer_function", top);
   s.transfer.name = r.text(tf, "name", "transfer_function");
+  if (v2) s.transfer.file = r.text(tf, "file", "transfer_function");
   s.transfer.shiftHu = r.number(tf, "shift_hu", "transfer_function");
   for (const json& p : r.array(tf, "points", "transfer_function")) {
     if (!p.is_array() || p.size() != 5)
@@ -244,6 +254,16 @@ ReadingSession sessionFromJson(const std::string& text) {
   s.view.windowPreset = r.text(view, "window_preset", "view");
   s.view.showSlices = r.flag(view, "show_slices", "view");
   s.view.showCoverageTint = r.flag(view, "show_coverage_tint", "view");
+  if (!v2) return s;
+  s.view.showPanel = r.flag(view, "show_panel", "view");
+  s.view.autopilotSpeedMmPerS = r.number(view, "autopilot_speed_mm_s", "view");
+  if (!(s.view.autopilotSpeedMmPerS > 0 && s.view.autopilotSpeedMmPerS <= 1000))
+    throw std::runtime_error("view.autopilot_speed_mm_s outside (0, 1000]");
+  const json& segment = r.at(j, "segment", top);
+  if (!segment.is_null()) {
+    s.segment.chosen = true;
+    s.segment.voxel = r.ivec(segment, "voxel", "segment");
+  }
   return s;
 }
 

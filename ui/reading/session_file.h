@@ -2,12 +2,14 @@
 // Reading sessions as JSON files (nlohmann-json): a versioned format, written atomically (a
 // temporary file renamed over the old one) and refused whole when not understood.
 //
-// Format (version 1): {"format": "corridor-reading-session", "version": 1, "scan": {"path", "series_uid"},
+// Format (version 2): {"format": "corridor-reading-session", "version": 2, "scan": {"path", "series_uid"},
 // "camera": CAMERA, "findings": [{"id", "position_mm": [x,y,z], "voxel": [i,j,k], "size_mm", "note",
 // "camera"}], "bookmarks": [{"name", "camera"}], "coverage": {"cell_dims": [i,j,k], "seen_runs":
-// [[first, count], ...]}, "transfer_function": {"name", "shift_hu", "points": [[hu, opacity, r, g, b]]},
-// "view": {"render_mode", "shading", "render_scale", "window_width", "window_level", "window_preset",
-// "show_slices", "show_coverage_tint"}}; CAMERA = {"position", "forward", "up": [x,y,z] world mm,
+// [[first, count], ...]}, "transfer_function": {"name", "file", "shift_hu", "points": [[hu, opacity, r, g,
+// b]]}, "view": {"render_mode", "shading", "render_scale", "window_width", "window_level", "window_preset",
+// "show_slices", "show_coverage_tint", "show_panel", "autopilot_speed_mm_s"}, "segment": null | {"voxel":
+// [i,j,k]}}; version 1 lacks transfer_function.file, view.show_panel, view.autopilot_speed_mm_s and
+// segment (read as their defaults); CAMERA = {"position", "forward", "up": [x,y,z] world mm,
 // "projection": "perspective" | "parallel", "fov_deg", "view_width_mm"}.
 #include <string>
 
