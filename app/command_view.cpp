@@ -39,6 +39,7 @@ struct ViewerCommandOptions {
   bool freezeTimings = false;
   int threads = 0;
   bool reading = false;     // slices, picking, findings, coverage (ui/reading_view.h)
+  bool noReading = false;   // the fly-through layout even for a scan file
   std::string sessionPath;  // implies reading
 };
 
@@ -68,10 +69,15 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
   cmd.add_flag("--autopilot", o.autopilot, "Start with the autopilot playing");
   cmd.add_flag("--no-panel", o.noPanel, "Hide the ImGui panel (Tab toggles it)");
   cmd.add_option("--threads", o.threads, "Render threads (0 = all)")->check(threadCount());
-  cmd.add_flag("--reading", o.reading,
-               "Reading layout: slices beside the 3-D view, picking, findings, coverage");
-  cmd.add_option("--session", o.sessionPath,
-                 "Reading session JSON: restored when it exists, written by Save (implies --reading)");
+  auto* reading = cmd.add_flag("--reading", o.reading,
+                               "Reading layout: slices beside the 3-D view, picking, findings, coverage "
+                               "(the default for a scan file; the built-in phantom opens without it)");
+  auto* noReading = cmd.add_flag("--no-reading", o.noReading, "Fly-through layout only, also for a scan file")
+                        ->excludes(reading);
+  auto* session =
+      cmd.add_option("--session", o.sessionPath,
+                     "Reading session JSON: restored when it exists, written by Save (implies --reading)");
+  noReading->excludes(session);
   if (headless) {
     cmd.add_flag("--image-only", o.imageOnly, "Write the rendered image instead of the composed window");
     cmd.add_flag("--freeze-timings", o.freezeTimings, "Panel shows no wall-clock numbers (stable baselines)");
@@ -175,8 +181,11 @@ PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headle
   config.synchronous = headless;
   config.freezeTimings = o.freezeTimings;
   config.autopilotPlaying = o.autopilot;
-  config.reading = o.reading || !o.sessionPath.empty();
+  // A scan is opened to be read: slices beside the 3-D view, as on a reading workstation. The built-in
+  // phantom is the renderer's demo and opens fly-through only (docs/viewer.md, "Reading a scan").
+  config.reading = o.reading || !o.sessionPath.empty() || (scanFile && !o.noReading);
   config.readingOptions.sessionPath = o.sessionPath;
+  config.readingOptions.transferFile = o.scene.tfPath;
   // NIfTI files load in RAS, everything else (DICOM, MetaImage, NRRD, the phantom) in LPS.
   const std::string& v = o.scene.volumePath;
   const bool nifti = v.size() > 4 && (v.rfind(".nii") == v.size() - 4 || v.rfind(".nii.gz") == v.size() - 7);
@@ -220,7 +229,7 @@ void addScreenshotCommand(CLI::App& app) {
     PreparedViewer p = prepare(*o, *cmd, true);
     ui::runOffscreen(*p.app, p.run);
     std::cout << "screenshot " << p.run.windowWidth << "x" << p.run.windowHeight << " -> " << o->grabPath
-              << "\n";
+              << (p.app->reading() ? ", reading layout" : "") << "\n";
   });
 }
 

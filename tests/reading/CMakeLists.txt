@@ -27,6 +27,21 @@ if(TARGET corridor)
     coverage --phantom colon --dims 64x40x52 --segment 1 --path ${CMAKE_CURRENT_BINARY_DIR}/none.txt)
   set_tests_properties(reading.cli_coverage_segment reading.cli_coverage_segment_missing
     reading.cli_coverage_segment_zero reading.cli_coverage_segment_with_path PROPERTIES LABELS "reading;cli")
+  # The reading layout is the default for a scan file, not for the built-in phantom; --no-reading
+  # turns it off and cannot be combined with --reading.
+  corridor_cli_test(reading.cli_scan_opens_reading_layout 0 "-> [^\n]*scan_layout.png, reading layout\n"
+    screenshot ${CLI_OUT}/small.mha --window 320x200 --seconds 0.1 --grab ${CMAKE_CURRENT_BINARY_DIR}/scan_layout.png)
+  corridor_cli_test(reading.cli_scan_no_reading 0 "-> [^\n]*scan_fly.png\n"
+    screenshot ${CLI_OUT}/small.mha --no-reading --window 320x200 --seconds 0.1
+    --grab ${CMAKE_CURRENT_BINARY_DIR}/scan_fly.png)
+  corridor_cli_test(reading.cli_phantom_fly_through_layout 0 "-> [^\n]*phantom_fly.png\n"
+    screenshot --phantom colon --dims 64x40x52 --window 320x200 --seconds 0.1
+    --grab ${CMAKE_CURRENT_BINARY_DIR}/phantom_fly.png)
+  corridor_cli_test(reading.cli_no_reading_with_reading 2 "^corridor: error: --reading excludes --no-reading"
+    screenshot ${CLI_OUT}/small.mha --no-reading --reading --grab ${CMAKE_CURRENT_BINARY_DIR}/x.png)
+  set_tests_properties(reading.cli_scan_opens_reading_layout reading.cli_scan_no_reading
+    reading.cli_phantom_fly_through_layout reading.cli_no_reading_with_reading PROPERTIES LABELS "reading;cli"
+    FIXTURES_REQUIRED small_phantom)
   # A session file of another version stops the viewer before it opens, with one line.
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/session_v7.json "{\"format\": \"corridor-reading-session\", \"version\": 7}\n")
   add_test(NAME reading.cli_session_other_version COMMAND corridor screenshot --phantom colon --dims 64x40x52
