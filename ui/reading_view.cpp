@@ -204,10 +204,13 @@ void ReadingView::draw(const ReadingFrame& frame) {
       saveSession();
       quitConfirmed_ = true;
     }
+    tooltip("Write the session file with the findings and bookmarks, then close Corridor");
     ImGui::SameLine();
     if (ImGui::Button("Quit")) quitConfirmed_ = true;
+    tooltip("Close Corridor without saving (the autosave file still has this reading)");
     ImGui::SameLine();
     if (ImGui::Button("Cancel (Esc)")) quitAsked_ = false;
+    tooltip("Go back to the reading");
     ImGui::End();
   }
   syncSession(frame);
@@ -453,7 +456,7 @@ void ReadingView::drawPanelSection(const ReadingFrame& frame) {
     }
     tooltip("Place the camera in the lumen facing the largest patch of wall not yet seen");
   } else if (options_.trackCoverage) {
-    ImGui::TextDisabled("Wall coverage starts when the scan is classified");
+    ImGui::TextDisabled("Wall coverage starts once the 3-D view is drawn");
   }
   drawSegmentList();
   if (ImGui::Button("Save session")) saveSession();

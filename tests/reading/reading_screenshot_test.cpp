@@ -181,6 +181,28 @@ TEST(ReadingViewer, CtrlQQuitsAtOnceWhenSavedAndAsksFirstWhenFindingsAreNot) {
   EXPECT_EQ(app->reading()->session().findings[0].positionMm, *app->reading()->picked());
   EXPECT_FALSE(app->quitRequested());
   EXPECT_TRUE(app->reading()->quitPending());
+  app.reset();
+  // Escape closes the question and the reading goes on (the finding still unsaved).
+  app = run(readingConfig(),
+            window("0.1 mouse_move 420 170\n0.2 click\n0.4 mouse_move 55 145\n0.5 click\n"
+                   "0.7 key_down CTRL\n0.8 key_press Q\n0.9 key_up CTRL\n1.0 key_press ESCAPE\n"),
+            image);
+  EXPECT_FALSE(app->reading()->quitPending());
+  EXPECT_FALSE(app->quitRequested());
+  EXPECT_EQ(app->reading()->session().findings.size(), 1u);
+}
+
+// Escape leaves the seeding mode the panel's checkbox turned on.
+TEST(ReadingViewer, EscapeLeavesSeedingMode) {
+  Rgba8Image image;
+  // The "Seed a segment on a slice" checkbox, under the segment list at this window size.
+  auto app = run(readingConfig(), window("0.1 mouse_move 16 266\n0.2 click\n"), image);
+  EXPECT_TRUE(app->reading()->seeding());
+  app.reset();
+  app =
+      run(readingConfig(),
+          window("0.1 mouse_move 16 266\n0.2 click\n0.4 mouse_move 400 300\n0.5 key_press ESCAPE\n"), image);
+  EXPECT_FALSE(app->reading()->seeding());
 }
 
 TEST(ReadingViewer, ClickingASliceMovesTheCameraThereInTheLumen) {
