@@ -184,6 +184,13 @@ void ReadingView::draw(const ReadingFrame& frame) {
     }
   }
   pollSegmentWork();
+  // The scan's automatic centerline arriving (from the loader) after a segment was picked or restored
+  // does not take the segment's place: the reader chose it. The camera stays where it is.
+  if (activeSegment_ >= 0 && !pathChange_) {
+    const SegmentEntry& active = segments_[size_t(activeSegment_)];
+    if (active.centerline && frame.scene->path != active.centerline->points)
+      pathChange_ = PathChange{active.centerline->points, false, segmentLabel(size_t(activeSegment_))};
+  }
   ensureCoverage(frame);
   const WindowRect area = viewArea(frame.windowW, frame.windowH, frame.panelWidth);
   if (shownImage_) shownRect_ = letterbox(shownImage_->width, shownImage_->height, area);
