@@ -12,6 +12,7 @@
 
 #include "baseline_compare.h"
 #include "io/phantom_colon.h"
+#include "io/volume_io.h"
 #include "small_colon_scene.h"
 #include "ui/reading/session_file.h"
 #include "ui/viewer_app.h"
@@ -411,6 +412,45 @@ TEST(ReadingViewer, ShiftClickOnASliceSeedsTheGasRegionThereAndRefusesTissue) {
   ASSERT_TRUE(app->reading()->segments()[0].centerline);
   EXPECT_EQ(app->scene().path, app->reading()->segments()[0].centerline->points);
   EXPECT_TRUE(app->autopilot().playing());
+}
+
+// A scan file loads in the background (the scene, then its automatic centerline): the session's segment
+// is restored on it, and the path flown at the end is the segment's, not the automatic centerline. (On
+// this small scan both steps usually land in one UI frame, so this does not force the order in which
+// the segment's path is put back over a centerline arriving later.)
+TEST(ReadingViewer, SessionSegmentIsRestoredOnAScanLoadedInTheBackground) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "corridor_reading_scan_segment";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string scan = (dir / "colon.mha").string(), sessionPath = (dir / "s.json").string();
+  saveVolumeMha(scan, *colonScene().volume);
+  ColonPhantomOptions o;
+  o.dims = {125, 75, 100};
+  const GasPocket pocket = *makeColonPhantom(o).gasPocket;
+  reading::ReadingSession s;
+  s.camera = colonScene().startCamera;
+  s.view.renderMode = "exact";
+  s.segment = {true, glm::ivec3(glm::round(colonScene().volume->voxelOf(0.5 * (pocket.a + pocket.b))))};
+  reading::saveSession(sessionPath, s);
+  ViewerConfig config = readingConfig();
+  config.readingOptions.sessionPath = sessionPath;
+  auto app = std::make_unique<ViewerApp>(ViewerScene{}, config);
+  SceneLoadRequest request;
+  request.volumePath = scan;
+  app->startLoading(request);
+  RunOptions r = window();
+  r.seconds = 0.5;
+  runOffscreen(*app, r);
+  ASSERT_FALSE(app->loading());
+  // The loader's centerline came in (its summary is in the status) ...
+  EXPECT_NE(app->status().find("centerline"), std::string::npos) << app->status();
+  // ... and the path flown is still the restored segment's.
+  ASSERT_EQ(app->reading()->activeSegment(), 1) << app->reading()->message();
+  EXPECT_EQ(app->scene().path, app->reading()->segments()[1].centerline->points);
+  for (const glm::dvec3& p : app->scene().path)
+    EXPECT_LT(distanceToSegment(p, pocket.a, pocket.b), pocket.radiusMm);
+  app.reset();
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
