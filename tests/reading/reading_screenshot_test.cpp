@@ -3,6 +3,7 @@
 // slices' camera marker after a flight, a measurement, the coverage tint, the help overlay and the
 // findings list restored from a session file.
 #include <gtest/gtest.h>
+#include <imgui.h>
 
 #include <filesystem>
 #include <fstream>
@@ -451,6 +452,69 @@ TEST(ReadingViewer, SessionSegmentIsRestoredOnAScanLoadedInTheBackground) {
     EXPECT_LT(distanceToSegment(p, pocket.a, pocket.b), pocket.radiusMm);
   app.reset();
   std::filesystem::remove_all(dir);
+}
+
+// The reading view alone, as the viewer drives it: a session's segment is restored once the scan is
+// on screen; when the scan's automatic centerline replaces the scene's path afterwards (the loader's
+// second step), the view hands the segment's path back, without moving the camera.
+TEST(ReadingViewer, SegmentPathIsPutBackWhenTheScanCenterlineArrivesLater) {
+  const std::string sessionPath =
+      (std::filesystem::temp_directory_path() / "corridor_reading_put_back.json").string();
+  ColonPhantomOptions o;
+  o.dims = {125, 75, 100};
+  const GasPocket pocket = *makeColonPhantom(o).gasPocket;
+  reading::ReadingSession s;
+  s.camera = colonScene().startCamera;
+  s.segment = {true, glm::ivec3(glm::round(colonScene().volume->voxelOf(0.5 * (pocket.a + pocket.b))))};
+  reading::saveSession(sessionPath, s);
+  ReadingOptions options;
+  options.sessionPath = sessionPath;
+  options.autosavePath.clear();
+  options.synchronous = true;
+  options.trackCoverage = false;
+  ImGui::CreateContext();
+  ImGui::GetIO().DisplaySize = ImVec2(720, 420);
+  unsigned char* pixels = nullptr;
+  int w = 0, h = 0;
+  ImGui::GetIO().Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
+  {
+    ReadingView view(options);
+    ViewerScene scene = colonScene();
+    scene.path.clear();  // the loader's first step: the scene without its centerline
+    FinishedFrame none;
+    auto draw = [&](double t) {
+      ReadingFrame f;
+      f.scene = &scene;
+      f.shown = &none;
+      f.pose = {s.camera.position, s.camera.forward, s.camera.up};
+      f.lens = s.camera;
+      f.windowW = 720;
+      f.windowH = 420;
+      f.nowS = t;
+      ImGui::GetIO().DeltaTime = 1.0f / 30;
+      ImGui::NewFrame();
+      view.draw(f);
+      ImGui::Render();
+    };
+    draw(0.0);
+    std::optional<PathChange> restored = view.takePathChange();
+    ASSERT_TRUE(restored) << view.message();
+    EXPECT_FALSE(restored->fly);
+    ASSERT_EQ(view.activeSegment(), 1);
+    scene.path = restored->path;  // the viewer adopts it
+    draw(0.1);
+    EXPECT_FALSE(view.takePathChange());  // nothing to do while the segment's path is the scene's
+    scene.path = colonScene().path;       // the loader's second step: the automatic centerline
+    draw(0.2);
+    std::optional<PathChange> back = view.takePathChange();
+    ASSERT_TRUE(back);
+    EXPECT_EQ(back->path, restored->path);
+    EXPECT_FALSE(back->fly);
+    for (const glm::dvec3& p : back->path)
+      EXPECT_LT(distanceToSegment(p, pocket.a, pocket.b), pocket.radiusMm);
+  }
+  ImGui::DestroyContext();
+  std::filesystem::remove(sessionPath);
 }
 
 }  // namespace
