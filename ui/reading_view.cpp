@@ -374,7 +374,7 @@ void ReadingView::drawHelp() {
       {"V", "show or hide the slices (full-window 3-D view)"},
       {"Tab", "show or hide the panel"},
       {"F1 or ?", "this help"},
-      {"Esc", "close this help or the quit question, stop measuring or seeding, clear the pick"},
+      {"Esc", "close the help or quit question, leave a mode, clear the pick"},
       {"Ctrl+Q", "quit (asks first when findings are not saved)"},
   };
   if (ImGui::BeginTable("help", 2, ImGuiTableFlags_RowBg)) {
