@@ -473,6 +473,7 @@ TEST(ReadingViewer, SegmentPathIsPutBackWhenTheScanCenterlineArrivesLater) {
   options.synchronous = true;
   options.trackCoverage = false;
   ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // as the viewer: no imgui.ini left behind
   ImGui::GetIO().DisplaySize = ImVec2(720, 420);
   unsigned char* pixels = nullptr;
   int w = 0, h = 0;
