@@ -1,6 +1,6 @@
 // corridor coverage VOLUME [--path FILE | --segment N] [--both-directions] [--fov DEG] [--size WxH]
-// [--json FILE]: flies the centerline (or the N-th gas segment's, as `corridor segments` lists them)
-// as the viewer's autopilot does and reports the share of the colon wall seen and the largest unseen
+// [--threads N] [--json FILE]: flies the centerline (or the N-th gas segment's, as `corridor segments` lists
+// them) as the viewer's autopilot does and reports the share of the colon wall seen and the largest unseen
 // patches (ui/reading/wall_coverage.h).
 #include <unistd.h>
 
@@ -58,6 +58,7 @@ void addCoverageCommand(CLI::App& app) {
     double fovDeg = 90, frameSpacingMm = 2.0, maxAngleDeg = reading::CoverageSettings{}.maxViewAngleDeg;
     std::string size = "128x128", json;
     int patches = 5;
+    int threads = 0;  // render threads, 0 = all; the result does not depend on it
     int segment = 0;
     bool segmentGiven = false;  // false: the scene's path or the automatic centerline
   };
@@ -84,6 +85,8 @@ void addCoverageCommand(CLI::App& app) {
       ->check(CLI::Range(1.0, 89.9));
   cmd->add_option("--patches", o->patches, "How many of the largest unseen patches to list")
       ->check(CLI::Range(0, 1000));
+  cmd->add_option("--threads", o->threads, "Render threads (0 = all; the result is the same for any count)")
+      ->check(CLI::Range(0, 1024));
   cmd->add_option("--json", o->json, "Write the result as JSON to this file");
   cmd->callback([o] {
     const std::vector<int> wh = parseSize(o->size, 2, 2048);
@@ -98,7 +101,7 @@ void addCoverageCommand(CLI::App& app) {
     Renderer renderer;
     renderer.setVolume(scene.volume);
     renderer.setTransferFunction(scene.tf);
-    renderer.prepare();
+    renderer.prepare(o->threads);
     reading::CoverageSettings coverageSettings;
     coverageSettings.maxViewAngleDeg = o->maxAngleDeg;
     reading::WallCoverage coverage(*scene.volume, renderer.cells(), path, coverageSettings);
@@ -111,6 +114,7 @@ void addCoverageCommand(CLI::App& app) {
     flight.height = wh[1];
     flight.frameSpacingMm = o->frameSpacingMm;
     flight.bothDirections = o->bothDirections;
+    flight.threads = o->threads;
     const bool terminal = isatty(fileno(stderr));
     const reading::CoverageFlightResult r =
         reading::flyForCoverage(renderer, coverage, path, flight, [terminal](double f) {
@@ -126,8 +130,8 @@ void addCoverageCommand(CLI::App& app) {
     std::cout << ": path " << r.pathLengthMm << " mm " << (o->bothDirections ? "both directions" : "forward")
               << ", " << r.frames << " frames " << wh[0] << "x" << wh[1] << " fov " << o->fovDeg
               << ", view angle <= " << o->maxAngleDeg << " deg\n"
-              << "wall " << coverage.wallCells() << " cells, " << coverage.wallAreaMm2() << " mm2; seen_pct "
-              << std::setprecision(2) << 100.0 * r.seenShare;
+              << "wall " << coverage.wallCells() << " cells, " << coverage.wallAreaMm2() << " mm2; seen "
+              << coverage.seenCells() << " cells, seen_pct " << std::setprecision(2) << 100.0 * r.seenShare;
     if (o->bothDirections) std::cout << " (seen_pct_forward " << 100.0 * r.seenShareForward << ")";
     std::cout << std::setprecision(1) << " in " << seconds << " s\n";
     for (size_t i = 0; i < patches.size(); ++i)
@@ -149,6 +153,7 @@ void addCoverageCommand(CLI::App& app) {
                           {"max_view_angle_deg", o->maxAngleDeg},
                           {"wall_cells", coverage.wallCells()},
                           {"wall_area_mm2", coverage.wallAreaMm2()},
+                          {"seen_cells", coverage.seenCells()},
                           {"seen_area_mm2", coverage.seenAreaMm2()},
                           {"seen_pct", 100.0 * r.seenShare},
                           {"seconds", seconds}};

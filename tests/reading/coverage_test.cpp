@@ -6,6 +6,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <memory>
+#include <tuple>
 
 #include "ui/reading/coverage_flight.h"
 #include "ui/reading/wall_coverage.h"
@@ -163,6 +164,34 @@ TEST(WallCoverage, TintMaskMarksUnseenWallAndRecordRestoresTheSeenCells) {
   otherGrid.cellDims.x += 1;
   EXPECT_FALSE(coverage.restore(otherGrid));
   EXPECT_EQ(coverage.seenCells(), seen);
+}
+
+TEST(WallCoverage, TheSameFlightSeesTheSameCellsTwiceAndWithOneOrTwoThreads) {
+  // The window-free coverage is a function of the frames: the same flight gives the same seen cells
+  // and share, run again or rendered on another number of threads (96x80 frames are four 64-pixel
+  // tiles, so two threads do split them).
+  Tube tube;
+  WallCoverage coverage(*tube.volume, tube.renderer.cells(), tube.path);
+  CoverageFlightSettings flight = tube.flight(true);
+  flight.width = 96;
+  flight.height = 80;
+  auto fly = [&](int threads) {
+    coverage.clearSeen();
+    flight.threads = threads;
+    const CoverageFlightResult r = flyForCoverage(tube.renderer, coverage, tube.path, flight);
+    return std::make_tuple(coverage.record(), coverage.seenCells(), r.seenShare, r.seenShareForward,
+                           r.frames);
+  };
+  const auto first = fly(1), again = fly(1), twoThreads = fly(2);
+  EXPECT_GT(std::get<1>(first), 100u);
+  EXPECT_TRUE(std::get<0>(first) == std::get<0>(again));
+  EXPECT_TRUE(std::get<0>(first) == std::get<0>(twoThreads));
+  EXPECT_EQ(std::get<1>(first), std::get<1>(again));
+  EXPECT_EQ(std::get<1>(first), std::get<1>(twoThreads));
+  EXPECT_EQ(std::get<2>(first), std::get<2>(again));  // bit for bit, not near
+  EXPECT_EQ(std::get<2>(first), std::get<2>(twoThreads));
+  EXPECT_EQ(std::get<3>(first), std::get<3>(twoThreads));
+  EXPECT_EQ(std::get<4>(first), std::get<4>(twoThreads));
 }
 
 TEST(WallCoverage, EveryOtherPixelSeesMostOfTheWall) {

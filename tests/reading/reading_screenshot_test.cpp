@@ -43,6 +43,10 @@ ViewerConfig readingConfig() {
   c.mode = ViewMode::Exact;
   c.synchronous = true;
   c.freezeTimings = true;
+  // Flight frames at a fixed half scale, as headless `corridor screenshot` has them: the frame budget
+  // sizes them from measured render times, so the frames shown, and the wall coverage they count,
+  // would differ from run to run.
+  c.movingScale = 0.5;
   c.renderScale = 0.5;
   c.reading = true;
   c.readingOptions.autosavePath.clear();
@@ -85,6 +89,24 @@ TEST(ReadingScreenshot, SlicesShowTheCameraMarkerAfterAScriptedFlight) {
   ASSERT_TRUE(app->reading()->coverage());
   EXPECT_GT(app->reading()->coverage()->seenShare(), 0.0);
   expectMatchesBaseline(image, "reading_after_flight.png");
+}
+
+TEST(ReadingScreenshot, TheSameScriptedFlightCountsTheSameWallEveryRun) {
+  // Headless, with flight frames at a fixed scale, the frames shown are a function of the script:
+  // two runs see the same wall cells and show the same share (before the fixed scale, the frame
+  // budget's timing made it 9.56 to 9.71 % from run to run).
+  const std::string script = "0.0 key_press SPACE\n1.5 key_press SPACE\n";
+  Rgba8Image image;
+  auto first = run(readingConfig(), window(script), image);
+  ASSERT_TRUE(first->reading()->coverage());
+  const reading::CoverageRecord seen = first->reading()->coverage()->record();
+  const double share = first->reading()->coverage()->seenShare();
+  first.reset();  // one ViewerApp at a time: each owns the (global) ImGui context
+  auto second = run(readingConfig(), window(script), image);
+  ASSERT_TRUE(second->reading()->coverage());
+  EXPECT_FALSE(seen.seenRuns.empty());
+  EXPECT_TRUE(second->reading()->coverage()->record() == seen);
+  EXPECT_EQ(second->reading()->coverage()->seenShare(), share);
 }
 
 TEST(ReadingScreenshot, TwoClicksMeasureInThreeDAndOnTheSlices) {

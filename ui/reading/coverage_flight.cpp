@@ -24,6 +24,7 @@ CoverageFlightResult flyForCoverage(Renderer& renderer, WallCoverage& coverage,
   render.width = settings.width;
   render.height = settings.height;
   render.shading = false;  // coverage reads the depth only
+  render.threads = settings.threads;
   Camera lens;
   lens.verticalFovDeg = settings.fovDeg;
 

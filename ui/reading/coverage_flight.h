@@ -19,6 +19,10 @@ struct CoverageFlightSettings {
   double frameSpacingMm = 2.0;  // one frame per this much travel (the viewer shows one per speed / fps)
   bool bothDirections = false;  // forward to the end, then back to the start (turning round there)
   RenderMode mode = RenderMode::Exact;  // exact: the depth of the correct (basic) image, faster
+  // Render threads (<= 0: all hardware threads). The result does not depend on it: each frame's depth
+  // is the same whatever the tiles' scheduling, and the frames are counted one after another in
+  // flight order, so the same path and settings give the same seen cells and share.
+  int threads = 0;
   ui::AutopilotSettings autopilot;
   glm::dvec3 upHint{0, 0, 1};
 };
