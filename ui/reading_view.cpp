@@ -17,6 +17,8 @@
 namespace corridor::ui {
 namespace {
 
+constexpr const char* kWholeColonLabel = "whole colon (the scan's centerline)";
+
 constexpr reading::SliceAxis kAxes[3] = {reading::SliceAxis::Axial, reading::SliceAxis::Coronal,
                                          reading::SliceAxis::Sagittal};
 const char* kAxisTitles[3] = {"Axial", "Coronal", "Sagittal"};
@@ -159,6 +161,7 @@ void ReadingView::draw(const ReadingFrame& frame) {
     segments_.clear();
     activeSegment_ = -1;
     pathChange_.reset();
+    scanCenterline_.clear();
     if (restorePending_) {  // the session's scan is on screen: its camera, panel and segment
       restorePending_ = false;
       cameraMove_ = session_.camera;
@@ -184,6 +187,12 @@ void ReadingView::draw(const ReadingFrame& frame) {
     }
   }
   pollSegmentWork();
+  // The scene's path is the scan's own unless a segment's stands in for it (or is about to).
+  if (!pathChange_ && !frame.scene->path.empty()) {
+    const SegmentEntry* active = activeSegment_ >= 0 ? &segments_[size_t(activeSegment_)] : nullptr;
+    if (!active || !active->centerline || frame.scene->path != active->centerline->points)
+      scanCenterline_ = frame.scene->path;
+  }
   // The scan's automatic centerline arriving (from the loader) after a segment was picked or restored
   // does not take the segment's place: the reader chose it. The camera stays where it is.
   if (activeSegment_ >= 0 && !pathChange_) {
@@ -638,6 +647,15 @@ void ReadingView::stopSegmentWork() {
   }
 }
 
+void ReadingView::flyScanCenterline() {
+  if (scanCenterline_.empty()) return;
+  stopSegmentJob();  // a centerline still being computed would take the path back
+  restoreSegmentVoxel_.reset();
+  activeSegment_ = -1;
+  pathChange_ = PathChange{scanCenterline_, true, kWholeColonLabel};
+  message_ = std::string("Flying the ") + kWholeColonLabel;
+}
+
 void ReadingView::flySegment(size_t index) {
   if (index >= segments_.size() || !volume_) return;
   if (segments_[index].centerline) {
@@ -793,6 +811,11 @@ void ReadingView::drawSegmentList() {
   if (segmentSearch_.valid()) ImGui::TextDisabled("Finding the gas segments ...");
   if (!segmentSearch_.valid() && segments_.empty() && options_.listSegments)
     ImGui::TextDisabled("No gas segment over 20 ml");
+  if (!scanCenterline_.empty()) {
+    if (ImGui::Selectable("Whole colon (scan's centerline)##scan", activeSegment_ < 0)) flyScanCenterline();
+    tooltip(
+        "Back to the scan's own centerline (found when the scan was opened) and fly it with the autopilot");
+  }
   for (size_t i = 0; i < segments_.size(); ++i) {
     const std::string label = segmentLabel(i) + "##segment" + std::to_string(i);
     if (ImGui::Selectable(label.c_str(), activeSegment_ == int(i))) flySegment(i);

@@ -128,6 +128,12 @@ class ReadingView {
   // refused in message()). Both return at once; the path arrives through takePathChange().
   void flySegment(size_t index);
   void seedSegment(const glm::ivec3& voxel);
+  // Back to the scan's own centerline (the automatic one, or the scene's --path): the panel's
+  // "Whole colon" entry. The autopilot flies it from its start; no-op before the scan has one.
+  void flyScanCenterline();
+  // The scan's own path as last seen in the scene while no segment's path stood in for it; empty
+  // until the scan has one.
+  const std::vector<glm::dvec3>& scanCenterline() const { return scanCenterline_; }
   const std::vector<SegmentEntry>& segments() const { return segments_; }
   int activeSegment() const { return activeSegment_; }  // index into segments(), -1: the scan's centerline
   bool segmentWorkRunning() const { return segmentSearch_.valid() || segmentJob_.valid(); }
@@ -249,6 +255,7 @@ class ReadingView {
   std::shared_ptr<std::atomic<bool>> searchCancel_, jobCancel_;
   std::optional<glm::ivec3> restoreSegmentVoxel_;  // from the session: seeded once the scan is in
   std::optional<PathChange> pathChange_;
+  std::vector<glm::dvec3> scanCenterline_;  // see scanCenterline()
   bool seeding_ = false;
 };
 

@@ -220,12 +220,12 @@ TEST(ReadingViewer, CtrlQQuitsAtOnceWhenSavedAndAsksFirstWhenFindingsAreNot) {
 TEST(ReadingViewer, EscapeLeavesSeedingMode) {
   Rgba8Image image;
   // The "Seed a segment on a slice" checkbox, under the segment list at this window size.
-  auto app = run(readingConfig(), window("0.1 mouse_move 16 266\n0.2 click\n"), image);
+  auto app = run(readingConfig(), window("0.1 mouse_move 16 283\n0.2 click\n"), image);
   EXPECT_TRUE(app->reading()->seeding());
   app.reset();
   app =
       run(readingConfig(),
-          window("0.1 mouse_move 16 266\n0.2 click\n0.4 mouse_move 400 300\n0.5 key_press ESCAPE\n"), image);
+          window("0.1 mouse_move 16 283\n0.2 click\n0.4 mouse_move 400 300\n0.5 key_press ESCAPE\n"), image);
   EXPECT_FALSE(app->reading()->seeding());
 }
 
@@ -375,10 +375,11 @@ TEST(ReadingScreenshot, SegmentListFliesTheSecondSegment) {
   o.dims = {125, 75, 100};
   const GasPocket pocket = *makeColonPhantom(o).gasPocket;
   Rgba8Image image;
-  // "Segment 2" is the second row under "Gas segments" at this window size (left column).
+  // "Segment 2" is the third row under "Gas segments" at this window size (left column), after the
+  // whole colon's entry.
   auto app =
       run(readingConfig(),
-          window("0.1 mouse_move 60 245\n0.2 click\n1.2 key_press SPACE\n1.3 mouse_move 400 300\n"), image);
+          window("0.1 mouse_move 60 262\n0.2 click\n1.2 key_press SPACE\n1.3 mouse_move 400 300\n"), image);
   const ReadingView& r = *app->reading();
   ASSERT_EQ(r.segments().size(), 2u);
   EXPECT_GT(r.segments()[0].segment.volumeMl, r.segments()[1].segment.volumeMl);
@@ -393,6 +394,33 @@ TEST(ReadingScreenshot, SegmentListFliesTheSecondSegment) {
   EXPECT_FALSE(app->autopilot().playing());
   EXPECT_TRUE(r.session().segment.chosen);
   expectMatchesBaseline(image, "reading_segments.png");
+}
+
+// After a segment was picked, the list's first entry goes back to the scan's own centerline: the
+// autopilot flies it from its start and the session no longer names a segment.
+TEST(ReadingScreenshot, WholeColonEntryReturnsToTheScansCenterline) {
+  ColonPhantomOptions o;
+  o.dims = {125, 75, 100};
+  const GasPocket pocket = *makeColonPhantom(o).gasPocket;
+  Rgba8Image image;
+  // Segment 2 (third row under "Gas segments"), one second of its flight, then "Whole colon" (first
+  // row), half a second of the colon's flight and Space to pause it.
+  auto app = run(readingConfig(),
+                 window("0.1 mouse_move 60 262\n0.2 click\n1.2 mouse_move 60 228\n1.3 click\n"
+                        "1.8 key_press SPACE\n1.9 mouse_move 400 300\n"),
+                 image);
+  const ReadingView& r = *app->reading();
+  ASSERT_EQ(r.segments().size(), 2u);
+  ASSERT_TRUE(r.segments()[1].centerline);  // segment 2 was flown before
+  EXPECT_EQ(r.activeSegment(), -1);
+  EXPECT_EQ(r.scanCenterline(), colonScene().path);
+  EXPECT_EQ(app->scene().path, colonScene().path);
+  EXPECT_NE(app->scene().path, r.segments()[1].centerline->points);
+  // The colon was flown from its start for half a second: the camera is out of the pocket.
+  EXPECT_GT(app->autopilot().arcLength(), 1.0);
+  EXPECT_LT(app->autopilot().arcLength(), 30.0);
+  EXPECT_GT(distanceToSegment(app->pose().position, pocket.a, pocket.b), pocket.radiusMm);
+  EXPECT_FALSE(r.session().segment.chosen);
 }
 
 // Shift+click in gas on a slice seeds the region there (here the colon the camera is in: the list's
@@ -535,6 +563,16 @@ TEST(ReadingViewer, SegmentPathIsPutBackWhenTheScanCenterlineArrivesLater) {
     EXPECT_FALSE(back->fly);
     for (const glm::dvec3& p : back->path)
       EXPECT_LT(distanceToSegment(p, pocket.a, pocket.b), pocket.radiusMm);
+    // The centerline that arrived is still the one to go back to.
+    EXPECT_EQ(view.scanCenterline(), colonScene().path);
+    scene.path = back->path;
+    draw(0.3);
+    view.flyScanCenterline();
+    std::optional<PathChange> whole = view.takePathChange();
+    ASSERT_TRUE(whole);
+    EXPECT_EQ(whole->path, colonScene().path);
+    EXPECT_TRUE(whole->fly);
+    EXPECT_EQ(view.activeSegment(), -1);
   }
   ImGui::DestroyContext();
   std::filesystem::remove(sessionPath);
