@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <glm/geometric.hpp>
 
 #include "ui/reading/slice_overlay.h"
@@ -182,7 +183,16 @@ TEST(SliceOverlay, MarkerLabelsAndLinesChangeOnlyTheirPixels) {
   EXPECT_EQ(line.rgba[(5 * size_t(line.width) + 10) * 4 + 1], kMeasureColour[1]);
   EXPECT_EQ(line.rgba[(6 * size_t(line.width) + 10) * 4 + 1],
             blank.rgba[(6 * size_t(line.width) + 10) * 4 + 1]);
-  drawLine(line, {-1e9, 0}, {1e9, 0}, kMeasureColour);  // clipped, no crash
+  // A line far longer than the image is clipped to it and drawn solid across it (before clipping its
+  // samples were kilometres apart, and converting them to int overflowed).
+  drawLine(line, {-1e9, 2.5}, {1e9, 2.5}, kMeasureColour);
+  for (int x = 0; x < line.width; ++x)
+    ASSERT_EQ(line.rgba[(2 * size_t(line.width) + size_t(x)) * 4 + 1], kMeasureColour[1]) << "x " << x;
+  const Image beforeOffImage = line;
+  drawLine(line, {-1e9, -50}, {1e9, -40}, kMeasureColour);  // entirely above the image: nothing
+  EXPECT_TRUE(line.rgba == beforeOffImage.rgba);
+  drawLine(line, {std::nan(""), 0}, {3, 3}, kMeasureColour);  // not a line: nothing
+  EXPECT_TRUE(line.rgba == beforeOffImage.rgba);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "ui/reading/slice_overlay.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <glm/geometric.hpp>
 
@@ -29,13 +30,30 @@ constexpr Glyph kGlyphs[] = {
 }  // namespace
 
 void drawLine(Image& image, const glm::dvec2& from, const glm::dvec2& to, const Rgba& colour) {
-  const double length = glm::length(to - from);
-  if (!std::isfinite(length)) return;
-  // Half-pixel steps along the longer axis; a long off-image line costs at most its clipped span.
-  const int steps = std::clamp(int(std::ceil(2.0 * length)), 1, 4 * (image.width + image.height));
-  int lastX = -1, lastY = -1;
+  if (!std::isfinite(from.x) || !std::isfinite(from.y) || !std::isfinite(to.x) || !std::isfinite(to.y))
+    return;
+  // Clip to the image (one pixel of margin) first: the part drawn is the part on screen, sampled as
+  // densely as a short line, and no off-image coordinate is converted to int (it may not fit).
+  const glm::dvec2 delta = to - from;
+  double t0 = 0, t1 = 1;
+  const double lo[2] = {-1.0, -1.0}, hi[2] = {image.width + 1.0, image.height + 1.0};
+  for (int a = 0; a < 2; ++a) {
+    if (delta[a] == 0) {
+      if (from[a] < lo[a] || from[a] > hi[a]) return;
+      continue;
+    }
+    double ta = (lo[a] - from[a]) / delta[a], tb = (hi[a] - from[a]) / delta[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta), t1 = std::min(t1, tb);
+  }
+  if (t0 > t1) return;
+  const glm::dvec2 a = from + delta * t0, b = from + delta * t1;
+  // Half-pixel steps along the clipped span (at most a few times the image's size).
+  const double span = std::ceil(2.0 * glm::length(b - a));
+  const int steps = int(std::clamp(span, 1.0, 4.0 * (image.width + image.height)));
+  int lastX = INT_MIN, lastY = INT_MIN;
   for (int s = 0; s <= steps; ++s) {
-    const glm::dvec2 p = from + (to - from) * (double(s) / steps);
+    const glm::dvec2 p = a + (b - a) * (double(s) / steps);
     const int x = int(std::floor(p.x)), y = int(std::floor(p.y));
     if (x == lastX && y == lastY) continue;
     blendPixel(image, x, y, colour);
