@@ -3,6 +3,7 @@
 // slices' camera marker after a flight, a measurement, the coverage tint, the help overlay and the
 // findings list restored from a session file.
 #include <gtest/gtest.h>
+#include <imgui.h>
 
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,8 @@
 #include <sstream>
 
 #include "baseline_compare.h"
+#include "io/phantom_colon.h"
+#include "io/volume_io.h"
 #include "small_colon_scene.h"
 #include "ui/reading/session_file.h"
 #include "ui/viewer_app.h"
@@ -40,6 +43,10 @@ ViewerConfig readingConfig() {
   c.mode = ViewMode::Exact;
   c.synchronous = true;
   c.freezeTimings = true;
+  // Flight frames at a fixed half scale, as headless `corridor screenshot` has them: the frame budget
+  // sizes them from measured render times, so the frames shown, and the wall coverage they count,
+  // would differ from run to run.
+  c.movingScale = 0.5;
   c.renderScale = 0.5;
   c.reading = true;
   c.readingOptions.autosavePath.clear();
@@ -82,6 +89,24 @@ TEST(ReadingScreenshot, SlicesShowTheCameraMarkerAfterAScriptedFlight) {
   ASSERT_TRUE(app->reading()->coverage());
   EXPECT_GT(app->reading()->coverage()->seenShare(), 0.0);
   expectMatchesBaseline(image, "reading_after_flight.png");
+}
+
+TEST(ReadingScreenshot, TheSameScriptedFlightCountsTheSameWallEveryRun) {
+  // Headless, with flight frames at a fixed scale, the frames shown are a function of the script:
+  // two runs see the same wall cells and show the same share (before the fixed scale, the frame
+  // budget's timing made it 9.56 to 9.71 % from run to run).
+  const std::string script = "0.0 key_press SPACE\n1.5 key_press SPACE\n";
+  Rgba8Image image;
+  auto first = run(readingConfig(), window(script), image);
+  ASSERT_TRUE(first->reading()->coverage());
+  const reading::CoverageRecord seen = first->reading()->coverage()->record();
+  const double share = first->reading()->coverage()->seenShare();
+  first.reset();  // one ViewerApp at a time: each owns the (global) ImGui context
+  auto second = run(readingConfig(), window(script), image);
+  ASSERT_TRUE(second->reading()->coverage());
+  EXPECT_FALSE(seen.seenRuns.empty());
+  EXPECT_TRUE(second->reading()->coverage()->record() == seen);
+  EXPECT_EQ(second->reading()->coverage()->seenShare(), share);
 }
 
 TEST(ReadingScreenshot, TwoClicksMeasureInThreeDAndOnTheSlices) {
@@ -180,6 +205,28 @@ TEST(ReadingViewer, CtrlQQuitsAtOnceWhenSavedAndAsksFirstWhenFindingsAreNot) {
   EXPECT_EQ(app->reading()->session().findings[0].positionMm, *app->reading()->picked());
   EXPECT_FALSE(app->quitRequested());
   EXPECT_TRUE(app->reading()->quitPending());
+  app.reset();
+  // Escape closes the question and the reading goes on (the finding still unsaved).
+  app = run(readingConfig(),
+            window("0.1 mouse_move 420 170\n0.2 click\n0.4 mouse_move 55 145\n0.5 click\n"
+                   "0.7 key_down CTRL\n0.8 key_press Q\n0.9 key_up CTRL\n1.0 key_press ESCAPE\n"),
+            image);
+  EXPECT_FALSE(app->reading()->quitPending());
+  EXPECT_FALSE(app->quitRequested());
+  EXPECT_EQ(app->reading()->session().findings.size(), 1u);
+}
+
+// Escape leaves the seeding mode the panel's checkbox turned on.
+TEST(ReadingViewer, EscapeLeavesSeedingMode) {
+  Rgba8Image image;
+  // The "Seed a segment on a slice" checkbox, under the segment list at this window size.
+  auto app = run(readingConfig(), window("0.1 mouse_move 16 283\n0.2 click\n"), image);
+  EXPECT_TRUE(app->reading()->seeding());
+  app.reset();
+  app =
+      run(readingConfig(),
+          window("0.1 mouse_move 16 283\n0.2 click\n0.4 mouse_move 400 300\n0.5 key_press ESCAPE\n"), image);
+  EXPECT_FALSE(app->reading()->seeding());
 }
 
 TEST(ReadingViewer, ClickingASliceMovesTheCameraThereInTheLumen) {
@@ -222,6 +269,19 @@ TEST(ReadingViewer, SessionRestoresTheViewerPanelSettings) {
   s.view.windowPreset = "lung";
   s.transfer.name = "bronchus";
   s.transfer.shiftHu = 25;
+  // The scene's own function as a --tf file had it (not the scene's preset), the panel hidden, a
+  // slower autopilot, a narrower lens and the phantom's second gas segment (a voxel on its axis).
+  const std::vector<ControlPoint> fileTf = {
+      {-1000, 0, 0, 0, 0}, {-600, 0, 0.9, 0.5, 0.4}, {-300, 1, 0.9, 0.6, 0.5}};
+  s.transfer.file = "soft.tf";
+  s.transfer.points = fileTf;
+  s.view.showPanel = false;
+  s.view.autopilotSpeedMmPerS = 7.5;
+  s.camera.verticalFovDeg = 60;
+  ColonPhantomOptions o;
+  o.dims = {125, 75, 100};
+  const GasPocket pocket = *makeColonPhantom(o).gasPocket;
+  s.segment = {true, glm::ivec3(glm::round(colonScene().volume->voxelOf(0.5 * (pocket.a + pocket.b))))};
   reading::saveSession(path, s);
   ViewerConfig config = readingConfig();
   config.readingOptions.sessionPath = path;
@@ -234,12 +294,28 @@ TEST(ReadingViewer, SessionRestoresTheViewerPanelSettings) {
   EXPECT_FALSE(r.settings.shading);
   EXPECT_EQ(r.settings.width, int(std::lround(app->viewArea().width * 0.25)));
   EXPECT_EQ(r.tf, TransferFunction::bronchoscopyPreset().shifted(25));
+  EXPECT_EQ(app->scene().tf, TransferFunction(fileTf));
+  EXPECT_NE(app->scene().tfNote.find("soft.tf"), std::string::npos) << app->scene().tfNote;
+  EXPECT_FALSE(app->reading()->session().view.showPanel);
+  EXPECT_EQ(app->viewArea().x, 0);  // no panel left of the 3-D view
+  EXPECT_EQ(app->autopilot().settings.speedMmPerS, 7.5);
+  EXPECT_EQ(r.camera.verticalFovDeg, 60);
+  // The segment is found again and its centerline is the autopilot's path; the camera stays put.
+  ASSERT_EQ(app->reading()->activeSegment(), 1);
+  EXPECT_EQ(app->scene().path, app->reading()->segments()[1].centerline->points);
+  EXPECT_FALSE(app->autopilot().playing());
+  EXPECT_NEAR(glm::length(app->pose().position - s.camera.position), 0.0, 1e-9);
   // And what the viewer now shows is what the session says again.
   const reading::ReadingSession& now = app->reading()->session();
   EXPECT_EQ(now.view.renderMode, "preview");
   EXPECT_EQ(now.transfer.name, "bronchus");
   EXPECT_EQ(now.view.windowPreset, "lung");
   EXPECT_EQ(now.view.window, s.view.window);
+  EXPECT_EQ(now.transfer.points, fileTf);
+  EXPECT_EQ(now.transfer.file, "soft.tf");  // this run had no --tf of its own: the session's is kept
+  EXPECT_TRUE(now.segment.chosen);
+  EXPECT_EQ(now.segment.voxel, app->reading()->segments()[1].segment.seedVoxel);
+  EXPECT_EQ(now.view.autopilotSpeedMmPerS, 7.5);
 }
 
 TEST(ReadingViewer, MarkingAFindingSavesItsViewAndTheReportShowsIt) {
@@ -283,6 +359,223 @@ TEST(ReadingViewer, AutosaveWritesTheSessionWhileFlying) {
   EXPECT_FALSE(saved.coverage.seenRuns.empty());
   EXPECT_EQ(saved.scanPath, colonScene().name);
   std::filesystem::remove(path);
+}
+
+// Distance from p to the segment a-b.
+double distanceToSegment(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
+  const glm::dvec3 ab = b - a;
+  const double t = std::clamp(glm::dot(p - a, ab) / glm::dot(ab, ab), 0.0, 1.0);
+  return glm::length(p - (a + t * ab));
+}
+
+// The panel lists the phantom's two gas segments, largest first; clicking the second computes its
+// centerline and the autopilot flies it: the camera is in the separate pocket, on its axis.
+TEST(ReadingScreenshot, SegmentListFliesTheSecondSegment) {
+  ColonPhantomOptions o;
+  o.dims = {125, 75, 100};
+  const GasPocket pocket = *makeColonPhantom(o).gasPocket;
+  Rgba8Image image;
+  // "Segment 2" is the third row under "Gas segments" at this window size (left column), after the
+  // whole colon's entry.
+  auto app =
+      run(readingConfig(),
+          window("0.1 mouse_move 60 262\n0.2 click\n1.2 key_press SPACE\n1.3 mouse_move 400 300\n"), image);
+  const ReadingView& r = *app->reading();
+  ASSERT_EQ(r.segments().size(), 2u);
+  EXPECT_GT(r.segments()[0].segment.volumeMl, r.segments()[1].segment.volumeMl);
+  EXPECT_NEAR(r.segments()[1].segment.volumeMl, pocket.volumeMl(), 0.2 * pocket.volumeMl());
+  EXPECT_EQ(r.activeSegment(), 1);
+  ASSERT_TRUE(r.segments()[1].centerline);
+  EXPECT_EQ(app->scene().path, r.segments()[1].centerline->points);
+  for (const glm::dvec3& p : app->scene().path)
+    EXPECT_LT(distanceToSegment(p, pocket.a, pocket.b), pocket.radiusMm);
+  EXPECT_LT(distanceToSegment(app->pose().position, pocket.a, pocket.b), pocket.radiusMm);
+  EXPECT_GT(app->autopilot().arcLength(), 5.0);  // it flew a second before Space paused it
+  EXPECT_FALSE(app->autopilot().playing());
+  EXPECT_TRUE(r.session().segment.chosen);
+  expectMatchesBaseline(image, "reading_segments.png");
+}
+
+// After a segment was picked, the list's first entry goes back to the scan's own centerline: the
+// autopilot flies it from its start and the session no longer names a segment.
+TEST(ReadingScreenshot, WholeColonEntryReturnsToTheScansCenterline) {
+  ColonPhantomOptions o;
+  o.dims = {125, 75, 100};
+  const GasPocket pocket = *makeColonPhantom(o).gasPocket;
+  Rgba8Image image;
+  // Segment 2 (third row under "Gas segments"), one second of its flight, then "Whole colon" (first
+  // row), half a second of the colon's flight and Space to pause it.
+  auto app = run(readingConfig(),
+                 window("0.1 mouse_move 60 262\n0.2 click\n1.2 mouse_move 60 228\n1.3 click\n"
+                        "1.8 key_press SPACE\n1.9 mouse_move 400 300\n"),
+                 image);
+  const ReadingView& r = *app->reading();
+  ASSERT_EQ(r.segments().size(), 2u);
+  ASSERT_TRUE(r.segments()[1].centerline);  // segment 2 was flown before
+  EXPECT_EQ(r.activeSegment(), -1);
+  EXPECT_EQ(r.scanCenterline(), colonScene().path);
+  EXPECT_EQ(app->scene().path, colonScene().path);
+  EXPECT_NE(app->scene().path, r.segments()[1].centerline->points);
+  // The colon was flown from its start for half a second: the camera is out of the pocket.
+  EXPECT_GT(app->autopilot().arcLength(), 1.0);
+  EXPECT_LT(app->autopilot().arcLength(), 30.0);
+  EXPECT_GT(distanceToSegment(app->pose().position, pocket.a, pocket.b), pocket.radiusMm);
+  EXPECT_FALSE(r.session().segment.chosen);
+}
+
+// Shift+click in gas on a slice seeds the region there (here the colon the camera is in: the list's
+// first segment); Shift+click on tissue only says so in the status line, the path stays.
+TEST(ReadingViewer, ShiftClickOnASliceSeedsTheGasRegionThereAndRefusesTissue) {
+  Rgba8Image image;
+  auto app = run(readingConfig(), window(), image);
+  const reading::SliceGeometry g = app->reading()->sliceGeometry(0);
+  const WindowRect rect = app->reading()->sliceRect(0);
+  ASSERT_GT(rect.width, 0);
+  const Volume& volume = *colonScene().volume;
+  auto windowPoint = [&](const glm::dvec2& pixel) {
+    return glm::dvec2(rect.x + (pixel.x + 0.5) * rect.width / g.width,
+                      rect.y + (pixel.y + 0.5) * rect.height / g.height);
+  };
+  const glm::dvec2 inGas = windowPoint(g.toPixel(app->pose().position));
+  // Tissue: walk right along the slice's row from the camera until the HU is soft tissue.
+  std::optional<glm::dvec2> inTissue;
+  for (glm::dvec2 p = g.toPixel(app->pose().position); p.x < g.width && !inTissue; p.x += 1.0)
+    if (auto v = reading::voxelUnder(volume, g, p); v && v->hu > -100 && v->hu < 200)
+      inTissue = windowPoint(p);
+  ASSERT_TRUE(inTissue);
+  app.reset();
+  char script[256];
+  std::snprintf(script, sizeof script,
+                "0.1 key_down SHIFT\n0.2 mouse_move %.1f %.1f\n0.3 click\n0.4 key_up SHIFT\n", inTissue->x,
+                inTissue->y);
+  app = run(readingConfig(), window(script), image);
+  EXPECT_NE(app->reading()->message().find("tissue"), std::string::npos) << app->reading()->message();
+  EXPECT_EQ(app->reading()->activeSegment(), -1);
+  EXPECT_EQ(app->scene().path, colonScene().path);
+  app.reset();
+  std::snprintf(script, sizeof script,
+                "0.1 key_down SHIFT\n0.2 mouse_move %.1f %.1f\n0.3 click\n0.4 key_up SHIFT\n", inGas.x,
+                inGas.y);
+  app = run(readingConfig(), window(script), image);
+  EXPECT_EQ(app->reading()->activeSegment(), 0) << app->reading()->message();
+  ASSERT_EQ(app->reading()->segments().size(), 2u);  // the seeded region is the listed colon, not a third
+  EXPECT_FALSE(app->reading()->segments()[0].seeded);
+  ASSERT_TRUE(app->reading()->segments()[0].centerline);
+  EXPECT_EQ(app->scene().path, app->reading()->segments()[0].centerline->points);
+  EXPECT_TRUE(app->autopilot().playing());
+}
+
+// A scan file loads in the background (the scene, then its automatic centerline): the session's segment
+// is restored on it, and the path flown at the end is the segment's, not the automatic centerline. (On
+// this small scan both steps usually land in one UI frame, so this does not force the order in which
+// the segment's path is put back over a centerline arriving later.)
+TEST(ReadingViewer, SessionSegmentIsRestoredOnAScanLoadedInTheBackground) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "corridor_reading_scan_segment";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string scan = (dir / "colon.mha").string(), sessionPath = (dir / "s.json").string();
+  saveVolumeMha(scan, *colonScene().volume);
+  ColonPhantomOptions o;
+  o.dims = {125, 75, 100};
+  const GasPocket pocket = *makeColonPhantom(o).gasPocket;
+  reading::ReadingSession s;
+  s.camera = colonScene().startCamera;
+  s.view.renderMode = "exact";
+  s.segment = {true, glm::ivec3(glm::round(colonScene().volume->voxelOf(0.5 * (pocket.a + pocket.b))))};
+  reading::saveSession(sessionPath, s);
+  ViewerConfig config = readingConfig();
+  config.readingOptions.sessionPath = sessionPath;
+  auto app = std::make_unique<ViewerApp>(ViewerScene{}, config);
+  SceneLoadRequest request;
+  request.volumePath = scan;
+  app->startLoading(request);
+  RunOptions r = window();
+  r.seconds = 0.5;
+  runOffscreen(*app, r);
+  ASSERT_FALSE(app->loading());
+  // The loader's centerline came in (its summary is in the status) ...
+  EXPECT_NE(app->status().find("centerline"), std::string::npos) << app->status();
+  // ... and the path flown is still the restored segment's.
+  ASSERT_EQ(app->reading()->activeSegment(), 1) << app->reading()->message();
+  EXPECT_EQ(app->scene().path, app->reading()->segments()[1].centerline->points);
+  for (const glm::dvec3& p : app->scene().path)
+    EXPECT_LT(distanceToSegment(p, pocket.a, pocket.b), pocket.radiusMm);
+  app.reset();
+  std::filesystem::remove_all(dir);
+}
+
+// The reading view alone, as the viewer drives it: a session's segment is restored once the scan is
+// on screen; when the scan's automatic centerline replaces the scene's path afterwards (the loader's
+// second step), the view hands the segment's path back, without moving the camera.
+TEST(ReadingViewer, SegmentPathIsPutBackWhenTheScanCenterlineArrivesLater) {
+  const std::string sessionPath =
+      (std::filesystem::temp_directory_path() / "corridor_reading_put_back.json").string();
+  ColonPhantomOptions o;
+  o.dims = {125, 75, 100};
+  const GasPocket pocket = *makeColonPhantom(o).gasPocket;
+  reading::ReadingSession s;
+  s.camera = colonScene().startCamera;
+  s.segment = {true, glm::ivec3(glm::round(colonScene().volume->voxelOf(0.5 * (pocket.a + pocket.b))))};
+  reading::saveSession(sessionPath, s);
+  ReadingOptions options;
+  options.sessionPath = sessionPath;
+  options.autosavePath.clear();
+  options.synchronous = true;
+  options.trackCoverage = false;
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // as the viewer: no imgui.ini left behind
+  ImGui::GetIO().DisplaySize = ImVec2(720, 420);
+  unsigned char* pixels = nullptr;
+  int w = 0, h = 0;
+  ImGui::GetIO().Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
+  {
+    ReadingView view(options);
+    ViewerScene scene = colonScene();
+    scene.path.clear();  // the loader's first step: the scene without its centerline
+    FinishedFrame none;
+    auto draw = [&](double t) {
+      ReadingFrame f;
+      f.scene = &scene;
+      f.shown = &none;
+      f.pose = {s.camera.position, s.camera.forward, s.camera.up};
+      f.lens = s.camera;
+      f.windowW = 720;
+      f.windowH = 420;
+      f.nowS = t;
+      ImGui::GetIO().DeltaTime = 1.0f / 30;
+      ImGui::NewFrame();
+      view.draw(f);
+      ImGui::Render();
+    };
+    draw(0.0);
+    std::optional<PathChange> restored = view.takePathChange();
+    ASSERT_TRUE(restored) << view.message();
+    EXPECT_FALSE(restored->fly);
+    ASSERT_EQ(view.activeSegment(), 1);
+    scene.path = restored->path;  // the viewer adopts it
+    draw(0.1);
+    EXPECT_FALSE(view.takePathChange());  // nothing to do while the segment's path is the scene's
+    scene.path = colonScene().path;       // the loader's second step: the automatic centerline
+    draw(0.2);
+    std::optional<PathChange> back = view.takePathChange();
+    ASSERT_TRUE(back);
+    EXPECT_EQ(back->path, restored->path);
+    EXPECT_FALSE(back->fly);
+    for (const glm::dvec3& p : back->path)
+      EXPECT_LT(distanceToSegment(p, pocket.a, pocket.b), pocket.radiusMm);
+    // The centerline that arrived is still the one to go back to.
+    EXPECT_EQ(view.scanCenterline(), colonScene().path);
+    scene.path = back->path;
+    draw(0.3);
+    view.flyScanCenterline();
+    std::optional<PathChange> whole = view.takePathChange();
+    ASSERT_TRUE(whole);
+    EXPECT_EQ(whole->path, colonScene().path);
+    EXPECT_TRUE(whole->fly);
+    EXPECT_EQ(view.activeSegment(), -1);
+  }
+  ImGui::DestroyContext();
+  std::filesystem::remove(sessionPath);
 }
 
 }  // namespace
