@@ -65,6 +65,7 @@ void projectCell(const CorridorFrame& cf, const Ray& ray, const glm::ivec3& cell
 
 int64_t searchFirstNonSpace(const kernels::Grid& g, const Ray& ray, kernels::Loc& cell,
                             kernels::Counters& c) {
+  if (!g.spaceSegmentsVanish) return 0;  // the exact kernel skips nothing then: neither does the search
   for (int64_t k = 0; k < ray.count;) {
     const float s = float(k) * ray.step;
     const float x = ray.ox + s * ray.dx, y = ray.oy + s * ray.dy, z = ray.oz + s * ray.dz;

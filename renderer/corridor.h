@@ -116,9 +116,17 @@ void projectCell(const CorridorFrame& cf, const kernels::Ray& ray, const glm::iv
 // been encountered"): from sample 0, the index of the first sample in a non-space cell, whose cell goes
 // to `cell`, or ray.count if there is none. It visits the samples kernels::integrateExact visits before
 // that one (the same cell checks and brick leaps, counted in c), so integrating the ray from the
-// returned index with a skipping kernel gives integrateExact's pixel and counters from sample 0.
+// returned index's front sample (integrationStart) with a skipping kernel gives integrateExact's pixel,
+// depth and samples from sample 0 (and one cell check more). Returns 0 when space segments do not vanish
+// (Grid::spaceSegmentsVanish false), since the exact kernel then skips nothing.
 int64_t searchFirstNonSpace(const kernels::Grid& g, const kernels::Ray& ray, kernels::Loc& cell,
                             kernels::Counters& c);
+
+// Where a searched ray is integrated from: the pre-integrated segment that ends at the first non-space
+// sample k starts at sample k - 1, so integration starts there (0 and ray.count stay).
+inline int64_t integrationStart(const kernels::Ray& ray, int64_t firstNonSpace) {
+  return firstNonSpace > 0 && firstNonSpace < ray.count ? firstNonSpace - 1 : firstNonSpace;
+}
 
 // The start rule's answer for one pixel: search (cast to its own first non-space cell, projecting it),
 // or integrate from sample k0 in [0, ray.count].

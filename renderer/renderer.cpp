@@ -254,6 +254,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
               searched = true;
               if (fc.corridor && k0 > 0 && k0 < ray.count)  // k0 = 0: nothing skipped, nothing to share
                 projectCell(*fc.corridorFrame, ray, glm::ivec3(first.ix, first.iy, first.iz), buffer, local);
+              k0 = integrationStart(ray, k0);
             } else {
               k0 = start.k0;
             }

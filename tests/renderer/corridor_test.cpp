@@ -273,11 +273,15 @@ TEST(SearchFirstNonSpace, StopsWhereIntegrateExactEntersAndSplitsItsWork) {
       const int64_t k = searchFirstNonSpace(g, r, cell, searchCount);
       ASSERT_EQ(k, entered) << "ray " << i;
       kernels::Accum rest;
-      kernels::integrateExact<false>(g, r, k, sh, rest, restCount, [](int64_t, const kernels::Loc&) {});
+      kernels::integrateExact<false>(g, r, integrationStart(r, k), sh, rest, restCount,
+                                     [](int64_t, const kernels::Loc&) {});
       EXPECT_EQ(std::memcmp(&rest.argb, &whole.argb, sizeof rest.argb), 0) << "ray " << i;
       EXPECT_TRUE(rest.depth == whole.depth || (std::isinf(rest.depth) && std::isinf(whole.depth)));
       EXPECT_TRUE(rest.entry == whole.entry || (std::isinf(rest.entry) && std::isinf(whole.entry)));
-      EXPECT_EQ(searchCount.cellChecks + restCount.cellChecks, wholeCount.cellChecks) << "ray " << i;
+      // Starting at the front sample k - 1 checks its cell once more.
+      const uint64_t recheck = k > 0 && k < r.count ? 1 : 0;
+      EXPECT_EQ(searchCount.cellChecks + restCount.cellChecks, wholeCount.cellChecks + recheck)
+          << "ray " << i;
       EXPECT_EQ(searchCount.leaps + restCount.leaps, wholeCount.leaps) << "ray " << i;
       EXPECT_EQ(searchCount.samples, 0u) << "the search samples nothing";
       EXPECT_EQ(restCount.samples, wholeCount.samples);
