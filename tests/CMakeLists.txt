@@ -16,6 +16,6 @@ add_subdirectory(scene)  # the scene module: the follower, the scene rule, the n
 if(CORRIDOR_BUILD_VIEWER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/CMakeLists.txt)
   add_subdirectory(viewer)
 endif()
-if(CORRIDOR_BUILD_VIEWER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reading/CMakeLists.txt)
-  add_subdirectory(reading)
+if(TARGET corridor_reading AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reading/CMakeLists.txt)
+  add_subdirectory(reading)  # its unit tests need no window: the sanitizer build (viewer off) runs them
 endif()

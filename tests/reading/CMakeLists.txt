@@ -27,6 +27,8 @@ if(TARGET corridor)
     coverage --phantom colon --dims 64x40x52 --segment 1 --path ${CMAKE_CURRENT_BINARY_DIR}/none.txt)
   set_tests_properties(reading.cli_coverage_segment reading.cli_coverage_segment_missing
     reading.cli_coverage_segment_zero reading.cli_coverage_segment_with_path PROPERTIES LABELS "reading;cli")
+endif()
+if(TARGET corridor AND CORRIDOR_BUILD_VIEWER)
   # The reading layout is the default for a scan file, not for the built-in phantom; --no-reading
   # turns it off and cannot be combined with --reading.
   corridor_cli_test(reading.cli_scan_opens_reading_layout 0 "-> [^\n]*scan_layout.png, reading layout\n"
@@ -50,6 +52,9 @@ if(TARGET corridor)
     PASS_REGULAR_EXPRESSION "^corridor: error: session file '[^']*session_v7.json': session version 7 is not understood[^\n]*\n$")
 endif()
 
+if(NOT CORRIDOR_BUILD_VIEWER)
+  return()
+endif()
 # The reading layout in the viewer window through OSMesa, against tests/reading/baselines.
 add_executable(corridor_reading_screenshot_tests reading_screenshot_test.cpp)
 target_include_directories(corridor_reading_screenshot_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../viewer)
