@@ -43,6 +43,9 @@ if(CORRIDOR_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
+# corridor_headers(): each library's include directory holds its public headers only.
+include(${PROJECT_SOURCE_DIR}/cmake/CorridorHeaders.cmake)
+
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED COMPONENTS tbb)
 find_package(CLI11 REQUIRED)

@@ -17,7 +17,7 @@
 #include "app/scene.h"
 #include "io/vtk_reference_caster.h"
 #include "renderer/image_metrics.h"
-#include "renderer/ray_packets.h"
+#include "renderer/packet_target.h"
 #include "renderer/renderer.h"
 
 namespace corridor::app {

@@ -15,7 +15,7 @@ endforeach()
 
 # The header parsers have no dependencies beyond glm so the fuzz targets can build them alone.
 add_library(corridor_volume_header STATIC volume_header.cpp)
-target_include_directories(corridor_volume_header PUBLIC ${PROJECT_SOURCE_DIR})
+corridor_headers(corridor_volume_header PUBLIC io/volume_header.h)
 target_link_libraries(corridor_volume_header PUBLIC glm::glm PRIVATE corridor_warnings)
 
 # The volume loader: loadVolume's dispatch table (volume_io.cpp), one reader per format, the payload
@@ -29,7 +29,10 @@ set(CORRIDOR_VOLUME_LOADER_SOURCES ${CORRIDOR_VOLUME_LOADER_PATHS} CACHE INTERNA
 
 add_library(corridor_io STATIC phantom_colon.cpp path_file.cpp png_image.cpp ${CORRIDOR_VOLUME_LOADER_SOURCES}
   lumen_centerline.cpp air_regions.cpp lumen_grid.cpp gas_segments.cpp)
-target_include_directories(corridor_io PUBLIC ${PROJECT_SOURCE_DIR})
+# Private: the readers' internals (volume_file.h, volume_readers.h, voxel_payload.h, hu_conversion.h,
+# vtk_volume_image.h, ...) and the centerline's lumen grid.
+corridor_headers(corridor_io PUBLIC io/air_regions.h io/dicom_series.h io/gas_segments.h io/lumen_centerline.h
+  io/path_file.h io/phantom_colon.h io/png_image.h io/volume_io.h)
 target_link_libraries(corridor_io PUBLIC corridor_renderer corridor_volume_header
   PRIVATE ${VTK_LIBRARIES} ${GDCM_CORE_LIBRARIES} ZLIB::ZLIB PkgConfig::LIBDEFLATE TBB::tbb PkgConfig::STB corridor_warnings)
 target_include_directories(corridor_io SYSTEM PRIVATE ${GDCM_INCLUDE_DIR})
@@ -39,6 +42,6 @@ vtk_module_autoinit(TARGETS corridor_io MODULES ${VTK_LIBRARIES})
 # link VTK's rendering modules.
 find_package(VTK 9.1 REQUIRED COMPONENTS RenderingCore RenderingVolume RenderingOpenGL2 RenderingVolumeOpenGL2)
 add_library(corridor_vtk_reference STATIC vtk_reference_caster.cpp)
-target_include_directories(corridor_vtk_reference PUBLIC ${PROJECT_SOURCE_DIR})
+corridor_headers(corridor_vtk_reference PUBLIC io/vtk_reference_caster.h)  # and io/vtk_volume_image.h privately
 target_link_libraries(corridor_vtk_reference PUBLIC corridor_renderer PRIVATE ${VTK_LIBRARIES} corridor_warnings)
 vtk_module_autoinit(TARGETS corridor_vtk_reference MODULES ${VTK_LIBRARIES})

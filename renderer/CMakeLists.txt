@@ -10,5 +10,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT CORRIDOR_NATIVE)
   set_source_files_properties(ray_packets.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64")
 endif()
 set_source_files_properties(ray_packets.cpp PROPERTIES COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=HWY_SSSE3")
-target_include_directories(corridor_renderer PUBLIC ${PROJECT_SOURCE_DIR})
+# Private (renderer and its tests only): the kernels and packets, the corridor, footprints, gradients.
+corridor_headers(corridor_renderer PUBLIC renderer/camera.h renderer/cell_grid.h renderer/frame_stats.h
+  renderer/image.h renderer/image_metrics.h renderer/packet_target.h renderer/render_settings.h renderer/renderer.h
+  renderer/text_file.h renderer/transfer_function.h renderer/volume.h SELF_INCLUDING renderer/ray_packets.cpp)
 target_link_libraries(corridor_renderer PUBLIC glm::glm PRIVATE TBB::tbb hwy::hwy corridor_warnings)

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "renderer/packet_target.h"  // packetWidth, packetTargetName
 #include "renderer/ray_kernels.h"
 
 namespace corridor::kernels {
@@ -29,10 +30,6 @@ inline bool packetFits(const Ray& ray) {
 void integratePacket(const Grid& g, const Ray* rays, const int64_t* k0, int n, bool skipping, bool shade,
                      const Shading& sh, Accum* acc, Counters& c);
 
-// Lanes per packet on the dispatched target.
-int packetWidth();
-// Name of the target integratePacket dispatches to now ("AVX2", "SSE4", ...).
-const char* packetTargetName();
 // Targets the packet kernels were compiled for that this CPU can run, best last.
 std::vector<int64_t> packetTargets();
 // Tests: dispatch to `target` only (one of packetTargets()); 0 returns to the best supported target.

@@ -19,6 +19,7 @@
 
 #include "renderer/corridor.h"
 #include "renderer/footprint.h"
+#include "renderer/gradient_bricks.h"
 #include "renderer/ray_kernels.h"
 #include "renderer/ray_packets.h"
 
@@ -30,13 +31,13 @@ using kernels::Grid;
 using kernels::Loc;
 using kernels::Ray;
 
-Renderer::Renderer() = default;
+Renderer::Renderer() : gradients_(std::make_unique<GradientBricks>()) {}
 Renderer::~Renderer() = default;
 
 void Renderer::setVolume(std::shared_ptr<const Volume> volume) {
   volume_ = std::move(volume);
   classified_ = false;
-  gradients_.reset(nullptr);
+  gradients_->reset(nullptr);
   hintSource_.valid = false;
 }
 
@@ -307,9 +308,9 @@ bool Renderer::ensureClassified(int threads) {
 }
 
 bool Renderer::ensureGradients() {
-  if (!gradients_.empty()) return false;
+  if (!gradients_->empty()) return false;
   auto t0 = std::chrono::steady_clock::now();
-  gradients_.reset(volume_.get());
+  gradients_->reset(volume_.get());
   gradientSetupMs_ = elapsedMs(t0);
   return true;
 }
@@ -477,7 +478,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
     fc.corridorFrame = &*corridorFrame;
     if (fc.frame.projection == Projection::Parallel) stats.footprintTemplates = 1;
   }
-  fc.grid = kernels::makeGrid(vol, cells_, lut_, settings.shading ? &gradients_ : nullptr);
+  fc.grid = kernels::makeGrid(vol, cells_, lut_, settings.shading ? gradients_.get() : nullptr);
   const Grid& g = fc.grid;
   if (settings.packets && kernels::packetsSupport(g)) fc.packetLanes = kernels::packetWidth();
 
@@ -555,7 +556,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
     hintSource_.depth.swap(entryDepth_);
   }
   stats.ranGradients = stats.shadedSamples > 0;
-  if (settings.shading) stats.gradientBricksBuilt = gradients_.takeNewlyBuilt();
+  if (settings.shading) stats.gradientBricksBuilt = gradients_->takeNewlyBuilt();
   stats.ranCorridor = fc.corridor;
   stats.tilesCancelled = cancelled.load();
 

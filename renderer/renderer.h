@@ -8,13 +8,14 @@
 #include "renderer/camera.h"
 #include "renderer/cell_grid.h"
 #include "renderer/frame_stats.h"
-#include "renderer/gradient_bricks.h"
 #include "renderer/image.h"
 #include "renderer/render_settings.h"
 #include "renderer/transfer_function.h"
 #include "renderer/volume.h"
 
 namespace corridor {
+
+class GradientBricks;  // renderer/gradient_bricks.h, private to the renderer
 
 // Pixel rectangle of one finished image tile: columns [x0, x1), rows [y0, y1), row 0 at the top.
 struct TileRect {
@@ -80,7 +81,7 @@ class Renderer {
   std::shared_ptr<const Volume> volume_;
   TransferFunction tf_;
   CellGrid cells_;
-  GradientBricks gradients_;  // set up on the first shaded frame of a volume, filled brick by brick
+  std::unique_ptr<GradientBricks> gradients_;  // never null; set up on a volume's first shaded frame
   TransferLut lut_;
   double lutStep_ = -1;          // < 0: the LUT is stale (new transfer function)
   uint64_t classifiedHash_ = 0;  // transparent set the cells were classified for

@@ -9,6 +9,7 @@ target_include_directories(corridor_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(corridor_test_support PUBLIC corridor_renderer corridor_io PRIVATE corridor_warnings)
 include(${CMAKE_CURRENT_SOURCE_DIR}/renderer_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/private_headers.cmake)  # a private header from app/ or ui/ fails
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/CMakeLists.txt)
   add_subdirectory(io)
 endif()

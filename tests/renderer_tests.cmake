@@ -12,7 +12,9 @@ add_executable(corridor_renderer_tests
   ${CMAKE_CURRENT_LIST_DIR}/renderer/corridor_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/render_contract_test.cpp)
 target_include_directories(corridor_renderer_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/renderer)
-target_link_libraries(corridor_renderer_tests PRIVATE corridor_renderer corridor_io corridor_test_support
+# White-box: the kernels, packets, corridor, footprints and gradients are the renderer's private headers.
+target_link_libraries(corridor_renderer_tests PRIVATE corridor_renderer corridor_renderer_internals corridor_io
+  corridor_test_support
   GTest::gtest_main corridor_warnings)
 target_compile_definitions(corridor_renderer_tests PRIVATE
   CORRIDOR_RENDER_BASELINES="${CMAKE_CURRENT_LIST_DIR}/renderer/baselines")

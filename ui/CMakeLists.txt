@@ -10,7 +10,9 @@ find_package(Threads REQUIRED)
 add_library(corridor_ui_core STATIC
   input_events.cpp fly_camera.cpp lumen_guard.cpp auto_mode.cpp render_worker.cpp
   navigator.cpp scene_loader.cpp frame_budget.cpp viewer_report.cpp)
-target_include_directories(corridor_ui_core PUBLIC ${PROJECT_SOURCE_DIR})
+corridor_headers(corridor_ui_core PUBLIC ui/auto_mode.h ui/autopilot.h ui/fly_camera.h ui/frame_budget.h
+  ui/input_events.h ui/lumen_guard.h ui/navigator.h ui/render_worker.h ui/scene_loader.h ui/viewer_report.h
+  ui/viewer_scene.h)
 target_link_libraries(corridor_ui_core PUBLIC corridor_renderer corridor_io corridor_scene Threads::Threads
   PRIVATE corridor_warnings)
 
@@ -23,7 +25,8 @@ find_file(IMGUI_OPENGL3_BACKEND_SOURCE imgui_impl_opengl3.cpp
 add_library(corridor_imgui_gl STATIC imgui_impl_opengl3_custom.cpp gl_loader.cpp)
 set_source_files_properties(imgui_impl_opengl3_custom.cpp PROPERTIES
   COMPILE_DEFINITIONS "IMGUI_OPENGL3_BACKEND_SOURCE=\"${IMGUI_OPENGL3_BACKEND_SOURCE}\"")
-target_include_directories(corridor_imgui_gl PUBLIC ${PROJECT_SOURCE_DIR} /usr/include/imgui/backends)
+target_include_directories(corridor_imgui_gl PUBLIC /usr/include/imgui/backends)
+corridor_headers(corridor_imgui_gl PUBLIC ui/gl_loader.h ui/gl_proc.h)
 target_compile_definitions(corridor_imgui_gl PUBLIC IMGUI_IMPL_OPENGL_LOADER_CUSTOM)
 target_link_libraries(corridor_imgui_gl PUBLIC PkgConfig::IMGUI ${CMAKE_DL_LIBS})
 
@@ -31,4 +34,7 @@ add_library(corridor_ui STATIC viewer_app.cpp viewer_panel.cpp input_routing.cpp
   viewer_run.cpp reading_view.cpp)
 target_link_libraries(corridor_ui PUBLIC corridor_ui_core corridor_reading corridor_imgui_gl corridor_io
   PRIVATE corridor_shaders PkgConfig::GLFW3 PkgConfig::OSMESA corridor_warnings)
+# Private: the frame presenter and the offscreen and window sessions (the screenshot tests see them).
+corridor_headers(corridor_ui PUBLIC ui/input_routing.h ui/overlay_texture.h ui/reading_view.h ui/viewer_app.h
+  ui/viewer_run.h)
 add_subdirectory(reading)

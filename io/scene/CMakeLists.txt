@@ -2,5 +2,6 @@
 # the centerline follower every flight uses. Below ui/ and app/, so the viewer and every command share
 # it, also in builds without the viewer. Plain C++ on io's public loaders; no VTK here.
 add_library(corridor_scene STATIC scene_source.cpp transfer_choice.cpp scan_start.cpp centerline_follower.cpp)
-target_include_directories(corridor_scene PUBLIC ${PROJECT_SOURCE_DIR})
+corridor_headers(corridor_scene PUBLIC io/scene/centerline_follower.h io/scene/scan_start.h io/scene/scene_source.h
+  io/scene/transfer_choice.h)
 target_link_libraries(corridor_scene PUBLIC corridor_io corridor_renderer PRIVATE corridor_warnings)

@@ -12,14 +12,17 @@ add_executable(corridor_io_tests
   phantom_colon_test.cpp gas_segments_test.cpp air_regions_test.cpp hu_conversion_test.cpp)
 target_include_directories(corridor_io_tests SYSTEM PRIVATE ${CORRIDOR_TEST_GDCM_INCLUDE})
 target_compile_definitions(corridor_io_tests PRIVATE CORRIDOR_PROJECT_ROOT="${PROJECT_SOURCE_DIR}")
-target_link_libraries(corridor_io_tests PRIVATE corridor_io corridor_renderer ${CORRIDOR_TEST_GDCM} ZLIB::ZLIB
-  GTest::gtest_main corridor_warnings)
+# White-box: the HU conversion, the memory budget and the stderr capture are io's private headers.
+target_link_libraries(corridor_io_tests PRIVATE corridor_io corridor_io_internals corridor_renderer ${CORRIDOR_TEST_GDCM}
+  ZLIB::ZLIB GTest::gtest_main corridor_warnings)
+corridor_headers(corridor_io_tests)  # "tests/io/io_test_support.h", "tests/io/nifti_fixture.h"
 gtest_discover_tests(corridor_io_tests PROPERTIES LABELS "io" DISCOVERY_TIMEOUT 60)
 
 # The parsers the project writes itself, without VTK or GDCM: what the sanitizer job runs first.
 add_executable(corridor_parser_tests parser_test.cpp)
-target_link_libraries(corridor_parser_tests PRIVATE corridor_volume_header corridor_io corridor_renderer
-  GTest::gtest_main corridor_warnings)
+target_link_libraries(corridor_parser_tests PRIVATE corridor_volume_header corridor_io corridor_io_internals
+  corridor_renderer GTest::gtest_main corridor_warnings)
+corridor_headers(corridor_parser_tests)
 gtest_discover_tests(corridor_parser_tests PROPERTIES LABELS "io-parser" DISCOVERY_TIMEOUT 60)
 
 # The command line: bad input gives exit status 2 and one line on stderr, never a crash.

@@ -9,7 +9,7 @@ target_link_libraries(corridor_viewer_unit_tests PRIVATE corridor_ui_core corrid
 gtest_discover_tests(corridor_viewer_unit_tests PROPERTIES LABELS "viewer-unit" DISCOVERY_TIMEOUT 60)
 
 add_executable(corridor_viewer_screenshot_tests screenshot_test.cpp)
-target_link_libraries(corridor_viewer_screenshot_tests PRIVATE corridor_ui corridor_test_support
+target_link_libraries(corridor_viewer_screenshot_tests PRIVATE corridor_ui corridor_ui_internals corridor_test_support
   GTest::gtest_main corridor_warnings)
 target_compile_definitions(corridor_viewer_screenshot_tests PRIVATE
   CORRIDOR_VIEWER_BASELINES="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
