@@ -63,6 +63,7 @@ endif()
 
 add_subdirectory(renderer)
 add_subdirectory(io)
+add_subdirectory(io/lumen)  # corridor_lumen: gas regions, centerline, gas segments (analysis, not I/O)
 add_subdirectory(io/scene)  # corridor_scene: one scene and one flight for the viewer and every command
 if(CORRIDOR_BUILD_VIEWER)
   add_subdirectory(shaders)

@@ -9,8 +9,8 @@
 #include "app/cli_validators.h"
 #include "app/commands.h"
 #include "app/scene.h"
-#include "io/gas_segments.h"
-#include "io/lumen_centerline.h"
+#include "io/lumen/gas_segments.h"
+#include "io/lumen/lumen_centerline.h"
 #include "io/path_file.h"
 #include "io/volume_io.h"
 

@@ -15,8 +15,8 @@
 
 #include "app/commands.h"
 #include "app/scene.h"
-#include "io/gas_segments.h"
-#include "io/lumen_centerline.h"
+#include "io/lumen/gas_segments.h"
+#include "io/lumen/lumen_centerline.h"
 #include "renderer/renderer.h"
 #include "ui/reading/coverage_flight.h"
 #include "ui/reading/wall_coverage.h"

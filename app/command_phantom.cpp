@@ -7,7 +7,7 @@
 #include "app/commands.h"
 #include "app/scene.h"
 #include "io/path_file.h"
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 #include "io/volume_io.h"
 
 namespace corridor::app {

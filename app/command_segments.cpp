@@ -12,7 +12,7 @@
 
 #include "app/commands.h"
 #include "app/scene.h"
-#include "io/gas_segments.h"
+#include "io/lumen/gas_segments.h"
 #include "io/volume_io.h"
 
 namespace corridor::app {

@@ -12,7 +12,7 @@
 
 #include "app/cli_validators.h"
 #include "io/dicom_series.h"
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 #include "io/scene/scene_source.h"
 #include "io/volume_io.h"
 

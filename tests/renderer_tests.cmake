@@ -14,7 +14,7 @@ add_executable(corridor_renderer_tests
   ${CMAKE_CURRENT_LIST_DIR}/renderer/render_contract_test.cpp)
 target_include_directories(corridor_renderer_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/renderer)
 # White-box: the kernels, packets, corridor, footprints and gradients are the renderer's private headers.
-target_link_libraries(corridor_renderer_tests PRIVATE corridor_renderer corridor_renderer_internals corridor_io
+target_link_libraries(corridor_renderer_tests PRIVATE corridor_renderer corridor_renderer_internals corridor_io corridor_scene
   corridor_test_support
   GTest::gtest_main corridor_warnings)
 target_compile_definitions(corridor_renderer_tests PRIVATE

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "io/gas_segments.h"
+#include "io/lumen/gas_segments.h"
 #include "renderer/camera.h"
 #include "renderer/cell_grid.h"
 #include "ui/fly_camera.h"

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/lumen_centerline.h"
+#include "io/lumen/lumen_centerline.h"
 #include "io/scene/centerline_follower.h"
 #include "io/scene/scan_start.h"
 #include "io/scene/scene_source.h"

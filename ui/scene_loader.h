@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "io/lumen_centerline.h"
+#include "io/lumen/lumen_centerline.h"
 #include "io/scene/transfer_choice.h"
 #include "renderer/camera.h"
 #include "ui/lumen_guard.h"

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 #include "io/scene/scan_start.h"
 #include "io/scene/transfer_choice.h"
 #include "io/volume_io.h"

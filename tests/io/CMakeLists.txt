@@ -13,7 +13,7 @@ add_executable(corridor_io_tests
 target_include_directories(corridor_io_tests SYSTEM PRIVATE ${CORRIDOR_TEST_GDCM_INCLUDE})
 target_compile_definitions(corridor_io_tests PRIVATE CORRIDOR_PROJECT_ROOT="${PROJECT_SOURCE_DIR}")
 # White-box: the HU conversion, the memory budget and the stderr capture are io's private headers.
-target_link_libraries(corridor_io_tests PRIVATE corridor_io corridor_io_internals corridor_renderer ${CORRIDOR_TEST_GDCM}
+target_link_libraries(corridor_io_tests PRIVATE corridor_io corridor_io_internals corridor_lumen corridor_scene corridor_renderer ${CORRIDOR_TEST_GDCM}
   ZLIB::ZLIB GTest::gtest_main corridor_warnings)
 corridor_headers(corridor_io_tests)  # "tests/io/io_test_support.h", "tests/io/nifti_fixture.h"
 gtest_discover_tests(corridor_io_tests PROPERTIES LABELS "io" DISCOVERY_TIMEOUT 60)

@@ -1,6 +1,6 @@
 // The run-based labelling of air regions against a plain voxel flood fill on random volumes: the
 // same partition into 6-connected regions and the same statistics.
-#include "io/air_regions.h"
+#include "io/lumen/air_regions.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Gas segments: a synthetic two-segment colon inside a body, the phantom's second gas segment, and
 // that the air around the body, small bubbles and lung-like air are not listed.
-#include "io/gas_segments.h"
+#include "io/lumen/gas_segments.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <glm/geometric.hpp>
 #include <iostream>
 
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 
 namespace corridor {
 namespace {

@@ -1,6 +1,6 @@
 // The centerline stays in the lumen: on the phantom against its known centerline, in the chest CT's
 // trachea, and inside the abdomen CT's colon mask.
-#include "io/lumen_centerline.h"
+#include "io/lumen/lumen_centerline.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <iostream>
 #include <thread>
 
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 #include "io/volume_io.h"
 #include "tests/io/io_test_support.h"
 

@@ -1,6 +1,6 @@
 // The synthetic colon in both layouts: the classic box and the CT geometry (a scanner's field of view
 // with an abdomen inside), and the second gas segment that is not connected to the colon.
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 
 #include <gtest/gtest.h>
 

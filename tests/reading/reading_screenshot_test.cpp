@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "baseline_compare.h"
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 #include "io/volume_io.h"
 #include "small_colon_scene.h"
 #include "ui/reading/session_file.h"

@@ -2,7 +2,7 @@
 // thread count.
 #include <gtest/gtest.h>
 
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 #include "renderer/image_metrics.h"
 #include "test_scenes.h"
 

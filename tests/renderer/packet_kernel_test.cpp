@@ -7,7 +7,7 @@
 #include <set>
 #include <string>
 
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 #include "renderer/gradient_bricks.h"
 #include "renderer/ray_packets.h"
 #include "test_scenes.h"

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "baseline_compare.h"
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 #include "test_scenes.h"
 
 namespace corridor::test {

@@ -3,7 +3,7 @@
 // the images stay close to basic and independent of the thread count.
 #include <gtest/gtest.h>
 
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 #include "renderer/image_metrics.h"
 #include "test_scenes.h"
 

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <glm/geometric.hpp>
 
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 
 namespace corridor::ui {
 namespace {

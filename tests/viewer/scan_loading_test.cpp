@@ -15,7 +15,7 @@
 #include <thread>
 
 #include "air_box.h"
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 #include "io/scene/scan_start.h"
 #include "io/scene/scene_source.h"
 #include "io/volume_io.h"

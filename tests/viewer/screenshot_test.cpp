@@ -9,7 +9,7 @@
 #include <memory>
 
 #include "baseline_compare.h"
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 #include "small_colon_scene.h"
 #include "ui/frame_presenter.h"
 #include "ui/offscreen_session.h"

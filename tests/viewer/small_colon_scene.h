@@ -3,7 +3,7 @@
 // as a viewer scene with the camera at the start of its centerline, shared by the viewer tests.
 #include <memory>
 
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 #include "ui/autopilot.h"
 #include "ui/viewer_scene.h"
 

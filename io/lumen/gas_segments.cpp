@@ -1,4 +1,4 @@
-#include "io/gas_segments.h"
+#include "io/lumen/gas_segments.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "io/air_regions.h"
-#include "io/lumen_grid.h"
+#include "io/lumen/air_regions.h"
+#include "io/lumen/lumen_grid.h"
 
 namespace corridor {
 namespace {

@@ -7,7 +7,7 @@
 #include <glm/vec3.hpp>
 #include <vector>
 
-#include "io/air_regions.h"
+#include "io/lumen/air_regions.h"
 #include "renderer/volume.h"
 
 namespace corridor {

@@ -1,4 +1,4 @@
-#include "io/lumen_centerline.h"
+#include "io/lumen/lumen_centerline.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -15,8 +15,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/air_regions.h"
-#include "io/lumen_grid.h"
+#include "io/lumen/air_regions.h"
+#include "io/lumen/lumen_grid.h"
 
 namespace corridor {
 namespace {

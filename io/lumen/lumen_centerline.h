@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "io/air_regions.h"
+#include "io/lumen/air_regions.h"
 #include "renderer/volume.h"
 
 namespace corridor {

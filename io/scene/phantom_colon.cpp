@@ -1,4 +1,4 @@
-#include "io/phantom_colon.h"
+#include "io/scene/phantom_colon.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -1,4 +1,4 @@
-#include "io/lumen_grid.h"
+#include "io/lumen/lumen_grid.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -9,7 +9,7 @@
 #include <optional>
 #include <vector>
 
-#include "io/lumen_centerline.h"
+#include "io/lumen/lumen_centerline.h"
 #include "renderer/volume.h"
 
 namespace corridor {

@@ -1,4 +1,4 @@
-#include "io/air_regions.h"
+#include "io/lumen/air_regions.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
