@@ -45,10 +45,17 @@ struct TwoSegmentColon {
   }
 };
 
-TEST(GasSegments, TwoSeparateTubesInsideTheBodyAndNothingElse) {
-  TwoSegmentColon colon;
+// The tests list the synthetic colon's segments over 1 ml (both tubes), with centerlines on demand.
+GasSegmentOptions overOneMl(bool centerlines = false) {
   GasSegmentOptions opt;
   opt.minMl = 1.0;
+  opt.centerlines = centerlines;
+  return opt;
+}
+
+TEST(GasSegments, TwoSeparateTubesInsideTheBodyAndNothingElse) {
+  TwoSegmentColon colon;
+  GasSegmentOptions opt = overOneMl();
   const std::vector<GasSegment> found = findGasSegments(colon.volume, opt);
   ASSERT_EQ(found.size(), 2u);
   const GasSegment &a = found[0], &b = found[1];  // largest first
@@ -82,9 +89,7 @@ TEST(GasSegments, TwoSeparateTubesInsideTheBodyAndNothingElse) {
 
 TEST(GasSegments, CentrelinePerSegmentRunsItsLength) {
   TwoSegmentColon colon;
-  GasSegmentOptions opt;
-  opt.minMl = 1.0;
-  opt.centerlines = true;
+  GasSegmentOptions opt = overOneMl(true);
   const std::vector<GasSegment> found = findGasSegments(colon.volume, opt);
   ASSERT_EQ(found.size(), 2u);
   ASSERT_TRUE(found[0].centerline && found[1].centerline);
@@ -120,8 +125,7 @@ TEST(GasSegments, PhantomHasItsColonAndASecondSegment) {
 // tissue, the air around the body and voxels outside the volume say what they are.
 TEST(GasSegments, VoxelSeedsTheSegmentHoldingIt) {
   TwoSegmentColon colon;
-  GasSegmentOptions opt;
-  opt.minMl = 1.0;
+  GasSegmentOptions opt = overOneMl();
   const std::vector<GasSegment> listed = findGasSegments(colon.volume, opt);
   ASSERT_EQ(listed.size(), 2u);
   const SeededSegment inA = gasSegmentAt(colon.volume, {50, 40, 45}, opt);

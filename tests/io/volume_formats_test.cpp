@@ -40,6 +40,14 @@ std::string mhaHeader(const std::string& type, const std::string& extra = "") {
          "\nElementSpacing = 0.5 0.7 2\nOffset = 10 20 30\n" + extra + "ElementDataFile = LOCAL\n";
 }
 
+// A NIfTI header whose qform (code 1) turns 90 degrees about z: quaternion b = c = 0, d = sin 45.
+testing::NiftiFixture quarterTurnQform() {
+  testing::NiftiFixture nii;
+  nii.qformCode = 1;
+  nii.quatern[2] = float(std::sqrt(0.5));
+  return nii;
+}
+
 TEST(VolumeFormats, MetaImageKeepsVoxelOrderAndGeometry) {
   TempDir dir;
   testing::writeBytes(dir.file("a.mha"), mhaHeader("MET_SHORT") + testing::rawBytes(pattern<int16_t>()));
@@ -195,9 +203,7 @@ TEST(VolumeFormats, NiftiQformWithNegativeQfacGz) {
 // j along -x, so the renderer's x is j reversed and its y is i (NIfTI-1 standard, qform_code > 0).
 TEST(VolumeFormats, NiftiQformRotationPermutesAxes) {
   TempDir dir;
-  testing::NiftiFixture nii;
-  nii.qformCode = 1;
-  nii.quatern[2] = float(std::sqrt(0.5));
+  testing::NiftiFixture nii = quarterTurnQform();
   nii.pixdim[1] = 0.5f;
   nii.pixdim[2] = 0.7f;
   nii.pixdim[3] = 2;
@@ -221,9 +227,7 @@ TEST(VolumeFormats, NiftiQformRotationPermutesAxes) {
 // An sform that permutes and flips (i -> +y, j -> +z, k -> -x) takes precedence over a qform.
 TEST(VolumeFormats, NiftiSformPermutationWinsOverQform) {
   TempDir dir;
-  testing::NiftiFixture nii;
-  nii.qformCode = 1;
-  nii.quatern[2] = float(std::sqrt(0.5));  // a rotation the sform must override
+  testing::NiftiFixture nii = quarterTurnQform();  // a rotation the sform must override
   nii.sformCode = 2;
   const float srow[3][4] = {{0, 0, -2, 50}, {0.5f, 0, 0, 0}, {0, 0.7f, 0, 5}};
   std::memcpy(nii.srow, srow, sizeof srow);
