@@ -11,8 +11,10 @@ BUILD=${BUILD:-$ROOT/build-sanitize}
 JOBS=${JOBS:-2}
 # clang, with -fsanitize=float-cast-overflow on top of CORRIDOR_SANITIZE's ASan + UBSan (which does
 # not include it): a NaN or huge double converted to an integer is reported, not silently wrapped.
+# Debug keeps assertions; -O1 (the optimisation ASan's documentation recommends) keeps the Debug
+# tests' transfer-table builds and renders from dominating the stage's time.
 CXX=${CXX:-clang++} cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCORRIDOR_SANITIZE=ON \
-  -DCORRIDOR_BUILD_VIEWER=OFF \
+  -DCORRIDOR_BUILD_VIEWER=OFF "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1" \
   "-DCMAKE_CXX_FLAGS=-fsanitize=float-cast-overflow -fno-sanitize-recover=float-cast-overflow" \
   "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=float-cast-overflow" > "$BUILD.configure.log" 2>&1 ||
   { cat "$BUILD.configure.log"; exit 1; }
