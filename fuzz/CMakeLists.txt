@@ -14,7 +14,7 @@ endfunction()
 # The parser sources are compiled straight into each target so that only they are instrumented.
 corridor_fuzz_target(fuzz_transfer_function fuzz_transfer_function.cpp ${PROJECT_SOURCE_DIR}/renderer/transfer_function.cpp
   ${PROJECT_SOURCE_DIR}/renderer/text_file.cpp)
-target_link_libraries(fuzz_transfer_function PRIVATE corridor_renderer_internals)
+target_link_libraries(fuzz_transfer_function PRIVATE corridor_renderer_internals TBB::tbb)  # the segment table builds in parallel
 corridor_fuzz_target(fuzz_path_file fuzz_path_file.cpp ${PROJECT_SOURCE_DIR}/io/path_file.cpp
   ${PROJECT_SOURCE_DIR}/renderer/text_file.cpp)
 target_link_libraries(fuzz_path_file PRIVATE corridor_io_internals corridor_renderer_internals)
