@@ -75,10 +75,7 @@ int64_t searchFirstNonSpace(const kernels::Grid& g, const Ray& ray, kernels::Loc
       return k;  // its check is the integrating kernel's first
     }
     ++c.cellChecks;
-    const uint8_t far =
-        g.brickDistance[size_t(l.ix >> CellGrid::kBrickShift) +
-                        size_t(g.bnx) * (size_t(l.iy >> CellGrid::kBrickShift) +
-                                         size_t(g.bny) * size_t(l.iz >> CellGrid::kBrickShift))];
+    const uint8_t far = kernels::brickDistanceAt(g, l);
     // Leap to the exit of the brick grown by far-1 bricks, as integrateExact does.
     const float jump = far ? kernels::leapExit(ray, l, x, y, z, far - 1) * ray.invStep : 0.f;
     if (jump >= 1.f) {

@@ -317,6 +317,13 @@ inline bool entryInto(const Ray& ray, const float lo[3], const float hi[3], floa
   return t0 <= t1 && t1 >= 0.f;
 }
 
+// CellGrid::brickDistance of the brick holding cell l (0: the brick itself is not all space).
+inline uint8_t brickDistanceAt(const Grid& g, const Loc& l) {
+  return g.brickDistance[size_t(l.ix >> CellGrid::kBrickShift) +
+                         size_t(g.bnx) * (size_t(l.iy >> CellGrid::kBrickShift) +
+                                          size_t(g.bny) * size_t(l.iz >> CellGrid::kBrickShift))];
+}
+
 // Distance along the ray (mm) from (x, y, z) to the exit of cell l's 4^3 brick grown by `grow` bricks
 // on every side.
 inline float leapExit(const Ray& ray, const Loc& l, float x, float y, float z, int grow) {
@@ -353,9 +360,7 @@ inline void integrateExact(const Grid& g, const Ray& ray, int64_t k0, const Shad
     const bool space = g.codes[cellOf(g, l)] == 0;
     if (space && !closing && g.spaceSegmentsVanish) {
       held = false;
-      uint8_t far = g.brickDistance[size_t(l.ix >> CellGrid::kBrickShift) +
-                                    size_t(g.bnx) * (size_t(l.iy >> CellGrid::kBrickShift) +
-                                                     size_t(g.bny) * size_t(l.iz >> CellGrid::kBrickShift))];
+      const uint8_t far = brickDistanceAt(g, l);
       float jump = 0.f;
       if (far) {
         // Samples up to the exit of the brick grown by far-1 bricks stay within space cells (with the
