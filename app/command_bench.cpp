@@ -30,6 +30,7 @@ void addBenchCommand(CLI::App& app) {
     std::string jsonPath;
     bool vtk = false;
     bool scalar = false;
+    bool pairBricks = false;
     std::string reuse = "off";
   };
   auto o = std::make_shared<Options>();
@@ -50,6 +51,9 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_flag(
       "--scalar", o->scalar,
       "Also render exact, preview and oracle on the scalar kernels (no SIMD packets), paired per frame");
+  cmd->add_flag(
+      "--pair-bricks", o->pairBricks,
+      "Also render exact, preview and oracle with the other sample layout (--bricks), paired per frame");
   cmd->add_option(
          "--reuse", o->reuse,
          "Preview reuses the previous preview frame's first hits as start hints (frames in sequence)")
@@ -64,6 +68,8 @@ void addBenchCommand(CLI::App& app) {
     settings = boundFrameWork(settings, renderer, std::cerr);
     settings.threads = o->threads;
     double classifyMs = renderer.prepare(o->threads);
+    const double sampleBricksMs =
+        settings.brickedSamples || o->pairBricks ? renderer.prepareSampleBricks(o->threads) : 0.0;
 
     // Camera per frame: along the path, or straight ahead from --camera/--look.
     std::vector<Camera> cameras;
@@ -107,6 +113,7 @@ void addBenchCommand(CLI::App& app) {
     };
     Series basic, exact, preview, oracle;
     Series scalarSeries[3];  // --scalar: exact, preview, oracle without packets
+    Series layoutSeries[3];  // --pair-bricks: exact, preview, oracle with the other sample layout
     std::vector<double> enlargement;
     std::vector<Method> methods;
     for (bool packets : {true, false}) {
@@ -119,6 +126,15 @@ void addBenchCommand(CLI::App& app) {
         methods.push_back(m);
       }
     }
+    const size_t firstLayoutMethod = methods.size();
+    if (o->pairBricks)
+      for (RenderMode mode : {RenderMode::Exact, RenderMode::Preview, RenderMode::Oracle}) {
+        Method m{toString(mode), settings};
+        m.settings.mode = mode;
+        m.settings.brickedSamples = !settings.brickedSamples;
+        m.settings.corridor.reuseHints = mode == RenderMode::Preview && o->reuse == "on";
+        methods.push_back(m);
+      }
     compareMethods(renderer, cameras.front(), settings, methods);  // warm-up, not measured
     for (const Camera& camera : cameras) {
       ViewComparison v = compareMethods(renderer, camera, settings, methods);
@@ -127,7 +143,9 @@ void addBenchCommand(CLI::App& app) {
       exact.add(v.methods[0]);
       preview.add(v.methods[1]);
       oracle.add(v.methods[2]);
-      for (size_t i = 3; i < v.methods.size(); ++i) scalarSeries[i - 3].add(v.methods[i]);
+      for (size_t i = 3; i < firstLayoutMethod; ++i) scalarSeries[i - 3].add(v.methods[i]);
+      for (size_t i = firstLayoutMethod; i < v.methods.size(); ++i)
+        layoutSeries[i - firstLayoutMethod].add(v.methods[i]);
     }
 
     nlohmann::json j;
@@ -148,6 +166,7 @@ void addBenchCommand(CLI::App& app) {
     j["simd"] =
         std::string(kernels::packetTargetName()) + ", " + std::to_string(kernels::packetWidth()) + " lanes";
     j["classify_ms"] = classifyMs;
+    j["sample_bricks_ms"] = sampleBricksMs;
     j["enlargement_factor"] = median(enlargement);
     j["basic"] = {{"median_ms", median(basic.ms)},
                   {"p90_ms", percentile(basic.ms, 0.9)},
@@ -196,6 +215,11 @@ void addBenchCommand(CLI::App& app) {
               << j["step_mm"].get<double>() << " mm, enlargement " << j["enlargement_factor"].get<double>()
               << ", " << j["threads"].get<int>() << " threads, " << j["build"].get<std::string>()
               << ", packets " << j["simd"].get<std::string>() << "\n";
+    std::cout << "setup: classification " << classifyMs << " ms, sample bricks ";
+    if (settings.brickedSamples || o->pairBricks)
+      std::cout << sampleBricksMs << " ms\n";
+    else
+      std::cout << "off\n";
     std::cout << "method    median ms   p90 ms  vs basic  samples/ray  PSNR dB  differing%  max err\n";
     auto row = [&](const char* name, const Series& s, bool errors) {
       std::cout << std::setw(8) << std::left << name << std::right << std::setw(11) << median(s.ms)
@@ -227,6 +251,28 @@ void addBenchCommand(CLI::App& app) {
                 << scalarJson["preview"]["packets_speedup"].get<double>() << "x, oracle "
                 << scalarJson["oracle"]["packets_speedup"].get<double>() << "x\n";
       j["scalar_kernels"] = scalarJson;
+    }
+    if (o->pairBricks) {
+      // Rows named after the other layout: "/b" bricked samples, "/l" the linear Volume::hu.
+      const char* names[3] = {"exact", "preview", "oracle"};
+      const Series* mainSeries[3] = {&exact, &preview, &oracle};
+      const char* suffix = settings.brickedSamples ? "/l" : "/b";
+      nlohmann::json layoutJson;
+      for (int i = 0; i < 3; ++i) {
+        row((std::string(names[i]) + suffix).c_str(), layoutSeries[i], true);
+        std::vector<double> ratios;  // per frame: both layouts rendered the same view back to back
+        for (size_t f = 0; f < layoutSeries[i].ms.size(); ++f)
+          ratios.push_back(layoutSeries[i].ms[f] / mainSeries[i]->ms[f]);
+        layoutJson[names[i]] = {{"median_ms", median(layoutSeries[i].ms)},
+                                {"max_abs_error", layoutSeries[i].maxAbs},
+                                {"time_over_main", median(ratios)}};
+      }
+      std::cout << "other layout (" << suffix << ") time over --bricks "
+                << (settings.brickedSamples ? "on" : "off") << ", median of per-frame ratios: exact "
+                << layoutJson["exact"]["time_over_main"].get<double>() << ", preview "
+                << layoutJson["preview"]["time_over_main"].get<double>() << ", oracle "
+                << layoutJson["oracle"]["time_over_main"].get<double>() << "\n";
+      j[settings.brickedSamples ? "linear_samples" : "bricked_samples"] = layoutJson;
     }
     std::cout << "preview: " << median(preview.spacePct) << "% of rays traversed space (paper: 17.72%), "
               << median(preview.cells) << " cells projected, " << median(preview.footprint)

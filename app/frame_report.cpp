@@ -20,6 +20,7 @@ nlohmann::json statsToJson(const FrameStats& s) {
           {"shaded_samples", s.shadedSamples},
           {"colour_lookups", s.colourLookups},
           {"gradient_build_ms", s.gradientBuildMs},
+          {"sample_bricks_ms", s.sampleBricksMs},
           {"gradient_bricks_built", s.gradientBricksBuilt},
           {"cell_checks", s.cellChecks},
           {"brick_leaps", s.brickLeaps},

@@ -60,6 +60,8 @@ void addViewOptions(CLI::App& cmd, ViewOptions& v) {
   cmd.add_option("--step", v.stepMm, "Ray step in mm (default: half the smallest voxel spacing)")
       ->check(finiteIn(0.0, 1e4));
   cmd.add_option("--shade", v.shade, "Gradient shading on|off")->check(CLI::IsMember({"on", "off"}));
+  cmd.add_option("--bricks", v.bricks, "Kernels read the samples from 8^3-cell bricks on|off (same image)")
+      ->check(CLI::IsMember({"on", "off"}));
   cmd.add_option("--tile", v.tileSize,
                  "Image tile size in pixels (threads take tiles; footprints clip to them)")
       ->check(CLI::Range(8, 4096));
@@ -292,6 +294,7 @@ RenderSettings settingsFromOptions(const ViewOptions& v) {
   s.height = wh[1];
   s.stepMm = v.stepMm;
   s.shading = v.shade == "on";
+  if (!v.bricks.empty()) s.brickedSamples = v.bricks == "on";
   s.tileSize = v.tileSize;
   s.opacityCutoff = v.opacityCutoff;
   s.corridor.blockCells = v.blockCells;

@@ -2,7 +2,8 @@
 add_library(corridor_renderer STATIC
   volume.cpp transfer_function.cpp cell_grid.cpp camera.cpp footprint.cpp
   render_settings.cpp renderer.cpp image_metrics.cpp gradient_volume.cpp
-  text_file.cpp ray_packets.cpp gradient_bricks.cpp corridor.cpp)
+  text_file.cpp ray_packets.cpp gradient_bricks.cpp corridor.cpp
+  sample_bricks.cpp)
 # The ray packets are compiled once per instruction set and dispatched at run time, so their file is
 # built for plain x86-64 whatever CORRIDOR_X86_64_V2 says (the last -march wins). SSSE3 is left out:
 # every CPU it would serve runs the EMU128 fallback.

@@ -9,6 +9,7 @@ struct FrameStats {
   double classifyMs = 0;             // 0 when classification was not needed this frame
   double gradientBuildMs = 0;        // 0 unless this frame set up the (lazily filled) gradient bricks
   double hintBuildMs = 0;            // reprojecting the previous frame's first hits (reuseHints)
+  double sampleBricksMs = 0;         // 0 unless this frame re-laid the samples in bricks (brickedSamples)
   uint64_t gradientBricksBuilt = 0;  // gradient bricks this frame's rays built (GradientBricks)
   uint64_t raysCast = 0;             // pixels rendered
   uint64_t raysHitVolume = 0;        // rays whose path intersects the volume box

@@ -15,6 +15,7 @@
 
 #include "renderer/cell_grid.h"
 #include "renderer/gradient_bricks.h"
+#include "renderer/sample_bricks.h"
 #include "renderer/transfer_function.h"
 #include "renderer/volume.h"
 #if defined(__SSE4_1__)
@@ -27,9 +28,16 @@ namespace corridor::kernels {
 
 // Raw pointers and sizes for the hot loops.
 struct Grid {
+  // The HU samples, x-fastest (Volume::hu) or in SampleBricks. The sample read as corner (0, 0, 0) of
+  // cell (ix, iy, iz) is hu[sampleIndex(g, ix, iy, iz)]; its x, y and z neighbours (the cell's other
+  // corners) lie sx, sy and sz samples further on. Linear: no bricks (a shift of 31 leaves 0 of any
+  // cell index, the mask keeps all of it), rows of nx and slices of nx*ny samples.
   const int16_t* hu = nullptr;
-  size_t rowStride = 0, sliceStride = 0;  // nx, nx*ny
-  size_t sx = 0, sy = 0, sz = 0;          // neighbour offsets, 0 on one-voxel axes
+  size_t sampleCount = 0;                       // samples hu holds
+  int brickShift = 31, brickMask = 0x7FFFFFFF;  // cell index -> brick (>>), within the brick (&)
+  size_t brickStrideX = 0, brickStrideY = 0, brickStrideZ = 0;  // samples from one brick to the next
+  size_t rowStride = 0, sliceStride = 0;  // within a brick: nx, nx*ny (linear) or 9, 81 (SampleBricks)
+  size_t sx = 0, sy = 0, sz = 0;          // neighbour offsets, 0 on one-voxel axes of the linear layout
   float maxX = 0, maxY = 0, maxZ = 0;     // dims - 1
   int cnx = 1, cny = 1, cnz = 1;          // cell dims
   int bnx = 1, bny = 1;                   // brick dims (x, y)
@@ -47,16 +55,30 @@ struct Grid {
   bool spaceSegmentsVanish = true;
 };
 
-// The kernels' view of a classified volume; gradient may be null (no shading).
+// The kernels' view of a classified volume; gradient may be null (no shading). With `bricks` (built
+// from vol) the kernels read the bricked copy of the same samples, else vol.hu.
 inline Grid makeGrid(const Volume& vol, const CellGrid& cells, const TransferLut& lut,
-                     const GradientBricks* gradients) {
+                     const GradientBricks* gradients, const SampleBricks* bricks = nullptr) {
   Grid g;
-  g.hu = vol.hu.data();
-  g.rowStride = size_t(vol.dims.x);
-  g.sliceStride = size_t(vol.dims.x) * size_t(vol.dims.y);
-  g.sx = vol.dims.x > 1 ? 1 : 0;
-  g.sy = vol.dims.y > 1 ? g.rowStride : 0;
-  g.sz = vol.dims.z > 1 ? g.sliceStride : 0;
+  if (bricks && !bricks->empty()) {
+    g.hu = bricks->data();
+    g.sampleCount = bricks->brickCount() * SampleBricks::kBrickSamples;
+    g.brickShift = SampleBricks::kCellShift, g.brickMask = SampleBricks::kCellMask;
+    g.brickStrideX = SampleBricks::kBrickSamples;
+    g.brickStrideY = g.brickStrideX * size_t(bricks->brickDims().x);
+    g.brickStrideZ = g.brickStrideY * size_t(bricks->brickDims().y);
+    g.rowStride = SampleBricks::kStepY, g.sliceStride = SampleBricks::kStepZ;
+    // The apron clamps past the last voxel, so the upper corner on a one-voxel axis is the voxel itself.
+    g.sx = SampleBricks::kStepX, g.sy = SampleBricks::kStepY, g.sz = SampleBricks::kStepZ;
+  } else {
+    g.hu = vol.hu.data();
+    g.sampleCount = vol.hu.size();
+    g.rowStride = size_t(vol.dims.x);
+    g.sliceStride = size_t(vol.dims.x) * size_t(vol.dims.y);
+    g.sx = vol.dims.x > 1 ? 1 : 0;
+    g.sy = vol.dims.y > 1 ? g.rowStride : 0;
+    g.sz = vol.dims.z > 1 ? g.sliceStride : 0;
+  }
   g.maxX = float(vol.dims.x - 1), g.maxY = float(vol.dims.y - 1), g.maxZ = float(vol.dims.z - 1);
   g.cnx = cells.cellDims().x, g.cny = cells.cellDims().y, g.cnz = cells.cellDims().z;
   g.bnx = cells.brickDims().x, g.bny = cells.brickDims().y;
@@ -136,8 +158,15 @@ inline float lerp(float a, float b, float t) {
   return a + t * (b - a);
 }
 
+// Index into g.hu of the sample read as corner (0, 0, 0) of cell (ix, iy, iz).
+inline size_t sampleIndex(const Grid& g, int ix, int iy, int iz) {
+  return size_t(ix >> g.brickShift) * g.brickStrideX + size_t(iy >> g.brickShift) * g.brickStrideY +
+         size_t(iz >> g.brickShift) * g.brickStrideZ + size_t(ix & g.brickMask) +
+         g.rowStride * size_t(iy & g.brickMask) + g.sliceStride * size_t(iz & g.brickMask);
+}
+
 inline float trilinear(const Grid& g, const Loc& l) {
-  const int16_t* p = g.hu + size_t(l.ix) + g.rowStride * size_t(l.iy) + g.sliceStride * size_t(l.iz);
+  const int16_t* p = g.hu + sampleIndex(g, l.ix, l.iy, l.iz);
   float c00 = lerp(float(p[0]), float(p[g.sx]), l.fx);
   float c10 = lerp(float(p[g.sy]), float(p[g.sy + g.sx]), l.fx);
   float c01 = lerp(float(p[g.sz]), float(p[g.sz + g.sx]), l.fx);

@@ -80,6 +80,25 @@ HWY_INLINE VF SegmentCentre(const float* table, VI e, VI row, VF fb, VF fa) {
   return Lerp(nearRow, farRow, fa);
 }
 
+// sampleIndex() lane by lane: brick (shift and brick strides), then the voxel within it (mask and the
+// brick's row and slice strides). The linear layout is one brick (shift 31, full mask).
+HWY_INLINE VI SampleIndex(int shift, VI mask, VI brickX, VI brickY, VI brickZ, VI row, VI slice, VI ix, VI iy,
+                          VI iz) {
+  const VI brick = hn::Add(
+      hn::Add(hn::Mul(hn::ShiftRightSame(ix, shift), brickX), hn::Mul(hn::ShiftRightSame(iy, shift), brickY)),
+      hn::Mul(hn::ShiftRightSame(iz, shift), brickZ));
+  const VI local =
+      hn::Add(hn::And(ix, mask), hn::Add(hn::Mul(row, hn::And(iy, mask)), hn::Mul(slice, hn::And(iz, mask))));
+  return hn::Add(brick, local);
+}
+
+HWY_INLINE VI SampleIndex(const Grid& g, VI ix, VI iy, VI iz) {
+  const DI di;
+  return SampleIndex(g.brickShift, hn::Set(di, g.brickMask), hn::Set(di, int32_t(g.brickStrideX)),
+                     hn::Set(di, int32_t(g.brickStrideY)), hn::Set(di, int32_t(g.brickStrideZ)),
+                     hn::Set(di, int32_t(g.rowStride)), hn::Set(di, int32_t(g.sliceStride)), ix, iy, iz);
+}
+
 // Value of sample k (locate() and trilinear()) where only the value is needed.
 HWY_INLINE VF SampleValue(const Grid& g, VI k, VF step, VF ox, VF oy, VF oz, VF dx, VF dy, VF dz) {
   const DF df;
@@ -95,9 +114,7 @@ HWY_INLINE VF SampleValue(const Grid& g, VI k, VF step, VF ox, VF oy, VF oz, VF 
   const VI liz = hn::Min(hn::ConvertTo(di, cz), hn::Set(di, g.cnz - 1));
   const VF fx = hn::Sub(cx, hn::ConvertTo(df, lix)), fy = hn::Sub(cy, hn::ConvertTo(df, liy));
   const VF fz = hn::Sub(cz, hn::ConvertTo(df, liz));
-  const VI voxel = hn::Add(lix, hn::Add(hn::Mul(hn::Set(di, int32_t(g.rowStride)), liy),
-                                        hn::Mul(hn::Set(di, int32_t(g.sliceStride)), liz)));
-  const VI huOffset = hn::ShiftLeft<1>(voxel);
+  const VI huOffset = hn::ShiftLeft<1>(SampleIndex(g, lix, liy, liz));
   const VI w00 = WordsAt(g.hu, huOffset),
            w10 = WordsAt(g.hu, hn::Add(huOffset, hn::Set(di, int32_t(2 * g.sy))));
   const VI w01 = WordsAt(g.hu, hn::Add(huOffset, hn::Set(di, int32_t(2 * g.sz))));
@@ -182,6 +199,10 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
            cellMaxZ = hn::Set(di, g.cnz - 1);
   const VI cnx = hn::Set(di, g.cnx), cny = hn::Set(di, g.cny), bnx = hn::Set(di, g.bnx),
            bny = hn::Set(di, g.bny);
+  const int sampleShift = g.brickShift;
+  const VI sampleMask = hn::Set(di, g.brickMask), sampleBrickX = hn::Set(di, int32_t(g.brickStrideX)),
+           sampleBrickY = hn::Set(di, int32_t(g.brickStrideY)),
+           sampleBrickZ = hn::Set(di, int32_t(g.brickStrideZ));
   const VI rowStride = hn::Set(di, int32_t(g.rowStride)), sliceStride = hn::Set(di, int32_t(g.sliceStride));
   // Byte offsets of the y, z and y+z neighbours' int16 samples.
   const VI huY = hn::Set(di, int32_t(2 * g.sy)), huZ = hn::Set(di, int32_t(2 * g.sz));
@@ -267,7 +288,8 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
     }
 
     // trilinear(): each 32-bit word holds a voxel (low half) and its x neighbour (high half).
-    const VI voxel = hn::Add(lix, hn::Add(hn::Mul(rowStride, liy), hn::Mul(sliceStride, liz)));
+    const VI voxel = SampleIndex(sampleShift, sampleMask, sampleBrickX, sampleBrickY, sampleBrickZ, rowStride,
+                                 sliceStride, lix, liy, liz);
     const VI huOffset = hn::ShiftLeft<1>(voxel);
     const VI w00 = WordsAt(g.hu, huOffset), w10 = WordsAt(g.hu, hn::Add(huOffset, huY));
     const VI w01 = WordsAt(g.hu, hn::Add(huOffset, huZ)), w11 = WordsAt(g.hu, hn::Add(huOffset, huYZ));
@@ -453,7 +475,7 @@ HWY_EXPORT(PacketWidth);
 HWY_EXPORT(PacketTargetName);
 
 bool packetsSupport(const Grid& g) {
-  const double voxels = double(g.sliceStride) * (double(g.maxZ) + 1.0);
+  const double voxels = double(g.sampleCount);
   const double cells = double(g.cnx) * double(g.cny) * double(g.cnz);
   const double gradientBytes =
       double(g.gradients ? g.gradients->brickCount() : 0) * GradientBricks::kBrickBytes;

@@ -52,6 +52,10 @@ struct RenderSettings {
   // Integrate rays in SIMD packets (renderer/ray_packets.h). The image and the statistics are
   // bit-identical either way (tested); off runs the scalar reference kernels.
   bool packets = true;
+  // The kernels read the HU samples from a bricked copy (renderer/sample_bricks.h: 8^3 cells per brick
+  // with a one-voxel apron), built once per volume at the first frame that asks for it; off reads
+  // Volume::hu. The same samples either way, so the same image and statistics.
+  bool brickedSamples = false;
   // Every field: a frame rendered with equal settings is the same image (the viewer relies on it).
   bool operator==(const RenderSettings&) const = default;
 };

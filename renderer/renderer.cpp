@@ -22,6 +22,7 @@
 #include "renderer/gradient_bricks.h"
 #include "renderer/ray_kernels.h"
 #include "renderer/ray_packets.h"
+#include "renderer/sample_bricks.h"
 
 namespace corridor {
 
@@ -31,13 +32,15 @@ using kernels::Grid;
 using kernels::Loc;
 using kernels::Ray;
 
-Renderer::Renderer() : gradients_(std::make_unique<GradientBricks>()) {}
+Renderer::Renderer()
+    : gradients_(std::make_unique<GradientBricks>()), sampleBricks_(std::make_unique<SampleBricks>()) {}
 Renderer::~Renderer() = default;
 
 void Renderer::setVolume(std::shared_ptr<const Volume> volume) {
   volume_ = std::move(volume);
   classified_ = false;
   gradients_->reset(nullptr);
+  sampleBricks_->reset();
   hintSource_.valid = false;
 }
 
@@ -316,6 +319,17 @@ bool Renderer::ensureGradients() {
   return true;
 }
 
+bool Renderer::ensureSampleBricks(int threads) {
+  if (!sampleBricks_->empty()) return false;
+  sampleBricks_->build(*volume_, threads);
+  return true;
+}
+
+double Renderer::prepareSampleBricks(int threads) {
+  if (!volume_) return 0;
+  return ensureSampleBricks(threads) ? sampleBricks_->lastBuildMs() : 0.0;
+}
+
 bool Renderer::buildHints(const Camera& camera, const CameraFrame& frame, int w, int h, int threads) {
   const HintSource& src = hintSource_;
   if (!src.valid || src.width != w || src.height != h || src.camera.projection != Projection::Perspective ||
@@ -447,6 +461,8 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
     stats.ranGradientBuild = true;
     stats.gradientBuildMs = gradientSetupMs_;
   }
+  if (settings.brickedSamples && ensureSampleBricks(settings.threads))
+    stats.sampleBricksMs = sampleBricks_->lastBuildMs();
 
   const RenderMode mode = settings.mode;
 
@@ -479,7 +495,8 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
     fc.corridorFrame = &*corridorFrame;
     if (fc.frame.projection == Projection::Parallel) stats.footprintTemplates = 1;
   }
-  fc.grid = kernels::makeGrid(vol, cells_, lut_, settings.shading ? gradients_.get() : nullptr);
+  fc.grid = kernels::makeGrid(vol, cells_, lut_, settings.shading ? gradients_.get() : nullptr,
+                              settings.brickedSamples ? sampleBricks_.get() : nullptr);
   const Grid& g = fc.grid;
   if (settings.packets && kernels::packetsSupport(g)) fc.packetLanes = kernels::packetWidth();
 

@@ -16,6 +16,7 @@
 namespace corridor {
 
 class GradientBricks;  // renderer/gradient_bricks.h, private to the renderer
+class SampleBricks;    // renderer/sample_bricks.h, private to the renderer
 
 // Pixel rectangle of one finished image tile: columns [x0, x1), rows [y0, y1), row 0 at the top.
 struct TileRect {
@@ -47,6 +48,9 @@ class Renderer {
   // frame that needs them), so a viewer can do it off the UI thread. Returns the time in ms. Gradient
   // bricks themselves are built lazily, by the rays that shade in them.
   double prepare(int threads = 0, bool shading = false);
+  // Re-lays the samples in bricks now (RenderSettings::brickedSamples; normally the first frame with it
+  // on does it). Returns the time in ms, 0 if they were laid out already.
+  double prepareSampleBricks(int threads = 0);
   const CellGrid& cells() const { return cells_; }
 
   // Renders one frame. Oracle mode needs oracleDepth, the depth buffer of a Basic render of the same
@@ -74,6 +78,7 @@ class Renderer {
   bool ensureLut(double stepMm);
   bool ensureClassified(int threads);
   bool ensureGradients();
+  bool ensureSampleBricks(int threads);
   // Fills hints_ from hintSource_ for this camera; false when there is none (first frame, a jump,
   // another size or projection).
   bool buildHints(const Camera& camera, const CameraFrame& frame, int width, int height, int threads);
@@ -81,7 +86,8 @@ class Renderer {
   std::shared_ptr<const Volume> volume_;
   TransferFunction tf_;
   CellGrid cells_;
-  std::unique_ptr<GradientBricks> gradients_;  // never null; set up on a volume's first shaded frame
+  std::unique_ptr<GradientBricks> gradients_;   // never null; set up on a volume's first shaded frame
+  std::unique_ptr<SampleBricks> sampleBricks_;  // never null; built on a volume's first bricked frame
   TransferLut lut_;
   double lutStep_ = -1;          // < 0: the LUT is stale (new transfer function)
   uint64_t classifiedHash_ = 0;  // transparent set the cells were classified for
