@@ -28,19 +28,18 @@ namespace corridor::kernels {
 
 // Raw pointers and sizes for the hot loops.
 struct Grid {
-  // The HU samples, x-fastest (Volume::hu) or in SampleBricks. The sample read as corner (0, 0, 0) of
-  // cell (ix, iy, iz) is hu[sampleIndex(g, ix, iy, iz)]; its x, y and z neighbours (the cell's other
-  // corners) lie sx, sy and sz samples further on. Linear: no bricks (a shift of 31 leaves 0 of any
-  // cell index, the mask keeps all of it), rows of nx and slices of nx*ny samples.
+  // The HU samples, x-fastest (Volume::hu) or in SampleBricks (bricked). The sample read as corner
+  // (0, 0, 0) of cell (ix, iy, iz) is hu[sampleIndex(g, ix, iy, iz)]; its x, y and z neighbours (the
+  // cell's other corners) lie sx, sy and sz samples further on.
   const int16_t* hu = nullptr;
-  size_t sampleCount = 0;                       // samples hu holds
-  int brickShift = 31, brickMask = 0x7FFFFFFF;  // cell index -> brick (>>), within the brick (&)
-  size_t brickStrideX = 0, brickStrideY = 0, brickStrideZ = 0;  // samples from one brick to the next
-  size_t rowStride = 0, sliceStride = 0;  // within a brick: nx, nx*ny (linear) or 9, 81 (SampleBricks)
-  size_t sx = 0, sy = 0, sz = 0;          // neighbour offsets, 0 on one-voxel axes of the linear layout
-  float maxX = 0, maxY = 0, maxZ = 0;     // dims - 1
-  int cnx = 1, cny = 1, cnz = 1;          // cell dims
-  int bnx = 1, bny = 1;                   // brick dims (x, y)
+  size_t sampleCount = 0;  // samples hu holds
+  bool bricked = false;
+  size_t rowStride = 0, sliceStride = 0;                        // linear: nx, nx*ny
+  size_t brickStrideX = 0, brickStrideY = 0, brickStrideZ = 0;  // bricked: samples from one brick to the next
+  size_t sx = 0, sy = 0, sz = 0;       // neighbour offsets; 0 on one-voxel axes of the linear layout
+  float maxX = 0, maxY = 0, maxZ = 0;  // dims - 1
+  int cnx = 1, cny = 1, cnz = 1;       // cell dims
+  int bnx = 1, bny = 1;                // brick dims (x, y)
   const uint8_t* codes = nullptr;
   const uint8_t* brickDistance = nullptr;     // CellGrid::brickDistance
   const GradientBricks* gradients = nullptr;  // shading directions, built lazily per brick; shading only
@@ -63,11 +62,10 @@ inline Grid makeGrid(const Volume& vol, const CellGrid& cells, const TransferLut
   if (bricks && !bricks->empty()) {
     g.hu = bricks->data();
     g.sampleCount = bricks->brickCount() * SampleBricks::kBrickSamples;
-    g.brickShift = SampleBricks::kCellShift, g.brickMask = SampleBricks::kCellMask;
+    g.bricked = true;
     g.brickStrideX = SampleBricks::kBrickSamples;
     g.brickStrideY = g.brickStrideX * size_t(bricks->brickDims().x);
     g.brickStrideZ = g.brickStrideY * size_t(bricks->brickDims().y);
-    g.rowStride = SampleBricks::kStepY, g.sliceStride = SampleBricks::kStepZ;
     // The apron clamps past the last voxel, so the upper corner on a one-voxel axis is the voxel itself.
     g.sx = SampleBricks::kStepX, g.sy = SampleBricks::kStepY, g.sz = SampleBricks::kStepZ;
   } else {
@@ -160,9 +158,11 @@ inline float lerp(float a, float b, float t) {
 
 // Index into g.hu of the sample read as corner (0, 0, 0) of cell (ix, iy, iz).
 inline size_t sampleIndex(const Grid& g, int ix, int iy, int iz) {
-  return size_t(ix >> g.brickShift) * g.brickStrideX + size_t(iy >> g.brickShift) * g.brickStrideY +
-         size_t(iz >> g.brickShift) * g.brickStrideZ + size_t(ix & g.brickMask) +
-         g.rowStride * size_t(iy & g.brickMask) + g.sliceStride * size_t(iz & g.brickMask);
+  if (!g.bricked) return size_t(ix) + g.rowStride * size_t(iy) + g.sliceStride * size_t(iz);
+  constexpr int shift = SampleBricks::kCellShift, mask = SampleBricks::kCellMask;
+  return size_t(ix >> shift) * g.brickStrideX + size_t(iy >> shift) * g.brickStrideY +
+         size_t(iz >> shift) * g.brickStrideZ + size_t(ix & mask) * SampleBricks::kStepX +
+         size_t(iy & mask) * SampleBricks::kStepY + size_t(iz & mask) * SampleBricks::kStepZ;
 }
 
 inline float trilinear(const Grid& g, const Loc& l) {

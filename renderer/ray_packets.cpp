@@ -80,23 +80,28 @@ HWY_INLINE VF SegmentCentre(const float* table, VI e, VI row, VF fb, VF fa) {
   return Lerp(nearRow, farRow, fa);
 }
 
-// sampleIndex() lane by lane: brick (shift and brick strides), then the voxel within it (mask and the
-// brick's row and slice strides). The linear layout is one brick (shift 31, full mask).
-HWY_INLINE VI SampleIndex(int shift, VI mask, VI brickX, VI brickY, VI brickZ, VI row, VI slice, VI ix, VI iy,
+// sampleIndex() lane by lane. Linear: x + row * y + slice * z. Bricked: the brick's first sample
+// (brick strides), then the voxel within it at 1, 9 and 81 samples per step (shifts and adds).
+HWY_INLINE VI SampleIndex(bool bricked, VI row, VI slice, VI brickX, VI brickY, VI brickZ, VI ix, VI iy,
                           VI iz) {
-  const VI brick = hn::Add(
-      hn::Add(hn::Mul(hn::ShiftRightSame(ix, shift), brickX), hn::Mul(hn::ShiftRightSame(iy, shift), brickY)),
-      hn::Mul(hn::ShiftRightSame(iz, shift), brickZ));
-  const VI local =
-      hn::Add(hn::And(ix, mask), hn::Add(hn::Mul(row, hn::And(iy, mask)), hn::Mul(slice, hn::And(iz, mask))));
-  return hn::Add(brick, local);
+  if (!bricked) return hn::Add(ix, hn::Add(hn::Mul(row, iy), hn::Mul(slice, iz)));
+  static_assert(SampleBricks::kStepY == 9 && SampleBricks::kStepZ == 81);
+  constexpr int shift = SampleBricks::kCellShift;
+  const VI mask = hn::Set(DI(), SampleBricks::kCellMask);
+  const VI brick =
+      hn::Add(hn::Add(hn::Mul(hn::ShiftRight<shift>(ix), brickX), hn::Mul(hn::ShiftRight<shift>(iy), brickY)),
+              hn::Mul(hn::ShiftRight<shift>(iz), brickZ));
+  const VI y = hn::And(iy, mask), z = hn::And(iz, mask);
+  const VI y9 = hn::Add(hn::ShiftLeft<3>(y), y);
+  const VI z81 = hn::Add(hn::Add(hn::ShiftLeft<6>(z), hn::ShiftLeft<4>(z)), z);
+  return hn::Add(hn::Add(brick, hn::And(ix, mask)), hn::Add(y9, z81));
 }
 
 HWY_INLINE VI SampleIndex(const Grid& g, VI ix, VI iy, VI iz) {
   const DI di;
-  return SampleIndex(g.brickShift, hn::Set(di, g.brickMask), hn::Set(di, int32_t(g.brickStrideX)),
-                     hn::Set(di, int32_t(g.brickStrideY)), hn::Set(di, int32_t(g.brickStrideZ)),
-                     hn::Set(di, int32_t(g.rowStride)), hn::Set(di, int32_t(g.sliceStride)), ix, iy, iz);
+  return SampleIndex(g.bricked, hn::Set(di, int32_t(g.rowStride)), hn::Set(di, int32_t(g.sliceStride)),
+                     hn::Set(di, int32_t(g.brickStrideX)), hn::Set(di, int32_t(g.brickStrideY)),
+                     hn::Set(di, int32_t(g.brickStrideZ)), ix, iy, iz);
 }
 
 // Value of sample k (locate() and trilinear()) where only the value is needed.
@@ -199,8 +204,8 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
            cellMaxZ = hn::Set(di, g.cnz - 1);
   const VI cnx = hn::Set(di, g.cnx), cny = hn::Set(di, g.cny), bnx = hn::Set(di, g.bnx),
            bny = hn::Set(di, g.bny);
-  const int sampleShift = g.brickShift;
-  const VI sampleMask = hn::Set(di, g.brickMask), sampleBrickX = hn::Set(di, int32_t(g.brickStrideX)),
+  const bool bricked = g.bricked;
+  const VI sampleBrickX = hn::Set(di, int32_t(g.brickStrideX)),
            sampleBrickY = hn::Set(di, int32_t(g.brickStrideY)),
            sampleBrickZ = hn::Set(di, int32_t(g.brickStrideZ));
   const VI rowStride = hn::Set(di, int32_t(g.rowStride)), sliceStride = hn::Set(di, int32_t(g.sliceStride));
@@ -288,8 +293,8 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
     }
 
     // trilinear(): each 32-bit word holds a voxel (low half) and its x neighbour (high half).
-    const VI voxel = SampleIndex(sampleShift, sampleMask, sampleBrickX, sampleBrickY, sampleBrickZ, rowStride,
-                                 sliceStride, lix, liy, liz);
+    const VI voxel =
+        SampleIndex(bricked, rowStride, sliceStride, sampleBrickX, sampleBrickY, sampleBrickZ, lix, liy, liz);
     const VI huOffset = hn::ShiftLeft<1>(voxel);
     const VI w00 = WordsAt(g.hu, huOffset), w10 = WordsAt(g.hu, hn::Add(huOffset, huY));
     const VI w01 = WordsAt(g.hu, hn::Add(huOffset, huZ)), w11 = WordsAt(g.hu, hn::Add(huOffset, huYZ));
