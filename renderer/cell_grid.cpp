@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <glm/common.hpp>
 #include <limits>
 #include <utility>
@@ -115,21 +116,43 @@ void CellGrid::classify(const Volume& volume, const TransferLut& lut, int thread
       }
       spaceTotal += space;
     });
-    // Occupied bricks (a non-space cell inside or within one cell): distance 0, else "far".
+    // Occupied bricks (a non-space cell inside or within one cell): distance 0, else "far". Per layer
+    // of bricks: each cell row is OR-ed over the layer's z window (cells 4bk-1 .. 4bk+4), each brick's
+    // x window (4bi-1 .. 4bi+4) of that is one masked 8-byte load, and the row is OR-ed into the one or
+    // two brick rows whose y window holds it.
     tbb::parallel_for(tbb::blocked_range<int>(0, brickDims_.z), [&](const tbb::blocked_range<int>& r) {
-      for (int bk = r.begin(); bk != r.end(); ++bk)
-        for (int bj = 0; bj < brickDims_.y; ++bj)
-          for (int bi = 0; bi < brickDims_.x; ++bi) {
-            glm::ivec3 lo = glm::max(glm::ivec3(bi, bj, bk) * brick - 1, glm::ivec3(0));
-            glm::ivec3 hi = glm::min(glm::ivec3(bi + 1, bj + 1, bk + 1) * brick + 1, cellDims_);
-            bool occupied = false;
-            for (int k = lo.z; k < hi.z && !occupied; ++k)
-              for (int j = lo.y; j < hi.y && !occupied; ++j) {
-                const uint8_t* row = codes_.data() + cellIndex(0, j, k);
-                for (int i = lo.x; i < hi.x; ++i) occupied |= row[i] != 0;
-              }
-            brickDistance_[brickIndex(bi, bj, bk)] = occupied ? 0 : 255;
+      const int cx = cellDims_.x;
+      // Cell i at zRow[1 + i]; zeros before cell 0 and past the last cell stand for the volume's edge.
+      std::vector<uint8_t> zRow(size_t(cx) + 16, 0);
+      std::vector<uint8_t> layer(size_t(brickDims_.x) * size_t(brickDims_.y));
+      constexpr uint64_t kSixBytes = (uint64_t(1) << 48) - 1;
+      for (int bk = r.begin(); bk != r.end(); ++bk) {
+        std::fill(layer.begin(), layer.end(), 0);
+        const int k0 = std::max(bk * brick - 1, 0), k1 = std::min((bk + 1) * brick + 1, cellDims_.z);
+        for (int j = 0; j < cellDims_.y; ++j) {
+          uint8_t* z = zRow.data() + 1;
+          const uint8_t* first = codes_.data() + cellIndex(0, j, k0);
+          std::copy(first, first + cx, z);
+          for (int k = k0 + 1; k < k1; ++k) {
+            const uint8_t* row = codes_.data() + cellIndex(0, j, k);
+            for (int i = 0; i < cx; ++i) z[i] |= row[i];
           }
+          // Brick rows bj whose window 4bj-1 .. 4bj+4 holds row j.
+          const int bjLo = j <= brick ? 0 : (j - 1) / brick;
+          const int bjHi = std::min((j + 1) / brick, brickDims_.y - 1);
+          for (int bi = 0; bi < brickDims_.x; ++bi) {
+            uint64_t window;
+            std::memcpy(&window, zRow.data() + size_t(bi) * brick, sizeof window);  // cells 4bi-1 .. 4bi+6
+            const uint8_t any = (window & kSixBytes) != 0;
+            for (int bj = bjLo; bj <= bjHi; ++bj)
+              layer[size_t(bj) * size_t(brickDims_.x) + size_t(bi)] |= any;
+          }
+        }
+        for (int bj = 0; bj < brickDims_.y; ++bj)
+          for (int bi = 0; bi < brickDims_.x; ++bi)
+            brickDistance_[brickIndex(bi, bj, bk)] =
+                layer[size_t(bj) * size_t(brickDims_.x) + size_t(bi)] ? 0 : 255;
+      }
     });
   });
   // Chebyshev distance by two chamfer passes with unit weights over the 26-neighbourhood, which is

@@ -9,6 +9,7 @@ add_executable(corridor_renderer_tests
   ${CMAKE_CURRENT_LIST_DIR}/renderer/packet_kernel_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/gradient_bricks_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/sample_bricks_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/renderer/brick_occupancy_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/wood_grain_test.cpp ${CMAKE_CURRENT_LIST_DIR}/renderer/segment_table_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/reuse_hints_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/corridor_test.cpp
