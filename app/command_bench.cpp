@@ -51,9 +51,8 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_flag(
       "--scalar", o->scalar,
       "Also render exact, preview and oracle on the scalar kernels (no SIMD packets), paired per frame");
-  cmd->add_flag(
-      "--pair-bricks", o->pairBricks,
-      "Also render exact, preview and oracle with the other sample layout (--bricks), paired per frame");
+  cmd->add_flag("--pair-bricks", o->pairBricks,
+                "Also render every method with the other sample layout (--bricks), paired per frame");
   cmd->add_option(
          "--reuse", o->reuse,
          "Preview reuses the previous preview frame's first hits as start hints (frames in sequence)")
@@ -113,7 +112,7 @@ void addBenchCommand(CLI::App& app) {
     };
     Series basic, exact, preview, oracle;
     Series scalarSeries[3];  // --scalar: exact, preview, oracle without packets
-    Series layoutSeries[3];  // --pair-bricks: exact, preview, oracle with the other sample layout
+    Series layoutSeries[4];  // --pair-bricks: basic, exact, preview, oracle with the other sample layout
     std::vector<double> enlargement;
     std::vector<Method> methods;
     for (bool packets : {true, false}) {
@@ -128,7 +127,8 @@ void addBenchCommand(CLI::App& app) {
     }
     const size_t firstLayoutMethod = methods.size();
     if (o->pairBricks)
-      for (RenderMode mode : {RenderMode::Exact, RenderMode::Preview, RenderMode::Oracle}) {
+      for (RenderMode mode :
+           {RenderMode::Basic, RenderMode::Exact, RenderMode::Preview, RenderMode::Oracle}) {
         Method m{toString(mode), settings};
         m.settings.mode = mode;
         m.settings.brickedSamples = !settings.brickedSamples;
@@ -254,11 +254,11 @@ void addBenchCommand(CLI::App& app) {
     }
     if (o->pairBricks) {
       // Rows named after the other layout: "/b" bricked samples, "/l" the linear Volume::hu.
-      const char* names[3] = {"exact", "preview", "oracle"};
-      const Series* mainSeries[3] = {&exact, &preview, &oracle};
+      const char* names[4] = {"basic", "exact", "preview", "oracle"};
+      const Series* mainSeries[4] = {&basic, &exact, &preview, &oracle};
       const char* suffix = settings.brickedSamples ? "/l" : "/b";
       nlohmann::json layoutJson;
-      for (int i = 0; i < 3; ++i) {
+      for (int i = 0; i < 4; ++i) {
         row((std::string(names[i]) + suffix).c_str(), layoutSeries[i], true);
         std::vector<double> ratios;  // per frame: both layouts rendered the same view back to back
         for (size_t f = 0; f < layoutSeries[i].ms.size(); ++f)
@@ -268,7 +268,8 @@ void addBenchCommand(CLI::App& app) {
                                 {"time_over_main", median(ratios)}};
       }
       std::cout << "other layout (" << suffix << ") time over --bricks "
-                << (settings.brickedSamples ? "on" : "off") << ", median of per-frame ratios: exact "
+                << (settings.brickedSamples ? "on" : "off") << ", median of per-frame ratios: basic "
+                << layoutJson["basic"]["time_over_main"].get<double>() << ", exact "
                 << layoutJson["exact"]["time_over_main"].get<double>() << ", preview "
                 << layoutJson["preview"]["time_over_main"].get<double>() << ", oracle "
                 << layoutJson["oracle"]["time_over_main"].get<double>() << "\n";
