@@ -16,9 +16,8 @@ namespace corridor {
 namespace {
 
 // One row of cells from the per-column voxel minima and maxima (mn, mx; the cell's x partner at +sx):
-// a cell is space when one transparent run [runLo, runHi] (see classify) holds its range with the
-// 1 HU margin, that is lo > runLo and hi < runHi. Plain loops over restrict pointers, so the compiler
-// vectorises them. Returns the number of space cells.
+// a cell is space when lo > runLo and hi < runHi for one of the four (see classify). Plain loops over
+// restrict pointers, so the compiler vectorises them. Returns the number of space cells.
 size_t classifyRowAgainstRuns(const int16_t* __restrict mn, const int16_t* __restrict mx, size_t sx,
                               int cells, const int runLo[4], const int runHi[4], uint8_t* __restrict out) {
   const int a0 = runLo[0], a1 = runLo[1], a2 = runLo[2], a3 = runLo[3];
@@ -53,35 +52,16 @@ void CellGrid::classify(const Volume& volume, const TransferLut& lut, int thread
   const int16_t* hu = volume.hu.data();
   std::atomic<size_t> spaceTotal{0};
 
-  // The table's maximal runs of transparent entries, in HU [first, last]. A cell with voxel range
-  // [lo, hi] is space when one run holds [lo - 1, hi + 1] (clamped to the table, as transparentOver
-  // clamps), that is lo > first (any lo when the run starts at the table's first entry) and hi < last.
-  // Transfer functions have a handful of runs; more fall back to transparentOver per cell.
+  // The LUT's space ranges [first, last] (TransferLut::spaceRanges): a cell with voxel range [lo, hi]
+  // is space when one range holds it, that is lo > first - 1 and hi < last + 1. Transfer functions have
+  // a handful of ranges; more fall back to TransferLut::spaceOver per cell.
   constexpr size_t kMaxRuns = 4;
-  std::vector<std::pair<int, int>> runs;
-  for (int i = 0; i < TransferLut::kSize;) {
-    if (lut.entries[size_t(i)].alpha > 0.f) {
-      ++i;
-      continue;
-    }
-    int end = i;
-    while (end + 1 < TransferLut::kSize && !(lut.entries[size_t(end + 1)].alpha > 0.f)) ++end;
-    runs.emplace_back(i - TransferLut::kOffset, end - TransferLut::kOffset);
-    i = end + 1;
-  }
-  // The margin m (TransferLut::classifyMarginHu) widens it to [lo - m, hi + m]: lo > first + m - 1 and
-  // hi < last - m + 1, the table's own ends clamping as before.
-  const int grow = lut.classifyMarginHu - 1;
+  const std::vector<std::pair<int, int>>& ranges = lut.spaceRanges;
   int runLo[kMaxRuns], runHi[kMaxRuns];
   for (size_t r2 = 0; r2 < kMaxRuns; ++r2) {
-    const bool used = r2 < runs.size();
-    runLo[r2] = !used                                     ? 0
-                : runs[r2].first == -TransferLut::kOffset ? std::numeric_limits<int>::min()
-                                                          : runs[r2].first + grow;
-    runHi[r2] = !used ? std::numeric_limits<int>::min()
-                : runs[r2].second == TransferLut::kSize - 1 - TransferLut::kOffset
-                    ? std::numeric_limits<int>::max()
-                    : runs[r2].second - grow;
+    const bool used = r2 < ranges.size();
+    runLo[r2] = used ? ranges[r2].first - 1 : 0;
+    runHi[r2] = used ? ranges[r2].second + 1 : std::numeric_limits<int>::min();
   }
 
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
@@ -99,15 +79,14 @@ void CellGrid::classify(const Volume& volume, const TransferLut& lut, int thread
             rowMax[i] = std::max(std::max(a, b), std::max(c, e));
           }
           uint8_t* out = codes_.data() + cellIndex(0, j, k);
-          if (runs.size() <= kMaxRuns) {
+          if (ranges.size() <= kMaxRuns) {
             space += classifyRowAgainstRuns(rowMin.data(), rowMax.data(), sx, cellDims_.x, runLo, runHi, out);
             continue;
           }
           for (int i = 0; i < cellDims_.x; ++i) {
             int lo = std::min(rowMin[i], rowMin[i + sx]);
             int hi = std::max(rowMax[i], rowMax[i + sx]);
-            // The margin covers the segment table's nodes around a value (at least 1 HU).
-            bool isSpace = lut.transparentOver(lo - lut.classifyMarginHu, hi + lut.classifyMarginHu);
+            bool isSpace = lut.spaceOver(lo, hi);
             out[i] = isSpace ? 0 : 1;
             space += isSpace;
           }

@@ -17,9 +17,9 @@ class CellGrid {
   static constexpr int kBrickCells = 1 << kBrickShift;  // cells per brick edge
   static constexpr int kBrickMask = kBrickCells - 1;    // cell index within its brick
 
-  // Conservative: a cell is space only when the LUT is transparent over [min-m, max+m] of its eight
-  // voxels (m = lut.classifyMarginHu), so no segment between samples interpolated inside it, or in
-  // it and a space cell sharing a voxel, can have non-zero opacity. Runs on all threads.
+  // Conservative: a cell is space only when one of the LUT's space ranges holds [min, max] of its eight
+  // voxels (TransferLut::spaceOver), so no segment between samples interpolated inside it, or in it and
+  // a space cell sharing a voxel, can have non-zero opacity. Runs on all threads.
   void classify(const Volume& volume, const TransferLut& lut, int threads);
 
   glm::ivec3 cellDims() const { return cellDims_; }

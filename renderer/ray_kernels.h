@@ -69,9 +69,9 @@ inline Grid makeGrid(const Volume& vol, const CellGrid& cells, const TransferLut
   g.segmentLo = lut.segmentLoHu, g.segmentHi = lut.segmentHiHu, g.segmentScale = lut.segmentNodesPerHu;
   g.segmentClearBelow = lut.segmentClearBelowHu;
   // Two consecutive samples lie in cells that share a voxel when the step is under a voxel on every
-  // axis; then two space cells in a row belong to one transparent run, whose segments are all zero.
+  // axis; then two space cells in a row belong to one space range, whose segments are all zero.
   const double voxelMm = std::min({vol.spacing.x, vol.spacing.y, vol.spacing.z});
-  g.spaceSegmentsVanish = lut.transparentRuns <= 1 || lut.builtStepMm < 0.99 * voxelMm;
+  g.spaceSegmentsVanish = lut.spaceRanges.size() <= 1 || lut.builtStepMm < 0.99 * voxelMm;
   return g;
 }
 

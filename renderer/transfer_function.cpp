@@ -306,6 +306,93 @@ TransferLut::Entry TransferLut::integrateSegment(const TransferFunction& tf, dou
   return integrateByPieces(SampledFunction(tf, lo, hi), front, back, stepMm, substeps);
 }
 
+namespace {
+// The nodes the kernels' bilinear lookup (segmentNode and segmentSample in ray_kernels.h) reads for
+// value v with a weight that matters, by the same float operations: nodes i and i + 1, only i when the
+// weight of i + 1 is exactly 0 (a + 0 * (b - a) is a), only i + 1 when it is exactly 1 (a + (0 - a) is
+// 0, so a zero i + 1 makes the result zero whatever i holds). Both grow with v.
+struct ReadNodes {
+  int low, high;
+};
+ReadNodes readNodes(const TransferLut& lut, float v) {
+  const float x = std::min(std::max(v, lut.segmentLoHu), lut.segmentHiHu);
+  const float u = (x - lut.segmentLoHu) * lut.segmentNodesPerHu;
+  const int i = std::min(int(u), TransferLut::kSegmentNodes - 2);
+  const float f = u - float(i);
+  return {f == 1.f ? i + 1 : i, f == 0.f ? i : i + 1};
+}
+
+// TransferLut::spaceRanges and segmentClearBelowHu from the built tables, and their share of the
+// transparent-set hash.
+void placeSpaceRanges(TransferLut& lut) {
+  using Entry = TransferLut::Entry;
+  constexpr int kOffset = TransferLut::kOffset, kLastHu = 32767;  // voxels are int16
+  constexpr int n = TransferLut::kSegmentNodes;
+  auto zero = [&lut](int a, int b) {
+    const Entry& e = lut.segments[size_t(a) * n + size_t(b)];
+    return e.alpha == 0.f && e.red == 0.f && e.green == 0.f && e.blue == 0.f;
+  };
+  // Maximal node intervals [p, q] whose every pair (front, back) is all zero, left to right.
+  std::vector<int> intervalOf(n, -1);
+  int intervals = 0;
+  for (int p = 0; p < n;) {
+    if (!zero(p, p)) {
+      ++p;
+      continue;
+    }
+    int q = p;
+    for (;;) {
+      const int next = q + 1;
+      if (next >= n) break;
+      bool square = true;
+      for (int i = p; i <= next && square; ++i) square = zero(i, next) && zero(next, i);
+      if (!square) break;
+      q = next;
+    }
+    for (int i = p; i <= q; ++i) intervalOf[size_t(i)] = intervals;
+    ++intervals;
+    p = q + 1;
+  }
+  // A value lies in interval r when the nodes it reads do; they only grow with the value, so every
+  // value between two such whole HU of one interval lies in it too. Runs of
+  // consecutive whole HU in one interval, with zero per-value alpha, are the space ranges.
+  std::vector<std::pair<int, int>>& ranges = lut.spaceRanges;
+  ranges.clear();
+  int runInterval = -1;
+  for (int h = -kOffset; h <= kLastHu; ++h) {
+    const ReadNodes nodes = readNodes(lut, float(h));
+    const int r = intervalOf[size_t(nodes.low)];
+    const bool inside =
+        r >= 0 && intervalOf[size_t(nodes.high)] == r && !(lut.entries[size_t(h + kOffset)].alpha > 0.f);
+    const int here = inside ? r : -1;
+    if (here >= 0 && here == runInterval)
+      ranges.back().second = h;
+    else if (here >= 0)
+      ranges.emplace_back(h, h);
+    runInterval = here;
+  }
+  for (const auto& [first, last] : ranges) {
+    lut.transparentSetHash = (lut.transparentSetHash ^ uint64_t(uint32_t(first))) * 1099511628211ull;
+    lut.transparentSetHash = (lut.transparentSetHash ^ uint64_t(uint32_t(last))) * 1099511628211ull;
+  }
+  // When the lowest values (clamped to node 0) read nodes of one interval, every value up to the last
+  // whole HU whose nodes lie in it reads only its zero nodes.
+  lut.segmentClearBelowHu = -std::numeric_limits<float>::infinity();
+  const int first = intervalOf[0];
+  if (first >= 0 && intervalOf[size_t(readNodes(lut, float(-kOffset)).high)] == first) {
+    int last = -kOffset;
+    while (last < kLastHu) {
+      const ReadNodes nodes = readNodes(lut, float(last + 1));
+      if (intervalOf[size_t(nodes.low)] != first || intervalOf[size_t(nodes.high)] != first) break;
+      ++last;
+    }
+    if (last < kLastHu)  // a table of zeros throughout has nothing to skip lookups for
+      lut.segmentClearBelowHu = std::nextafter(float(last), std::numeric_limits<float>::infinity());
+  }
+}
+
+}  // namespace
+
 void TransferLut::build(const TransferFunction& tf, double stepMm, int threads) {
   builtStepMm = stepMm;
   entries.assign(kSize, Entry{});
@@ -343,15 +430,6 @@ void TransferLut::build(const TransferFunction& tf, double stepMm, int threads) 
   segmentNodesPerHu = scale;
   const double spacing = double(hi - lo) / double(n - 1);
   classifyMarginHu = int(std::ceil(spacing)) + 1;
-  transparentSetHash = (transparentSetHash ^ uint64_t(classifyMarginHu)) * 1099511628211ull;
-
-  // The first whole HU of the table's span with non-zero opacity: nodes up to one below it are zero.
-  segmentClearBelowHu = -std::numeric_limits<float>::infinity();
-  for (int h = lo; h <= hi; ++h)
-    if (tf.opacityAt(h) > 0) {
-      if (h > lo) segmentClearBelowHu = float(h - 1 - classifyMarginHu);
-      break;
-    }
   const SampledFunction f(tf, lo, hi);
   segments.assign(size_t(n) * size_t(n), Entry{});
   segmentCentres.assign(size_t(n) * size_t(n), 0.5f);
@@ -365,6 +443,15 @@ void TransferLut::build(const TransferFunction& tf, double stepMm, int threads) 
               segmentCentres[size_t(i) * n + size_t(j)]);
     });
   });
+  placeSpaceRanges(*this);
+}
+
+bool TransferLut::spaceOver(int lo, int hi) const {
+  auto it = std::upper_bound(spaceRanges.begin(), spaceRanges.end(), lo,
+                             [](int v, const std::pair<int, int>& r) { return v < r.first; });
+  if (it == spaceRanges.begin()) return false;
+  --it;
+  return lo >= it->first && hi <= it->second;
 }
 
 bool TransferLut::transparentOver(int lo, int hi) const {

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace corridor {
@@ -79,11 +80,17 @@ struct TransferLut {
   std::vector<float> segmentCentres;
   float segmentLoHu = 0, segmentHiHu = 1;  // HU of node 0 and of the last node
   float segmentNodesPerHu = 1;             // (kSegmentNodes - 1) / span, rounded so the last node is reached
-  // A bilinear lookup reads nodes up to one node spacing from its values, so a cell is space only when
-  // the per-value table is transparent over [min - margin, max + margin] of its voxels (HU, > spacing).
+  // A bilinear lookup reads nodes up to one node spacing from its values: a margin of one spacing + 1 HU
+  // (HU) inside a transparent run always suffices. The space ranges below are never narrower than the
+  // runs shrunk by it, and usually wider: they are placed at the table's actual zero nodes.
   int classifyMarginHu = 1;
+  // Voxel HU ranges [first, second], sorted and disjoint, within which every value has zero per-value
+  // alpha and every pair of values (front, back) reads only all-zero nodes of `segments` (as the
+  // kernels' segmentNode locates them): a cell whose voxels all lie in one range is space.
+  std::vector<std::pair<int, int>> spaceRanges;
   // Segments whose values both lie below this (HU) read only zero nodes: transparent without a lookup
-  // (the air below the first visible value, less the margin); -infinity when there is no such range.
+  // (the values up to the first space range's end when it starts at the table's first node);
+  // -infinity when there is no such range.
   float segmentClearBelowHu = 0;
   int transparentRuns = 0;  // maximal runs of zero-alpha entries
   double builtStepMm = 0;   // the step the tables were built for
@@ -92,6 +99,8 @@ struct TransferLut {
   void build(const TransferFunction& tf, double stepMm, int threads = 0);
   // True when every entry in [lo, hi] HU has zero alpha.
   bool transparentOver(int lo, int hi) const;
+  // True when one space range holds [lo, hi] HU: classification's definition of a space cell.
+  bool spaceOver(int lo, int hi) const;
   // The segment integral for values front -> back over stepMm, composited from `substeps` equal pieces
   // at their midpoints' extinction and colour: the reference tests compare the table against.
   static Entry integrateSegment(const TransferFunction& tf, double front, double back, double stepMm,

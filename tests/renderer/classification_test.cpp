@@ -2,7 +2,10 @@
 // non-zero opacity, whatever the volume and transfer function.
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include "renderer/cell_grid.h"
+#include "renderer/ray_kernels.h"
 #include "test_scenes.h"
 
 namespace corridor::test {
@@ -54,12 +57,29 @@ TEST(Classification, ConservativeOnRandomVolumesAndTransferFunctions) {
   EXPECT_GT(nonSpaceSeen, 100u);
 }
 
-// The codes follow the definition exactly (no cell is space that transparentOver(lo - m, hi + m), m the
-// margin, calls visible, and none the other way), with 1 to 6 transparent runs in the table: classify
-// compares against up to 4 runs directly and falls back to the table for more. Values reach both int16 ends.
+// Some pair of whole HU in [lo, hi] reads a segment-table entry with opacity: such a range is not space.
+bool someSegmentVisible(const TransferLut& lut, int lo, int hi) {
+  CellGrid none;
+  const kernels::Grid g = kernels::makeGrid(Volume{}, none, lut, nullptr);
+  std::vector<int> values;
+  for (int v = lo; v <= hi; v += std::max(1, (hi - lo) / 64)) values.push_back(v);
+  for (int d = 0; d <= 8; ++d) values.insert(values.end(), {std::min(hi, lo + d), std::max(lo, hi - d)});
+  for (int a : values)
+    for (int b : values)
+      if (kernels::segmentSample(g, float(a), float(b))[0] > 0.f) return true;
+  return false;
+}
+
+// The codes follow the definition exactly (a cell is space exactly when TransferLut::spaceOver holds its
+// voxel range), with 1 to 6 transparent runs in the table: classify compares against up to 4 ranges
+// directly and falls back to spaceOver for more. Values reach both int16 ends. A cell that the uniform
+// margin (transparentOver(lo - m, hi + m), m one node spacing + 1 HU) made space stays space, unless
+// a segment within its range does have opacity (values clamped to a last node the nudged node scale
+// never quite reaches, where the margin was wrong).
 TEST(Classification, CodesFollowTheDefinitionForAnyNumberOfTransparentRuns) {
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> u(0, 1);
+  size_t marginWrong = 0;
   for (int trial = 0; trial < 24; ++trial) {
     auto vol = makeVolume({11, 6, 5}, {1, 1, 1}, 0);
     std::uniform_int_distribution<int> value(-1200, 500);
@@ -91,13 +111,19 @@ TEST(Classification, CodesFollowTheDefinitionForAnyNumberOfTransparentRuns) {
             lo = std::min(lo, v);
             hi = std::max(hi, v);
           }
-          const bool expected = lut.transparentOver(lo - lut.classifyMarginHu, hi + lut.classifyMarginHu);
+          const bool expected = lut.spaceOver(lo, hi);
+          if (!expected && lut.transparentOver(lo - lut.classifyMarginHu, hi + lut.classifyMarginHu)) {
+            ASSERT_TRUE(someSegmentVisible(lut, lo, hi))
+                << "trial " << trial << " range [" << lo << "," << hi << "] is no longer space";
+            ++marginWrong;
+          }
           ASSERT_EQ(cells.isSpace(i, j, k), expected) << "trial " << trial << " cell " << i << "," << j << ","
                                                       << k << " range [" << lo << "," << hi << "]";
           space += expected;
         }
     EXPECT_EQ(cells.spaceCells(), space);
   }
+  std::cout << marginWrong << " cells the uniform margin called space read a visible segment\n";
 }
 
 TEST(Classification, ReclassifiesOnlyWhenTheOpacityPartChanges) {

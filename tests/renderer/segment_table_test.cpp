@@ -212,6 +212,70 @@ TEST(SegmentTable, SegmentsBetweenSpaceCellsAreTransparent) {
   EXPECT_GT(nonSpace, 20000u);
 }
 
+// The space ranges classification uses are conservative: any two values of one range, as floats
+// anywhere in it, read only zero nodes (the kernels' own lookup), and each range lies in a transparent
+// run. Random windows, and the presets moved by random shifts as the viewer's window/level moves them.
+TEST(SegmentTable, SpaceRangesReadOnlyZeroNodes) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> u(0, 1);
+  size_t checked = 0, ranges = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const double shift = std::uniform_real_distribution<double>(-300, 300)(rng);
+    const TransferFunction tf = trial % 3 == 0   ? TransferFunction::colonoscopyPreset().shifted(shift)
+                                : trial % 3 == 1 ? TransferFunction::bronchoscopyPreset().shifted(shift)
+                                                 : randomWindows(rng);
+    TransferLut lut;
+    lut.build(tf, trial % 2 ? 0.35 : 0.8);
+    CellGrid cells;
+    const Volume none;
+    const kernels::Grid g = kernels::makeGrid(none, cells, lut, nullptr);
+    ASSERT_FALSE(lut.spaceRanges.empty()) << "these functions have transparent runs";
+    for (size_t r = 0; r < lut.spaceRanges.size(); ++r) {
+      const auto [first, last] = lut.spaceRanges[r];
+      ++ranges;
+      ASSERT_LE(first, last);
+      if (r > 0) {
+        ASSERT_GT(first, lut.spaceRanges[r - 1].second) << "ranges are sorted and disjoint";
+      }
+      ASSERT_TRUE(lut.transparentOver(first, last)) << "[" << first << "," << last << "]";
+      // Near the range's ends, where the nodes turn visible, and anywhere in it.
+      const float lo = float(first), hi = float(last);
+      for (int pair = 0; pair < 3000; ++pair) {
+        auto pick = [&] {
+          const int where = int(rng() % 4);
+          const float span = std::min(hi - lo, 20.f);
+          return where == 0   ? std::min(hi, lo + span * u(rng))
+                 : where == 1 ? std::max(lo, hi - span * u(rng))
+                 : where == 2 ? (rng() % 2 ? lo : hi)
+                              : lo + (hi - lo) * u(rng);
+        };
+        const float a = pick(), b = pick();
+        ++checked;
+        const kernels::F4 s = kernels::segmentSample(g, a, b);
+        ASSERT_EQ(s[0], 0.f) << "pair " << a << "," << b << " in [" << first << "," << last << "], trial "
+                             << trial;
+        ASSERT_EQ(s[1] + s[2] + s[3], 0.f) << "pair " << a << "," << b;
+      }
+    }
+  }
+  EXPECT_GT(ranges, 24u);
+  EXPECT_GT(checked, 70000u);
+  // The presets' air range now ends at the last value whose nodes are zero, within one node spacing of
+  // the first visible value: wider than the uniform margin, which stopped one spacing + 1 HU short of it.
+  for (const TransferFunction& tf :
+       {TransferFunction::colonoscopyPreset(), TransferFunction::bronchoscopyPreset()}) {
+    TransferLut lut;
+    lut.build(tf, 0.35);
+    ASSERT_FALSE(lut.spaceRanges.empty());
+    int firstVisible = -1024;
+    while (tf.opacityAt(firstVisible) == 0) ++firstVisible;
+    std::cout << "air range ends at " << lut.spaceRanges.front().second << " HU, first visible "
+              << firstVisible << " HU, uniform margin " << lut.classifyMarginHu << " HU\n";
+    EXPECT_GT(lut.spaceRanges.front().second, firstVisible - 1 - lut.classifyMarginHu);
+    EXPECT_LT(lut.spaceRanges.front().second, firstVisible);
+  }
+}
+
 // Below segmentClearBelowHu the kernels skip the lookup: every pair there must read zero from the table.
 TEST(SegmentTable, NothingBelowTheClearValueIsVisible) {
   std::mt19937 rng(23);
