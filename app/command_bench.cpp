@@ -1,5 +1,7 @@
 // corridor bench: flies along a path rendering every frame with each method; medians and ratios
 // against basic casting measured in the same run.
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -21,6 +23,53 @@
 #include "renderer/renderer.h"
 
 namespace corridor::app {
+namespace {
+
+// bench --only: one method along the cameras, with what each frame cost per ray and per sample.
+void benchOneMethod(Renderer& renderer, const std::vector<Camera>& cameras, const RenderSettings& base,
+                    const std::string& name, bool reuse) {
+  RenderSettings s = base;
+  s.mode = name == "basic"     ? RenderMode::Basic
+           : name == "exact"   ? RenderMode::Exact
+           : name == "preview" ? RenderMode::Preview
+                               : RenderMode::Oracle;
+  s.corridor.reuseHints = s.mode == RenderMode::Preview && reuse;
+  Image image;
+  std::vector<double> ms, cpuMs, samplesPerRay, checksPerRay, nsPerSample;
+  // Process CPU time per frame: on a shared machine it varies less than the wall time.
+  auto cpuNowMs = [] {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+  };
+  FrameStats total;
+  for (size_t f = 0; f <= cameras.size(); ++f) {
+    const Camera& camera = cameras[f == 0 ? 0 : f - 1];  // frame 0 warms up, not measured
+    FrameStats st;
+    const double cpu0 = cpuNowMs();
+    if (s.mode == RenderMode::Oracle)
+      renderer.renderOracle(camera, s, image, st, nullptr);
+    else
+      renderer.render(camera, s, image, st);
+    if (f == 0) continue;
+    cpuMs.push_back(cpuNowMs() - cpu0);
+    ms.push_back(st.ms);
+    samplesPerRay.push_back(st.samplesPerRay());
+    checksPerRay.push_back(st.raysCast ? double(st.cellChecks) / double(st.raysCast) : 0.0);
+    nsPerSample.push_back(st.samples ? 1e6 * st.ms / double(st.samples) : 0.0);
+    total.addCounters(st);
+  }
+  std::cout << std::fixed << std::setprecision(2) << "bench --only " << name << ": " << ms.size()
+            << " frames " << s.width << "x" << s.height << ", median " << median(ms) << " ms, p90 "
+            << percentile(ms, 0.9) << " ms, CPU " << median(cpuMs) << " ms; per ray (median frame) "
+            << median(samplesPerRay) << " samples, " << median(checksPerRay) << " cell checks; "
+            << median(nsPerSample) << " ns of frame time per sample; totals " << total.samples << " samples, "
+            << total.cellChecks << " checks, " << total.brickLeaps << " leaps, " << total.colourLookups
+            << " composited\n";
+}
+
+}  // namespace
+
 void addBenchCommand(CLI::App& app) {
   struct Options {
     SceneOptions scene;
@@ -31,6 +80,7 @@ void addBenchCommand(CLI::App& app) {
     bool vtk = false;
     bool scalar = false;
     std::string reuse = "off";
+    std::string only;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd =
@@ -54,6 +104,10 @@ void addBenchCommand(CLI::App& app) {
          "--reuse", o->reuse,
          "Preview reuses the previous preview frame's first hits as start hints (frames in sequence)")
       ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--only", o->only,
+                  "Render only this method along the path (for profiling): time and per-sample counters, no "
+                  "comparison with basic (oracle still renders basic for its depths)")
+      ->check(CLI::IsMember({"basic", "exact", "preview", "oracle"}));
   cmd->add_flag("--vtk", o->vtk, "Also time VTK's CPU ray caster on the same views (needs X: xvfb-run -a)");
   cmd->callback([o] {
     RenderSettings settings = settingsFromOptions(o->view);  // refuse absurd sizes before loading
@@ -84,6 +138,11 @@ void addBenchCommand(CLI::App& app) {
         cameras = flightCameras(scene.path, o->frames, o->view);  // the viewer's autopilot flight
       }
       if (cameras.empty()) throw std::runtime_error("bench needs --path or --camera/--look");
+    }
+
+    if (!o->only.empty()) {
+      benchOneMethod(renderer, cameras, settings, o->only, o->reuse == "on");
+      return;
     }
 
     struct Series {

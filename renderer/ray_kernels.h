@@ -45,6 +45,12 @@ struct Grid {
   // False when a segment between two space cells may be visible (several transparent runs and a step
   // longer than a voxel): then the skipping kernel composites every segment, as basic does.
   bool spaceSegmentsVanish = true;
+  // The skipping kernel's check policy: after trustChecks cell checks in a row found non-space, a ray
+  // takes its next uncheckedSamples samples without a check, sampling and compositing each as basic
+  // does (0: check every sample). Any policy keeps exact equal to basic: only checked space samples
+  // are ever skipped. It saves the checks where rays run long through tissue (few space cells).
+  int trustChecks = 4;
+  int uncheckedSamples = 16;
 };
 
 // The kernels' view of a classified volume; gradient may be null (no shading).
@@ -343,7 +349,8 @@ inline float leapExit(const Ray& ray, const Loc& l, float x, float y, float z, i
 // Samples from k0 on, skipping segments between two samples in space cells (which contribute exactly
 // nothing) and leaping across empty bricks. The segment into the first non-space sample after a skip
 // re-evaluates the skipped sample before it, and the segment out of a non-space sample into a space
-// cell is composited, so the segments composited are basic's visible ones. onFirstNonSpace(k, loc)
+// cell is composited, so the segments composited are basic's visible ones. Samples the check policy
+// leaves unchecked (Grid::trustChecks) are sampled and composited as in basic. onFirstNonSpace(k, loc)
 // runs once, at the first sample in a non-space cell.
 template <bool kShade, class OnFirst>
 inline void integrateExact(const Grid& g, const Ray& ray, int64_t k0, const Shading& sh, Accum& acc,
@@ -352,12 +359,19 @@ inline void integrateExact(const Grid& g, const Ray& ray, int64_t k0, const Shad
   bool held = false;     // front holds the value of sample k - 1
   bool closing = false;  // sample k - 1 lies in a non-space cell: the segment to sample k is composited
   float front = 0.f;
+  int trusted = 0;         // cell checks in a row that found non-space
+  int64_t checkFrom = k0;  // samples before this one are taken without a check (Grid::trustChecks)
   for (int64_t k = k0; k < ray.count;) {
     float s = float(k) * ray.step;
     float x = ray.ox + s * ray.dx, y = ray.oy + s * ray.dy, z = ray.oz + s * ray.dz;
     Loc l = locate(g, x, y, z);
-    ++c.cellChecks;
-    const bool space = g.codes[cellOf(g, l)] == 0;
+    bool space = false;  // an unchecked sample counts as non-space: it is sampled, as basic does
+    if (k >= checkFrom) {
+      ++c.cellChecks;
+      space = g.codes[cellOf(g, l)] == 0;
+      trusted = space ? 0 : trusted + 1;
+      if (!space && trusted >= g.trustChecks) checkFrom = k + 1 + g.uncheckedSamples;
+    }
     if (space && !closing && g.spaceSegmentsVanish) {
       held = false;
       const uint8_t far = brickDistanceAt(g, l);

@@ -21,6 +21,7 @@ using DF = hn::CappedTag<float, kMaxPacketLanes>;
 using DI = hn::RebindToSigned<DF>;
 using VF = hn::Vec<DF>;
 using VI = hn::Vec<DI>;
+using MI = decltype(hn::MaskFromVec(hn::Zero(DI())));
 
 // kernels::lerp lane by lane: a separate multiply and add, never MulAdd (which may fuse).
 HWY_INLINE VF Lerp(VF a, VF b, VF t) {
@@ -141,6 +142,11 @@ HWY_INLINE VF AxisExit(VF t, VF p, VF d, VF inv, VI cell, VI grow) {
   return hn::IfThenElse(hn::Eq(d, hn::Zero(df)), t, smaller);
 }
 
+// Check-and-skip rounds per pass of a skipping packet, at most (see Integrate). With one round a
+// lane crossing space one sample at a time costs a whole pass per sample; more rounds let it reach
+// its next non-space sample in the pass, so lanes arrive at walls together, as in basic casting.
+constexpr int kSkipRounds = 16;
+
 template <bool kShade, bool kSkip>
 void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const Shading& sh, Accum* acc,
                Counters& c) {
@@ -204,6 +210,61 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
   // (closing). Basic holds every sample after the first.
   VF front = zero;
   auto held = none, closing = none;
+  // Lanes that skipped their last sample by one step in an iteration that computed every lane's value:
+  // front holds that value, the one integrateExact re-evaluates (counted as a sample when used).
+  auto carried = none;
+  // The check policy (Grid::trustChecks): non-space checks in a row, and the first sample checked again.
+  VI trusted = zeroI, checkFrom = kStart;
+  const VI trustChecks = hn::Set(di, g.trustChecks), uncheckedAfter = hn::Set(di, 1 + g.uncheckedSamples);
+  auto pending = none;  // lanes whose current sample was checked (non-space or closing) in a skip round
+
+  // integrateExact's check and skip for the lanes in `active` at their sample k, located in cell
+  // (lix, liy, liz) at unclamped (x, y, z): counts the checks, applies the check policy, advances the
+  // skipping lanes (by a brick leap or one sample) and returns them; space gets the active lanes' check
+  // result, oneStep the lanes that skipped exactly one sample.
+  auto checkAndSkip = [&](MI active, VI lix, VI liy, VI liz, VF x, VF y, VF z, MI& space,
+                          MI& oneStep) HWY_ATTR {
+    const auto checking = hn::AndNot(hn::Lt(k, checkFrom), active);
+    space = none;
+    oneStep = none;
+    if (!hn::AllFalse(di, checking)) {
+      checks += hn::CountTrue(di, checking);
+      // Lanes not checking read the first code, which stays in cache, instead of missing on their own.
+      const VI cell =
+          hn::IfThenElseZero(checking, hn::Add(lix, hn::Mul(cnx, hn::Add(liy, hn::Mul(cny, liz)))));
+      const VI code = hn::And(WordsAt(g.codes, cell), byteMask);
+      space = hn::And(checking, hn::Eq(code, zeroI));
+      trusted = hn::IfThenElse(space, zeroI, hn::IfThenElse(checking, hn::Add(trusted, oneI), trusted));
+      const auto trust = hn::And(hn::AndNot(space, checking), hn::Not(hn::Lt(trusted, trustChecks)));
+      checkFrom = hn::IfThenElse(trust, hn::Add(k, uncheckedAfter), checkFrom);
+    }
+    const auto skip = g.spaceSegmentsVanish ? hn::AndNot(closing, space) : none;
+    if (hn::AllFalse(di, skip)) return skip;
+    const VI brick = hn::IfThenElseZero(
+        skip, hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(lix),
+                      hn::Mul(bnx, hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(liy),
+                                           hn::Mul(bny, hn::ShiftRight<CellGrid::kBrickShift>(liz))))));
+    const VI far = hn::And(WordsAt(g.brickDistance, brick), byteMask);
+    const auto leapable = hn::And(skip, hn::Gt(far, zeroI));
+    VI next = hn::Add(k, oneI);
+    if (!hn::AllFalse(di, leapable)) {
+      const VI grow = hn::Sub(far, oneI);
+      VF t = hn::Set(df, std::numeric_limits<float>::infinity());
+      t = AxisExit(t, x, vdx, vix, lix, grow);
+      t = AxisExit(t, y, vdy, viy, liy, grow);
+      t = AxisExit(t, z, vdz, viz, liz, grow);
+      const VF jump = hn::Mul(t, vinvStep);
+      const auto leap = hn::And(leapable, hn::RebindMask(di, hn::Ge(jump, one)));
+      // k += min(int64(jump), count) + 1; a jump beyond 2^30 samples ends the ray either way.
+      const VI jumped = hn::Add(hn::Add(k, hn::Min(hn::ConvertTo(di, StdMin(jump, jumpCap)), count)), oneI);
+      next = hn::IfThenElse(leap, jumped, next);
+      leaps += hn::CountTrue(di, leap);
+    }
+    oneStep = hn::And(skip, hn::Eq(next, hn::Add(k, oneI)));
+    k = hn::IfThenElse(skip, next, k);
+    held = hn::AndNot(skip, held);
+    return skip;
+  };
   while (!hn::AllFalse(di, live)) {
     const VF s = hn::Mul(hn::ConvertTo(df, k), vstep);
     const VF x = hn::Add(vox, hn::Mul(s, vdx)), y = hn::Add(voy, hn::Mul(s, vdy)),
@@ -217,40 +278,32 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
     const VF fz = hn::Sub(cz, hn::ConvertTo(df, liz));
 
     auto sampling = live;
-    auto space = none;  // basic never asks
+    auto space = none;    // basic never asks; nor do lanes the check policy leaves unchecked
+    auto oneStep = none;  // lanes skipping this sample to the next one
     if constexpr (kSkip) {
-      checks += hn::CountTrue(di, live);
-      const VI cell = hn::Add(lix, hn::Mul(cnx, hn::Add(liy, hn::Mul(cny, liz))));
-      const VI code = hn::And(WordsAt(g.codes, cell), byteMask);
-      space = hn::And(live, hn::Eq(code, zeroI));
-      const auto skip = g.spaceSegmentsVanish ? hn::AndNot(closing, space) : none;
-      if (!hn::AllFalse(di, skip)) {
-        const VI brick =
-            hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(lix),
-                    hn::Mul(bnx, hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(liy),
-                                         hn::Mul(bny, hn::ShiftRight<CellGrid::kBrickShift>(liz)))));
-        const VI far = hn::And(WordsAt(g.brickDistance, brick), byteMask);
-        const auto leapable = hn::And(skip, hn::Gt(far, zeroI));
-        VI next = hn::Add(k, oneI);
-        if (!hn::AllFalse(di, leapable)) {
-          const VI grow = hn::Sub(far, oneI);
-          VF t = hn::Set(df, std::numeric_limits<float>::infinity());
-          t = AxisExit(t, x, vdx, vix, lix, grow);
-          t = AxisExit(t, y, vdy, viy, liy, grow);
-          t = AxisExit(t, z, vdz, viz, liz, grow);
-          const VF jump = hn::Mul(t, vinvStep);
-          const auto leap = hn::And(leapable, hn::RebindMask(di, hn::Ge(jump, one)));
-          // k += min(int64(jump), count) + 1; a jump beyond 2^30 samples ends the ray either way.
-          const VI jumped =
-              hn::Add(hn::Add(k, hn::Min(hn::ConvertTo(di, StdMin(jump, jumpCap)), count)), oneI);
-          next = hn::IfThenElse(leap, jumped, next);
-          leaps += hn::CountTrue(di, leap);
-        }
-        k = hn::IfThenElse(skip, next, k);
-        held = hn::AndNot(skip, held);
-        sampling = hn::AndNot(skip, live);
+      const auto skip = checkAndSkip(hn::AndNot(pending, live), lix, liy, liz, x, y, z, space, oneStep);
+      pending = none;
+      sampling = hn::AndNot(skip, live);
+      // Lanes that skipped check their next samples now, up to kSkipRounds in all, rather than one per
+      // pass of the whole packet: a lane that finds a non-space (or closing) sample is left pending,
+      // its check done, and samples it in the next pass. Their value computed below is that of the
+      // sample skipped here, so only a lane that stops at the very next sample carries it.
+      auto active = hn::And(skip, hn::Lt(k, count));
+      for (int round = 1; round < kSkipRounds && !hn::AllFalse(di, active); ++round) {
+        const VF rs = hn::Mul(hn::ConvertTo(df, k), vstep);
+        const VF rx = hn::Add(vox, hn::Mul(rs, vdx)), ry = hn::Add(voy, hn::Mul(rs, vdy)),
+                 rz = hn::Add(voz, hn::Mul(rs, vdz));
+        const VI rix = hn::Min(hn::ConvertTo(di, StdMin(StdMax(rx, zero), maxX)), cellMaxX);
+        const VI riy = hn::Min(hn::ConvertTo(di, StdMin(StdMax(ry, zero), maxY)), cellMaxY);
+        const VI riz = hn::Min(hn::ConvertTo(di, StdMin(StdMax(rz, zero), maxZ)), cellMaxZ);
+        auto roundSpace = none, roundOneStep = none;
+        const auto again = checkAndSkip(active, rix, riy, riz, rx, ry, rz, roundSpace, roundOneStep);
+        pending = hn::Or(pending, hn::AndNot(again, active));
+        if (round == 1) oneStep = hn::AndNot(again, oneStep);
+        active = hn::And(again, hn::Lt(k, count));
       }
       if (hn::AllFalse(di, sampling)) {
+        carried = none;  // no value computed this time
         live = hn::And(live, hn::Lt(k, count));
         continue;
       }
@@ -279,11 +332,12 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
     // The segment from sample k - 1, re-evaluated where it was skipped (integrateExact's !held).
     const auto segment = hn::And(sampling, hn::Gt(k, kStart));
     if constexpr (kSkip) {
-      const auto reevaluate = hn::AndNot(held, segment);
+      const auto unheld = hn::AndNot(held, segment);
+      samples += hn::CountTrue(di, unheld);  // carried or re-evaluated, integrateExact's one sample
+      const auto reevaluate = hn::AndNot(carried, unheld);
       if (!hn::AllFalse(di, reevaluate)) {
         const VF previous = SampleValue(g, hn::Sub(k, oneI), vstep, vox, voy, voz, vdx, vdy, vdz);
         front = hn::IfThenElse(hn::RebindMask(df, reevaluate), previous, front);
-        samples += hn::CountTrue(di, reevaluate);
       }
     }
 
@@ -296,11 +350,13 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
     if (!hn::AllFalse(di, looked)) {
       SegmentCoordinate(front, segLo, segHi, segScale, segLastLower, ia, fa);
       SegmentCoordinate(v, segLo, segHi, segScale, segLastLower, ib, fb);
-      e = hn::ShiftLeft<2>(hn::Add(hn::Mul(ia, segNodes), ib));
+      // Lanes without a lookup read node pair 0, which stays in cache, instead of missing on their own.
+      e = hn::IfThenElseZero(looked, hn::ShiftLeft<2>(hn::Add(hn::Mul(ia, segNodes), ib)));
       a = SegmentChannel(g.segments, e, segRow, fb, fa, 0);
     }
     const auto visible = hn::And(looked, hn::RebindMask(di, hn::Gt(a, zero)));
     if (!hn::AllFalse(di, visible)) {
+      e = hn::IfThenElseZero(visible, e);  // the colours and the centroid only for visible lanes
       composited += hn::CountTrue(di, visible);
       const auto visibleF = hn::RebindMask(df, visible);
       const auto firstHit = hn::And(visibleF, hn::Eq(accA, zero));
@@ -394,8 +450,9 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
       }
       live = hn::AndNot(opaque, live);
     }
-    front = hn::IfThenElse(hn::RebindMask(df, sampling), v, front);
+    front = hn::IfThenElse(hn::RebindMask(df, hn::Or(sampling, oneStep)), v, front);
     if constexpr (kSkip) {
+      carried = oneStep;
       held = hn::Or(held, sampling);
       closing = hn::Or(hn::AndNot(space, sampling), hn::AndNot(sampling, closing));
     }

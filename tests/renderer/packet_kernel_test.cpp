@@ -161,6 +161,81 @@ TEST(PacketKernels, EqualScalarKernelsOnRandomVolumesFunctionsAndRays) {
   EXPECT_GT(partialPackets, 10u);
 }
 
+// The skipping kernel's check policy (Grid::trustChecks, uncheckedSamples) changes which samples are
+// checked, never the pixel: scalar and packet kernels under any policy equal basic casting bit for bit
+// (colour and depth), the packets equal the scalar kernel's counters under the same policy, and a
+// policy that trusts non-space runs saves checks on volumes full of tissue.
+TEST(PacketKernels, CheckPolicyKeepsExactEqualToBasic) {
+  std::mt19937 rng(41);
+  uint64_t checksEvery = 0, checksTrusting = 0, rays = 0;
+  forEachTarget([&] {
+    const int width = kernels::packetWidth();
+    for (int scene = 0; scene < 3; ++scene) {
+      auto vol = makeRandomBlobs(uint32_t(300 + scene), glm::ivec3(30, 24, 26), glm::dvec3(0.8, 0.8, 1.0));
+      const TransferFunction tf = randomTransferFunction(rng);
+      TransferLut lut;
+      lut.build(tf, 0.35);
+      CellGrid cells;
+      cells.classify(*vol, lut, 1);
+      GradientBricks gradients;
+      gradients.reset(vol.get());
+      const Grid every = [&] {
+        Grid g = kernels::makeGrid(*vol, cells, lut, &gradients);
+        g.uncheckedSamples = 0;
+        return g;
+      }();
+      const kernels::Shading sh{0.98f};
+      const std::pair<int, int> policies[] = {{1, 1}, {2, 7}, {4, 16}, {8, 64}, {0, 3}};
+      for (const auto& [trust, unchecked] : policies) {
+        Grid trusting = every;
+        trusting.trustChecks = trust, trusting.uncheckedSamples = unchecked;
+        for (bool shade : {false, true})
+          for (int packet = 0; packet < 25; ++packet) {
+            const int n = width;
+            Ray rayPack[kernels::kMaxPacketLanes];
+            int64_t k0[kernels::kMaxPacketLanes];
+            Accum basic[kernels::kMaxPacketLanes], scalar[kernels::kMaxPacketLanes],
+                packed[kernels::kMaxPacketLanes];
+            Counters scalarCounts, packetCounts;
+            for (int i = 0; i < n; ++i) {
+              rayPack[i] = randomRay(rng, *vol, k0[i]);
+              Counters none, mine, reference;
+              auto noop = [](int64_t, const kernels::Loc&) {};
+              Accum everyAcc;
+              if (shade) {
+                kernels::integrateBasic<true>(every, rayPack[i], k0[i], sh, basic[i], none);
+                kernels::integrateExact<true>(trusting, rayPack[i], k0[i], sh, scalar[i], mine, noop);
+                kernels::integrateExact<true>(every, rayPack[i], k0[i], sh, everyAcc, reference, noop);
+              } else {
+                kernels::integrateBasic<false>(every, rayPack[i], k0[i], sh, basic[i], none);
+                kernels::integrateExact<false>(trusting, rayPack[i], k0[i], sh, scalar[i], mine, noop);
+                kernels::integrateExact<false>(every, rayPack[i], k0[i], sh, everyAcc, reference, noop);
+              }
+              ASSERT_EQ(std::memcmp(&basic[i].argb, &scalar[i].argb, sizeof basic[i].argb), 0)
+                  << "policy " << trust << "/" << unchecked << " changed a pixel";
+              ASSERT_TRUE(basic[i].depth == scalar[i].depth ||
+                          (std::isinf(basic[i].depth) && std::isinf(scalar[i].depth)));
+              ASSERT_TRUE(sameAccum(everyAcc, scalar[i])) << "entry depth moved";
+              ASSERT_LE(mine.cellChecks, reference.cellChecks);
+              checksEvery += reference.cellChecks, checksTrusting += mine.cellChecks, ++rays;
+              scalarCounts.samples += mine.samples, scalarCounts.cellChecks += mine.cellChecks;
+              scalarCounts.leaps += mine.leaps, scalarCounts.composited += mine.composited;
+            }
+            kernels::integratePacket(trusting, rayPack, k0, n, true, shade, sh, packed, packetCounts);
+            for (int i = 0; i < n; ++i) ASSERT_TRUE(sameAccum(scalar[i], packed[i])) << "lane " << i;
+            EXPECT_EQ(packetCounts.samples, scalarCounts.samples);
+            EXPECT_EQ(packetCounts.cellChecks, scalarCounts.cellChecks);
+            EXPECT_EQ(packetCounts.leaps, scalarCounts.leaps);
+            EXPECT_EQ(packetCounts.composited, scalarCounts.composited);
+          }
+      }
+    }
+  });
+  std::cout << rays << " rays: " << checksTrusting << " checks with trusting policies, " << checksEvery
+            << " checking every sample\n";
+  EXPECT_LT(double(checksTrusting), 0.9 * double(checksEvery)) << "trusted runs should save checks";
+}
+
 struct PacketPhantom : ::testing::Test {
   static std::shared_ptr<ColonPhantom> phantom;
   static void SetUpTestSuite() {
