@@ -17,6 +17,11 @@ corridor_cli_test(cli.render_file 0 "exact 64x48: .* ms" render ${CLI_OUT}/small
 set_tests_properties(cli.render_file PROPERTIES FIXTURES_REQUIRED small_phantom)
 corridor_cli_test(cli.bench 0 "exact .* 0\n.*preview.*oracle" bench --phantom colon --dims 64x40x52 --frames 3
   --size 64x64 --json ${CLI_OUT}/bench.json)
+# bench --only: one method, with its per-ray counters; an unknown method is refused.
+corridor_cli_test(cli.bench_only 0 "bench --only exact: 2 frames 64x64, median [0-9.]+ ms.*CPU [0-9.]+ ms; per ray[^\n]* samples, [0-9.]+ cell checks"
+  bench --phantom colon --dims 64x40x52 --frames 2 --size 64x64 --only exact)
+corridor_cli_test(cli.bench_only_unknown 2 "corridor: error: [^\n]*--only" bench --phantom colon --dims 64x40x52
+  --frames 2 --size 64x64 --only fastest)
 corridor_cli_test(cli.report_quick 0 "report written to" report --phantom colon --dims 64x40x52 --quick
   -o ${CLI_OUT}/report)
 set_tests_properties(cli.report_quick PROPERTIES LABELS "cli;report" FIXTURES_SETUP report_folder)
