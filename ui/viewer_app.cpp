@@ -140,7 +140,7 @@ double ViewerApp::idleTimeoutS() const {
   return loader_ || readingWork || (worker_ && worker_->progress().busy) ? 0.1 : 0.5;
 }
 
-void ViewerApp::notePresented(double nowS, int windowW, int windowH, double drawMs) {
+void ViewerApp::notePresented(double nowS, int windowW, int windowH, double drawMs, double drawCpuMs) {
   tiles_.tiles.clear();  // uploaded into the tile sheet texture
   lastPresentS_ = nowS;
   presentedW_ = windowW;
@@ -148,6 +148,7 @@ void ViewerApp::notePresented(double nowS, int windowW, int windowH, double draw
   if (lastFlying_) {
     ++report_.flyingPresents;
     if (drawMs >= 0) report_.flyingPresentMs.push_back(drawMs);
+    if (drawCpuMs >= 0) report_.flyingPresentCpuMs.push_back(drawCpuMs);
   }
 }
 
@@ -244,11 +245,15 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     guard_ = LumenGuard(scene_.volume, cells, config_.wallClearanceMm);
   }
   bool steering = navigator_.steering();
-  navigator_.update(dt, camera_, guard_);
+  // The window loop sleeps while nothing changes, so the frame that applies a key press may come
+  // seconds after the frame before it: motion takes at most kMaxMotionStepS of it, or a flight
+  // would start with a jump of the whole sleep.
+  const double motionDt = std::min(dt, kMaxMotionStepS);
+  navigator_.update(motionDt, camera_, guard_);
   if (autopilot_.playing() && !steering) {
     // The user let go of the controls: the autopilot carries on from where they left the camera.
     if (steeredLastFrame_) autopilot_.resumeFrom(camera_.pose().position);
-    camera_.setPose(autopilot_.update(dt, camera_.pose()));
+    camera_.setPose(autopilot_.update(motionDt, camera_.pose()));
   }
   steeredLastFrame_ = steering;
   if (reading_) {
@@ -299,6 +304,9 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     lastLook_ = look;
   }
   bool flying = !autoSwitch_.stillEnough(nowS);
+  // A flight starts in this frame when the one before was still: its dt is the time the loop slept
+  // before the input came (up to the whole still phase), not flying time.
+  const bool flewBefore = lastFlying_;
   lastFlying_ = flying;
   if (!flying && !stillPhase_) {
     budget_.noteStopped();
@@ -314,7 +322,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   if (config_.synchronous) worker_->waitIdle();
 
   if (dt > 0) {
-    if (flying) report_.flyingFrameS.push_back(dt);
+    if (flying && flewBefore) report_.flyingFrameS.push_back(dt);
     if (before.busy && before.mode == RenderMode::Exact) report_.exactBusyFrameS.push_back(dt);
     if (settledLastFrame_) {
       ++report_.idleFrames;

@@ -74,6 +74,8 @@ class ViewerApp {
   ViewerApp(const ViewerApp&) = delete;
   ViewerApp& operator=(const ViewerApp&) = delete;
 
+  // Camera motion (keys, autopilot) per frame covers at most this much time (see frame()).
+  static constexpr double kMaxMotionStepS = 0.1;
   // Queued and applied at the start of the next frame(); a button or key that changes twice is split
   // across frames so ImGui (which polls state) sees every click.
   void pushEvent(const InputEvent& event) { input_.push(event); }
@@ -120,8 +122,9 @@ class ViewerApp {
   // (FramePresenter::Screen::cachePanel).
   bool panelCacheable() const { return panelCacheable_; }
   uint64_t panelSerial() const { return panelSerial_; }
-  // drawMs: the draw and swap's wall time, when measured (the report's flying.present_ms).
-  void notePresented(double nowS, int windowW, int windowH, double drawMs = -1);
+  // drawMs, drawCpuMs: the draw and swap's wall time and the UI thread's CPU time over it, when
+  // measured (the report's flying.present_ms, present_cpu_ms).
+  void notePresented(double nowS, int windowW, int windowH, double drawMs = -1, double drawCpuMs = -1);
   // Screenshot button: true once per click; withPanel says whether to grab the composed window.
   bool takeScreenshotRequest(bool& withPanel);
   std::string nextScreenshotPath();

@@ -79,7 +79,8 @@ std::string ViewerReport::summary() const {
   out << "flying picture (medians): interval " << medianOf(flyingIntervalMs) << " ms = render "
       << medianOf(flyingRenderMs) << " ms + worker idle " << medianOf(flyingWorkerIdleMs)
       << " ms (+ UI pickup " << medianOf(flyingPickupMs) << " ms); request age at start "
-      << medianOf(flyingRequestWaitMs) << " ms; window draw + swap " << medianOf(flyingPresentMs) << " ms\n";
+      << medianOf(flyingRequestWaitMs) << " ms; window draw + swap " << medianOf(flyingPresentMs)
+      << " ms (UI thread CPU " << medianOf(flyingPresentCpuMs) << " ms)\n";
   out << "still: camera stopped -> complete full-resolution frame on screen "
       << 1000.0 * medianOf(stopToSharpS) << " ms median, " << 1000.0 * maxOf(stopToSharpS) << " ms max over "
       << stopToSharpS.size() << " stops (" << stopsLeftUnsharp << " more left before sharp); "
@@ -119,7 +120,8 @@ std::string ViewerReport::json() const {
       << ", \"worker_idle_ms_median\": " << number(medianOf(flyingWorkerIdleMs))
       << ", \"pickup_ms_median\": " << number(medianOf(flyingPickupMs))
       << ", \"request_age_ms_median\": " << number(medianOf(flyingRequestWaitMs))
-      << ", \"present_ms_median\": " << number(medianOf(flyingPresentMs)) << "},\n";
+      << ", \"present_ms_median\": " << number(medianOf(flyingPresentMs))
+      << ", \"present_cpu_ms_median\": " << number(medianOf(flyingPresentCpuMs)) << "},\n";
   out << "  \"still\": {\"stop_to_sharp_ms_median\": "
       << (stopToSharpS.empty() ? "null" : number(1000.0 * medianOf(stopToSharpS)))
       << ", \"stop_to_sharp_ms_max\": "

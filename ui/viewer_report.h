@@ -12,7 +12,9 @@ namespace corridor::ui {
 
 struct ViewerReport {
   // Flying: UI frames in which the camera (or anything else in the image) changed.
-  std::vector<double> flyingFrameS;  // their durations
+  // Their durations, from the second frame of each flight on (the first frame's dt is the sleep
+  // before the input that started the flight).
+  std::vector<double> flyingFrameS;
   std::vector<double> flyingScales;  // scale of each new flight picture shown while flying
   int flyingPictures = 0;            // new pictures shown in those frames
   int flyingRendered = 0;  // frames the worker finished in those frames (a UI frame shows the newest)
@@ -23,6 +25,9 @@ struct ViewerReport {
   // the flight picture before (same flight); and each window draw + swap while flying.
   std::vector<double> flyingRenderMs, flyingWorkerIdleMs, flyingRequestWaitMs, flyingPickupMs;
   std::vector<double> flyingIntervalMs, flyingPresentMs;
+  // The UI thread's CPU time over each of those draws + swaps (with LP_NUM_THREADS=0, llvmpipe
+  // rasterises on that thread, so this is the whole CPU cost of a present).
+  std::vector<double> flyingPresentCpuMs;
   // Still: from the camera stopping to the complete still frame of that view on screen.
   std::vector<double> stopToSharpS;
   // Of those stops: from the still's request (the Auto delay over) to the complete still, and from the

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <glm/geometric.hpp>
 #include <memory>
+#include <numeric>
 
 #include "baseline_compare.h"
 #include "io/scene/phantom_colon.h"
@@ -247,6 +248,36 @@ TEST(ViewerIdle, NoRedrawWhenNothingChanges) {
   t += 0.1;
   EXPECT_TRUE(app->autopilot().playing());
   EXPECT_TRUE(app->wantsRedraw(t));
+}
+
+// Flying time starts with the frame that applied the input, not with the frame before it: the window
+// loop sleeps while nothing changes, so that frame's dt is the sleep (here 2 s), which counted as
+// flying (and halved the reported pictures per second) and moved the camera by 2 s of flight.
+TEST(ViewerReport, FlyingTimeExcludesTheSleepBeforeTheFlight) {
+  std::unique_ptr<ViewerApp> app;
+  take(smallWindow(ViewMode::Auto), &app);
+  double t = 10.0;
+  for (int i = 0; i < 5; ++i, t += 0.1) app->frame(t, 160, 120);
+  ASSERT_TRUE(app->settled(t));
+  const double flyingBefore =
+      std::accumulate(app->report().flyingFrameS.begin(), app->report().flyingFrameS.end(), 0.0);
+  t += 2.0;  // the loop slept
+  InputEvent space;
+  space.type = EventType::KeyDown;
+  space.key = keys::Space;
+  app->pushEvent(space);
+  const glm::dvec3 before = app->pose().position;
+  app->frame(t, 160, 120);  // applies the press: dt is the 2 s sleep
+  t += 0.05;
+  ASSERT_TRUE(app->autopilot().playing());
+  // Nor does the camera jump by the sleep: it moves at most kMaxMotionStepS of flight.
+  EXPECT_LE(glm::length(app->pose().position - before),
+            app->autopilot().settings.speedMmPerS * ViewerApp::kMaxMotionStepS + 1e-6);
+  for (int i = 0; i < 9; ++i, t += 0.05) app->frame(t, 160, 120);  // 0.45 s more of autopilot
+  const std::vector<double>& frames = app->report().flyingFrameS;
+  const double flying = std::accumulate(frames.begin(), frames.end(), 0.0) - flyingBefore;
+  EXPECT_GT(flying, 0.35);
+  EXPECT_LT(flying, 0.5);  // 2.45 s when the sleep counted
 }
 
 }  // namespace

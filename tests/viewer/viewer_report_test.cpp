@@ -25,6 +25,7 @@ TEST(ViewerReport, FlightPictureTimingsAreReportedAsMedians) {
   report.flyingPickupMs = {3, 4, 100};
   report.flyingRequestWaitMs = {2, 2, 7};
   report.flyingPresentMs = {11, 13, 12};
+  report.flyingPresentCpuMs = {5, 9, 6};
   std::string json = report.json();
   EXPECT_DOUBLE_EQ(numberAfter(json, "interval_ms_median"), 40.0);
   EXPECT_DOUBLE_EQ(numberAfter(json, "render_ms_median"), 25.0);
@@ -32,6 +33,7 @@ TEST(ViewerReport, FlightPictureTimingsAreReportedAsMedians) {
   EXPECT_DOUBLE_EQ(numberAfter(json, "pickup_ms_median"), 4.0);
   EXPECT_DOUBLE_EQ(numberAfter(json, "request_age_ms_median"), 2.0);
   EXPECT_DOUBLE_EQ(numberAfter(json, "present_ms_median"), 12.0);
+  EXPECT_DOUBLE_EQ(numberAfter(json, "present_cpu_ms_median"), 6.0);
   std::string summary = report.summary();
   EXPECT_NE(summary.find("interval 40.0 ms = render 25.0 ms + worker idle 1.0 ms"), std::string::npos)
       << summary;
