@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -20,6 +21,61 @@ ViewportRect fitKeepingAspect(int imageW, int imageH, int framebufferW, int fram
   r.x = (framebufferW - r.width) / 2;
   r.y = (framebufferH - r.height) / 2;
   return r;
+}
+
+namespace {
+
+bool overlaps(const ViewportRect& a, const ViewportRect& b) {
+  return a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height && b.y < a.y + a.height;
+}
+
+ViewportRect unite(const ViewportRect& a, const ViewportRect& b) {
+  int x0 = std::min(a.x, b.x), y0 = std::min(a.y, b.y);
+  int x1 = std::max(a.x + a.width, b.x + b.width), y1 = std::max(a.y + a.height, b.y + b.height);
+  return ViewportRect{x0, y0, x1 - x0, y1 - y0};
+}
+
+}  // namespace
+
+std::vector<ViewportRect> drawDataBounds(const ImDrawData* data, int framebufferW, int framebufferH) {
+  std::vector<ViewportRect> rects;
+  if (!data) return rects;
+  const float sx = data->FramebufferScale.x > 0 ? data->FramebufferScale.x : 1.0f;
+  const float sy = data->FramebufferScale.y > 0 ? data->FramebufferScale.y : 1.0f;
+  for (int l = 0; l < data->CmdListsCount; ++l) {
+    const ImDrawList* list = data->CmdLists[l];
+    if (list->VtxBuffer.Size == 0 || list->CmdBuffer.Size == 0) continue;
+    float vx0 = 1e30f, vy0 = 1e30f, vx1 = -1e30f, vy1 = -1e30f;
+    for (const ImDrawVert& v : list->VtxBuffer) {
+      vx0 = std::min(vx0, v.pos.x), vy0 = std::min(vy0, v.pos.y);
+      vx1 = std::max(vx1, v.pos.x), vy1 = std::max(vy1, v.pos.y);
+    }
+    float cx0 = 1e30f, cy0 = 1e30f, cx1 = -1e30f, cy1 = -1e30f;
+    for (const ImDrawCmd& cmd : list->CmdBuffer) {
+      cx0 = std::min(cx0, cmd.ClipRect.x), cy0 = std::min(cy0, cmd.ClipRect.y);
+      cx1 = std::max(cx1, cmd.ClipRect.z), cy1 = std::max(cy1, cmd.ClipRect.w);
+    }
+    // ImGui's coordinates: top-left origin at DisplayPos; outward to whole pixels, inside the window.
+    const int x0 = std::max(0, int(std::floor((std::max(vx0, cx0) - data->DisplayPos.x) * sx)));
+    const int y0 = std::max(0, int(std::floor((std::max(vy0, cy0) - data->DisplayPos.y) * sy)));
+    const int x1 = std::min(framebufferW, int(std::ceil((std::min(vx1, cx1) - data->DisplayPos.x) * sx)));
+    const int y1 = std::min(framebufferH, int(std::ceil((std::min(vy1, cy1) - data->DisplayPos.y) * sy)));
+    if (x1 <= x0 || y1 <= y0) continue;
+    ViewportRect r{x0, framebufferH - y1, x1 - x0, y1 - y0};
+    // Disjoint: a part blended twice would darken; merge until nothing overlaps.
+    for (bool merged = true; merged;) {
+      merged = false;
+      for (size_t i = 0; i < rects.size(); ++i)
+        if (overlaps(rects[i], r)) {
+          r = unite(rects[i], r);
+          rects.erase(rects.begin() + std::ptrdiff_t(i));
+          merged = true;
+          break;
+        }
+    }
+    rects.push_back(r);
+  }
+  return rects;
 }
 
 namespace {
@@ -55,8 +111,7 @@ FramePresenter::FramePresenter(GlProcLookup lookup) {
   glGetProgramiv(program_, GL_LINK_STATUS, &ok);
   if (!ok) throw std::runtime_error("blit shaders do not link");
   samplerLocation_ = glGetUniformLocation(program_, "frame");
-  keepAlphaLocation_ = glGetUniformLocation(program_, "keepAlpha");
-  glRowsLocation_ = glGetUniformLocation(program_, "glRows");
+  uvRectLocation_ = glGetUniformLocation(program_, "uvRect");
   glGenVertexArrays(1, &vertexArray_);
   for (unsigned* t : {&texture_, &sheetTexture_}) {
     glGenTextures(1, t);
@@ -82,33 +137,54 @@ FramePresenter::~FramePresenter() {
   glDeleteProgram(program_);
 }
 
-void FramePresenter::blit(unsigned texture, bool keepAlpha, int imageW, int imageH, int framebufferW,
-                          int framebufferH, const ViewportRect& area) {
-  ViewportRect r = fitKeepingAspect(imageW, imageH, framebufferW, framebufferH);
-  if (area.width > 0 && area.height > 0) {
-    r = fitKeepingAspect(imageW, imageH, area.width, area.height);
-    r.x += area.x;
-    r.y += framebufferH - area.y - area.height;  // top-left origin to GL's bottom-left
-  }
-  glViewport(r.x, r.y, r.width, r.height);
+ViewportRect FramePresenter::placement(int imageW, int imageH, int framebufferW, int framebufferH,
+                                       const ViewportRect& area) {
+  if (area.empty()) return fitKeepingAspect(imageW, imageH, framebufferW, framebufferH);
+  ViewportRect r = fitKeepingAspect(imageW, imageH, area.width, area.height);
+  r.x += area.x;
+  r.y += framebufferH - area.y - area.height;  // top-left origin to GL's bottom-left
+  return r;
+}
+
+FramePresenter::UvRect FramePresenter::imageUv(const ViewportRect& placed, const ViewportRect& part) {
+  // The image's row 0 (its top) is texture row v = 0, so v falls as GL's y rises.
+  const float w = float(placed.width), h = float(placed.height);
+  return UvRect{float(part.x - placed.x) / w, 1.0f - float(part.y - placed.y) / h, float(part.width) / w,
+                -float(part.height) / h};
+}
+
+void FramePresenter::blit(unsigned texture, Blend blend, const ViewportRect& viewport, const UvRect& uv,
+                          int framebufferW, int framebufferH) {
+  glViewport(viewport.x, viewport.y, viewport.width, viewport.height);
   glDisable(GL_SCISSOR_TEST);
-  if (keepAlpha) {
-    glEnable(GL_BLEND);
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ZERO);
-  } else {
+  if (blend == Blend::Opaque) {
     glDisable(GL_BLEND);
+  } else {
+    glEnable(GL_BLEND);
+    if (blend == Blend::Alpha)
+      glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ZERO);
+    else
+      glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   }
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, texture);
   glUseProgram(program_);
   glUniform1i(samplerLocation_, 0);
-  glUniform1i(keepAlphaLocation_, keepAlpha ? 1 : 0);
-  glUniform1i(glRowsLocation_, 0);
+  glExtra.uniform4f(uvRectLocation_, uv.u0, uv.v0, uv.du, uv.dv);
   glBindVertexArray(vertexArray_);
   glExtra.drawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
   glDisable(GL_BLEND);
   glViewport(0, 0, framebufferW, framebufferH);
+}
+
+void FramePresenter::compositePanel(int framebufferW, int framebufferH) {
+  // The panel texture has the framebuffer's size and GL's row order: each rectangle maps onto itself.
+  const float w = float(framebufferW), h = float(framebufferH);
+  for (const ViewportRect& r : panelRects_)
+    blit(panelTexture_, Blend::Premultiplied, r,
+         UvRect{float(r.x) / w, float(r.y) / h, float(r.width) / w, float(r.height) / h}, framebufferW,
+         framebufferH);
 }
 
 void FramePresenter::renderPanelTexture(uint64_t serial, int framebufferW, int framebufferH) {
@@ -139,9 +215,16 @@ void FramePresenter::renderPanelTexture(uint64_t serial, int framebufferW, int f
     // ImGui blends colour with (alpha, 1 - alpha) and alpha with (1, 1 - alpha): over a transparent
     // texture that leaves the premultiplied colour and the coverage, which compositePanel puts over
     // the frame.
+    // Only where ImGui draws now is ever composited (panelRects_), so only that is cleared.
     glViewport(0, 0, framebufferW, framebufferH);
+    panelRects_ = drawDataBounds(ImGui::GetDrawData(), framebufferW, framebufferH);
     glClearColor(0, 0, 0, 0);
-    glClear(GL_COLOR_BUFFER_BIT);
+    glEnable(GL_SCISSOR_TEST);
+    for (const ViewportRect& r : panelRects_) {
+      glScissor(r.x, r.y, r.width, r.height);
+      glClear(GL_COLOR_BUFFER_BIT);
+    }
+    glDisable(GL_SCISSOR_TEST);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     panelSerial_ = serial;
   }
@@ -162,18 +245,35 @@ void FramePresenter::uploadTiles(const TileUpdate& tiles) {
     sheetFrameId_ = tiles.frameId;
     sheetW_ = tiles.width;
     sheetH_ = tiles.height;
+    sheetX0_ = sheetY0_ = sheetX1_ = sheetY1_ = 0;
   }
-  for (const TileUpdate::Tile& tile : tiles.tiles)
+  for (const TileUpdate::Tile& tile : tiles.tiles) {
+    if (sheetX1_ <= sheetX0_ || sheetY1_ <= sheetY0_) {
+      sheetX0_ = tile.rect.x0, sheetY0_ = tile.rect.y0, sheetX1_ = tile.rect.x1, sheetY1_ = tile.rect.y1;
+    } else {
+      sheetX0_ = std::min(sheetX0_, tile.rect.x0), sheetY0_ = std::min(sheetY0_, tile.rect.y0);
+      sheetX1_ = std::max(sheetX1_, tile.rect.x1), sheetY1_ = std::max(sheetY1_, tile.rect.y1);
+    }
     glExtra.texSubImage2D(GL_TEXTURE_2D, 0, tile.rect.x0, tile.rect.y0, tile.rect.x1 - tile.rect.x0,
                           tile.rect.y1 - tile.rect.y0, GL_RGBA, GL_UNSIGNED_BYTE, tile.rgba.data());
+  }
 }
 
 void FramePresenter::draw(const Screen& screen, int framebufferW, int framebufferH, bool withPanel) {
   glViewport(0, 0, framebufferW, framebufferH);
-  glClearColor(0.05f, 0.05f, 0.06f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
   const Image* image = screen.image;
-  if (image && image->width > 0 && image->height > 0) {
+  const bool haveImage = image && image->width > 0 && image->height > 0;
+  const ViewportRect placed =
+      haveImage ? placement(image->width, image->height, framebufferW, framebufferH, screen.area)
+                : ViewportRect{};
+  // The frame overwrites every pixel it covers: clear only when it leaves bars (or nothing is shown).
+  const bool covers = haveImage && placed.x <= 0 && placed.y <= 0 &&
+                      placed.x + placed.width >= framebufferW && placed.y + placed.height >= framebufferH;
+  if (!covers) {
+    glClearColor(0.05f, 0.05f, 0.06f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+  }
+  if (haveImage) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, texture_);
     if (screen.serial != uploadedSerial_) {
@@ -194,33 +294,29 @@ void FramePresenter::draw(const Screen& screen, int framebufferW, int framebuffe
     GLint filter = screen.smooth ? GL_LINEAR : GL_NEAREST;
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
-    blit(texture_, false, image->width, image->height, framebufferW, framebufferH, screen.area);
+    blit(texture_, Blend::Opaque, placed, imageUv(placed, placed), framebufferW, framebufferH);
   }
   if (screen.tiles && screen.tiles->frameId != 0 &&
       (screen.tiles->frameId != sheetFrameId_ || !screen.tiles->tiles.empty()))
     uploadTiles(*screen.tiles);
-  if (screen.showTiles && sheetFrameId_ != 0 && sheetW_ > 0 && sheetH_ > 0)
-    blit(sheetTexture_, true, sheetW_, sheetH_, framebufferW, framebufferH, screen.area);
+  if (screen.showTiles && sheetFrameId_ != 0 && sheetW_ > 0 && sheetH_ > 0 && sheetX1_ > sheetX0_ &&
+      sheetY1_ > sheetY0_) {
+    // Blended only over the tiles that have arrived (elsewhere the sheet is transparent).
+    const ViewportRect sheet = placement(sheetW_, sheetH_, framebufferW, framebufferH, screen.area);
+    const double kx = double(sheet.width) / sheetW_, ky = double(sheet.height) / sheetH_;
+    const int x0 = sheet.x + int(std::floor(sheetX0_ * kx)), x1 = sheet.x + int(std::ceil(sheetX1_ * kx));
+    const int top = sheet.y + sheet.height;  // GL y of the sheet's row 0
+    const int y0 = top - int(std::ceil(sheetY1_ * ky)), y1 = top - int(std::floor(sheetY0_ * ky));
+    const ViewportRect part{x0, y0, x1 - x0, y1 - y0};
+    blit(sheetTexture_, Blend::Alpha, part, imageUv(sheet, part), framebufferW, framebufferH);
+  }
   if (withPanel) {
     if (screen.overlays && !screen.overlays->empty()) useOverlayTextures(*screen.overlays);
     if (!screen.cachePanel) {
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     } else {
       renderPanelTexture(screen.panelSerial, framebufferW, framebufferH);
-      glViewport(0, 0, framebufferW, framebufferH);
-      glDisable(GL_SCISSOR_TEST);
-      glEnable(GL_BLEND);
-      glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-      glActiveTexture(GL_TEXTURE0);
-      glBindTexture(GL_TEXTURE_2D, panelTexture_);
-      glUseProgram(program_);
-      glUniform1i(samplerLocation_, 0);
-      glUniform1i(keepAlphaLocation_, 1);
-      glUniform1i(glRowsLocation_, 1);
-      glBindVertexArray(vertexArray_);
-      glExtra.drawArrays(GL_TRIANGLES, 0, 3);
-      glBindVertexArray(0);
-      glDisable(GL_BLEND);
+      compositePanel(framebufferW, framebufferH);
     }
   }
 }

@@ -12,11 +12,18 @@
 #include "ui/overlay_texture.h"
 #include "ui/render_worker.h"
 
+struct ImDrawData;
+
 namespace corridor::ui {
 
 struct ViewportRect {
   int x = 0, y = 0, width = 0, height = 0;  // GL convention: x, y from the bottom-left
+  bool empty() const { return width <= 0 || height <= 0; }
 };
+// The bounds of ImGui's output in `data` (ImGui::GetDrawData()) as disjoint rectangles in GL window
+// pixels of a framebufferW x framebufferH framebuffer: per draw list, its vertices' bounding box within
+// the union of its clip rectangles; overlapping rectangles are merged.
+std::vector<ViewportRect> drawDataBounds(const ImDrawData* data, int framebufferW, int framebufferH);
 // The largest rectangle with the image's aspect ratio centred in the framebuffer.
 ViewportRect fitKeepingAspect(int imageW, int imageH, int framebufferW, int framebufferH);
 
@@ -55,22 +62,41 @@ class FramePresenter {
   void readPixels(int width, int height, std::vector<uint8_t>& rgba) const;
 
  private:
-  void blit(unsigned texture, bool keepAlpha, int imageW, int imageH, int framebufferW, int framebufferH,
-            const ViewportRect& area);
+  // Where an imageW x imageH picture is letterboxed (GL viewport) in the framebuffer or in area.
+  static ViewportRect placement(int imageW, int imageH, int framebufferW, int framebufferH,
+                                const ViewportRect& area);
+  enum class Blend { Opaque, Alpha, Premultiplied };
+  struct UvRect {
+    float u0, v0, du, dv;  // texture coordinate at the viewport's bottom-left corner; extent across it
+  };
+  // The part (GL window pixels) of an image letterboxed at `placed`, as texture coordinates.
+  static UvRect imageUv(const ViewportRect& placed, const ViewportRect& part);
+  // Draws the uv rectangle of texture into viewport.
+  void blit(unsigned texture, Blend blend, const ViewportRect& viewport, const UvRect& uv, int framebufferW,
+            int framebufferH);
+  // Blends the cached panel texture over the framebuffer inside panelRects_ only.
+  void compositePanel(int framebufferW, int framebufferH);
   void useOverlayTextures(const std::vector<OverlayTexture>& overlays);
   void uploadTiles(const TileUpdate& tiles);
-  // Draws ImGui's output into the panel texture (transparent elsewhere) when serial is new.
+  // Draws ImGui's output into the panel texture when serial is new; panelRects_ then says where it drew.
   void renderPanelTexture(uint64_t serial, int framebufferW, int framebufferH);
 
   unsigned program_ = 0, texture_ = 0, sheetTexture_ = 0, vertexArray_ = 0;
-  int samplerLocation_ = -1, keepAlphaLocation_ = -1, glRowsLocation_ = -1;
+  int samplerLocation_ = -1, uvRectLocation_ = -1;
   unsigned panelTexture_ = 0, panelFramebuffer_ = 0;
+  // Where the cached panel texture holds ImGui's output (GL window pixels, disjoint): the bounds of
+  // each draw list's vertices within its clip rectangles, overlapping ones merged. Only these parts
+  // are cleared, drawn and composited, not the whole window.
+  std::vector<ViewportRect> panelRects_;
   int panelW_ = 0, panelH_ = 0;
   uint64_t panelSerial_ = ~uint64_t(0);
   uint64_t uploadedSerial_ = ~uint64_t(0);
   int uploadedW_ = 0, uploadedH_ = 0;  // texture_'s storage: replaced in place while the size stays
   uint64_t sheetFrameId_ = 0;
   int sheetW_ = 0, sheetH_ = 0;
+  // Bounds of the tiles uploaded into the sheet so far (sheet pixels, top-left origin, x1/y1
+  // exclusive): the sheet is blended over the frame only there.
+  int sheetX0_ = 0, sheetY0_ = 0, sheetX1_ = 0, sheetY1_ = 0;
   struct OverlaySlot {
     void* marker;
     unsigned texture;

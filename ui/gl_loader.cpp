@@ -16,6 +16,7 @@ bool loadGlFunctions(GlProcLookup lookup, std::string& error) {
     }
   glExtra.drawArrays = reinterpret_cast<decltype(glExtra.drawArrays)>(lookup("glDrawArrays"));
   glExtra.finish = reinterpret_cast<decltype(glExtra.finish)>(lookup("glFinish"));
+  glExtra.uniform4f = reinterpret_cast<decltype(glExtra.uniform4f)>(lookup("glUniform4f"));
   glExtra.texSubImage2D = reinterpret_cast<decltype(glExtra.texSubImage2D)>(lookup("glTexSubImage2D"));
   glExtra.genFramebuffers = reinterpret_cast<decltype(glExtra.genFramebuffers)>(lookup("glGenFramebuffers"));
   glExtra.deleteFramebuffers =
@@ -25,10 +26,12 @@ bool loadGlFunctions(GlProcLookup lookup, std::string& error) {
       reinterpret_cast<decltype(glExtra.framebufferTexture2D)>(lookup("glFramebufferTexture2D"));
   glExtra.checkFramebufferStatus =
       reinterpret_cast<decltype(glExtra.checkFramebufferStatus)>(lookup("glCheckFramebufferStatus"));
-  if (!glExtra.drawArrays || !glExtra.finish || !glExtra.texSubImage2D || !glExtra.genFramebuffers ||
-      !glExtra.deleteFramebuffers || !glExtra.bindFramebuffer || !glExtra.framebufferTexture2D ||
-      !glExtra.checkFramebufferStatus) {
-    error = "OpenGL functions glDrawArrays/glFinish/glTexSubImage2D/framebuffer objects are not available";
+  if (!glExtra.drawArrays || !glExtra.finish || !glExtra.uniform4f || !glExtra.texSubImage2D ||
+      !glExtra.genFramebuffers || !glExtra.deleteFramebuffers || !glExtra.bindFramebuffer ||
+      !glExtra.framebufferTexture2D || !glExtra.checkFramebufferStatus) {
+    error =
+        "OpenGL functions glDrawArrays/glFinish/glUniform4f/glTexSubImage2D/framebuffer objects are not "
+        "available";
     return false;
   }
   if (status != GL3W_OK || !imgl3wIsSupported(3, 3)) {

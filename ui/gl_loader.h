@@ -50,6 +50,7 @@ namespace corridor::ui {
 struct GlExtraFunctions {
   void (*drawArrays)(GLenum mode, GLint first, GLsizei count) = nullptr;
   void (*finish)() = nullptr;
+  void (*uniform4f)(GLint location, GLfloat v0, GLfloat v1, GLfloat v2, GLfloat v3) = nullptr;
   void (*texSubImage2D)(GLenum target, GLint level, GLint x, GLint y, GLsizei width, GLsizei height,
                         GLenum format, GLenum type, const void* pixels) = nullptr;
   // Framebuffer objects (the cached panel texture).
