@@ -14,15 +14,21 @@ class AutoModeSwitch {
 
   // The camera (or anything that changes the image) changed at nowS.
   void noteChange(double nowS) { lastChangeS_ = nowS; }
+  // Whether anything can change the image without a new input event: the autopilot flies, a key or
+  // mouse button is held, input is queued. When nothing can, the wait is pointless (the camera has
+  // stopped for good): the still is due at once. The delay only bridges the gaps between events of
+  // a motion that goes on (a drag, held keys). True until told otherwise.
+  void setMotionPossible(bool possible) { motionPossible_ = possible; }
   // The renderer mode to request at nowS.
   RenderMode modeFor(ViewMode mode, double nowS) const;
   // The mode of the still, once the camera has been still for the delay.
   static RenderMode stillMode(ViewMode mode);
-  bool stillEnough(double nowS) const { return nowS - lastChangeS_ >= delayS; }
+  bool stillEnough(double nowS) const { return !motionPossible_ || nowS - lastChangeS_ >= delayS; }
   double lastChangeS() const { return lastChangeS_; }
 
  private:
   double lastChangeS_ = -1e30;
+  bool motionPossible_ = true;
 };
 
 }  // namespace corridor::ui

@@ -144,6 +144,8 @@ class ReadingView {
   std::optional<PathChange> takePathChange();
   // Once, when the first scan is on screen after a session file was read: the panel settings it holds.
   std::optional<ViewerPanelSettings> takeRestoredPanel();
+  // A camera move, path change or restored panel is waiting to be taken (the view is not final yet).
+  bool changesPending() const { return cameraMove_ || pathChange_ || restoredPanel_; }
   bool quitRequested() const { return quitConfirmed_; }
   bool quitPending() const { return quitAsked_ && !quitConfirmed_; }  // the "Quit?" question is open
 

@@ -116,6 +116,13 @@ FrameRequest ViewerApp::currentRequest(double nowS, int windowW, int windowH) co
 
 bool ViewerApp::settled(double nowS) const {
   if (!shown_.image || (loader_ && !loaderSceneAdopted_)) return false;
+  // The reading view has changes for the next frame, or the 3-D view's area changed since this one.
+  if (reading_) {
+    const WindowRect area = reading_->viewArea(windowW_, windowH_, panelWidth());
+    if (reading_->changesPending() || area.x != viewArea_.x || area.y != viewArea_.y ||
+        area.width != viewArea_.width || area.height != viewArea_.height)
+      return false;
+  }
   if (!autoSwitch_.stillEnough(nowS)) return false;
   FrameRequest now = currentRequest(nowS, viewArea_.width, viewArea_.height);
   return !shown_.request.moving && shown_.request.sameImageAs(now);
@@ -290,6 +297,13 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   drawModeOverlay(windowW, windowH);
   ImGui::Render();
 
+  // Only a motion that goes on (the autopilot, a held key or button, queued input) waits out the
+  // stillness delay; once nothing can move the camera without a new event, the still is cast at once.
+  // The first picture of a scene still comes from a quick reduced frame.
+  bool mouseHeld = false;
+  for (bool down : ImGui::GetIO().MouseDown) mouseHeld = mouseHeld || down;
+  autoSwitch_.setMotionPossible(!shown_.image || input_.pending() || navigator_.steering() ||
+                                autopilot_.playing() || mouseHeld);
   // Anything that changes the image (camera, lens, transfer function, settings) restarts the stillness
   // delay; the look is the still frame's request with the mode ignored.
   FrameRequest look = stillRequest(viewArea_.width, viewArea_.height);

@@ -35,5 +35,20 @@ TEST(AutoMode, DelayIsAdjustableAndFixedModesIgnoreMotion) {
   EXPECT_EQ(AutoModeSwitch::stillMode(ViewMode::Basic), RenderMode::Basic);
 }
 
+// When nothing can move the camera without a new event (the autopilot paused, nothing held), the still
+// is due at once; while a motion may go on, the delay bridges the gaps between its events.
+TEST(AutoMode, NoDelayOnceNoMotionIsPossible) {
+  AutoModeSwitch s;
+  s.delayS = 0.5;
+  s.noteChange(1.0);
+  EXPECT_EQ(s.modeFor(ViewMode::Auto, 1.01), RenderMode::Preview);
+  s.setMotionPossible(false);
+  EXPECT_TRUE(s.stillEnough(1.0));
+  EXPECT_EQ(s.modeFor(ViewMode::Auto, 1.0), RenderMode::Exact);
+  s.setMotionPossible(true);  // a key went down: the delay counts again from the last change
+  EXPECT_EQ(s.modeFor(ViewMode::Auto, 1.01), RenderMode::Preview);
+  EXPECT_EQ(s.modeFor(ViewMode::Auto, 1.5), RenderMode::Exact);
+}
+
 }  // namespace
 }  // namespace corridor::ui
