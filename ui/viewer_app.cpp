@@ -5,11 +5,42 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <glm/geometric.hpp>
 #include <numeric>
 #include <sstream>
 
 namespace corridor::ui {
+
+uint64_t drawDataHash(const ImDrawData* data) {
+  // 64-bit multiply-xor over the vertices, indices and commands, eight bytes at a time.
+  uint64_t h = 0x9e3779b97f4a7c15ull;
+  auto mix = [&h](const void* bytes, size_t n) {
+    const auto* p = static_cast<const unsigned char*>(bytes);
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      uint64_t w;
+      std::memcpy(&w, p + i, 8);
+      h = (h ^ w) * 0x100000001b3ull;
+      h ^= h >> 29;
+    }
+    for (; i < n; ++i) h = (h ^ p[i]) * 0x100000001b3ull;
+    h ^= n;
+  };
+  if (!data) return 0;
+  for (int l = 0; l < data->CmdListsCount; ++l) {
+    const ImDrawList* list = data->CmdLists[l];
+    mix(list->VtxBuffer.Data, size_t(list->VtxBuffer.Size) * sizeof(ImDrawVert));
+    mix(list->IdxBuffer.Data, size_t(list->IdxBuffer.Size) * sizeof(ImDrawIdx));
+    for (const ImDrawCmd& cmd : list->CmdBuffer) {
+      mix(&cmd.ClipRect, sizeof cmd.ClipRect);
+      mix(&cmd.TextureId, sizeof cmd.TextureId);
+      const unsigned counts[3] = {cmd.VtxOffset, cmd.IdxOffset, cmd.ElemCount};
+      mix(counts, sizeof counts);
+    }
+  }
+  return h;
+}
 
 ViewerApp::ViewerApp(ViewerScene scene, ViewerConfig config)
     : scene_(std::move(scene)), config_(std::move(config)), autopilot_(CenterlinePath(scene_.path)) {
@@ -142,14 +173,16 @@ bool ViewerApp::wantsRedraw(double nowS) const {
   return !settled(nowS);
 }
 
-double ViewerApp::idleTimeoutS() const {
+double ViewerApp::idleTimeoutS(double nowS) const {
   const bool readingWork = reading_ && reading_->segmentWorkRunning();
-  return loader_ || readingWork || (worker_ && worker_->progress().busy) ? 0.1 : 0.5;
+  if (!(loader_ || readingWork || (worker_ && worker_->progress().busy))) return 0.5;
+  return std::clamp(lastNowS_ + 0.1 - nowS, 0.001, 0.1);
 }
 
 void ViewerApp::notePresented(double nowS, int windowW, int windowH, double drawMs, double drawCpuMs) {
   tiles_.tiles.clear();  // uploaded into the tile sheet texture
   lastPresentS_ = nowS;
+  presentedUiHash_ = uiHash_;
   presentedW_ = windowW;
   presentedH_ = windowH;
   if (lastFlying_) {
@@ -235,16 +268,23 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     }
   }
 
-  // Presenting (the GL draw and the buffer swap) costs the UI thread far more than a frame's logic, so
-  // the window presents only what changed: a new picture or tiles (below), input and its aftermath,
-  // a panel refresh at 4 Hz, the loading bar at 10 Hz.
-  bool inputThisFrame = framesAfterInput_ > 0;
-  presentDue_ = inputThisFrame || lastPresentS_ < 0 || nowS - lastPresentS_ >= (loader_ ? 0.1 : 0.25) ||
-                windowW != presentedW_ || windowH != presentedH_;
+  // Presenting (the GL draw and the buffer swap) costs far more CPU than a frame's logic, so the window
+  // presents only what changed: a new picture or tiles (below), and ImGui's output (the panel, the
+  // label) when it differs from the one presented last, at once after input, else at most 4 Hz (the
+  // loading bar 10 Hz). Input alone does not present: a key the panel does not show changes nothing.
+  const bool inputThisFrame = framesAfterInput_ > 0;
+  const bool resized = windowW != presentedW_ || windowH != presentedH_;
+  const bool refreshDue = lastPresentS_ < 0 || nowS - lastPresentS_ >= (loader_ ? 0.1 : 0.25);
+  auto noteUiOutput = [&] {
+    uiHash_ = drawDataHash(ImGui::GetDrawData());
+    presentDue_ =
+        resized || lastPresentS_ < 0 || (uiHash_ != presentedUiHash_ && (inputThisFrame || refreshDue));
+  };
   if (!worker_) {  // the first scan is still loading: only the panel and the overlay
     if (config_.showPanel) drawPanel();
     drawModeOverlay(windowW, windowH);
     ImGui::Render();
+    noteUiOutput();
     return;
   }
   if (auto cells = worker_->cells(); cells != guardCells_) {
@@ -296,6 +336,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   if (reading_) reading_->draw(readingFrame(nowS));
   drawModeOverlay(windowW, windowH);
   ImGui::Render();
+  noteUiOutput();
 
   // Only a motion that goes on (the autopilot, a held key or button, queued input) waits out the
   // stillness delay; once nothing can move the camera without a new event, the still is cast at once.
@@ -374,12 +415,13 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     }
   }
   // The cached panel: while flying or a still is being cast (its tiles are presented at 10 Hz); its
-  // content follows at 4 Hz, and at once on input or resize.
+  // content follows at 4 Hz, and at once on input or resize, when ImGui's output changed.
   panelCacheable_ = config_.cachePanel && !reading_ && (flying || worker_->progress().busy);
-  if (!panelCacheable_ || inputThisFrame || panelDrawnS_ < 0 || nowS - panelDrawnS_ >= 0.25 ||
-      windowW != presentedW_ || windowH != presentedH_) {
+  if (!panelCacheable_ || resized || panelDrawnS_ < 0 ||
+      (uiHash_ != panelUiHash_ && (inputThisFrame || nowS - panelDrawnS_ >= 0.25))) {
     ++panelSerial_;
     panelDrawnS_ = nowS;
+    panelUiHash_ = uiHash_;
   }
   bool wasShowingTiles = showTilesBefore_;
   showTilesBefore_ = showTiles_;

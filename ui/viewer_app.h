@@ -31,7 +31,12 @@
 #include "ui/viewer_report.h"
 #include "ui/viewer_scene.h"
 
+struct ImDrawData;
+
 namespace corridor::ui {
+
+// A hash of ImGui's output (vertices, indices, commands): equal hashes draw the same pixels.
+uint64_t drawDataHash(const ImDrawData* data);
 
 struct ViewerConfig {
   ViewMode mode = ViewMode::Auto;
@@ -108,9 +113,10 @@ class ViewerApp {
   // render or a load is in progress, or Auto mode's still frame is due. The window loop sleeps
   // otherwise (until an event, a wake-up from the render worker, or the timeout).
   bool wantsRedraw(double nowS) const;
-  // How long the window may sleep when wantsRedraw is false: 0.1 s while a load or a still is in
-  // progress (the loading bar, the still's tiles at 10 Hz), else 0.5 s.
-  double idleTimeoutS() const;
+  // How long the window may sleep at nowS when wantsRedraw is false: while a load or a still is in
+  // progress, until 0.1 s after the last frame (the loading bar, the still's tiles at 10 Hz: a
+  // fresh 0.1 s after an early wake-up would leave up to 0.2 s between frames), else 0.5 s.
+  double idleTimeoutS(double nowS) const;
   // Called from the render worker's thread whenever a frame or tile finishes (e.g. glfwPostEmptyEvent).
   void setWake(std::function<void()> wake);
   // After frame(): whether the window needs to draw and swap (something on screen changed, or the
@@ -211,6 +217,8 @@ class ViewerApp {
   bool firstTilesNoted_ = false;
   bool panelCacheable_ = false;
   uint64_t panelSerial_ = 0;
+  // drawDataHash of this frame's ImGui output, of the one last presented and of the cached panel's.
+  uint64_t uiHash_ = 0, presentedUiHash_ = 0, panelUiHash_ = 0;
   double panelDrawnS_ = -1;  // UI clock: the panel serial last changed
   // The camera of the last flight request and when (steadyNowS), for the next request's rates.
   std::optional<Camera> lastFlightCamera_;

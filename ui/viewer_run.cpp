@@ -136,7 +136,7 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
     if (!draw) {
       // Nothing changed: sleep until an event, a wake-up from the render worker, the next scripted
       // event, the end of the run or the timeout (which keeps a loading bar moving).
-      double timeout = app.idleTimeoutS();
+      double timeout = app.idleTimeoutS(t);
       if (scriptStart && next < options.script.size())
         timeout = std::min(timeout, options.script[next].timeS + *scriptStart - t);
       if (options.seconds > 0) timeout = std::min(timeout, options.seconds - t);

@@ -232,6 +232,10 @@ TEST(ViewerIdle, NoRedrawWhenNothingChanges) {
   EXPECT_TRUE(app->settled(t));
   EXPECT_FALSE(app->wantsRedraw(t));
   EXPECT_FALSE(app->wantsRedraw(t + 100.0));  // nor later: there is no timer running
+  // Nor would a frame present anything: ImGui's output is the one presented last.
+  app->notePresented(t, 160, 120);
+  app->frame(t + 1.0, 160, 120);
+  EXPECT_FALSE(app->presentDue());
   InputEvent move;
   move.type = EventType::MouseMove;
   move.x = 50;
