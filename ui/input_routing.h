@@ -27,6 +27,13 @@ class InputRouter {
 
   void push(const InputEvent& event) { queued_.push_back(event); }
   bool pending() const { return !queued_.empty(); }
+  // Some queued event could start a motion or change the image: anything but a key or button release
+  // (a release only ends one).
+  bool pendingMayChange() const {
+    for (const InputEvent& e : queued_)
+      if (e.type != EventType::KeyUp && e.type != EventType::MouseUp) return true;
+    return false;
+  }
   // Applies this frame's share of the queue, before ImGui::NewFrame. ImGui 1.86 polls button state once
   // per frame, so a press and release in one frame would be lost: the second change of a button or key
   // (and pointer moves after a change) waits for the next frame.

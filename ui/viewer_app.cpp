@@ -343,7 +343,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   // The first picture of a scene still comes from a quick reduced frame.
   bool mouseHeld = false;
   for (bool down : ImGui::GetIO().MouseDown) mouseHeld = mouseHeld || down;
-  autoSwitch_.setMotionPossible(!shown_.image || input_.pending() || navigator_.steering() ||
+  autoSwitch_.setMotionPossible(!shown_.image || input_.pendingMayChange() || navigator_.steering() ||
                                 autopilot_.playing() || mouseHeld);
   // Anything that changes the image (camera, lens, transfer function, settings) restarts the stillness
   // delay; the look is the still frame's request with the mode ignored.
