@@ -254,6 +254,26 @@ TEST(ViewerIdle, NoRedrawWhenNothingChanges) {
   EXPECT_TRUE(app->wantsRedraw(t));
 }
 
+// Auto mode casts the still at once unless queued input could still change the image: a queued
+// release only ends a motion, anything else may start one.
+TEST(InputRouting, OnlyReleasesCannotChangeTheImage) {
+  InputRouter router;
+  EXPECT_FALSE(router.pendingMayChange());
+  InputEvent up;
+  up.type = EventType::KeyUp;
+  up.key = keys::Space;
+  router.push(up);
+  InputEvent release;
+  release.type = EventType::MouseUp;
+  router.push(release);
+  EXPECT_TRUE(router.pending());
+  EXPECT_FALSE(router.pendingMayChange());
+  InputEvent move;
+  move.type = EventType::MouseMove;
+  router.push(move);
+  EXPECT_TRUE(router.pendingMayChange());
+}
+
 // Flying time starts with the frame that applied the input, not with the frame before it: the window
 // loop sleeps while nothing changes, so that frame's dt is the sleep (here 2 s), which counted as
 // flying (and halved the reported pictures per second) and moved the camera by 2 s of flight.
