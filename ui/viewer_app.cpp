@@ -5,11 +5,42 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <glm/geometric.hpp>
 #include <numeric>
 #include <sstream>
 
 namespace corridor::ui {
+
+uint64_t drawDataHash(const ImDrawData* data) {
+  // 64-bit multiply-xor over the vertices, indices and commands, eight bytes at a time.
+  uint64_t h = 0x9e3779b97f4a7c15ull;
+  auto mix = [&h](const void* bytes, size_t n) {
+    const auto* p = static_cast<const unsigned char*>(bytes);
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      uint64_t w;
+      std::memcpy(&w, p + i, 8);
+      h = (h ^ w) * 0x100000001b3ull;
+      h ^= h >> 29;
+    }
+    for (; i < n; ++i) h = (h ^ p[i]) * 0x100000001b3ull;
+    h ^= n;
+  };
+  if (!data) return 0;
+  for (int l = 0; l < data->CmdListsCount; ++l) {
+    const ImDrawList* list = data->CmdLists[l];
+    mix(list->VtxBuffer.Data, size_t(list->VtxBuffer.Size) * sizeof(ImDrawVert));
+    mix(list->IdxBuffer.Data, size_t(list->IdxBuffer.Size) * sizeof(ImDrawIdx));
+    for (const ImDrawCmd& cmd : list->CmdBuffer) {
+      mix(&cmd.ClipRect, sizeof cmd.ClipRect);
+      mix(&cmd.TextureId, sizeof cmd.TextureId);
+      const unsigned counts[3] = {cmd.VtxOffset, cmd.IdxOffset, cmd.ElemCount};
+      mix(counts, sizeof counts);
+    }
+  }
+  return h;
+}
 
 ViewerApp::ViewerApp(ViewerScene scene, ViewerConfig config)
     : scene_(std::move(scene)), config_(std::move(config)), autopilot_(CenterlinePath(scene_.path)) {
@@ -116,6 +147,13 @@ FrameRequest ViewerApp::currentRequest(double nowS, int windowW, int windowH) co
 
 bool ViewerApp::settled(double nowS) const {
   if (!shown_.image || (loader_ && !loaderSceneAdopted_)) return false;
+  // The reading view has changes for the next frame, or the 3-D view's area changed since this one.
+  if (reading_) {
+    const WindowRect area = reading_->viewArea(windowW_, windowH_, panelWidth());
+    if (reading_->changesPending() || area.x != viewArea_.x || area.y != viewArea_.y ||
+        area.width != viewArea_.width || area.height != viewArea_.height)
+      return false;
+  }
   if (!autoSwitch_.stillEnough(nowS)) return false;
   FrameRequest now = currentRequest(nowS, viewArea_.width, viewArea_.height);
   return !shown_.request.moving && shown_.request.sameImageAs(now);
@@ -135,19 +173,22 @@ bool ViewerApp::wantsRedraw(double nowS) const {
   return !settled(nowS);
 }
 
-double ViewerApp::idleTimeoutS() const {
+double ViewerApp::idleTimeoutS(double nowS) const {
   const bool readingWork = reading_ && reading_->segmentWorkRunning();
-  return loader_ || readingWork || (worker_ && worker_->progress().busy) ? 0.1 : 0.5;
+  if (!(loader_ || readingWork || (worker_ && worker_->progress().busy))) return 0.5;
+  return std::clamp(lastNowS_ + 0.1 - nowS, 0.001, 0.1);
 }
 
-void ViewerApp::notePresented(double nowS, int windowW, int windowH, double drawMs) {
+void ViewerApp::notePresented(double nowS, int windowW, int windowH, double drawMs, double drawCpuMs) {
   tiles_.tiles.clear();  // uploaded into the tile sheet texture
   lastPresentS_ = nowS;
+  presentedUiHash_ = uiHash_;
   presentedW_ = windowW;
   presentedH_ = windowH;
   if (lastFlying_) {
     ++report_.flyingPresents;
     if (drawMs >= 0) report_.flyingPresentMs.push_back(drawMs);
+    if (drawCpuMs >= 0) report_.flyingPresentCpuMs.push_back(drawCpuMs);
   }
 }
 
@@ -227,16 +268,23 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     }
   }
 
-  // Presenting (the GL draw and the buffer swap) costs the UI thread far more than a frame's logic, so
-  // the window presents only what changed: a new picture or tiles (below), input and its aftermath,
-  // a panel refresh at 4 Hz, the loading bar at 10 Hz.
-  bool inputThisFrame = framesAfterInput_ > 0;
-  presentDue_ = inputThisFrame || lastPresentS_ < 0 || nowS - lastPresentS_ >= (loader_ ? 0.1 : 0.25) ||
-                windowW != presentedW_ || windowH != presentedH_;
+  // Presenting (the GL draw and the buffer swap) costs far more CPU than a frame's logic, so the window
+  // presents only what changed: a new picture or tiles (below), and ImGui's output (the panel, the
+  // label) when it differs from the one presented last, at once after input, else at most 4 Hz (the
+  // loading bar 10 Hz). Input alone does not present: a key the panel does not show changes nothing.
+  const bool inputThisFrame = framesAfterInput_ > 0;
+  const bool resized = windowW != presentedW_ || windowH != presentedH_;
+  const bool refreshDue = lastPresentS_ < 0 || nowS - lastPresentS_ >= (loader_ ? 0.1 : 0.25);
+  auto noteUiOutput = [&] {
+    uiHash_ = drawDataHash(ImGui::GetDrawData());
+    presentDue_ =
+        resized || lastPresentS_ < 0 || (uiHash_ != presentedUiHash_ && (inputThisFrame || refreshDue));
+  };
   if (!worker_) {  // the first scan is still loading: only the panel and the overlay
     if (config_.showPanel) drawPanel();
     drawModeOverlay(windowW, windowH);
     ImGui::Render();
+    noteUiOutput();
     return;
   }
   if (auto cells = worker_->cells(); cells != guardCells_) {
@@ -244,11 +292,15 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     guard_ = LumenGuard(scene_.volume, cells, config_.wallClearanceMm);
   }
   bool steering = navigator_.steering();
-  navigator_.update(dt, camera_, guard_);
+  // The window loop sleeps while nothing changes, so the frame that applies a key press may come
+  // seconds after the frame before it: motion takes at most kMaxMotionStepS of it, or a flight
+  // would start with a jump of the whole sleep.
+  const double motionDt = std::min(dt, kMaxMotionStepS);
+  navigator_.update(motionDt, camera_, guard_);
   if (autopilot_.playing() && !steering) {
     // The user let go of the controls: the autopilot carries on from where they left the camera.
     if (steeredLastFrame_) autopilot_.resumeFrom(camera_.pose().position);
-    camera_.setPose(autopilot_.update(dt, camera_.pose()));
+    camera_.setPose(autopilot_.update(motionDt, camera_.pose()));
   }
   steeredLastFrame_ = steering;
   if (reading_) {
@@ -284,7 +336,15 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   if (reading_) reading_->draw(readingFrame(nowS));
   drawModeOverlay(windowW, windowH);
   ImGui::Render();
+  noteUiOutput();
 
+  // Only a motion that goes on (the autopilot, a held key or button, queued input) waits out the
+  // stillness delay; once nothing can move the camera without a new event, the still is cast at once.
+  // The first picture of a scene still comes from a quick reduced frame.
+  bool mouseHeld = false;
+  for (bool down : ImGui::GetIO().MouseDown) mouseHeld = mouseHeld || down;
+  autoSwitch_.setMotionPossible(!shown_.image || input_.pendingMayChange() || navigator_.steering() ||
+                                autopilot_.playing() || mouseHeld);
   // Anything that changes the image (camera, lens, transfer function, settings) restarts the stillness
   // delay; the look is the still frame's request with the mode ignored.
   FrameRequest look = stillRequest(viewArea_.width, viewArea_.height);
@@ -299,6 +359,9 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     lastLook_ = look;
   }
   bool flying = !autoSwitch_.stillEnough(nowS);
+  // A flight starts in this frame when the one before was still: its dt is the time the loop slept
+  // before the input came (up to the whole still phase), not flying time.
+  const bool flewBefore = lastFlying_;
   lastFlying_ = flying;
   if (!flying && !stillPhase_) {
     budget_.noteStopped();
@@ -314,7 +377,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   if (config_.synchronous) worker_->waitIdle();
 
   if (dt > 0) {
-    if (flying) report_.flyingFrameS.push_back(dt);
+    if (flying && flewBefore) report_.flyingFrameS.push_back(dt);
     if (before.busy && before.mode == RenderMode::Exact) report_.exactBusyFrameS.push_back(dt);
     if (settledLastFrame_) {
       ++report_.idleFrames;
@@ -352,12 +415,13 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     }
   }
   // The cached panel: while flying or a still is being cast (its tiles are presented at 10 Hz); its
-  // content follows at 4 Hz, and at once on input or resize.
+  // content follows at 4 Hz, and at once on input or resize, when ImGui's output changed.
   panelCacheable_ = config_.cachePanel && !reading_ && (flying || worker_->progress().busy);
-  if (!panelCacheable_ || inputThisFrame || panelDrawnS_ < 0 || nowS - panelDrawnS_ >= 0.25 ||
-      windowW != presentedW_ || windowH != presentedH_) {
+  if (!panelCacheable_ || resized || panelDrawnS_ < 0 ||
+      (uiHash_ != panelUiHash_ && (inputThisFrame || nowS - panelDrawnS_ >= 0.25))) {
     ++panelSerial_;
     panelDrawnS_ = nowS;
+    panelUiHash_ = uiHash_;
   }
   bool wasShowingTiles = showTilesBefore_;
   showTilesBefore_ = showTiles_;
