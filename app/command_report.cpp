@@ -35,6 +35,8 @@ void addReportCommand(CLI::App& app) {
       ->check(finiteIn(1e-3, 1e5));
   cmd->add_option("--threads", o->sweep.threads, "Worker threads (0 = all)")->check(threadCount());
   cmd->add_flag("--quick", o->quick, "Small smoke run: 2 views, enlargements 1,4,7");
+  cmd->add_flag("--step-only", o->sweep.stepOnly,
+                "Only the step convergence (exact mode against step/16), no enlargement sweep");
   cmd->callback([o] {
     if (o->quick) {
       o->sweep.views = 2;

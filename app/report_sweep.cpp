@@ -173,8 +173,10 @@ ReportResults runReportSweep(Renderer& renderer, const Scene& scene, const Repor
   for (const Variant& v : variants) results.methods.push_back(v.name);
 
   const std::vector<Camera> views = viewsAlongPath(scene.path, o.views);
-  for (const std::string projection : {"perspective", "parallel"})
-    results.projections.push_back(sweepProjection(renderer, projection, views, variants, results.voxelMm, o));
+  if (!o.stepOnly)
+    for (const std::string projection : {"perspective", "parallel"})
+      results.projections.push_back(
+          sweepProjection(renderer, projection, views, variants, results.voxelMm, o));
   sweepStep(renderer, views, o.threads, results);
   return results;
 }

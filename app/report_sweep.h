@@ -15,6 +15,7 @@ struct ReportSweepOptions {
   int threads = 0;  // worker threads, 0 = all
   double parallelWidthMm = 30.0;
   std::vector<double> enlargements{1, 2, 4, 7, 10, 14};
+  bool stepOnly = false;  // only the step convergence (no enlargement sweep)
 };
 
 // `renderer` must hold the scene's volume and transfer function, prepared; the scene's path needs at

@@ -64,7 +64,7 @@ uint32_t GradientBricks::build(size_t index) const {
         // "upper" corner is the voxel itself: clamping stores exactly that.
         const int vx = std::min(bi * brick + x, d.x - 1), vy = std::min(bj * brick + y, d.y - 1);
         const int vz = std::min(bk * brick + z, d.z - 1);
-        centralDifferenceDirection(*volume_, invSpan_, vx, vy, vz, out);
+        shadingGradient(*volume_, invSpan_, vx, vy, vz, out);
       }
   state.store(slot + kFirstSlot, std::memory_order_release);
   return slot + kFirstSlot;

@@ -23,7 +23,7 @@ void GradientVolume::build(const Volume& vol, int threads) {
       for (int z = r.begin(); z != r.end(); ++z)
         for (int y = 0; y < d.y; ++y) {
           int8_t* out = &dirs_[vol.index(0, y, z) * 3];
-          for (int x = 0; x < d.x; ++x, out += 3) centralDifferenceDirection(vol, invSpan, x, y, z, out);
+          for (int x = 0; x < d.x; ++x, out += 3) shadingGradient(vol, invSpan, x, y, z, out);
         }
     });
   });

@@ -1,6 +1,15 @@
 #pragma once
-// Per-voxel gradient directions for shading: central differences in world mm, normalised and stored
-// as int8 x 3 (1.5x the int16 volume's bytes). Built once per volume, and only when a frame shades.
+// Per-voxel gradients for shading, stored as int8 x 3 (1.5x the int16 volume's bytes). Built once per
+// volume, and only when a frame shades.
+//
+// Each voxel holds the gradient of the volume blurred by [1 2 1]/4 on every axis (central differences
+// of the blur, in HU per mm), with its length compressed to 127 |g| / (|g| + kShadingGradientKneeHuPerMm)
+// and its direction kept. So interpolating the eight corners of a sample weights each by its gradient
+// strength: a wall's strong edges dominate the noise-level gradients beside them (which, normalised to
+// full length as before, turned the shading of a noisy wall into a texture the step resolves), and the
+// blur takes most of the voxel noise out of the direction. Both cut the shading's step error
+// (docs/sampling.md).
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -9,31 +18,47 @@
 
 namespace corridor {
 
-// Direction of voxel (x, y, z): central differences (one-sided at the border) in HU per mm, scaled to
-// length 127 and rounded half away from zero; (0, 0, 0) where the volume is flat. invSpan holds
-// 1 / spacing per axis as float. GradientVolume and GradientBricks both store exactly this.
-inline void centralDifferenceDirection(const Volume& vol, const float invSpan[3], int x, int y, int z,
-                                       int8_t out[3]) {
+// Gradient length (HU per mm) stored as half the int8 range: a colon wall's 500-1000 HU/mm keep most of
+// the range, CT noise's few HU/mm after the blur a few units.
+inline constexpr float kShadingGradientKneeHuPerMm = 300.f;
+
+// Shading gradient of voxel (x, y, z) as described above; neighbours beyond the volume repeat its
+// border voxels (an axis of one voxel gets a zero component). invSpan holds 1 / spacing per axis as
+// float. Rounded half away from zero; (0, 0, 0) where the blurred volume is flat. GradientVolume and
+// GradientBricks both store exactly this.
+inline void shadingGradient(const Volume& vol, const float invSpan[3], int x, int y, int z, int8_t out[3]) {
   const glm::ivec3 d = vol.dims;
+  // Offsets of the voxels -2..2 along each axis, clamped to the volume.
+  ptrdiff_t off[3][5];
+  const int at[3] = {x, y, z}, n[3] = {d.x, d.y, d.z};
+  const ptrdiff_t stride[3] = {1, d.x, ptrdiff_t(d.x) * d.y};
+  for (int a = 0; a < 3; ++a)
+    for (int t = -2; t <= 2; ++t)
+      off[a][t + 2] = ptrdiff_t(std::clamp(at[a] + t, 0, n[a] - 1) - at[a]) * stride[a];
   const int16_t* p = vol.hu.data() + vol.index(x, y, z);
-  const ptrdiff_t sy = d.x, sz = ptrdiff_t(d.x) * d.y;
-  const ptrdiff_t xl = x > 0 ? -1 : 0, xh = x + 1 < d.x ? 1 : 0;
-  const ptrdiff_t yl = y > 0 ? -sy : 0, yh = y + 1 < d.y ? sy : 0;
-  const ptrdiff_t zl = z > 0 ? -sz : 0, zh = z + 1 < d.z ? sz : 0;
-  auto factor = [](float inv, int low, int high) {
-    const int n = low + high;
-    return inv / float(n > 0 ? n : 1);
-  };
-  const float fx = factor(invSpan[0], x > 0, x + 1 < d.x), fy = factor(invSpan[1], y > 0, y + 1 < d.y);
-  const float fz = factor(invSpan[2], z > 0, z + 1 < d.z);
-  const float g[3] = {float(int(p[xh]) - int(p[xl])) * fx, float(int(p[yh]) - int(p[yl])) * fy,
-                      float(int(p[zh]) - int(p[zl])) * fz};
+  // Along the axis: [1 2 1] blur then central difference = [-1 -2 0 2 1] over 8 (with the 1/2 of the
+  // central difference); across it: [1 2 1] by [1 2 1] over 16.
+  constexpr int kAlong[5] = {-1, -2, 0, 2, 1}, kAcross[3] = {1, 2, 1};
+  float g[3];
+  for (int a = 0; a < 3; ++a) {
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    int sum = 0;
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) {
+        const int16_t* q = p + off[b][i + 1] + off[c][j + 1];
+        int line = 0;
+        for (int t = 0; t < 5; ++t) line += kAlong[t] * int(q[off[a][t]]);
+        sum += kAcross[i] * kAcross[j] * line;
+      }
+    g[a] = float(sum) * (invSpan[a] / 128.f);  // 8 along x 16 across
+  }
   const float len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
   if (len2 < 1e-6f) {  // flat: no direction, shading falls back to unlit-diffuse
     out[0] = out[1] = out[2] = 0;
     return;
   }
-  const float scale = 127.f / std::sqrt(len2);
+  const float len = std::sqrt(len2);
+  const float scale = 127.f / (len + kShadingGradientKneeHuPerMm);
   for (int a = 0; a < 3; ++a) {
     const float v = g[a] * scale;
     out[a] = int8_t(v >= 0.f ? int(v + 0.5f) : -int(-v + 0.5f));  // round half away from zero

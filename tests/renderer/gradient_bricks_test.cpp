@@ -1,9 +1,13 @@
-// Lazily built gradient bricks hold exactly the eagerly built per-voxel directions.
+// Lazily built gradient bricks hold exactly the eagerly built per-voxel gradients, and those gradients
+// are what shading needs: the blurred volume's direction, with a length that grows with the edge's
+// strength (so a wall outweighs the noise beside it).
 #include "renderer/gradient_bricks.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numeric>
+#include <random>
 #include <thread>
 
 #include "renderer/gradient_volume.h"
@@ -56,6 +60,61 @@ TEST(GradientBricks, LazyBricksEqualTheEagerGradientVolume) {
         }
     EXPECT_EQ(compared, lazy.brickCount() * 125);
   }
+}
+
+// Stored length of a voxel's gradient (int8 units).
+double storedLength(const int8_t* g) {
+  return std::sqrt(double(g[0]) * g[0] + double(g[1]) * g[1] + double(g[2]) * g[2]);
+}
+
+TEST(ShadingGradient, ALinearRampKeepsItsDirectionAndCompressesItsLength) {
+  // HU rising 12 per voxel along (1, 2, 0) at 0.5 x 0.8 x 1 mm: the blur leaves a linear ramp as it is,
+  // so every interior voxel stores the ramp's gradient, 24 HU/mm along x and 30 along y.
+  auto vol = makeVolume({12, 12, 6}, glm::dvec3(0.5, 0.8, 1.0), 0);
+  for (int z = 0; z < 6; ++z)
+    for (int y = 0; y < 12; ++y)
+      for (int x = 0; x < 12; ++x) vol->hu[vol->index(x, y, z)] = int16_t(12 * x + 24 * y - 500);
+  GradientVolume g;
+  g.build(*vol, 1);
+  const double gx = 24.0, gy = 30.0, len = std::hypot(gx, gy);
+  const double stored = 127.0 * len / (len + kShadingGradientKneeHuPerMm);
+  for (int y = 2; y < 10; ++y)
+    for (int x = 2; x < 10; ++x) {
+      const int8_t* v = g.data() + vol->index(x, y, 3) * 3;
+      EXPECT_EQ(int(v[0]), int(std::lround(stored * gx / len))) << x << "," << y;
+      EXPECT_EQ(int(v[1]), int(std::lround(stored * gy / len))) << x << "," << y;
+      EXPECT_EQ(int(v[2]), 0) << "no change along z";
+    }
+}
+
+TEST(ShadingGradient, AWallOutweighsTheNoiseBesideIt) {
+  // Air with CT-like noise (sigma 15 HU) in front of a 40 HU wall at x = 16 with a one-voxel ramp, at
+  // 0.7 mm: the noise's gradients (the old per-voxel directions stored each at full length) must be
+  // small beside the wall's, and the wall's must point along x.
+  auto vol = makeVolume({32, 20, 20}, glm::dvec3(0.7), -1000);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 15.0);
+  for (int z = 0; z < 20; ++z)
+    for (int y = 0; y < 20; ++y)
+      for (int x = 0; x < 32; ++x) {
+        const double wall = std::clamp(double(x) - 15.5, 0.0, 1.0);
+        vol->hu[vol->index(x, y, z)] = int16_t(std::lround(-1000.0 + 1040.0 * wall + noise(rng)));
+      }
+  GradientVolume g;
+  g.build(*vol, 1);
+  double airSum = 0, wallMin = 1e9, worstCos = 1;
+  int air = 0;
+  for (int z = 2; z < 18; ++z)
+    for (int y = 2; y < 18; ++y) {
+      for (int x = 2; x < 10; ++x, ++air) airSum += storedLength(g.data() + vol->index(x, y, z) * 3);
+      const int8_t* w = g.data() + vol->index(16, y, z) * 3;
+      wallMin = std::min(wallMin, storedLength(w));
+      worstCos = std::min(worstCos, double(w[0]) / storedLength(w));
+    }
+  const double airMean = airSum / air;
+  EXPECT_LT(airMean, 5.0) << "noise-level gradients stay short";
+  EXPECT_GT(wallMin, 60.0) << "the wall's edge is long";
+  EXPECT_GT(worstCos, 0.995) << "the wall's direction is its normal despite the noise";
 }
 
 TEST(GradientBricks, OnlyBricksRaysShadeInAreBuilt) {

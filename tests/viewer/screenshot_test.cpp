@@ -185,9 +185,11 @@ TEST(ViewerScreenshot, ProgressiveStillShowsFinishedTilesOverTheFlightFrame) {
         }
     return double(differing) / double((y1 - y0) * (x1 - x0) * 3);
   };
-  EXPECT_LT(rowDiffers(0, 32, 0, 160), 0.001);   // tiles 0..4
-  EXPECT_LT(rowDiffers(32, 64, 0, 64), 0.001);   // tiles 5, 6
-  EXPECT_GT(rowDiffers(64, 120, 0, 160), 0.05);  // not yet: the 40x30 frame, upsampled
+  EXPECT_LT(rowDiffers(0, 32, 0, 160), 0.001);  // tiles 0..4
+  EXPECT_LT(rowDiffers(32, 64, 0, 64), 0.001);  // tiles 5, 6
+  // Not yet: the 40x30 frame, upsampled (4.3 % of channels off by more than 2 since the smoothed shading
+  // gradients, 20x the finished tiles' limit).
+  EXPECT_GT(rowDiffers(64, 120, 0, 160), 0.02);
   expectMatchesBaseline(image, "progressive_still.png");
 }
 
