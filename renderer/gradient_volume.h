@@ -22,6 +22,28 @@ namespace corridor {
 // the range, CT noise's few HU/mm after the blur a few units.
 inline constexpr float kShadingGradientKneeHuPerMm = 300.f;
 
+// The taps per axis, integer: along it, the [1 2 1] blur then the central difference, [-1 -2 0 2 1] (over
+// 8, the central difference's 1/2 included); across it, [1 2 1] by [1 2 1] (over 16).
+inline constexpr int kShadingGradientAlong[5] = {-1, -2, 0, 2, 1}, kShadingGradientAcross[3] = {1, 2, 1};
+
+// The stored form of a gradient from its integer tap sums per axis (in HU, before the 1/128 and the
+// spacing): direction kept, length compressed, rounded half away from zero; (0, 0, 0) where flat.
+inline void storeShadingGradient(const int sum[3], const float invSpan[3], int8_t out[3]) {
+  float g[3];
+  for (int a = 0; a < 3; ++a) g[a] = float(sum[a]) * (invSpan[a] / 128.f);
+  const float len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+  if (len2 < 1e-6f) {  // flat: no direction, shading falls back to unlit-diffuse
+    out[0] = out[1] = out[2] = 0;
+    return;
+  }
+  const float len = std::sqrt(len2);
+  const float scale = 127.f / (len + kShadingGradientKneeHuPerMm);
+  for (int a = 0; a < 3; ++a) {
+    const float v = g[a] * scale;
+    out[a] = int8_t(v >= 0.f ? int(v + 0.5f) : -int(-v + 0.5f));
+  }
+}
+
 // Shading gradient of voxel (x, y, z) as described above; neighbours beyond the volume repeat its
 // border voxels (an axis of one voxel gets a zero component). invSpan holds 1 / spacing per axis as
 // float. Rounded half away from zero; (0, 0, 0) where the blurred volume is flat. GradientVolume and
@@ -36,33 +58,19 @@ inline void shadingGradient(const Volume& vol, const float invSpan[3], int x, in
     for (int t = -2; t <= 2; ++t)
       off[a][t + 2] = ptrdiff_t(std::clamp(at[a] + t, 0, n[a] - 1) - at[a]) * stride[a];
   const int16_t* p = vol.hu.data() + vol.index(x, y, z);
-  // Along the axis: [1 2 1] blur then central difference = [-1 -2 0 2 1] over 8 (with the 1/2 of the
-  // central difference); across it: [1 2 1] by [1 2 1] over 16.
-  constexpr int kAlong[5] = {-1, -2, 0, 2, 1}, kAcross[3] = {1, 2, 1};
-  float g[3];
+  int sum[3];
   for (int a = 0; a < 3; ++a) {
     const int b = (a + 1) % 3, c = (a + 2) % 3;
-    int sum = 0;
+    sum[a] = 0;
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 3; ++i) {
         const int16_t* q = p + off[b][i + 1] + off[c][j + 1];
         int line = 0;
-        for (int t = 0; t < 5; ++t) line += kAlong[t] * int(q[off[a][t]]);
-        sum += kAcross[i] * kAcross[j] * line;
+        for (int t = 0; t < 5; ++t) line += kShadingGradientAlong[t] * int(q[off[a][t]]);
+        sum[a] += kShadingGradientAcross[i] * kShadingGradientAcross[j] * line;
       }
-    g[a] = float(sum) * (invSpan[a] / 128.f);  // 8 along x 16 across
   }
-  const float len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-  if (len2 < 1e-6f) {  // flat: no direction, shading falls back to unlit-diffuse
-    out[0] = out[1] = out[2] = 0;
-    return;
-  }
-  const float len = std::sqrt(len2);
-  const float scale = 127.f / (len + kShadingGradientKneeHuPerMm);
-  for (int a = 0; a < 3; ++a) {
-    const float v = g[a] * scale;
-    out[a] = int8_t(v >= 0.f ? int(v + 0.5f) : -int(-v + 0.5f));  // round half away from zero
-  }
+  storeShadingGradient(sum, invSpan, out);
 }
 
 // The eager form: every voxel, built in parallel. The renderer shades from GradientBricks, built
