@@ -23,6 +23,10 @@ set_tests_properties(cli.report_quick PROPERTIES LABELS "cli;report" FIXTURES_SE
 add_test(NAME cli.report_folder COMMAND ${CMAKE_COMMAND} -DDIR=${CLI_OUT}/report
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_report_folder.cmake)
 set_tests_properties(cli.report_folder PROPERTIES LABELS "cli;report" FIXTURES_REQUIRED report_folder)
+# --step-only: the step convergence alone, no enlargement sweep (which prints a line per point measured).
+corridor_cli_test(cli.report_step_only 0 "report written to" report --phantom colon --dims 64x40x52 --views 2
+  --step-only -o ${CLI_OUT}/report_step_only)
+set_tests_properties(cli.report_step_only PROPERTIES LABELS "cli;report" FAIL_REGULAR_EXPRESSION "enlargement .* measured")
 # flythrough: three frames from the path's start to its end; `sh -c` so the exit status is checked too.
 # The scene module's follower (the viewer's autopilot) flies, with or without the viewer built, and
 # each frame reports its arc length along the path.
