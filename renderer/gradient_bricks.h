@@ -1,5 +1,5 @@
 #pragma once
-// Shading directions built lazily, one brick at a time, by the ray that first needs them. A brick is
+// Shading gradients built lazily, one brick at a time, by the ray that first needs them. A brick is
 // the 4x4x4 cells of CellGrid's bricks; it stores the 5x5x5 voxels those cells' corners touch (the
 // upper face is the next brick's lower face, stored twice), each as GradientVolume stores it, so a
 // sample's eight corners lie in the brick of its cell. Only bricks that rays shade in are built: about
