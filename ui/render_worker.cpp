@@ -2,11 +2,20 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <glm/geometric.hpp>
 
 #include "renderer/renderer.h"
 
 namespace corridor::ui {
+
+namespace {
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+}
+}  // namespace
 
 double steadyNowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -201,7 +210,9 @@ void RenderWorker::run() {
     RenderSettings settings = request.settings;
     const bool unshadedStandIn = settings.shading && !gradientsReady_;
     if (unshadedStandIn) settings.shading = false;
+    const double cpuStartMs = threadCpuMs();
     bool complete = renderer.render(request.camera, settings, *image, stats, nullptr, control);
+    const double workerCpuMs = threadCpuMs() - cpuStartMs;
     std::shared_ptr<const CellGrid> newCells;
     uint64_t hash = request.tf.opacityHash();
     if (hash != classifiedFor) {
@@ -218,6 +229,7 @@ void RenderWorker::run() {
       latest_.idleBeforeMs = idleBeforeMs;
       latest_.requestWaitMs = requestWaitMs;
       latest_.publishedAtS = steadyNowS();
+      latest_.workerCpuMs = workerCpuMs;
       ++latest_.serial;
     }
     if (unshadedStandIn && complete) {

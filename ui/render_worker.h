@@ -75,6 +75,10 @@ struct FinishedFrame {
   // was published (steadyNowS).
   double idleBeforeMs = 0, requestWaitMs = 0;
   double publishedAtS = 0;
+  // CPU time the worker thread spent in the render call (CLOCK_THREAD_CPUTIME_ID; the render's other
+  // threads not included), ms: set against stats.ms it says whether a slow frame did more work or
+  // waited for a core.
+  double workerCpuMs = 0;
 };
 
 // Seconds on std::chrono::steady_clock: the clock of FinishedFrame's timings.

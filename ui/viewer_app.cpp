@@ -474,6 +474,8 @@ void ViewerApp::notePictureShown(double nowS, bool flying) {
       ++report_.flyingPictures;
       report_.flyingScales.push_back(r.scale);
       report_.flyingRenderMs.push_back(ms);
+      report_.flyingWorkerCpuMs.push_back(shown_.workerCpuMs);
+      report_.flyingSamplesPerRay.push_back(shown_.stats.samplesPerRay());
       report_.flyingWorkerIdleMs.push_back(shown_.idleBeforeMs);
       report_.flyingRequestWaitMs.push_back(shown_.requestWaitMs);
       report_.flyingPickupMs.push_back(1000.0 * std::max(0.0, steadyNowS() - shown_.publishedAtS));

@@ -81,6 +81,8 @@ std::string ViewerReport::summary() const {
       << " ms (+ UI pickup " << medianOf(flyingPickupMs) << " ms); request age at start "
       << medianOf(flyingRequestWaitMs) << " ms; window draw + swap " << medianOf(flyingPresentMs)
       << " ms (UI thread CPU " << medianOf(flyingPresentCpuMs) << " ms)\n";
+  out << "flying render (medians): worker thread CPU " << medianOf(flyingWorkerCpuMs) << " ms of "
+      << medianOf(flyingRenderMs) << " ms; " << medianOf(flyingSamplesPerRay) << " samples per ray\n";
   out << "still: camera stopped -> complete full-resolution frame on screen "
       << 1000.0 * medianOf(stopToSharpS) << " ms median, " << 1000.0 * maxOf(stopToSharpS) << " ms max over "
       << stopToSharpS.size() << " stops (" << stopsLeftUnsharp << " more left before sharp); "
@@ -121,7 +123,9 @@ std::string ViewerReport::json() const {
       << ", \"pickup_ms_median\": " << number(medianOf(flyingPickupMs))
       << ", \"request_age_ms_median\": " << number(medianOf(flyingRequestWaitMs))
       << ", \"present_ms_median\": " << number(medianOf(flyingPresentMs))
-      << ", \"present_cpu_ms_median\": " << number(medianOf(flyingPresentCpuMs)) << "},\n";
+      << ", \"present_cpu_ms_median\": " << number(medianOf(flyingPresentCpuMs))
+      << ", \"render_worker_cpu_ms_median\": " << number(medianOf(flyingWorkerCpuMs))
+      << ", \"samples_per_ray_median\": " << number(medianOf(flyingSamplesPerRay)) << "},\n";
   out << "  \"still\": {\"stop_to_sharp_ms_median\": "
       << (stopToSharpS.empty() ? "null" : number(1000.0 * medianOf(stopToSharpS)))
       << ", \"stop_to_sharp_ms_max\": "

@@ -25,6 +25,10 @@ struct ViewerReport {
   // the flight picture before (same flight); and each window draw + swap while flying.
   std::vector<double> flyingRenderMs, flyingWorkerIdleMs, flyingRequestWaitMs, flyingPickupMs;
   std::vector<double> flyingIntervalMs, flyingPresentMs;
+  // Of each of those flight pictures: the render worker thread's CPU time in the render (the render's
+  // other threads not included), and the samples integrated per ray (the cast's work, as bench
+  // --only prints it).
+  std::vector<double> flyingWorkerCpuMs, flyingSamplesPerRay;
   // The UI thread's CPU time over each of those draws + swaps (with LP_NUM_THREADS=0, llvmpipe
   // rasterises on that thread, so this is the whole CPU cost of a present).
   std::vector<double> flyingPresentCpuMs;

@@ -96,6 +96,34 @@ FrameRequest flightFrame(const ViewerScene& scene) {
   return r;
 }
 
+// The worker thread's CPU time in a render (the report's render_worker_cpu_ms) is measured on that
+// thread: with one render thread it is the render's own work, so it is positive and cannot exceed the
+// render's wall time (a thread runs at most all of the time), and a frame four times the pixels costs
+// more of it.
+TEST(RenderWorkerTiming, WorkerCpuIsTheRenderThreadsOwnTime) {
+  ViewerScene scene = makeSmallColonScene();
+  RenderWorker worker(scene.volume, scene.tf);
+  auto cpuOf = [&](int width, int height) {
+    FrameRequest r;
+    r.camera = scene.startCamera;
+    r.tf = scene.tf;
+    r.settings.mode = RenderMode::Basic;  // no skipping: the work grows with the pixels
+    r.settings.width = width;
+    r.settings.height = height;
+    r.settings.threads = 1;
+    worker.submit(r);
+    worker.waitIdle();
+    FinishedFrame f = worker.latest();
+    EXPECT_TRUE(f.image);
+    EXPECT_GT(f.workerCpuMs, 0.0);
+    EXPECT_LE(f.workerCpuMs, f.stats.ms + 1.0) << "CPU of one thread beyond the render's wall time";
+    return f.workerCpuMs;
+  };
+  const double small = cpuOf(40, 30);
+  const double large = cpuOf(160, 120);
+  EXPECT_GT(large, 2.0 * small) << "16x the rays cost " << large << " against " << small << " ms";
+}
+
 TEST(FlightPrediction, CarriesTheCameraOnAlongItsRatesWithinTheHorizon) {
   ViewerScene scene = makeSmallColonScene();
   FrameRequest r = flightFrame(scene);

@@ -26,6 +26,8 @@ TEST(ViewerReport, FlightPictureTimingsAreReportedAsMedians) {
   report.flyingRequestWaitMs = {2, 2, 7};
   report.flyingPresentMs = {11, 13, 12};
   report.flyingPresentCpuMs = {5, 9, 6};
+  report.flyingWorkerCpuMs = {8, 12, 10};
+  report.flyingSamplesPerRay = {14.5, 22.0, 13.0};
   std::string json = report.json();
   EXPECT_DOUBLE_EQ(numberAfter(json, "interval_ms_median"), 40.0);
   EXPECT_DOUBLE_EQ(numberAfter(json, "render_ms_median"), 25.0);
@@ -34,8 +36,12 @@ TEST(ViewerReport, FlightPictureTimingsAreReportedAsMedians) {
   EXPECT_DOUBLE_EQ(numberAfter(json, "request_age_ms_median"), 2.0);
   EXPECT_DOUBLE_EQ(numberAfter(json, "present_ms_median"), 12.0);
   EXPECT_DOUBLE_EQ(numberAfter(json, "present_cpu_ms_median"), 6.0);
+  EXPECT_DOUBLE_EQ(numberAfter(json, "render_worker_cpu_ms_median"), 10.0);
+  EXPECT_DOUBLE_EQ(numberAfter(json, "samples_per_ray_median"), 14.5);
   std::string summary = report.summary();
   EXPECT_NE(summary.find("interval 40.0 ms = render 25.0 ms + worker idle 1.0 ms"), std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("worker thread CPU 10.0 ms of 25.0 ms; 14.5 samples per ray"), std::string::npos)
       << summary;
 }
 
