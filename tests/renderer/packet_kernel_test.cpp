@@ -7,6 +7,7 @@
 #include <set>
 #include <string>
 
+#include "frame_compare.h"
 #include "io/scene/phantom_colon.h"
 #include "renderer/gradient_bricks.h"
 #include "renderer/ray_packets.h"
@@ -56,6 +57,25 @@ TransferFunction randomTransferFunction(std::mt19937& rng) {
   return TransferFunction(points);
 }
 
+// A random blob volume classified under a random transfer function, with lazy gradient bricks: what
+// the kernels' Grid points into.
+struct ClassifiedScene {
+  std::shared_ptr<Volume> volume;
+  TransferLut lut;
+  CellGrid cells;
+  GradientBricks gradients;
+};
+
+std::unique_ptr<ClassifiedScene> classifiedRandomScene(uint32_t seed, glm::ivec3 dims, glm::dvec3 spacing,
+                                                       std::mt19937& rng) {
+  auto scene = std::make_unique<ClassifiedScene>();
+  scene->volume = makeRandomBlobs(seed, dims, spacing);
+  scene->lut.build(randomTransferFunction(rng), 0.35);
+  scene->cells.classify(*scene->volume, scene->lut, 1);
+  scene->gradients.reset(scene->volume.get());
+  return scene;
+}
+
 // A ray in voxel coordinates as Renderer sets them up, but from anywhere in (and a little around) the
 // volume, some along axes, with random steps, lengths and start samples.
 Ray randomRay(std::mt19937& rng, const Volume& vol, int64_t& k0) {
@@ -95,15 +115,10 @@ TEST(PacketKernels, EqualScalarKernelsOnRandomVolumesFunctionsAndRays) {
     ASSERT_LE(width, kernels::kMaxPacketLanes);
     for (int scene = 0; scene < 4; ++scene) {
       const glm::ivec3 dims = scene == 3 ? glm::ivec3(2, 9, 33) : glm::ivec3(28 + scene * 7, 21, 25 - scene);
-      auto vol = makeRandomBlobs(uint32_t(100 + scene), dims, glm::dvec3(0.7, 0.9, 1.1 - 0.2 * scene));
-      const TransferFunction tf = randomTransferFunction(rng);
-      TransferLut lut;
-      lut.build(tf, 0.35);
-      CellGrid cells;
-      cells.classify(*vol, lut, 1);
-      GradientBricks gradients;
-      gradients.reset(vol.get());
-      const Grid g = kernels::makeGrid(*vol, cells, lut, &gradients);
+      const auto scn =
+          classifiedRandomScene(uint32_t(100 + scene), dims, glm::dvec3(0.7, 0.9, 1.1 - 0.2 * scene), rng);
+      const Volume* vol = scn->volume.get();
+      const Grid g = kernels::makeGrid(*vol, scn->cells, scn->lut, &scn->gradients);
       ASSERT_TRUE(kernels::packetsSupport(g));
       const kernels::Shading sh{0.98f};
       for (bool skipping : {false, true})
@@ -171,14 +186,12 @@ TEST(PacketKernels, CheckPolicyKeepsExactEqualToBasic) {
   forEachTarget([&] {
     const int width = kernels::packetWidth();
     for (int scene = 0; scene < 3; ++scene) {
-      auto vol = makeRandomBlobs(uint32_t(300 + scene), glm::ivec3(30, 24, 26), glm::dvec3(0.8, 0.8, 1.0));
-      const TransferFunction tf = randomTransferFunction(rng);
-      TransferLut lut;
-      lut.build(tf, 0.35);
-      CellGrid cells;
-      cells.classify(*vol, lut, 1);
-      GradientBricks gradients;
-      gradients.reset(vol.get());
+      const auto scn = classifiedRandomScene(uint32_t(300 + scene), glm::ivec3(30, 24, 26),
+                                             glm::dvec3(0.8, 0.8, 1.0), rng);
+      const Volume* vol = scn->volume.get();
+      const TransferLut& lut = scn->lut;
+      const CellGrid& cells = scn->cells;
+      GradientBricks& gradients = scn->gradients;
       const Grid every = [&] {
         Grid g = kernels::makeGrid(*vol, cells, lut, &gradients);
         g.uncheckedSamples = 0;
@@ -246,36 +259,6 @@ struct PacketPhantom : ::testing::Test {
 };
 std::shared_ptr<ColonPhantom> PacketPhantom::phantom;
 
-Image renderFrame(Renderer& r, const Camera& cam, RenderMode mode, bool packets, bool shade,
-                  FrameStats& stats, const Image* oracle = nullptr) {
-  RenderSettings s;
-  s.mode = mode;
-  s.width = 72;
-  s.height = 56;
-  s.shading = shade;
-  s.packets = packets;
-  Image img;
-  r.render(cam, s, img, stats, oracle);
-  return img;
-}
-
-void expectSameFrame(const Image& a, const FrameStats& sa, const Image& b, const FrameStats& sb,
-                     const char* what) {
-  EXPECT_EQ(a.rgba, b.rgba) << what;
-  for (size_t i = 0; i < a.depth.size(); ++i)
-    if (!(a.depth[i] == b.depth[i] || (std::isinf(a.depth[i]) && std::isinf(b.depth[i])))) {
-      ADD_FAILURE() << what << ": depth differs at pixel " << i;
-      break;
-    }
-  EXPECT_EQ(sa.samples, sb.samples) << what;
-  EXPECT_EQ(sa.shadedSamples, sb.shadedSamples) << what;
-  EXPECT_EQ(sa.colourLookups, sb.colourLookups) << what;
-  EXPECT_EQ(sa.cellChecks, sb.cellChecks) << what;
-  EXPECT_EQ(sa.brickLeaps, sb.brickLeaps) << what;
-  EXPECT_EQ(sa.cellsProjected, sb.cellsProjected) << what;
-  EXPECT_EQ(sa.raysTraversedSpace, sb.raysTraversedSpace) << what;
-}
-
 // Every mode gives the same image and counters with and without packets, and exact equals basic, on
 // every target.
 TEST_F(PacketPhantom, EveryModeIdenticalWithAndWithoutPacketsOnEveryTarget) {
@@ -290,13 +273,17 @@ TEST_F(PacketPhantom, EveryModeIdenticalWithAndWithoutPacketsOnEveryTarget) {
             parallel ? parallelLookAt(path[i], path[i + 5], 30.0) : perspectiveLookAt(path[i], path[i + 5]);
         for (bool shade : {true, false}) {
           FrameStats s1, s2;
-          const Image basicScalar = renderFrame(r, cam, RenderMode::Basic, false, shade, s1);
-          const Image basic = renderFrame(r, cam, RenderMode::Basic, true, shade, s2);
+          const Image basicScalar =
+              renderSmallFrame(r, cam, RenderMode::Basic, 72, 56, {.packets = false, .shade = shade}, s1);
+          const Image basic =
+              renderSmallFrame(r, cam, RenderMode::Basic, 72, 56, {.packets = true, .shade = shade}, s2);
           expectSameFrame(basic, s2, basicScalar, s1, "basic");
           for (RenderMode mode : {RenderMode::Exact, RenderMode::Preview, RenderMode::Oracle}) {
             FrameStats a, b;
-            const Image scalar = renderFrame(r, cam, mode, false, shade, a, &basic);
-            const Image packed = renderFrame(r, cam, mode, true, shade, b, &basic);
+            const Image scalar =
+                renderSmallFrame(r, cam, mode, 72, 56, {.packets = false, .shade = shade}, a, &basic);
+            const Image packed =
+                renderSmallFrame(r, cam, mode, 72, 56, {.packets = true, .shade = shade}, b, &basic);
             expectSameFrame(packed, b, scalar, a, toString(mode));
             if (mode != RenderMode::Preview) {
               EXPECT_EQ(packed.rgba, basic.rgba) << toString(mode) << " vs basic";

@@ -8,6 +8,7 @@
 #include <glm/common.hpp>
 #include <random>
 
+#include "frame_compare.h"
 #include "renderer/ray_kernels.h"
 #include "renderer/ray_packets.h"
 #include "test_scenes.h"
@@ -115,36 +116,6 @@ TEST(SampleBricks, KernelsReadTheLinearVolumesSamplesFromBricks) {
   }
 }
 
-Image renderOnce(Renderer& r, const Camera& cam, RenderMode mode, bool bricked, bool packets,
-                 FrameStats& stats, const Image* oracle = nullptr) {
-  RenderSettings s;
-  s.mode = mode;
-  s.width = 64;
-  s.height = 48;
-  s.brickedSamples = bricked;
-  s.packets = packets;
-  Image img;
-  r.render(cam, s, img, stats, oracle);
-  return img;
-}
-
-void expectSameFrame(const Image& a, const FrameStats& sa, const Image& b, const FrameStats& sb,
-                     const std::string& what) {
-  EXPECT_EQ(a.rgba, b.rgba) << what;
-  ASSERT_EQ(a.depth.size(), b.depth.size()) << what;
-  for (size_t i = 0; i < a.depth.size(); ++i)
-    if (!(a.depth[i] == b.depth[i] || (std::isinf(a.depth[i]) && std::isinf(b.depth[i])))) {
-      ADD_FAILURE() << what << ": depth differs at pixel " << i;
-      break;
-    }
-  EXPECT_EQ(sa.samples, sb.samples) << what;
-  EXPECT_EQ(sa.shadedSamples, sb.shadedSamples) << what;
-  EXPECT_EQ(sa.colourLookups, sb.colourLookups) << what;
-  EXPECT_EQ(sa.cellChecks, sb.cellChecks) << what;
-  EXPECT_EQ(sa.brickLeaps, sb.brickLeaps) << what;
-  EXPECT_EQ(sa.cellsProjected, sb.cellsProjected) << what;
-}
-
 // Every mode, scalar and packets on every dispatch target: the bricked layout gives the linear
 // layout's image and counters, and exact on bricks equals basic on the linear volume.
 TEST(SampleBricks, EveryModeRendersTheSameFrameFromBricks) {
@@ -164,14 +135,17 @@ TEST(SampleBricks, EveryModeRendersTheSameFrameFromBricks) {
       SCOPED_TRACE(kernels::packetTargetName());
       for (const Camera& cam : cams) {
         FrameStats basicStats;
-        const Image basic = renderOnce(r, cam, RenderMode::Basic, false, true, basicStats);
+        const Image basic = renderSmallFrame(r, cam, RenderMode::Basic, 64, 48,
+                                             {.packets = true, .bricked = false}, basicStats);
         ASSERT_GT(basicStats.colourLookups, 0u) << "the view must see tissue";
         for (RenderMode mode :
              {RenderMode::Basic, RenderMode::Exact, RenderMode::Preview, RenderMode::Oracle})
           for (bool packets : {false, true}) {
             FrameStats linearStats, brickStats;
-            const Image linear = renderOnce(r, cam, mode, false, packets, linearStats, &basic);
-            const Image bricked = renderOnce(r, cam, mode, true, packets, brickStats, &basic);
+            const Image linear = renderSmallFrame(
+                r, cam, mode, 64, 48, {.packets = packets, .bricked = false}, linearStats, &basic);
+            const Image bricked = renderSmallFrame(r, cam, mode, 64, 48,
+                                                   {.packets = packets, .bricked = true}, brickStats, &basic);
             expectSameFrame(bricked, brickStats, linear, linearStats,
                             std::string(toString(mode)) + (packets ? " packets" : " scalar"));
             if (mode == RenderMode::Exact) {
@@ -192,15 +166,15 @@ TEST(SampleBricks, LaidOutOncePerVolume) {
   r.setTransferFunction(TransferFunction::colonoscopyPreset());
   const Camera cam = perspectiveLookAt(glm::dvec3(10, 10, 10), glm::dvec3(19, 20, 21));
   FrameStats linear, first, second, renewed;
-  renderOnce(r, cam, RenderMode::Exact, false, true, linear);
-  renderOnce(r, cam, RenderMode::Exact, true, true, first);
-  renderOnce(r, cam, RenderMode::Exact, true, true, second);
+  renderSmallFrame(r, cam, RenderMode::Exact, 64, 48, {.packets = true, .bricked = false}, linear);
+  renderSmallFrame(r, cam, RenderMode::Exact, 64, 48, {.packets = true, .bricked = true}, first);
+  renderSmallFrame(r, cam, RenderMode::Exact, 64, 48, {.packets = true, .bricked = true}, second);
   EXPECT_EQ(linear.sampleBricksMs, 0.0) << "the linear layout builds nothing";
   EXPECT_GT(first.sampleBricksMs, 0.0);
   EXPECT_EQ(second.sampleBricksMs, 0.0);
   r.setVolume(makeRandomBlobs(4, {20, 21, 22}, glm::dvec3(1.0)));
   EXPECT_GT(r.prepareSampleBricks(1), 0.0) << "a new volume is laid out again";
-  renderOnce(r, cam, RenderMode::Exact, true, true, renewed);
+  renderSmallFrame(r, cam, RenderMode::Exact, 64, 48, {.packets = true, .bricked = true}, renewed);
   EXPECT_EQ(renewed.sampleBricksMs, 0.0) << "prepareSampleBricks did it";
 }
 

@@ -57,6 +57,27 @@ inline Camera parallelLookAt(glm::dvec3 eye, glm::dvec3 target, double widthMm) 
   return c;
 }
 
+// What a kernel-equivalence test varies between two renders of the same view.
+struct FrameOptions {
+  bool packets = true;
+  bool shade = true;
+  bool bricked = false;  // RenderSettings::brickedSamples
+};
+
+inline Image renderSmallFrame(Renderer& r, const Camera& cam, RenderMode mode, int w, int h, FrameOptions o,
+                              FrameStats& stats, const Image* oracle = nullptr) {
+  RenderSettings s;
+  s.mode = mode;
+  s.width = w;
+  s.height = h;
+  s.packets = o.packets;
+  s.shading = o.shade;
+  s.brickedSamples = o.bricked;
+  Image img;
+  r.render(cam, s, img, stats, oracle);
+  return img;
+}
+
 inline Image renderWith(Renderer& r, const Camera& cam, RenderMode mode, int w, int h, bool shade = true,
                         int threads = 0, FrameStats* statsOut = nullptr, const Image* oracle = nullptr) {
   RenderSettings s;
