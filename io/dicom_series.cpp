@@ -261,6 +261,8 @@ class DicomWalk {
       at = value + length;
     }
     if (inItem) bad("an item has no delimiter");
+    // Fewer than 8 bytes left: an element header cut off (GDCM asserts on it; a fuzz finding).
+    if (at != end) bad("the file ends inside an element header (" + std::to_string(end - at) + " bytes)");
     return end;
   }
 

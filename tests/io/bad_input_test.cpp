@@ -110,6 +110,11 @@ TEST(BadInput, DirectoriesWithoutDicom) {
   testing::writeBytes(dir.file("text/a.txt"), "hello");
   testing::writeBytes(dir.file("text/b.dcm"), std::string(200, 'x'));
   expectRefused(dir.file("text"), "no DICOM image files");
+  // A fuzz finding: five bytes, an element tag and half a length, walked as a bare implicit-VR data
+  // set; GDCM's scanner asserts (aborts) on the cut-off header, so the walk must skip the file.
+  std::filesystem::create_directory(dir.file("cut"));
+  testing::writeBytes(dir.file("cut/s0.dcm"), std::string("\x02\x00\x00\x00\x00", 5));
+  expectRefused(dir.file("cut"), "no DICOM image files");
 }
 
 TEST(BadInput, TruncatedAndMismatchedPayload) {
