@@ -4,7 +4,7 @@
 // own sample index and performs the same IEEE operations, in the same order, as the scalar kernel
 // (no FMA, no approximate reciprocal, -ffp-contract=off), so a ray's colour, depth and counters are
 // bit-identical whichever kernel integrates it. The instruction set is chosen at run time (Google
-// Highway): EMU128 (any x86-64), SSE4 (4 lanes), AVX2 and AVX-512 (8 lanes).
+// Highway): EMU128 (any x86-64), SSE4 (4 lanes), AVX2 (8 lanes) and AVX-512 (16 lanes).
 #include <cstdint>
 #include <vector>
 
@@ -14,7 +14,7 @@
 namespace corridor::kernels {
 
 // Upper bound on packetWidth() for every target.
-constexpr int kMaxPacketLanes = 8;
+constexpr int kMaxPacketLanes = 16;
 
 // True when the grid's index arithmetic fits the packets' 32-bit lanes (volumes below about 700 million
 // voxels) and each voxel has an x neighbour (dims.x > 1); otherwise rays stay on the scalar kernels.
