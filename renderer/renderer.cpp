@@ -22,6 +22,7 @@
 #include "renderer/gradient_bricks.h"
 #include "renderer/ray_kernels.h"
 #include "renderer/ray_packets.h"
+#include "renderer/ray_setup.h"
 #include "renderer/sample_bricks.h"
 
 namespace corridor {
@@ -77,27 +78,6 @@ struct VoxelBox {
   }
 };
 
-// Slab test of a voxel-space ray against a box; returns false when it misses. inv gets 1/d per axis
-// (infinite on axes the ray does not move along), which the kernels reuse for their own slab tests.
-bool clipToBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& lo, const glm::dvec3& hi,
-               double& t0, double& t1, glm::dvec3& inv) {
-  t0 = 0.0;
-  t1 = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < 3; ++a) {
-    if (d[a] == 0.0) {
-      inv[a] = std::numeric_limits<double>::infinity();
-      if (o[a] < lo[a] || o[a] > hi[a]) return false;
-      continue;
-    }
-    inv[a] = 1.0 / d[a];
-    double ta = (lo[a] - o[a]) * inv[a], tb = (hi[a] - o[a]) * inv[a];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-  }
-  return t0 <= t1;
-}
-
 struct FrameContext {
   const Volume* volume;
   CameraFrame frame;
@@ -118,36 +98,7 @@ struct FrameContext {
   int tilesX, tilesY;
   int packetLanes;  // rays per SIMD packet; 0: every ray on the scalar kernels
 
-  // Per-frame constant for setupRay: rays go to voxel units by multiplying, not dividing, per pixel.
-  glm::dvec3 invSpacing{1.0};
-
-  // Voxel-space ray through pixel (px, py)'s centre before clipping; dirWorld is unit length.
-  void voxelRay(int px, int py, glm::dvec3& o, glm::dvec3& d, glm::dvec3& dirWorld) const {
-    glm::dvec3 ow;
-    frame.ray(px + 0.5, py + 0.5, ow, dirWorld);
-    o = (ow - volume->origin) * invSpacing;
-    d = dirWorld * invSpacing;
-  }
-
-  bool setupRay(int px, int py, Ray& r) const {
-    glm::dvec3 o, d, dw;
-    voxelRay(px, py, o, d, dw);
-    double t0, t1;
-    glm::dvec3 inv;
-    if (!clipToBox(o, d, box.lo, box.hi, t0, t1, inv)) return false;
-    double n = std::floor((t1 - t0) * invStep) + 1.0;
-    if (!(n >= 1.0)) return false;
-    glm::dvec3 e = o + t0 * d;
-    r.ox = float(e.x), r.oy = float(e.y), r.oz = float(e.z);
-    r.dx = float(d.x), r.dy = float(d.y), r.dz = float(d.z);
-    r.idx = float(inv.x), r.idy = float(inv.y), r.idz = float(inv.z);
-    r.step = float(step);
-    r.invStep = float(invStep);
-    r.lx = float(-dw.x), r.ly = float(-dw.y), r.lz = float(-dw.z);
-    r.tEnter = t0;
-    r.count = int64_t(std::min(n, 1e12));
-    return true;
-  }
+  RaySetup raySetup;  // the frame, the volume's placement and the box, for setupRayRow
 };
 
 void writePixel(Image& out, size_t pix, const Accum& acc, float* entryOut) {
@@ -203,13 +154,11 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
     queue.size = 0;
   };
 
-  // A row's rays are set up first, in a loop of their own: their divisions and square roots then
-  // overlap from pixel to pixel instead of waiting behind each pixel's start logic.
+  // A row's rays are set up first, in SIMD (setupRayRow gives setupRay's rays bit for bit).
   std::vector<Ray> rowRays(size_t(rect.x1 - rect.x0));
   std::vector<uint8_t> rowHits(rowRays.size());
   for (int py = rect.y0; py < rect.y1; ++py) {
-    for (int px = rect.x0; px < rect.x1; ++px)
-      rowHits[size_t(px - rect.x0)] = fc.setupRay(px, py, rowRays[size_t(px - rect.x0)]);
+    setupRayRow(fc.raySetup, py, rect.x0, rect.x1 - rect.x0, rowRays.data(), rowHits.data());
     for (int px = rect.x0; px < rect.x1; ++px) {
       const size_t pix = size_t(py) * size_t(out.width) + size_t(px);
       ++local.raysCast;
@@ -488,7 +437,13 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .tilesX = (w + tileSize - 1) / tileSize,
                   .tilesY = (h + tileSize - 1) / tileSize,
                   .packetLanes = 0,
-                  .invSpacing = 1.0 / vol.spacing};
+                  .raySetup = RaySetup{.frame = frame,
+                                       .volumeOrigin = vol.origin,
+                                       .invSpacing = 1.0 / vol.spacing,
+                                       .boxLo = VoxelBox(vol.dims).lo,
+                                       .boxHi = VoxelBox(vol.dims).hi,
+                                       .step = step,
+                                       .invStep = 1.0 / step}};
   std::optional<CorridorFrame> corridorFrame;
   if (fc.corridor) {
     corridorFrame.emplace(fc.frame, vol, fc.box.lo, fc.box.hi, settings.corridor);

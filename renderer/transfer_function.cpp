@@ -473,7 +473,7 @@ void TransferLut::build(const TransferFunction& tf, double stepMm, int threads) 
 }
 
 uint16_t TableHalf::encode(float x) {
-  if (!(x >= 0x1p-30f)) return 0;  // zero, NaN and what the format cannot hold
+  if (!(x >= 0x1p-30f)) return 0;       // zero, NaN and what the format cannot hold
   const float rebiased = x * 0x1p-96f;  // a normal float with exponent field 1..31 below 2: exact
   uint32_t bits;
   std::memcpy(&bits, &rebiased, sizeof bits);

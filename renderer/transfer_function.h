@@ -79,9 +79,9 @@ struct TransferLut {
   // Per node pair, where along the segment (0 front .. 1 back) its colour comes from: the centroid of
   // its contribution, 0.5 where it is transparent. Shading is evaluated there.
   std::vector<float> segmentCentres;
-  // The same two tables as the ray packets read them, in 16-bit floats (TableHalf below; every value lies in [0, 1]): word
-  // segmentPairs[(i * kSegmentNodes + j) * 4 + c] holds channel c (alpha, red, green, blue) of node pair
-  // (i, j) in its low half and of (i, j + 1) in its high half, the two nodes of one bilinear row;
+  // The same two tables as the ray packets read them, in 16-bit floats (TableHalf below; every value lies in
+  // [0, 1]): word segmentPairs[(i * kSegmentNodes + j) * 4 + c] holds channel c (alpha, red, green, blue) of
+  // node pair (i, j) in its low half and of (i, j + 1) in its high half, the two nodes of one bilinear row;
   // segmentCentrePairs[i * kSegmentNodes + j] likewise. `segments` and `segmentCentres` hold exactly
   // the floats these halves decode to, so scalar and packet kernels read the same numbers.
   std::vector<uint32_t> segmentPairs;
