@@ -30,6 +30,7 @@ struct ViewerCommandOptions {
   int delayMs = 20;
   bool flightPrediction = false;
   bool noPanelCache = false;
+  int tilePresentMs = 250;
   std::string scriptPath;
   double seconds = 0;
   std::string grabPath;
@@ -66,6 +67,11 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
                "Render the next flight picture ahead, while the window draws the last (docs/viewer.md)");
   cmd.add_flag("--no-panel-cache", o.noPanelCache,
                "Draw the panel into every window frame (not from its cached texture while flying)");
+  cmd.add_option(
+         "--tile-present-ms", o.tilePresentMs,
+         "A progressive still's new tiles reach the window at most this often (each present takes CPU "
+         "from the still)")
+      ->check(CLI::Range(0, 10000));
   cmd.add_option("--script", o.scriptPath, "Replay key/mouse events from this file (see docs/viewer.md)");
   cmd.add_option("--seconds", o.seconds,
                  headless ? "Virtual seconds to run (default: the script's length)"
@@ -181,6 +187,7 @@ PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headle
   config.synchronous = headless;
   config.predictFlight = o.flightPrediction;
   config.cachePanel = !o.noPanelCache;
+  config.stillTilePresentIntervalS = o.tilePresentMs / 1000.0;
   config.freezeTimings = o.freezeTimings;
   config.autopilotPlaying = o.autopilot;
   // A scan is opened to be read: slices beside the 3-D view, as on a reading workstation. The built-in

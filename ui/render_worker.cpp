@@ -1,11 +1,14 @@
 #include "ui/render_worker.h"
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <glm/geometric.hpp>
 
 #include "renderer/renderer.h"
+#include "ui/thread_cpu.h"
 
 namespace corridor::ui {
 
@@ -153,6 +156,7 @@ std::shared_ptr<const CellGrid> RenderWorker::cells() const {
 }
 
 void RenderWorker::run() {
+  pthread_setname_np(pthread_self(), kRenderThreadName);  // for the report's per-thread CPU
   Renderer& renderer = box_->renderer;
   uint64_t classifiedFor = renderer.transferFunction().opacityHash();
   std::unique_lock lock(mutex_);
@@ -175,7 +179,8 @@ void RenderWorker::run() {
       sheet_.request = request;
       sheet_.width = request.settings.width;
       sheet_.height = request.settings.height;
-      sheet_.rgba.assign(size_t(sheet_.width) * size_t(sheet_.height) * 4, 0);
+      // Not cleared: only the rectangles of finished tiles are ever read, after they were copied in.
+      sheet_.rgba.resize(size_t(sheet_.width) * size_t(sheet_.height) * 4);
       sheet_.fresh.clear();
     }
     lock.unlock();

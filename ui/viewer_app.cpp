@@ -189,6 +189,9 @@ void ViewerApp::notePresented(double nowS, int windowW, int windowH, double draw
     ++report_.flyingPresents;
     if (drawMs >= 0) report_.flyingPresentMs.push_back(drawMs);
     if (drawCpuMs >= 0) report_.flyingPresentCpuMs.push_back(drawCpuMs);
+  } else if (awaitingSharp_ && stillPhase_) {  // a present while the still is being cast
+    ++stillPresents_;
+    if (drawCpuMs >= 0) report_.stillPresentCpuMs.push_back(drawCpuMs);
   }
 }
 
@@ -274,11 +277,22 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   // loading bar 10 Hz). Input alone does not present: a key the panel does not show changes nothing.
   const bool inputThisFrame = framesAfterInput_ > 0;
   const bool resized = windowW != presentedW_ || windowH != presentedH_;
-  const bool refreshDue = lastPresentS_ < 0 || nowS - lastPresentS_ >= (loader_ ? 0.1 : 0.25);
+  // While a still is being cast (decided once this frame's request is made, castingStill), the panel's
+  // and label's changes (its tile count) wait for the tiles' next present rather than adding presents of
+  // their own, and so does input the panel did not take (the key that stopped the flight): its only
+  // visible effect is the label, which the tiles' present brings.
+  auto uiPresentDue = [&](bool castingStill) {
+    const double refreshS = loader_        ? 0.1
+                            : castingStill ? std::max(0.25, config_.stillTilePresentIntervalS)
+                                           : 0.25;
+    const bool refreshDue = lastPresentS_ < 0 || nowS - lastPresentS_ >= refreshS;
+    const bool inputShows =
+        inputThisFrame && (!castingStill || io.WantCaptureMouse || io.WantCaptureKeyboard);
+    return resized || lastPresentS_ < 0 || (uiHash_ != presentedUiHash_ && (inputShows || refreshDue));
+  };
   auto noteUiOutput = [&] {
     uiHash_ = drawDataHash(ImGui::GetDrawData());
-    presentDue_ =
-        resized || lastPresentS_ < 0 || (uiHash_ != presentedUiHash_ && (inputThisFrame || refreshDue));
+    presentDue_ = uiPresentDue(false);
   };
   if (!worker_) {  // the first scan is still loading: only the panel and the overlay
     if (config_.showPanel) drawPanel();
@@ -368,6 +382,9 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     lastFlyingPictureS_ = -1;
     stillRequestedS_ = nowS;
     firstTilesNoted_ = false;
+    stillCpuAtRequest_ = takeThreadCpuSnapshot();
+    stillTilesPresented_ = false;
+    stillPresents_ = 0;
   }
   stillPhase_ = !flying;
   FrameRequest request = currentRequest(nowS, viewArea_.width, viewArea_.height);
@@ -398,9 +415,15 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   // frame is not on screen complete yet.
   showTiles_ = !flying && tiles_.frameId != 0 && tiles_.request.sameImageAs(request) &&
                !(shown_.image && !shown_.request.moving && shown_.request.sameImageAs(request));
-  // New tiles are presented at most 10 times a second: each present (about 9 ms of CPU at 1024x1024 in
-  // llvmpipe) takes CPU from the tiles still being cast. A complete frame is presented at once.
-  const bool tilesDue = newTiles && showTiles_ && (lastPresentS_ < 0 || nowS - lastPresentS_ >= 0.1);
+  // New tiles are presented at most once per stillTilePresentIntervalS: each present (10-16 ms of CPU at
+  // 1024x1024 in llvmpipe) takes CPU from the tiles still being cast. A complete frame is presented at
+  // once.
+  // The first tiles of a still come 0.1 s after the last present, so the still starts to show soon.
+  const double tileIntervalS = stillTilesPresented_ ? config_.stillTilePresentIntervalS
+                                                    : std::min(0.1, config_.stillTilePresentIntervalS);
+  const bool tilesDue =
+      newTiles && showTiles_ && (lastPresentS_ < 0 || nowS - lastPresentS_ >= tileIntervalS);
+  if (tilesDue) stillTilesPresented_ = true;
   if (awaitingSharp_ && !flying) {
     report_.stillUpdateS += dt;
     if (newFrame || tilesDue) ++report_.stillPictures;
@@ -411,6 +434,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     if (newFrame && !shown_.request.moving && shown_.request.sameImageAs(request)) {
       report_.stopToSharpS.push_back(nowS - autoSwitch_.lastChangeS());
       report_.stillRequestToSharpS.push_back(nowS - stillRequestedS_);
+      noteStillCost();
       awaitingSharp_ = false;
     }
   }
@@ -425,8 +449,32 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   }
   bool wasShowingTiles = showTilesBefore_;
   showTilesBefore_ = showTiles_;
-  presentDue_ = presentDue_ || newFrame || tilesDue || wasShowingTiles != showTiles_;
+  // A flight frame on screen while the camera is still: the still is being cast.
+  const bool castingStill = !flying && shown_.image && shown_.request.moving;
+  // Tiles going away show at once; the sheet coming up shows nothing until its tiles are due.
+  presentDue_ = uiPresentDue(castingStill) || newFrame || tilesDue || (wasShowingTiles && !showTiles_);
   settledLastFrame_ = !input_.pending() && !moved && settled(nowS) && !autopilot_.playing();
+}
+
+void ViewerApp::noteStillCost() {
+  report_.stillRenderMs.push_back(shown_.stats.ms);
+  report_.stillWorkerCpuMs.push_back(shown_.workerCpuMs);
+  report_.stillStartWaitMs.push_back(shown_.requestWaitMs);
+  report_.stillPickupMs.push_back(1000.0 * std::max(0.0, steadyNowS() - shown_.publishedAtS));
+  report_.stillPresents.push_back(stillPresents_);
+  const ThreadCpuSnapshot now = takeThreadCpuSnapshot();
+  if (stillCpuAtRequest_.valid && now.valid) {
+    const ThreadCpuDelta d = threadCpuBetween(stillCpuAtRequest_, now);
+    report_.stillRenderThreadsCpuMs.push_back(d.run(ThreadRole::Render) + d.run(ThreadRole::Other));
+    report_.stillRenderWaitMs.push_back(d.wait(ThreadRole::Render) + d.wait(ThreadRole::Other));
+    report_.stillLlvmpipeCpuMs.push_back(d.run(ThreadRole::Llvmpipe));
+    report_.stillUiCpuMs.push_back(d.run(ThreadRole::Ui));
+  }
+  const Camera& c = shown_.request.camera;
+  report_.stillViews.push_back(ViewerReport::StillView{{c.position.x, c.position.y, c.position.z},
+                                                       {c.forward.x, c.forward.y, c.forward.z},
+                                                       {c.up.x, c.up.y, c.up.z},
+                                                       c.verticalFovDeg});
 }
 
 void ViewerApp::noteFlightRates(FrameRequest& request) {

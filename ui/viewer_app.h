@@ -28,6 +28,7 @@
 #include "ui/reading_view.h"
 #include "ui/render_worker.h"
 #include "ui/scene_loader.h"
+#include "ui/thread_cpu.h"
 #include "ui/viewer_report.h"
 #include "ui/viewer_scene.h"
 
@@ -57,6 +58,10 @@ struct ViewerConfig {
   bool predictFlight = false;
   // The window draws the panel from a cached texture while flying (panelCacheable).
   bool cachePanel = true;
+  // A progressive still's new tiles reach the window at most once per this interval (a complete frame
+  // at once): each 1024x1024 present costs llvmpipe 10-16 ms of CPU that the still's tiles, being cast
+  // on the same cores, wait for.
+  double stillTilePresentIntervalS = 0.25;
   bool freezeTimings = false;  // panel shows no wall-clock numbers (stable screenshot baselines)
   bool autopilotPlaying = false;
   int progressiveTileLimitForTests = 0;  // see RenderWorker::setProgressiveTileLimitForTests
@@ -175,6 +180,8 @@ class ViewerApp {
   void drawModeOverlay(int windowW, int windowH);
   std::string onScreenLabel() const;
   void notePictureShown(double nowS, bool flying);
+  // The complete still is on screen: what it cost since its request, into the report.
+  void noteStillCost();
   void adoptWorker(std::unique_ptr<RenderWorker> worker);
   // Camera and lens at scene_.startCamera, the autopilot at the nearest point of the path.
   void placeAtSceneStart();
@@ -215,6 +222,9 @@ class ViewerApp {
   double lastFlyingPictureS_ = -1;  // UI clock; -1 after a stop
   double stillRequestedS_ = 0;      // UI clock: the delay ran out and the still was requested
   bool firstTilesNoted_ = false;
+  ThreadCpuSnapshot stillCpuAtRequest_;  // the process' threads when the still was requested
+  int stillPresents_ = 0;                // presents since then
+  bool stillTilesPresented_ = false;     // some of its tiles were presented
   bool panelCacheable_ = false;
   uint64_t panelSerial_ = 0;
   // drawDataHash of this frame's ImGui output, of the one last presented and of the cached panel's.

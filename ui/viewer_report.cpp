@@ -90,6 +90,20 @@ std::string ViewerReport::summary() const {
   out << "still (medians): requested (Auto delay over) -> complete "
       << 1000.0 * medianOf(stillRequestToSharpS) << " ms; stop -> first tiles on screen "
       << 1000.0 * medianOf(stopToFirstTilesS) << " ms\n";
+  if (!stillRenderMs.empty())
+    out << "still cost (medians): render " << medianOf(stillRenderMs) << " ms (worker thread CPU "
+        << medianOf(stillWorkerCpuMs) << " ms), waited to start " << medianOf(stillStartWaitMs)
+        << " ms, to be taken " << medianOf(stillPickupMs) << " ms; CPU from request to sharp: render threads "
+        << medianOf(stillRenderThreadsCpuMs) << " ms (waited for a core " << medianOf(stillRenderWaitMs)
+        << " ms), llvmpipe " << medianOf(stillLlvmpipeCpuMs) << " ms, UI thread " << medianOf(stillUiCpuMs)
+        << " ms; " << medianOf(stillPresents) << " presents (UI thread CPU " << medianOf(stillPresentCpuMs)
+        << " ms each)\n";
+  for (const StillView& v : stillViews) {
+    out << "still view: --camera " << v.position[0] << "," << v.position[1] << "," << v.position[2]
+        << " --look " << v.position[0] + v.forward[0] << "," << v.position[1] + v.forward[1] << ","
+        << v.position[2] + v.forward[2] << " --up " << v.up[0] << "," << v.up[1] << "," << v.up[2]
+        << " --fov " << v.fovDeg << "\n";
+  }
   out << "UI fps while an exact frame renders: " << fpsOf(exactBusyFrameS) << " (" << exactBusyFrameS.size()
       << " frames)\n";
   out << "idle: " << (idleS > 0 ? idleFrames / idleS : 0.0) << " UI frames/s while nothing changed ("
@@ -136,7 +150,29 @@ std::string ViewerReport::json() const {
       << ", \"request_to_sharp_ms_median\": "
       << (stillRequestToSharpS.empty() ? "null" : number(1000.0 * medianOf(stillRequestToSharpS)))
       << ", \"first_tiles_ms_median\": "
-      << (stopToFirstTilesS.empty() ? "null" : number(1000.0 * medianOf(stopToFirstTilesS))) << "},\n";
+      << (stopToFirstTilesS.empty() ? "null" : number(1000.0 * medianOf(stopToFirstTilesS)));
+  auto medianOrNull = [](const std::vector<double>& v) {
+    return v.empty() ? std::string("null") : number(medianOf(v));
+  };
+  out << ", \"render_ms_median\": " << medianOrNull(stillRenderMs)
+      << ", \"worker_cpu_ms_median\": " << medianOrNull(stillWorkerCpuMs)
+      << ", \"start_wait_ms_median\": " << medianOrNull(stillStartWaitMs)
+      << ", \"pickup_ms_median\": " << medianOrNull(stillPickupMs)
+      << ", \"render_threads_cpu_ms_median\": " << medianOrNull(stillRenderThreadsCpuMs)
+      << ", \"render_threads_wait_ms_median\": " << medianOrNull(stillRenderWaitMs)
+      << ", \"llvmpipe_cpu_ms_median\": " << medianOrNull(stillLlvmpipeCpuMs)
+      << ", \"ui_cpu_ms_median\": " << medianOrNull(stillUiCpuMs)
+      << ", \"presents_median\": " << medianOrNull(stillPresents)
+      << ", \"present_cpu_ms_median\": " << medianOrNull(stillPresentCpuMs) << ", \"views\": [";
+  for (size_t i = 0; i < stillViews.size(); ++i) {
+    const StillView& v = stillViews[i];
+    out << (i ? ", " : "") << "{\"position\": [" << number(v.position[0], 4) << ", "
+        << number(v.position[1], 4) << ", " << number(v.position[2], 4) << "], \"forward\": ["
+        << number(v.forward[0], 6) << ", " << number(v.forward[1], 6) << ", " << number(v.forward[2], 6)
+        << "], \"up\": [" << number(v.up[0], 6) << ", " << number(v.up[1], 6) << ", " << number(v.up[2], 6)
+        << "], \"fov_deg\": " << number(v.fovDeg) << "}";
+  }
+  out << "]},\n";
   out << "  \"idle\": {\"ui_fps\": " << number(idleS > 0 ? idleFrames / idleS : 0.0)
       << ", \"frames\": " << idleFrames << ", \"seconds\": " << number(idleS) << "},\n";
   out << "  \"render_ms\": {";

@@ -37,6 +37,23 @@ struct ViewerReport {
   // Of those stops: from the still's request (the Auto delay over) to the complete still, and from the
   // stop to its first tiles on screen.
   std::vector<double> stillRequestToSharpS, stopToFirstTilesS;
+  // Of those stops, what the still cost, from its request to it complete on screen: the still's render
+  // (the renderer's wall ms) and its worker thread's CPU; the CPU of the render threads (the worker and
+  // the render's TBB threads), of llvmpipe's threads and of the UI thread, and how long the render
+  // threads waited on a run queue for a core (ThreadCpuDelta, ms); the window's presents in that time
+  // and, per present, the UI thread's CPU.
+  std::vector<double> stillRenderMs, stillWorkerCpuMs;
+  // The rest of request -> complete: the still's request waiting for the worker (the flight frame in
+  // progress being cancelled), and the finished still waiting for the UI frame that takes it, ms.
+  std::vector<double> stillStartWaitMs, stillPickupMs;
+  std::vector<double> stillRenderThreadsCpuMs, stillLlvmpipeCpuMs, stillUiCpuMs, stillRenderWaitMs;
+  std::vector<double> stillPresents, stillPresentCpuMs;
+  // The still's camera per stop: position, forward, up (world mm / unit) and vertical field of view
+  // (degrees), for `corridor bench --camera/--look/--up/--fov` on the same views.
+  struct StillView {
+    double position[3], forward[3], up[3], fovDeg;
+  };
+  std::vector<StillView> stillViews;
   int stopsLeftUnsharp = 0;  // stops the camera left before their still was complete (not in stopToSharpS)
   int stillPictures = 0;     // screen updates (new tiles or frames) during those intervals
   double stillUpdateS = 0;   // the intervals' total length

@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <glm/geometric.hpp>
 #include <memory>
 #include <numeric>
+#include <thread>
 
 #include "baseline_compare.h"
 #include "io/scene/phantom_colon.h"
@@ -351,6 +353,85 @@ TEST(ViewerScreenshot, CachedPanelMatchesThePanelDrawnDirectly) {
   presenter.draw(screen, w, h, true);
   presenter.readPixels(w, h, again);
   EXPECT_EQ(again, cached);
+}
+
+}  // namespace
+}  // namespace corridor::ui
+
+namespace corridor::ui {
+namespace {
+
+// While a progressive still is being cast on the real clock, the window presents its tiles at most
+// once per stillTilePresentIntervalS (the first tiles 0.1 s after the last present) and nothing in
+// between, not even the label's tile count or the key that stopped the flight: each present's CPU is
+// taken from the tiles being cast. The complete still is presented at once.
+TEST(ViewerStill, TilesArePresentedAtMostOncePerIntervalWhileTheStillIsCast) {
+  const int w = 1024, h = 768;
+  ViewerConfig config;
+  config.mode = ViewMode::Basic;  // every step sampled: a still slow enough to arrive in parts
+  config.freezeTimings = true;
+  config.render.threads = 1;
+  config.render.tileSize = 16;
+  config.movingScale = 0.125;
+  config.stillTilePresentIntervalS = 0.25;
+  ViewerApp app(colonScene(), config);
+  OffscreenContext context(w, h);
+  FramePresenter presenter(OffscreenContext::procLookup());
+  const auto start = std::chrono::steady_clock::now();
+  auto now = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  auto press = [&](int key) {
+    InputEvent e;
+    e.type = EventType::KeyDown;
+    e.key = key;
+    app.pushEvent(e);
+    e.type = EventType::KeyUp;
+    app.pushEvent(e);
+  };
+  double lastPresentS = -1;
+  std::vector<double> tilePresentGapsS;  // presents of new tiles: time since the present before
+  bool firstTileGap = true;
+  double firstTileGapS = -1;
+  auto step = [&] {
+    const double t = now();
+    const uint64_t serialBefore = app.shown().serial;
+    app.frame(t, w, h);
+    if (app.presentDue()) {
+      // A present for new tiles (not for a new picture, which is presented at once).
+      const bool tilePresent =
+          app.showTiles() && !app.tiles().tiles.empty() && app.shown().serial == serialBefore;
+      if (tilePresent && lastPresentS >= 0) {
+        (firstTileGap ? firstTileGapS : tilePresentGapsS.emplace_back()) = t - lastPresentS;
+        firstTileGap = false;
+      }
+      presenter.draw(FramePresenter::Screen{.image = app.shown().image.get(),
+                                            .serial = app.shown().serial,
+                                            .tiles = &app.tiles(),
+                                            .showTiles = app.showTiles()},
+                     w, h, true);
+      app.notePresented(t, w, h);
+      lastPresentS = t;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  };
+  while (now() < 0.3) step();  // the first picture (and part of a still)
+  press(keys::Space);
+  const double flightEndS = now() + 0.4;
+  while (now() < flightEndS) step();
+  press(keys::Space);        // stop: the still is cast at once
+  tilePresentGapsS.clear();  // only this still's presents (the first picture's still came before)
+  firstTileGap = true;
+  firstTileGapS = -1;
+  while (app.report().stopToSharpS.empty() && now() < 60.0) step();
+  ASSERT_EQ(app.report().stopToSharpS.size(), 1u) << "the still did not complete";
+  const double castS = app.report().stillRequestToSharpS.front();
+  if (castS < 0.2) GTEST_SKIP() << "the still took only " << castS << " s: no tiles to present";
+  EXPECT_GE(firstTileGapS, 0.1 - 1e-9) << "the first tiles came " << firstTileGapS << " s after a present";
+  for (double gap : tilePresentGapsS)
+    EXPECT_GE(gap, 0.25 - 1e-9) << "tiles presented again after " << gap << " s";
+  // The still showed progressively: tiles reached the window before it was complete, no more often
+  // than the interval allows.
+  EXPECT_GE(firstTileGapS, 0.0) << "no tile present in a " << castS << " s still";
+  EXPECT_LE(double(tilePresentGapsS.size()), castS / 0.25 + 1.0);
 }
 
 }  // namespace

@@ -45,5 +45,48 @@ TEST(ViewerReport, FlightPictureTimingsAreReportedAsMedians) {
       << summary;
 }
 
+// What a still cost, from its request to it complete on screen: medians under the still's JSON keys
+// and in the summary, and each stop's view as bench options, so `corridor bench` can cast the same
+// views alone.
+TEST(ViewerReport, StillCostsAreReportedAsMediansWithTheViews) {
+  ViewerReport report;
+  report.stopToSharpS = {0.3, 0.25, 0.28};
+  report.stillRenderMs = {240, 260, 250};
+  report.stillWorkerCpuMs = {120, 130, 125};
+  report.stillStartWaitMs = {1, 3, 2};
+  report.stillPickupMs = {0.5, 0.7, 0.6};
+  report.stillRenderThreadsCpuMs = {470, 490, 480};
+  report.stillRenderWaitMs = {10, 30, 20};
+  report.stillLlvmpipeCpuMs = {30, 50, 40};
+  report.stillUiCpuMs = {4, 6, 5};
+  report.stillPresents = {2, 3, 2};
+  report.stillPresentCpuMs = {1.0, 1.4, 1.2};
+  report.stillViews.push_back(ViewerReport::StillView{{1, 2, 3}, {0, 1, 0}, {0, 0, 1}, 90});
+  const std::string json = report.json();
+  const std::string still = json.substr(json.find("\"still\""));
+  EXPECT_DOUBLE_EQ(numberAfter(still, "render_ms_median"), 250.0);
+  EXPECT_DOUBLE_EQ(numberAfter(still, "worker_cpu_ms_median"), 125.0);
+  EXPECT_DOUBLE_EQ(numberAfter(still, "start_wait_ms_median"), 2.0);
+  EXPECT_DOUBLE_EQ(numberAfter(still, "pickup_ms_median"), 0.6);
+  EXPECT_DOUBLE_EQ(numberAfter(still, "render_threads_cpu_ms_median"), 480.0);
+  EXPECT_DOUBLE_EQ(numberAfter(still, "render_threads_wait_ms_median"), 20.0);
+  EXPECT_DOUBLE_EQ(numberAfter(still, "llvmpipe_cpu_ms_median"), 40.0);
+  EXPECT_DOUBLE_EQ(numberAfter(still, "ui_cpu_ms_median"), 5.0);
+  EXPECT_DOUBLE_EQ(numberAfter(still, "presents_median"), 2.0);
+  EXPECT_DOUBLE_EQ(numberAfter(still, "present_cpu_ms_median"), 1.2);
+  EXPECT_NE(
+      still.find("\"views\": [{\"position\": [1.0000, 2.0000, 3.0000], \"forward\": [0.000000, 1.000000, "
+                 "0.000000]"),
+      std::string::npos)
+      << still;
+  const std::string summary = report.summary();
+  EXPECT_NE(summary.find("--camera 1.0,2.0,3.0 --look 1.0,3.0,3.0 --up 0.0,0.0,1.0 --fov 90.0"),
+            std::string::npos)
+      << summary;
+  // No stills: the keys say null, not 0.
+  const std::string empty = ViewerReport{}.json();
+  EXPECT_NE(empty.find("\"render_ms_median\": null", empty.find("\"still\"")), std::string::npos) << empty;
+}
+
 }  // namespace
 }  // namespace corridor::ui
