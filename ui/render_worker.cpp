@@ -155,6 +155,24 @@ std::shared_ptr<const CellGrid> RenderWorker::cells() const {
   return cells_;
 }
 
+std::shared_ptr<Image> RenderWorker::imageFor(int width, int height) {
+  // Only this list and the caller ever hold an image with use_count 1: nobody can take a new reference
+  // to it meanwhile (the UI gets images only from latest_, which does not hold it).
+  for (const std::shared_ptr<Image>& image : images_)
+    if (image.use_count() == 1 && image->width == width && image->height == height) return image;
+  if (images_.size() >= kSpareImages) {
+    auto smallest = images_.end();
+    for (auto it = images_.begin(); it != images_.end(); ++it)
+      if (it->use_count() == 1 &&
+          (smallest == images_.end() || (*it)->rgba.size() < (*smallest)->rgba.size()))
+        smallest = it;
+    if (smallest != images_.end()) images_.erase(smallest);
+  }
+  auto image = std::make_shared<Image>();
+  if (images_.size() < kSpareImages) images_.push_back(image);
+  return image;
+}
+
 void RenderWorker::run() {
   pthread_setname_np(pthread_self(), kRenderThreadName);  // for the report's per-thread CPU
   Renderer& renderer = box_->renderer;
@@ -186,7 +204,7 @@ void RenderWorker::run() {
     lock.unlock();
 
     renderer.setTransferFunction(request.tf);
-    auto image = std::make_shared<Image>();
+    std::shared_ptr<Image> image = imageFor(request.settings.width, request.settings.height);
     FrameStats stats;
     RenderControl control;
     control.cancel = &cancel_;

@@ -150,6 +150,13 @@ class RenderWorker {
   mutable uint64_t takenSerial_ = 0;           // the newest serial latest() has returned
   std::optional<FrameRequest> lastSubmitted_;  // the UI's newest request
   bool gradientsReady_ = true;                 // render thread only
+  // Images to render into again (render thread only): a frame needs one of its size that nobody else
+  // holds any more (use_count 1), whose pixels the renderer then overwrites without allocating and
+  // filling 8 MB at 1024x1024 first. Up to kSpareImages; the smallest unused one makes room, so the
+  // still's size survives the flight frames' changing sizes.
+  std::shared_ptr<Image> imageFor(int width, int height);
+  std::vector<std::shared_ptr<Image>> images_;
+  static constexpr size_t kSpareImages = 4;
   std::function<void()> onChange_;
   struct TileSheet {
     uint64_t frameId = 0;

@@ -174,3 +174,58 @@ TEST(FlightPrediction, TheWorkerRendersAheadOnlyWhenPredicting) {
 
 }  // namespace
 }  // namespace corridor::ui
+
+namespace corridor::ui {
+namespace {
+
+// The worker renders into an image of the frame's size again once nobody holds it (no 8 MB allocation
+// and fill per 1024x1024 still), never into one the UI still shows, and a frame rendered into a used
+// image equals the same frame rendered into a fresh one: every pixel and depth is overwritten.
+TEST(RenderWorkerImages, AnImageNobodyHoldsIsRenderedIntoAgainWithNothingLeftOfItsLastFrame) {
+  ViewerScene scene = makeSmallColonScene();
+  RenderWorker worker(scene.volume, scene.tf);
+  auto request = [&](const Camera& camera) {
+    FrameRequest r;
+    r.camera = camera;
+    r.tf = scene.tf;
+    r.settings.mode = RenderMode::Exact;
+    r.settings.width = 64;
+    r.settings.height = 48;
+    r.settings.threads = 1;
+    return r;
+  };
+  auto render = [&](const FrameRequest& r) {
+    worker.submit(r);
+    worker.waitIdle();
+    return worker.latest().image;
+  };
+  // The colon seen from inside, then a view from outside the volume looking away from it (nothing
+  // but misses: black, infinite depth), which must not keep any of the colon.
+  const Camera inside = scene.startCamera;
+  Camera outside = scene.startCamera;
+  outside.position = glm::dvec3(-500.0, -500.0, -500.0);
+  outside.forward = glm::dvec3(-1.0, 0.0, 0.0);
+  outside.up = glm::dvec3(0.0, 0.0, 1.0);
+  std::shared_ptr<const Image> first = render(request(inside));
+  const Image* firstStorage = first.get();
+  std::shared_ptr<const Image> second = render(request(outside));
+  EXPECT_NE(second.get(), firstStorage) << "rendered into the image the UI still holds";
+  first.reset();  // the UI let go of the first frame
+  Camera moved = outside;
+  moved.position.x -= 1.0;
+  std::shared_ptr<const Image> reused = render(request(moved));
+  EXPECT_EQ(reused.get(), firstStorage) << "a fresh image was allocated for a frame of the same size";
+  RenderWorker fresh(scene.volume, scene.tf);
+  fresh.submit(request(moved));
+  fresh.waitIdle();
+  std::shared_ptr<const Image> expected = fresh.latest().image;
+  ASSERT_TRUE(reused && expected);
+  EXPECT_EQ(reused->rgba, expected->rgba);
+  EXPECT_EQ(reused->depth, expected->depth);
+  // And the first view's content was really there to be left over.
+  std::shared_ptr<const Image> colon = render(request(inside));
+  EXPECT_NE(colon->rgba, expected->rgba);
+}
+
+}  // namespace
+}  // namespace corridor::ui
