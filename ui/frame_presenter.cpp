@@ -132,6 +132,7 @@ FramePresenter::~FramePresenter() {
   glDeleteTextures(1, &sheetTexture_);
   if (panelTexture_) glDeleteTextures(1, &panelTexture_);
   if (panelFramebuffer_) glExtra.deleteFramebuffers(1, &panelFramebuffer_);
+  if (sheetFramebuffer_) glExtra.deleteFramebuffers(1, &sheetFramebuffer_);
   for (const OverlaySlot& s : overlaySlots_) glDeleteTextures(1, &s.texture);
   glDeleteVertexArrays(1, &vertexArray_);
   glDeleteProgram(program_);
@@ -238,10 +239,23 @@ void FramePresenter::uploadTiles(const TileUpdate& tiles) {
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
   if (tiles.frameId != sheetFrameId_) {
-    // A new progressive frame: every texel transparent until its tile arrives.
-    std::vector<uint8_t> clear(size_t(tiles.width) * size_t(tiles.height) * 4, 0);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, tiles.width, tiles.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                 clear.data());
+    // A new progressive frame: every texel transparent until its tile arrives. Cleared through a
+    // framebuffer object, not by uploading a frame of zeros (4 MB built and copied per 1024x1024 still).
+    if (!sheetFramebuffer_) glExtra.genFramebuffers(1, &sheetFramebuffer_);
+    glExtra.bindFramebuffer(GL_FRAMEBUFFER, sheetFramebuffer_);
+    if (tiles.width != sheetW_ || tiles.height != sheetH_ || sheetFrameId_ == 0) {
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, tiles.width, tiles.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                   nullptr);
+      glExtra.framebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, sheetTexture_, 0);
+      if (glExtra.checkFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        glExtra.bindFramebuffer(GL_FRAMEBUFFER, 0);
+        throw std::runtime_error("the tile sheet's framebuffer object is incomplete");
+      }
+    }
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(0, 0, 0, 0);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glExtra.bindFramebuffer(GL_FRAMEBUFFER, 0);
     sheetFrameId_ = tiles.frameId;
     sheetW_ = tiles.width;
     sheetH_ = tiles.height;

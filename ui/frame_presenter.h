@@ -93,6 +93,7 @@ class FramePresenter {
   uint64_t uploadedSerial_ = ~uint64_t(0);
   int uploadedW_ = 0, uploadedH_ = 0;  // texture_'s storage: replaced in place while the size stays
   uint64_t sheetFrameId_ = 0;
+  unsigned sheetFramebuffer_ = 0;  // clears the tile sheet texture for each new progressive frame
   int sheetW_ = 0, sheetH_ = 0;
   // Bounds of the tiles uploaded into the sheet so far (sheet pixels, top-left origin, x1/y1
   // exclusive): the sheet is blended over the frame only there.
