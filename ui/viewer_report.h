@@ -39,7 +39,8 @@ struct ViewerReport {
   std::vector<double> stillRequestToSharpS, stopToFirstTilesS;
   // Of those stops, what the still cost, from its request to it complete on screen: the still's render
   // (the renderer's wall ms) and its worker thread's CPU; the CPU of the render threads (the worker and
-  // the render's TBB threads), of llvmpipe's threads and of the UI thread, and how long the render
+  // every other thread that is not the UI's or llvmpipe's: the render's TBB threads, and the loader and
+  // reading workers when they run), of llvmpipe's threads and of the UI thread, and how long the render
   // threads waited on a run queue for a core (ThreadCpuDelta, ms); the window's presents in that time
   // and, per present, the UI thread's CPU.
   std::vector<double> stillRenderMs, stillWorkerCpuMs;
