@@ -4,21 +4,12 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <glm/geometric.hpp>
 
 #include "renderer/renderer.h"
 #include "ui/thread_cpu.h"
 
 namespace corridor::ui {
-
-namespace {
-double threadCpuMs() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
-}
-}  // namespace
 
 double steadyNowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -233,9 +224,9 @@ void RenderWorker::run() {
     RenderSettings settings = request.settings;
     const bool unshadedStandIn = settings.shading && !gradientsReady_;
     if (unshadedStandIn) settings.shading = false;
-    const double cpuStartMs = threadCpuMs();
+    const double cpuStartMs = callingThreadCpuMs();
     bool complete = renderer.render(request.camera, settings, *image, stats, nullptr, control);
-    const double workerCpuMs = threadCpuMs() - cpuStartMs;
+    const double workerCpuMs = callingThreadCpuMs() - cpuStartMs;
     std::shared_ptr<const CellGrid> newCells;
     uint64_t hash = request.tf.opacityHash();
     if (hash != classifiedFor) {

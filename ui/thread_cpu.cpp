@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 
 namespace corridor::ui {
 
@@ -21,6 +22,12 @@ bool readSmallFile(const std::string& path, char* buffer, size_t size) {
 }
 
 }  // namespace
+
+double callingThreadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+}
 
 ThreadRole threadRole(int tid, int pid, const std::string& name) {
   if (tid == pid) return ThreadRole::Ui;

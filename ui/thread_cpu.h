@@ -29,6 +29,9 @@ ThreadRole threadRole(int tid, int pid, const std::string& name);
 
 ThreadCpuSnapshot takeThreadCpuSnapshot();
 
+// CPU time the calling thread has used, ms (CLOCK_THREAD_CPUTIME_ID).
+double callingThreadCpuMs();
+
 // CPU and run-queue wait per role from `before` to `after`, ms; threads that started in between
 // count from zero, threads that ended are left out.
 struct ThreadCpuDelta {

@@ -1,7 +1,5 @@
 #include "ui/viewer_run.h"
 
-#include <time.h>
-
 #include <chrono>
 #include <iostream>
 #include <optional>
@@ -16,13 +14,6 @@
 namespace corridor::ui {
 
 namespace {
-
-// CPU time of the calling thread, ms.
-double threadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return 1e3 * double(ts.tv_sec) + 1e-6 * double(ts.tv_nsec);
-}
 
 void writeWindowPng(const FramePresenter& presenter, int w, int h, const std::string& path) {
   std::vector<uint8_t> rgba;
@@ -164,7 +155,7 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
     app.frame(t, w, h);
     if (app.presentDue() || last) {
       auto drawStart = std::chrono::steady_clock::now();
-      const double cpuStartMs = threadCpuMs();
+      const double cpuStartMs = callingThreadCpuMs();
       presenter.draw(screenOf(app, true), w, h, app.panelVisible());
       handleScreenshotButton(app, presenter, w, h);
       if (last && !options.grabPath.empty()) writeWindowPng(presenter, w, h, options.grabPath);
@@ -172,7 +163,7 @@ void runWindow(ViewerApp& app, const RunOptions& options) {
       app.notePresented(
           t, w, h,
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - drawStart).count(),
-          threadCpuMs() - cpuStartMs);
+          callingThreadCpuMs() - cpuStartMs);
     }
     if (last) break;
     // Pacing: wait out the rest of the frame period, but wake at once for input or a finished

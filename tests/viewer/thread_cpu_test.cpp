@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 #include <pthread.h>
-#include <time.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -12,12 +11,6 @@
 
 namespace corridor::ui {
 namespace {
-
-double threadCpuMs() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
-}
 
 TEST(ThreadCpu, RolesFollowTheThreadNames) {
   EXPECT_EQ(threadRole(100, 100, "corridor"), ThreadRole::Ui);
@@ -36,11 +29,11 @@ TEST(ThreadCpu, SnapshotsBookAThreadsCpuToItsRole) {
   ThreadCpuSnapshot during;
   std::thread worker([&] {
     pthread_setname_np(pthread_self(), kRenderThreadName);
-    const double start = threadCpuMs();
+    const double start = callingThreadCpuMs();
     volatile double sink = 0;
-    while (threadCpuMs() - start < 60.0)
+    while (callingThreadCpuMs() - start < 60.0)
       for (int i = 0; i < 1000; ++i) sink = sink + 1e-9 * i;
-    spunMs = threadCpuMs() - start;
+    spunMs = callingThreadCpuMs() - start;
     during = takeThreadCpuSnapshot();  // before the thread ends (ended threads are left out)
   });
   worker.join();
