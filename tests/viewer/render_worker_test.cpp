@@ -98,8 +98,8 @@ FrameRequest flightFrame(const ViewerScene& scene) {
 
 // The worker thread's CPU time in a render (the report's render_worker_cpu_ms) is measured on that
 // thread: with one render thread it is the render's own work, so it is positive and cannot exceed the
-// render's wall time (a thread runs at most all of the time), and a frame four times the pixels costs
-// more of it.
+// render's wall time (a thread runs at most all of the time), and a frame of 64x the pixels costs
+// more than twice as much of it (a frame's fixed costs are most of a 40x30 frame's, more so under TSan).
 TEST(RenderWorkerTiming, WorkerCpuIsTheRenderThreadsOwnTime) {
   ViewerScene scene = makeSmallColonScene();
   RenderWorker worker(scene.volume, scene.tf);
@@ -119,9 +119,12 @@ TEST(RenderWorkerTiming, WorkerCpuIsTheRenderThreadsOwnTime) {
     EXPECT_LE(f.workerCpuMs, f.stats.ms + 1.0) << "CPU of one thread beyond the render's wall time";
     return f.workerCpuMs;
   };
+  // The first render also builds the tables, the classification and the gradients its settings need:
+  // a warm-up frame takes them, so the two measured frames differ only in their rays.
+  cpuOf(40, 30);
   const double small = cpuOf(40, 30);
-  const double large = cpuOf(160, 120);
-  EXPECT_GT(large, 2.0 * small) << "16x the rays cost " << large << " against " << small << " ms";
+  const double large = cpuOf(320, 240);
+  EXPECT_GT(large, 2.0 * small) << "64x the rays cost " << large << " against " << small << " ms";
 }
 
 TEST(FlightPrediction, CarriesTheCameraOnAlongItsRatesWithinTheHorizon) {
