@@ -79,13 +79,10 @@ struct VoxelBox {
 };
 
 struct FrameContext {
-  const Volume* volume;
-  CameraFrame frame;
-  VoxelBox box;
+  // The camera frame, the volume's placement, its voxel box and the step: what setupRayRow reads.
+  RaySetup raySetup;
   Grid grid;
   kernels::Shading shading;
-  double step;
-  double invStep;
   RenderMode mode;
   bool corridor;                       // preview with space cells present: the distance buffer is used
   const CorridorFrame* corridorFrame;  // set when corridor
@@ -97,8 +94,6 @@ struct FrameContext {
   int tileSize;
   int tilesX, tilesY;
   int packetLanes;  // rays per SIMD packet; 0: every ray on the scalar kernels
-
-  RaySetup raySetup;  // the frame, the volume's placement and the box, for setupRayRow
 };
 
 void writePixel(Image& out, size_t pix, const Accum& acc, float* entryOut) {
@@ -177,7 +172,8 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
           case RenderMode::Oracle: {
             float d = fc.oracle->depth[pix];
             if (std::isfinite(d)) {
-              k0 = int64_t(std::floor((double(d) - ray.tEnter) * fc.invStep + 0.5)) - 1;  // segment into d
+              k0 = int64_t(std::floor((double(d) - ray.tEnter) * fc.raySetup.invStep + 0.5)) -
+                   1;  // segment into d
               k0 = std::clamp<int64_t>(k0, 0, ray.count);
             } else {
               integrate = false;
@@ -188,7 +184,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             if (fc.hints && std::isfinite(fc.hints[pix])) {
               if (const std::optional<double> startMm =
                       verifiedHintStart(*fc.hintCheck, ray, px, py, fc.hints[pix], c)) {
-                int64_t k = int64_t(std::floor((*startMm - ray.tEnter) * fc.invStep));
+                int64_t k = int64_t(std::floor((*startMm - ray.tEnter) * fc.raySetup.invStep));
                 k = std::clamp<int64_t>(k, 0, ray.count);
                 ++local.raysHinted;
                 if (fc.corridor) buffer.markDone(px, py);
@@ -417,13 +413,16 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
 
   CameraFrame frame(camera, w, h);
   const int tileSize = std::clamp(settings.tileSize, 8, 4096);
-  FrameContext fc{.volume = &vol,
-                  .frame = frame,
-                  .box = VoxelBox(vol.dims),
+  const VoxelBox box(vol.dims);
+  FrameContext fc{.raySetup = RaySetup{.frame = frame,
+                                       .volumeOrigin = vol.origin,
+                                       .invSpacing = 1.0 / vol.spacing,
+                                       .boxLo = box.lo,
+                                       .boxHi = box.hi,
+                                       .step = step,
+                                       .invStep = 1.0 / step},
                   .grid = {},
                   .shading = kernels::Shading{float(settings.opacityCutoff)},
-                  .step = step,
-                  .invStep = 1.0 / step,
                   .mode = mode,
                   // The corridor only pays off when rays can cross space cells.
                   .corridor = mode == RenderMode::Preview && cells_.spaceCells() > 0,
@@ -436,19 +435,12 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .tileSize = tileSize,
                   .tilesX = (w + tileSize - 1) / tileSize,
                   .tilesY = (h + tileSize - 1) / tileSize,
-                  .packetLanes = 0,
-                  .raySetup = RaySetup{.frame = frame,
-                                       .volumeOrigin = vol.origin,
-                                       .invSpacing = 1.0 / vol.spacing,
-                                       .boxLo = VoxelBox(vol.dims).lo,
-                                       .boxHi = VoxelBox(vol.dims).hi,
-                                       .step = step,
-                                       .invStep = 1.0 / step}};
+                  .packetLanes = 0};
   std::optional<CorridorFrame> corridorFrame;
   if (fc.corridor) {
-    corridorFrame.emplace(fc.frame, vol, fc.box.lo, fc.box.hi, settings.corridor);
+    corridorFrame.emplace(frame, vol, box.lo, box.hi, settings.corridor);
     fc.corridorFrame = &*corridorFrame;
-    if (fc.frame.projection == Projection::Parallel) stats.footprintTemplates = 1;
+    if (frame.projection == Projection::Parallel) stats.footprintTemplates = 1;
   }
   fc.grid = kernels::makeGrid(vol, cells_, lut_, settings.shading ? gradients_.get() : nullptr,
                               settings.brickedSamples ? sampleBricks_.get() : nullptr);
@@ -468,12 +460,12 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   if (reuse && buildHints(camera, frame, w, h, settings.threads)) {
     stats.hintBuildMs = elapsedMs(hintStart);
     prevFrame.emplace(hintSource_.camera, w, h);
-    hintCheck.emplace(HintCheck{.frame = fc.frame,
+    hintCheck.emplace(HintCheck{.frame = frame,
                                 .previous = *prevFrame,
                                 .previousEntry = hintSource_.depth.data(),
                                 .grid = fc.grid,
                                 .guardMm = double(corridorFrame->guardMm),
-                                .invStep = fc.invStep});
+                                .invStep = fc.raySetup.invStep});
     fc.hintCheck = &*hintCheck;
     fc.hints = hints_.data();
     hintStarts_.assign(size_t(w) * size_t(h), std::numeric_limits<float>::quiet_NaN());
@@ -550,10 +542,10 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   if (!depths.empty()) {
     auto mid = depths.begin() + long(depths.size() / 2);
     std::nth_element(depths.begin(), mid, depths.end());
-    double px = fc.frame.pixelSizeMmAt(std::max(1e-6, double(*mid)));
+    double px = fc.raySetup.frame.pixelSizeMmAt(std::max(1e-6, double(*mid)));
     stats.enlargementFactor = voxelMm / px;
-  } else if (fc.frame.projection == Projection::Parallel) {
-    stats.enlargementFactor = voxelMm / fc.frame.pixelSizeMmAt(0);
+  } else if (fc.raySetup.frame.projection == Projection::Parallel) {
+    stats.enlargementFactor = voxelMm / fc.raySetup.frame.pixelSizeMmAt(0);
   }
   stats.ms = elapsedMs(t0);
   return !stats.tilesCancelled;
