@@ -46,9 +46,6 @@ struct Grid {
   // TransferLut::segments (alpha, opacity-weighted red, green, blue per node pair) and its node mapping.
   const float* segments = nullptr;
   const float* segmentCentres = nullptr;  // TransferLut::segmentCentres
-  // The same tables as 16-bit node pairs (TransferLut::segmentPairs, segmentCentrePairs): the packets'.
-  const uint32_t* segmentPairs = nullptr;
-  const uint32_t* segmentCentrePairs = nullptr;
   int segmentNodes = 2;
   float segmentLo = 0, segmentHi = 1, segmentScale = 1;
   float segmentClearBelow = -std::numeric_limits<float>::infinity();  // TransferLut::segmentClearBelowHu
@@ -94,8 +91,6 @@ inline Grid makeGrid(const Volume& vol, const CellGrid& cells, const TransferLut
   g.gradients = gradients;
   g.segments = &lut.segments.data()->alpha;
   g.segmentCentres = lut.segmentCentres.data();
-  g.segmentPairs = lut.segmentPairs.data();
-  g.segmentCentrePairs = lut.segmentCentrePairs.data();
   g.segmentNodes = TransferLut::kSegmentNodes;
   g.segmentLo = lut.segmentLoHu, g.segmentHi = lut.segmentHiHu, g.segmentScale = lut.segmentNodesPerHu;
   g.segmentClearBelow = lut.segmentClearBelowHu;

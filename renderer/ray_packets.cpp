@@ -60,39 +60,25 @@ HWY_INLINE void SegmentCoordinate(VF v, VF lo, VF hi, VF scale, VI lastLower, VI
   f = hn::Sub(u, hn::ConvertTo(DF(), i));
 }
 
-// The two nodes of a TableHalf pair word (TransferLut::segmentPairs) as floats, decoded as
-// TableHalf::decode: the low half is node (i, j), the high half node (i, j + 1).
-HWY_INLINE VF LowNode(VI w) {
+// Channel ch (0 = opacity) of the segment table, bilinear as segmentSample: e is the float index of
+// the (front, back) node pair, row the floats per front node, fb and fa the back and front weights.
+HWY_INLINE VF SegmentChannel(const float* table, VI e, VI row, VF fb, VF fa, int ch) {
   const DF df;
   const DI di;
-  return hn::Mul(hn::BitCast(df, hn::ShiftLeft<13>(hn::And(w, hn::Set(di, 0xFFFF)))), hn::Set(df, 0x1p96f));
+  const VI e0 = hn::Add(e, hn::Set(di, ch)), e1 = hn::Add(e0, row);
+  const VI four = hn::Set(di, 4);
+  const VF nearRow = Lerp(hn::GatherIndex(df, table, e0), hn::GatherIndex(df, table, hn::Add(e0, four)), fb);
+  const VF farRow = Lerp(hn::GatherIndex(df, table, e1), hn::GatherIndex(df, table, hn::Add(e1, four)), fb);
+  return Lerp(nearRow, farRow, fa);
 }
-HWY_INLINE VF HighNode(VI w) {
+
+// segmentCentre(): the centroid table at the (front, back) node pair with float index e, bilinear.
+HWY_INLINE VF SegmentCentre(const float* table, VI e, VI row, VF fb, VF fa) {
   const DF df;
-  const hn::RebindToUnsigned<DF> du;
-  const auto high = hn::And(hn::ShiftRight<3>(hn::BitCast(du, w)), hn::Set(du, 0x1FFFE000u));  // logical
-  return hn::Mul(hn::BitCast(df, high), hn::Set(df, 0x1p96f));
-}
-
-// One bilinear lookup in a table of pair words (segmentSample and segmentCentre): near and far hold
-// the word indices of rows i and i + 1 at back node j; fb and fa are the back and front weights.
-HWY_INLINE VF PairBilinear(const uint32_t* table, VI near, VI far, VF fb, VF fa) {
-  const DI di;
-  const int32_t* words = reinterpret_cast<const int32_t*>(table);
-  const VI wn = hn::GatherIndex(di, words, near), wf = hn::GatherIndex(di, words, far);
-  return Lerp(Lerp(LowNode(wn), HighNode(wn), fb), Lerp(LowNode(wf), HighNode(wf), fb), fa);
-}
-
-// Channel ch (0 = opacity) of the segment table at the (front, back) node pair whose channel-0 word
-// index is e; row is the words per front node.
-HWY_INLINE VF SegmentChannel(const uint32_t* pairs, VI e, VI row, VF fb, VF fa, int ch) {
-  const VI e0 = hn::Add(e, hn::Set(DI(), ch));
-  return PairBilinear(pairs, e0, hn::Add(e0, row), fb, fa);
-}
-
-// segmentCentre(): the centroid pair table at node pair index e (front * nodes + back).
-HWY_INLINE VF SegmentCentre(const uint32_t* pairs, VI e, VI row, VF fb, VF fa) {
-  return PairBilinear(pairs, e, hn::Add(e, row), fb, fa);
+  const VI one = hn::Set(DI(), 1), e1 = hn::Add(e, row);
+  const VF nearRow = Lerp(hn::GatherIndex(df, table, e), hn::GatherIndex(df, table, hn::Add(e, one)), fb);
+  const VF farRow = Lerp(hn::GatherIndex(df, table, e1), hn::GatherIndex(df, table, hn::Add(e1, one)), fb);
+  return Lerp(nearRow, farRow, fa);
 }
 
 // sampleIndex() lane by lane. Linear: x + row * y + slice * z. Bricked: the brick's first sample
@@ -393,7 +379,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
       SegmentCoordinate(v, segLo, segHi, segScale, segLastLower, ib, fb);
       // Lanes without a lookup read node pair 0, which stays in cache, instead of missing on their own.
       e = hn::IfThenElseZero(looked, hn::ShiftLeft<2>(hn::Add(hn::Mul(ia, segNodes), ib)));
-      a = SegmentChannel(g.segmentPairs, e, segRow, fb, fa, 0);
+      a = SegmentChannel(g.segments, e, segRow, fb, fa, 0);
     }
     const auto visible = hn::And(looked, hn::RebindMask(di, hn::Gt(a, zero)));
     if (!hn::AllFalse(di, visible)) {
@@ -409,12 +395,12 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         for (int i = 0; i < lanes; ++i)
           if (hitLane[i]) depth[i] = rays[i].tEnter + double(kNow[i]) * double(rays[i].step);
       }
-      VF red = SegmentChannel(g.segmentPairs, e, segRow, fb, fa, 1),
-         green = SegmentChannel(g.segmentPairs, e, segRow, fb, fa, 2),
-         blue = SegmentChannel(g.segmentPairs, e, segRow, fb, fa, 3);
+      VF red = SegmentChannel(g.segments, e, segRow, fb, fa, 1),
+         green = SegmentChannel(g.segments, e, segRow, fb, fa, 2),
+         blue = SegmentChannel(g.segments, e, segRow, fb, fa, 3);
       if constexpr (kShade) {
         // composite()'s centroid of the segment, located as locate() does.
-        const VF centre = SegmentCentre(g.segmentCentrePairs, hn::ShiftRight<2>(e), segNodes, fb, fa);
+        const VF centre = SegmentCentre(g.segmentCentres, hn::ShiftRight<2>(e), segNodes, fb, fa);
         const VF sm = hn::Mul(hn::Add(hn::ConvertTo(df, hn::Sub(k, oneI)), centre), vstep);
         const VF mx = StdMin(StdMax(hn::Add(vox, hn::Mul(sm, vdx)), zero), maxX);
         const VF my = StdMin(StdMax(hn::Add(voy, hn::Mul(sm, vdy)), zero), maxY);

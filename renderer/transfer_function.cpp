@@ -322,31 +322,6 @@ ReadNodes readNodes(const TransferLut& lut, float v) {
   return {f == 1.f ? i + 1 : i, f == 0.f ? i : i + 1};
 }
 
-// Rounds the segment and centroid tables to TableHalf and packs the pairs the packet kernels read.
-void packSegmentTables(TransferLut& lut) {
-  constexpr int n = TransferLut::kSegmentNodes;
-  for (TransferLut::Entry& e : lut.segments)
-    for (float* v : {&e.alpha, &e.red, &e.green, &e.blue}) *v = TableHalf::round(*v);
-  for (float& c : lut.segmentCentres) c = TableHalf::round(c);
-  lut.segmentPairs.assign(size_t(n) * n * 4, 0u);
-  lut.segmentCentrePairs.assign(size_t(n) * n, 0u);
-  auto pair = [](float low, float high) {
-    return uint32_t(TableHalf::encode(low)) | uint32_t(TableHalf::encode(high)) << 16;
-  };
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const size_t at = size_t(i) * n + size_t(j);
-      const bool last = j + 1 == n;  // the kernels never read past the last back node
-      const TransferLut::Entry& e = lut.segments[at];
-      const TransferLut::Entry next = last ? TransferLut::Entry{} : lut.segments[at + 1];
-      lut.segmentPairs[at * 4 + 0] = pair(e.alpha, next.alpha);
-      lut.segmentPairs[at * 4 + 1] = pair(e.red, next.red);
-      lut.segmentPairs[at * 4 + 2] = pair(e.green, next.green);
-      lut.segmentPairs[at * 4 + 3] = pair(e.blue, next.blue);
-      lut.segmentCentrePairs[at] = pair(lut.segmentCentres[at], last ? 0.f : lut.segmentCentres[at + 1]);
-    }
-}
-
 // TransferLut::spaceRanges and segmentClearBelowHu from the built tables, and their share of the
 // transparent-set hash.
 void placeSpaceRanges(TransferLut& lut) {
@@ -468,16 +443,7 @@ void TransferLut::build(const TransferFunction& tf, double stepMm, int threads) 
               segmentCentres[size_t(i) * n + size_t(j)]);
     });
   });
-  packSegmentTables(*this);
   placeSpaceRanges(*this);
-}
-
-uint16_t TableHalf::encode(float x) {
-  if (!(x >= 0x1p-30f)) return 0;       // zero, NaN and what the format cannot hold
-  const float rebiased = x * 0x1p-96f;  // a normal float with exponent field 1..31 below 2: exact
-  uint32_t bits;
-  std::memcpy(&bits, &rebiased, sizeof bits);
-  return uint16_t(std::min<uint32_t>((bits + 0x1000u) >> 13, 0x7FFFu));  // nearest; largest below 2
 }
 
 bool TransferLut::spaceOver(int lo, int hi) const {

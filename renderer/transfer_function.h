@@ -3,7 +3,6 @@
 // ray casters read.
 #include <array>
 #include <cstdint>
-#include <cstring>
 #include <string>
 #include <utility>
 #include <vector>
@@ -79,13 +78,6 @@ struct TransferLut {
   // Per node pair, where along the segment (0 front .. 1 back) its colour comes from: the centroid of
   // its contribution, 0.5 where it is transparent. Shading is evaluated there.
   std::vector<float> segmentCentres;
-  // The same two tables as the ray packets read them, in 16-bit floats (TableHalf below; every value lies in
-  // [0, 1]): word segmentPairs[(i * kSegmentNodes + j) * 4 + c] holds channel c (alpha, red, green, blue) of
-  // node pair (i, j) in its low half and of (i, j + 1) in its high half, the two nodes of one bilinear row;
-  // segmentCentrePairs[i * kSegmentNodes + j] likewise. `segments` and `segmentCentres` hold exactly
-  // the floats these halves decode to, so scalar and packet kernels read the same numbers.
-  std::vector<uint32_t> segmentPairs;
-  std::vector<uint32_t> segmentCentrePairs;
   float segmentLoHu = 0, segmentHiHu = 1;  // HU of node 0 and of the last node
   float segmentNodesPerHu = 1;             // (kSegmentNodes - 1) / span, rounded so the last node is reached
   // A bilinear lookup reads nodes up to one node spacing from its values: a margin of one spacing + 1 HU
@@ -113,21 +105,6 @@ struct TransferLut {
   // at their midpoints' extinction and colour: the reference tests compare the table against.
   static Entry integrateSegment(const TransferFunction& tf, double front, double back, double stepMm,
                                 int substeps);
-};
-
-// The segment tables' 16-bit float for values in [0, 2): 5 exponent bits (2^-30 .. 2^0, bias 31) and
-// 10 mantissa bits as in IEEE half precision, no sign; 0 encodes 0 and every value under 2^-30.
-// Decoding is a shift and a multiply by 2^96, exact and with no denormal operand; encode rounds to
-// nearest (half-ulp error at most 2^-11 of the value).
-struct TableHalf {
-  static uint16_t encode(float x);
-  static float decode(uint16_t h) {
-    const uint32_t bits = uint32_t(h) << 13;  // exponent and mantissa in the float's fields
-    float f;
-    std::memcpy(&f, &bits, sizeof f);
-    return f * 0x1p96f;  // rebias the exponent: 127 - 31 = 96
-  }
-  static float round(float x) { return decode(encode(x)); }
 };
 
 }  // namespace corridor

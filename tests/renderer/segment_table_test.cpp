@@ -77,55 +77,12 @@ TEST(SegmentTable, ConstantSegmentsFollowTheOpacityCorrection) {
       const double mu = extinction(lo) + t * (extinction(lo + 1) - extinction(lo));
       const double alpha = 1.0 - std::exp(-mu * step);
       const TransferLut::Entry& e = node(lut, i, i);
-      // The integral's own error, plus the table's 16-bit rounding (half an ulp: 2^-11 of the value).
-      auto tolerance = [](double want) { return 2e-5 + std::ldexp(std::fabs(want), -11); };
-      EXPECT_NEAR(e.alpha, alpha, tolerance(alpha)) << "step " << step << " HU " << hu;
+      EXPECT_NEAR(e.alpha, alpha, 2e-5) << "step " << step << " HU " << hu;
       const auto c0 = tf.colourAt(lo), c1 = tf.colourAt(lo + 1);
-      const double red = alpha * (c0[0] + t * (c1[0] - c0[0])), blue = alpha * (c0[2] + t * (c1[2] - c0[2]));
-      EXPECT_NEAR(e.red, red, tolerance(red)) << "step " << step << " HU " << hu;
-      EXPECT_NEAR(e.blue, blue, tolerance(blue)) << "step " << step << " HU " << hu;
+      EXPECT_NEAR(e.red, alpha * (c0[0] + t * (c1[0] - c0[0])), 2e-5) << "step " << step << " HU " << hu;
+      EXPECT_NEAR(e.blue, alpha * (c0[2] + t * (c1[2] - c0[2])), 2e-5) << "step " << step << " HU " << hu;
     }
   }
-}
-
-// The tables' 16-bit format: every code decodes exactly and back to itself, encoding rounds to the
-// nearest code, and the packed pair words hold the same values as the float tables the scalar kernels
-// read.
-TEST(SegmentTable, SixteenBitTableValuesRoundTripAndPairsMatchTheFloatTables) {
-  float previous = -1.f;
-  for (uint32_t h = 0; h <= 0x7FFFu; ++h) {
-    if (h != 0 && h < 0x400u) continue;  // exponent field 0 is kept for the value 0 alone
-    const float v = TableHalf::decode(uint16_t(h));
-    ASSERT_TRUE(std::isnormal(v) || v == 0.f) << h;
-    ASSERT_GT(v, previous) << "codes grow with the value " << h;
-    ASSERT_EQ(TableHalf::encode(v), h) << "round trip of " << v;
-    previous = v;
-  }
-  EXPECT_EQ(TableHalf::decode(TableHalf::encode(1.f)), 1.f);
-  EXPECT_EQ(TableHalf::encode(0x1p-31f), 0u);
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<float> u(0.f, 1.f);
-  for (int n = 0; n < 100000; ++n) {
-    const float x = u(rng) * std::ldexp(1.f, -int(rng() % 28));
-    const float r = TableHalf::round(x);
-    EXPECT_LE(std::fabs(r - x), std::max(std::ldexp(x, -11), 0x1p-30f)) << x;  // under 2^-30: 0
-  }
-  TransferLut lut;
-  lut.build(randomWindows(rng), 0.35);
-  ASSERT_EQ(lut.segmentPairs.size(), size_t(kNodes) * kNodes * 4);
-  for (int i = 0; i < kNodes; ++i)
-    for (int j = 0; j + 1 < kNodes; ++j) {
-      const size_t at = size_t(i) * kNodes + size_t(j);
-      const float* near = &lut.segments[at].alpha;
-      for (int c = 0; c < 4; ++c) {
-        const uint32_t w = lut.segmentPairs[at * 4 + size_t(c)];
-        ASSERT_EQ(TableHalf::decode(uint16_t(w & 0xFFFFu)), near[c]) << i << " " << j << " " << c;
-        ASSERT_EQ(TableHalf::decode(uint16_t(w >> 16)), near[4 + c]) << i << " " << j << " " << c;
-      }
-      const uint32_t w = lut.segmentCentrePairs[at];
-      ASSERT_EQ(TableHalf::decode(uint16_t(w & 0xFFFFu)), lut.segmentCentres[at]);
-      ASSERT_EQ(TableHalf::decode(uint16_t(w >> 16)), lut.segmentCentres[at + 1]);
-    }
 }
 
 // Entries against the integral composited from 20000 pieces at their midpoints (the table takes the
