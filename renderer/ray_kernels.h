@@ -261,6 +261,13 @@ inline F4 segmentSample(const Grid& g, float front, float back) {
   return segmentSample(g, segmentNode(g, front), segmentNode(g, back));
 }
 
+// The segment table's opacity alone at nodes (a, b), bilinear as segmentSample's first lane.
+inline float segmentAlpha(const Grid& g, const SegmentNode& a, const SegmentNode& b) {
+  const float* e = g.segments + (size_t(a.i) * size_t(g.segmentNodes) + size_t(b.i)) * 4;
+  const float* e1 = e + size_t(g.segmentNodes) * 4;
+  return lerp(lerp(e[0], e[4], b.f), lerp(e1[0], e1[4], b.f), a.f);
+}
+
 // The segment's centroid (0 front .. 1 back) at nodes (a, b), bilinear.
 inline float segmentCentre(const Grid& g, const SegmentNode& a, const SegmentNode& b) {
   const float* e = g.segmentCentres + size_t(a.i) * size_t(g.segmentNodes) + size_t(b.i);
@@ -268,19 +275,31 @@ inline float segmentCentre(const Grid& g, const SegmentNode& a, const SegmentNod
   return lerp(lerp(e[0], e[1], b.f), lerp(e1[0], e1[1], b.f), a.f);
 }
 
+// A half of a segment: the full-step table's entry for the half's own end values, its optical depth
+// halved (opacity 1 - sqrt(1 - a), the weighted colour scaled by the same factor). Zero stays zero.
+inline F4 halfSegment(F4 full) {
+  const float a = full[0];
+  if (!(a > 0.f)) return F4{0.f, 0.f, 0.f, 0.f};
+  return full * ((1.f - std::sqrt(1.f - a)) / a);
+}
+
 // Classifies, shades and composites the segment from sample kFront (value front) to the next sample
 // (value back). Returns true when the ray is opaque enough to stop.
+// A visible segment is composited as two halves split at its midpoint, whose value is sampled
+// (trilinear), so the opacity follows the value's curve between the samples rather than a straight
+// line; both halves share one lighting, at the whole segment's centroid, and the ray may stop after
+// either half.
 template <bool kShade>
 inline bool composite(const Grid& g, const Ray& ray, int64_t kFront, float front, float back,
                       const Shading& sh, Accum& acc, Counters& c) {
   if (std::max(front, back) < g.segmentClearBelow) return false;  // its nodes are zero: no lookup
   const SegmentNode na = segmentNode(g, front), nb = segmentNode(g, back);
-  F4 segment = segmentSample(g, na, nb);  // alpha, red, green, blue (opacity-weighted)
-  const float a = segment[0];
+  const float a = segmentAlpha(g, na, nb);
   if (!(a > 0.f)) return false;  // transparent: contributes exactly nothing
   // First-hit depth: the back sample of the first visible segment (the first sample past the surface).
   if (acc.argb[0] == 0.f) acc.depth = ray.tEnter + double(kFront + 1) * double(ray.step);
   ++c.composited;  // colour used: only for visible segments in front of the termination point
+  float lit = 1.f, specular = 0.f;
   if constexpr (kShade) {
     // Lit where the segment's colour comes from (its centroid): there lies the surface it crosses.
     const float sm = (float(kFront) + segmentCentre(g, na, nb)) * ray.step;
@@ -288,28 +307,42 @@ inline bool composite(const Grid& g, const Ray& ray, int64_t kFront, float front
         interpolatedGradient(g, locate(g, ray.ox + sm * ray.dx, ray.oy + sm * ray.dy, ray.oz + sm * ray.dz));
     float gx = n[0], gy = n[1], gz = n[2];
     float len2 = gx * gx + gy * gy + gz * gz;
-    float diffuse = 1.f, specular = 0.f;
+    float diffuse = 1.f;
     if (len2 > 1.f) {
       // Two-sided headlight: light and view share a direction, so the half vector is the view.
       float ndl = std::fabs(gx * ray.lx + gy * ray.ly + gz * ray.lz) / std::sqrt(len2);
       diffuse = ndl;
       specular = pow24(ndl);
     }
-    float lit = Shading::ka + Shading::kd * diffuse;
-    const float highlight = (Shading::ks * specular) * a;
-    F4 shaded = segment * lit + highlight;
-    // min(a, x): a weighted colour of at most 1, NaN -> a included.
-    segment = shaded < a ? shaded : F4{a, a, a, a};
+    lit = Shading::ka + Shading::kd * diffuse;
     ++c.shaded;
   }
-  segment[0] = a;
-  float w = 1.f - acc.argb[0];
-  acc.argb += w * segment;
-  if (!(acc.argb[0] >= sh.cutoff)) return false;
-  // Early termination: the transmittance left (under 1 - cutoff) is filled with the colour seen so far
-  // rather than dropped, so where a ray stops within its last step does not show (wood grain).
-  acc.argb = acc.argb / acc.argb[0];
-  return true;
+  // The midpoint's value splits the segment into its two halves.
+  const float sm = (float(kFront) + 0.5f) * ray.step;
+  const float middle =
+      trilinear(g, locate(g, ray.ox + sm * ray.dx, ray.oy + sm * ray.dy, ray.oz + sm * ray.dz));
+  const SegmentNode nm = segmentNode(g, middle);
+  const F4 halves[2] = {halfSegment(segmentSample(g, na, nm)), halfSegment(segmentSample(g, nm, nb))};
+  for (F4 half : halves) {
+    const float ha = half[0];
+    if (!(ha > 0.f)) continue;  // contributes exactly nothing
+    if constexpr (kShade) {
+      const float highlight = (Shading::ks * specular) * ha;
+      const F4 shaded = half * lit + highlight;
+      // min(ha, x): a weighted colour of at most 1, NaN -> ha included.
+      half = shaded < ha ? shaded : F4{ha, ha, ha, ha};
+      half[0] = ha;
+    }
+    const float w = 1.f - acc.argb[0];
+    acc.argb += w * half;
+    if (acc.argb[0] >= sh.cutoff) {
+      // Early termination: the transmittance left (under 1 - cutoff) is filled with the colour seen so
+      // far rather than dropped, so where a ray stops within its last step does not show (wood grain).
+      acc.argb = acc.argb / acc.argb[0];
+      return true;
+    }
+  }
+  return false;
 }
 
 // Location of sample k.

@@ -105,11 +105,10 @@ HWY_INLINE VI SampleIndex(const Grid& g, VI ix, VI iy, VI iz) {
                      hn::Set(di, int32_t(g.brickStrideZ)), ix, iy, iz);
 }
 
-// Value of sample k (locate() and trilinear()) where only the value is needed.
-HWY_INLINE VF SampleValue(const Grid& g, VI k, VF step, VF ox, VF oy, VF oz, VF dx, VF dy, VF dz) {
+// Value at s mm from sample 0 (locate() and trilinear()) where only the value is needed.
+HWY_INLINE VF ValueAt(const Grid& g, VF s, VF ox, VF oy, VF oz, VF dx, VF dy, VF dz) {
   const DF df;
   const DI di;
-  const VF s = hn::Mul(hn::ConvertTo(df, k), step);
   const VF x = hn::Add(ox, hn::Mul(s, dx)), y = hn::Add(oy, hn::Mul(s, dy)), z = hn::Add(oz, hn::Mul(s, dz));
   const VF zero = hn::Zero(df);
   const VF cx = StdMin(StdMax(x, zero), hn::Set(df, g.maxX)),
@@ -128,6 +127,24 @@ HWY_INLINE VF SampleValue(const Grid& g, VI k, VF step, VF ox, VF oy, VF oz, VF 
   const VF c00 = Lerp(LowSample(w00), HighSample(w00), fx), c10 = Lerp(LowSample(w10), HighSample(w10), fx);
   const VF c01 = Lerp(LowSample(w01), HighSample(w01), fx), c11 = Lerp(LowSample(w11), HighSample(w11), fx);
   return Lerp(Lerp(c00, c10, fy), Lerp(c01, c11, fy), fz);
+}
+
+// Value of sample k.
+HWY_INLINE VF SampleValue(const Grid& g, VI k, VF step, VF ox, VF oy, VF oz, VF dx, VF dy, VF dz) {
+  return ValueAt(g, hn::Mul(hn::ConvertTo(DF(), k), step), ox, oy, oz, dx, dy, dz);
+}
+
+// halfSegment(): the entry's opacity a and weighted colour scaled by (1 - sqrt(1 - a)) / a; zero where
+// a is not positive.
+HWY_INLINE void HalfSegment(VF& a, VF& red, VF& green, VF& blue) {
+  const DF df;
+  const VF one = hn::Set(df, 1.f), zero = hn::Zero(df);
+  const auto positive = hn::Gt(a, zero);
+  const VF factor = hn::Div(hn::Sub(one, hn::Sqrt(hn::Sub(one, a))), hn::IfThenElse(positive, a, one));
+  a = hn::IfThenElseZero(positive, hn::Mul(a, factor));
+  red = hn::IfThenElseZero(positive, hn::Mul(red, factor));
+  green = hn::IfThenElseZero(positive, hn::Mul(green, factor));
+  blue = hn::IfThenElseZero(positive, hn::Mul(blue, factor));
 }
 
 // One gradient component (byte kByte of each corner word), interpolated as interpolatedGradient does.
@@ -203,7 +220,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
   VI k = hn::Load(di, kk);
   const VI count = hn::Load(di, cnt);
 
-  const VF zero = hn::Zero(df), one = hn::Set(df, 1.f);
+  const VF zero = hn::Zero(df), one = hn::Set(df, 1.f), half = hn::Set(df, 0.5f);
   const VF maxX = hn::Set(df, g.maxX), maxY = hn::Set(df, g.maxY), maxZ = hn::Set(df, g.maxZ);
   const VI oneI = hn::Set(di, 1), zeroI = hn::Zero(di), byteMask = hn::Set(di, 0xFF);
   const VI cellMaxX = hn::Set(di, g.cnx - 1), cellMaxY = hn::Set(di, g.cny - 1),
@@ -395,9 +412,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         for (int i = 0; i < lanes; ++i)
           if (hitLane[i]) depth[i] = rays[i].tEnter + double(kNow[i]) * double(rays[i].step);
       }
-      VF red = SegmentChannel(g.segments, e, segRow, fb, fa, 1),
-         green = SegmentChannel(g.segments, e, segRow, fb, fa, 2),
-         blue = SegmentChannel(g.segments, e, segRow, fb, fa, 3);
+      VF light = one, specular = zero;  // composite()'s lit and specular: unlit unless shaded
       if constexpr (kShade) {
         // composite()'s centroid of the segment, located as locate() does.
         const VF centre = SegmentCentre(g.segmentCentres, hn::ShiftRight<2>(e), segNodes, fb, fa);
@@ -454,28 +469,52 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         const VF dot = hn::Add(hn::Add(hn::Mul(gx, vlx), hn::Mul(gy, vly)), hn::Mul(gz, vlz));
         const VF ndl = hn::Div(hn::Abs(dot), hn::Sqrt(len2));
         const VF diffuse = hn::IfThenElse(lit, ndl, one);
-        const VF specular = hn::IfThenElse(lit, Pow24(ndl), zero);
-        const VF light = hn::Add(ka, hn::Mul(kd, diffuse));
-        const VF highlight = hn::Mul(hn::Mul(ks, specular), a);
-        red = Shade(red, light, highlight, a), green = Shade(green, light, highlight, a);
-        blue = Shade(blue, light, highlight, a);
+        specular = hn::IfThenElse(lit, Pow24(ndl), zero);
+        light = hn::Add(ka, hn::Mul(kd, diffuse));
         shaded += hn::CountTrue(di, visible);
       }
-      const VF w = hn::Sub(one, accA);
-      accA = hn::IfThenElse(visibleF, hn::Add(accA, hn::Mul(w, a)), accA);
-      accR = hn::IfThenElse(visibleF, hn::Add(accR, hn::Mul(w, red)), accR);
-      accG = hn::IfThenElse(visibleF, hn::Add(accG, hn::Mul(w, green)), accG);
-      accB = hn::IfThenElse(visibleF, hn::Add(accB, hn::Mul(w, blue)), accB);
-      const auto opaque = hn::And(visible, hn::RebindMask(di, hn::Ge(accA, cutoff)));
-      if (!hn::AllFalse(di, opaque)) {
-        // composite()'s termination: every lane divided by the alpha reached (IEEE division).
-        const auto opaqueF = hn::RebindMask(df, opaque);
-        accR = hn::IfThenElse(opaqueF, hn::Div(accR, accA), accR);
-        accG = hn::IfThenElse(opaqueF, hn::Div(accG, accA), accG);
-        accB = hn::IfThenElse(opaqueF, hn::Div(accB, accA), accB);
-        accA = hn::IfThenElse(opaqueF, hn::Div(accA, accA), accA);
+      // The midpoint's value splits the segment into its two halves (composite()).
+      const VF sm = hn::Mul(hn::Add(hn::ConvertTo(df, hn::Sub(k, oneI)), half), vstep);
+      const VF middle = ValueAt(g, sm, vox, voy, voz, vdx, vdy, vdz);
+      VI im = zeroI;
+      VF fm = zero;
+      SegmentCoordinate(middle, segLo, segHi, segScale, segLastLower, im, fm);
+      auto going = visible;  // lanes still compositing this segment
+      for (int h = 0; h < 2; ++h) {
+        // The half's node pair: (front, middle), then (middle, back).
+        const VI pair = h == 0 ? hn::Add(hn::Mul(ia, segNodes), im) : hn::Add(hn::Mul(im, segNodes), ib);
+        const VF wBack = h == 0 ? fm : fb, wFront = h == 0 ? fa : fm;
+        const VI eh = hn::IfThenElseZero(going, hn::ShiftLeft<2>(pair));
+        VF ha = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 0);
+        VF red = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 1),
+           green = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 2),
+           blue = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 3);
+        HalfSegment(ha, red, green, blue);
+        const auto adds = hn::And(going, hn::RebindMask(di, hn::Gt(ha, zero)));
+        if (hn::AllFalse(di, adds)) continue;
+        if constexpr (kShade) {
+          const VF highlight = hn::Mul(hn::Mul(ks, specular), ha);
+          red = Shade(red, light, highlight, ha), green = Shade(green, light, highlight, ha);
+          blue = Shade(blue, light, highlight, ha);
+        }
+        const auto addsF = hn::RebindMask(df, adds);
+        const VF w = hn::Sub(one, accA);
+        accA = hn::IfThenElse(addsF, hn::Add(accA, hn::Mul(w, ha)), accA);
+        accR = hn::IfThenElse(addsF, hn::Add(accR, hn::Mul(w, red)), accR);
+        accG = hn::IfThenElse(addsF, hn::Add(accG, hn::Mul(w, green)), accG);
+        accB = hn::IfThenElse(addsF, hn::Add(accB, hn::Mul(w, blue)), accB);
+        const auto opaque = hn::And(adds, hn::RebindMask(di, hn::Ge(accA, cutoff)));
+        if (!hn::AllFalse(di, opaque)) {
+          // composite()'s termination: every lane divided by the alpha reached (IEEE division).
+          const auto opaqueF = hn::RebindMask(df, opaque);
+          accR = hn::IfThenElse(opaqueF, hn::Div(accR, accA), accR);
+          accG = hn::IfThenElse(opaqueF, hn::Div(accG, accA), accG);
+          accB = hn::IfThenElse(opaqueF, hn::Div(accB, accA), accB);
+          accA = hn::IfThenElse(opaqueF, hn::Div(accA, accA), accA);
+          going = hn::AndNot(opaque, going);
+          live = hn::AndNot(opaque, live);
+        }
       }
-      live = hn::AndNot(opaque, live);
     }
     front = hn::IfThenElse(hn::RebindMask(df, hn::Or(sampling, oneStep)), v, front);
     if constexpr (kSkip) {
