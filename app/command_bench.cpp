@@ -151,8 +151,8 @@ void addBenchCommand(CLI::App& app) {
     }
 
     struct Series {
-      std::vector<double> ms, psnr, rmse, differing, spacePct, hintedPct, hintMs, samplesPerRay, footprint,
-          cells, depthErr;
+      std::vector<double> ms, psnr, rmse, differing, spacePct, hintedPct, basicPct, hintMs, samplesPerRay,
+          footprint, cells, depthErr;
       int maxAbs = 0;
       void add(const MethodResult& r) {
         ms.push_back(r.ms);
@@ -162,6 +162,8 @@ void addBenchCommand(CLI::App& app) {
         maxAbs = std::max(maxAbs, r.error.maxAbsError);
         spacePct.push_back(100.0 * r.stats.spaceTraversalShare());
         hintedPct.push_back(100.0 * r.stats.hintedShare());
+        basicPct.push_back(
+            r.stats.raysCast ? 100.0 * double(r.stats.raysIntegratedBasic) / double(r.stats.raysCast) : 0.0);
         hintMs.push_back(r.stats.hintBuildMs);
         samplesPerRay.push_back(r.stats.samplesPerRay());
         footprint.push_back(r.stats.meanFootprintPx());
@@ -337,6 +339,9 @@ void addBenchCommand(CLI::App& app) {
     std::cout << "preview: " << median(preview.spacePct) << "% of rays traversed space (paper: 17.72%), "
               << median(preview.cells) << " cells projected, " << median(preview.footprint)
               << " px per footprint; preview/oracle time " << j["preview_over_oracle"].get<double>() << "\n";
+    j["exact_rays_integrated_basic_pct"] = median(exact.basicPct);
+    std::cout << "exact: " << median(exact.basicPct)
+              << "% of rays integrated by basic, where that takes less work than skipping\n";
     if (o->reuse == "on")
       std::cout << "preview: " << median(preview.hintedPct) << "% of rays started from a reused hint, "
                 << median(preview.hintMs) << " ms to reproject the hints\n";

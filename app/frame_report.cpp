@@ -10,6 +10,7 @@ nlohmann::json statsToJson(const FrameStats& s) {
           {"rays_traversing_space", s.raysTraversedSpace},
           {"rays_traversing_space_pct", 100.0 * s.spaceTraversalShare()},
           {"rays_hinted", s.raysHinted},
+          {"rays_integrated_basic", s.raysIntegratedBasic},
           {"hint_build_ms", s.hintBuildMs},
           {"cells_projected", s.cellsProjected},
           {"footprint_pixels", s.footprintPixels},

@@ -19,16 +19,17 @@ struct FrameStats {
   // footprint, hinted and oracle rays that start near the wall do not count. Basic never looks at
   // cells: 0.
   uint64_t raysTraversedSpace = 0;
-  uint64_t raysHinted = 0;          // preview rays that started from a reused hint (reuseHints)
-  uint64_t cellsProjected = 0;      // corridor footprints placed
-  uint64_t footprintPixels = 0;     // distance-buffer entries filled by footprints
-  uint64_t footprintTemplates = 0;  // parallel projection: one per frame; perspective: 0
-  uint64_t samples = 0;             // trilinear samples taken (classification + compositing)
-  uint64_t shadedSamples = 0;       // samples whose gradient and lighting were computed
-  uint64_t colourLookups = 0;       // samples with non-zero opacity composited (none behind the cutoff)
-  uint64_t cellChecks = 0;          // cell-code lookups
-  uint64_t brickLeaps = 0;          // jumps across empty bricks
-  double enlargementFactor = 0;     // voxel size / pixel size at the median first-hit depth
+  uint64_t raysHinted = 0;           // preview rays that started from a reused hint (reuseHints)
+  uint64_t raysIntegratedBasic = 0;  // exact rays whose group the kernel choice gave basic integration
+  uint64_t cellsProjected = 0;       // corridor footprints placed
+  uint64_t footprintPixels = 0;      // distance-buffer entries filled by footprints
+  uint64_t footprintTemplates = 0;   // parallel projection: one per frame; perspective: 0
+  uint64_t samples = 0;              // trilinear samples taken (classification + compositing)
+  uint64_t shadedSamples = 0;        // samples whose gradient and lighting were computed
+  uint64_t colourLookups = 0;        // samples with non-zero opacity composited (none behind the cutoff)
+  uint64_t cellChecks = 0;           // cell-code lookups
+  uint64_t brickLeaps = 0;           // jumps across empty bricks
+  double enlargementFactor = 0;      // voxel size / pixel size at the median first-hit depth
   // Stages that ran this frame (the scene's settings decide).
   bool ranClassification = false;  // the transparent set (TransferLut::transparentSetHash) changed
   bool ranGradientBuild = false;   // gradient store set up: once per volume, only if shading
@@ -42,6 +43,7 @@ struct FrameStats {
     raysHitVolume += o.raysHitVolume;
     raysTraversedSpace += o.raysTraversedSpace;
     raysHinted += o.raysHinted;
+    raysIntegratedBasic += o.raysIntegratedBasic;
     cellsProjected += o.cellsProjected;
     footprintPixels += o.footprintPixels;
     samples += o.samples;

@@ -201,6 +201,9 @@ struct Accum {
 
 struct Counters {
   uint64_t samples = 0, shaded = 0, composited = 0, cellChecks = 0, leaps = 0;
+  // Samples basic integration would take over the same rays: from each ray's start to the sample it
+  // stopped at (or its end), whichever kernel integrated it.
+  uint64_t spanned = 0;
 };
 
 struct Shading {
@@ -356,13 +359,18 @@ template <bool kShade>
 inline void integrateBasic(const Grid& g, const Ray& ray, int64_t k0, const Shading& sh, Accum& acc,
                            Counters& c) {
   float front = 0.f;
-  for (int64_t k = k0; k < ray.count; ++k) {
+  int64_t k = k0;
+  for (; k < ray.count; ++k) {
     Loc l = sampleAt(g, ray, k);
     float v = trilinear(g, l);
     ++c.samples;
-    if (k > k0 && composite<kShade>(g, ray, k - 1, front, v, sh, acc, c)) break;
+    if (k > k0 && composite<kShade>(g, ray, k - 1, front, v, sh, acc, c)) {
+      ++k;  // sample k was used
+      break;
+    }
     front = v;
   }
+  c.spanned += uint64_t(std::max<int64_t>(k - k0, 0));
 }
 
 // Ray-local distance (mm from sample 0) at which the ray enters the voxel-space box [lo, hi]; false
@@ -423,7 +431,8 @@ inline void integrateExact(const Grid& g, const Ray& ray, int64_t k0, const Shad
   float front = 0.f;
   int trusted = 0;         // cell checks in a row that found non-space
   int64_t checkFrom = k0;  // samples before this one are taken without a check (Grid::trustChecks)
-  for (int64_t k = k0; k < ray.count;) {
+  int64_t k = k0;
+  for (; k < ray.count;) {
     float s = float(k) * ray.step;
     float x = ray.ox + s * ray.dx, y = ray.oy + s * ray.dy, z = ray.oz + s * ray.dz;
     Loc l = locate(g, x, y, z);
@@ -464,13 +473,17 @@ inline void integrateExact(const Grid& g, const Ray& ray, int64_t k0, const Shad
         front = trilinear(g, sampleAt(g, ray, k - 1));
         ++c.samples;
       }
-      if (composite<kShade>(g, ray, k - 1, front, v, sh, acc, c)) break;
+      if (composite<kShade>(g, ray, k - 1, front, v, sh, acc, c)) {
+        ++k;  // sample k was used
+        break;
+      }
     }
     front = v;
     held = true;
     closing = !space;
     ++k;
   }
+  c.spanned += uint64_t(std::max<int64_t>(std::min(k, ray.count) - k0, 0));
 }
 
 }  // namespace corridor::kernels

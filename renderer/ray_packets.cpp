@@ -412,6 +412,23 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         for (int i = 0; i < lanes; ++i)
           if (hitLane[i]) depth[i] = rays[i].tEnter + double(kNow[i]) * double(rays[i].step);
       }
+      // The midpoint's value splits the segment into its two halves (composite()).
+      const VF midMm = hn::Mul(hn::Add(hn::ConvertTo(df, hn::Sub(k, oneI)), half), vstep);
+      const VF middle = ValueAt(g, midMm, vox, voy, voz, vdx, vdy, vdz);
+      VI im = zeroI;
+      VF fm = zero;
+      SegmentCoordinate(middle, segLo, segHi, segScale, segLastLower, im, fm);
+      // Both halves' entries, (front, middle) then (middle, back), gathered before the lighting needs them.
+      VF halfA[2], halfR[2], halfG[2], halfB[2];
+      for (int h = 0; h < 2; ++h) {
+        const VI pair = h == 0 ? hn::Add(hn::Mul(ia, segNodes), im) : hn::Add(hn::Mul(im, segNodes), ib);
+        const VF wBack = h == 0 ? fm : fb, wFront = h == 0 ? fa : fm;
+        const VI eh = hn::IfThenElseZero(visible, hn::ShiftLeft<2>(pair));
+        halfA[h] = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 0);
+        halfR[h] = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 1);
+        halfG[h] = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 2);
+        halfB[h] = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 3);
+      }
       VF light = one, specular = zero;  // composite()'s lit and specular: unlit unless shaded
       if constexpr (kShade) {
         // composite()'s centroid of the segment, located as locate() does.
@@ -473,22 +490,9 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         light = hn::Add(ka, hn::Mul(kd, diffuse));
         shaded += hn::CountTrue(di, visible);
       }
-      // The midpoint's value splits the segment into its two halves (composite()).
-      const VF sm = hn::Mul(hn::Add(hn::ConvertTo(df, hn::Sub(k, oneI)), half), vstep);
-      const VF middle = ValueAt(g, sm, vox, voy, voz, vdx, vdy, vdz);
-      VI im = zeroI;
-      VF fm = zero;
-      SegmentCoordinate(middle, segLo, segHi, segScale, segLastLower, im, fm);
       auto going = visible;  // lanes still compositing this segment
       for (int h = 0; h < 2; ++h) {
-        // The half's node pair: (front, middle), then (middle, back).
-        const VI pair = h == 0 ? hn::Add(hn::Mul(ia, segNodes), im) : hn::Add(hn::Mul(im, segNodes), ib);
-        const VF wBack = h == 0 ? fm : fb, wFront = h == 0 ? fa : fm;
-        const VI eh = hn::IfThenElseZero(going, hn::ShiftLeft<2>(pair));
-        VF ha = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 0);
-        VF red = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 1),
-           green = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 2),
-           blue = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 3);
+        VF ha = halfA[h], red = halfR[h], green = halfG[h], blue = halfB[h];
         HalfSegment(ha, red, green, blue);
         const auto adds = hn::And(going, hn::RebindMask(di, hn::Gt(ha, zero)));
         if (hn::AllFalse(di, adds)) continue;
@@ -526,6 +530,9 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
     live = hn::And(live, hn::Lt(k, count));
   }
 
+  hn::Store(hn::Min(k, count), di, kk);  // where each lane stopped (past its last sample used)
+  uint64_t spanned = 0;
+  for (int i = 0; i < n; ++i) spanned += uint64_t(std::max<int64_t>(int64_t(kk[i]) - k0[i], 0));
   hn::Store(accA, df, a0);
   hn::Store(accR, df, r0);
   hn::Store(accG, df, g0);
@@ -540,6 +547,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
   c.composited += composited;
   c.cellChecks += checks;
   c.leaps += leaps;
+  c.spanned += spanned;
 }
 
 void IntegratePacket(const Grid& g, const Ray* rays, const int64_t* k0, int n, bool skipping, bool shade,

@@ -109,12 +109,48 @@ void writePixel(Image& out, size_t pix, const Accum& acc, float* entryOut) {
 // Rays whose start is decided, waiting to be integrated together in one SIMD packet. Starts are decided
 // pixel by pixel in raster order (the corridor's footprints depend on it) and a ray's result depends
 // only on its start, so integrating them later gives the very pixels the scalar kernels would.
+// Rays are integrated in groups of kRayGroup, one kernel choice per group (ExactKernelChoice): one
+// packet on AVX-512, two on AVX2, four on SSE4, or ray by ray without packets, so the choices and the
+// counters are the same on every target.
+constexpr int kRayGroup = kernels::kMaxPacketLanes;
 struct PacketQueue {
-  Ray rays[kernels::kMaxPacketLanes];
-  int64_t k0[kernels::kMaxPacketLanes];
-  size_t pixel[kernels::kMaxPacketLanes];
-  bool fromEntry[kernels::kMaxPacketLanes];  // started at sample 0 or searched from it
+  Ray rays[kRayGroup];
+  int64_t k0[kRayGroup];
+  size_t pixel[kRayGroup];
+  bool fromEntry[kRayGroup];  // started at sample 0 or searched from it
   int size = 0;
+};
+
+// Whether the ray's first sample lies in a space cell: for rays started at the volume entry, what
+// traversedSpace reads from the skipping kernel's first non-space sample. A ray without samples
+// counts, as the skipping kernel leaves its entry infinite.
+bool startsInSpace(const Grid& g, const Ray& ray) {
+  return ray.count <= 0 || g.codes[kernels::cellOf(g, kernels::sampleAt(g, ray, 0))] == 0;
+}
+
+// Exact mode's kernel per group of rays (kRayGroup). Basic integration from a ray's start gives the
+// skipping kernel's pixel and depth bit for bit (the segments the skipping kernel leaves out are
+// exactly zero in basic), so the choice changes only the time. Where space runs are short (airways,
+// folds, a wall close by) checking every cell costs more than sampling it. A group takes the kernel
+// its column (the group above it in the tile) left: the column turns to basic after a skipping group
+// whose cell checks (at kCheckCost samples each) and samples outnumbered the samples basic takes over
+// the same spans (Counters::spanned), and back to skipping once a basic group spans more samples than
+// that skipping group's work. The choice depends only on the tile's own rays, so the image and the
+// counters depend neither on the thread count nor on the packet width.
+struct ExactKernelChoice {
+  static constexpr uint64_t kCheckCost = 2;
+  bool basic = false;     // the column's next packet is integrated by basic
+  uint64_t skipWork = 0;  // the work of the skipping packet that turned the column to basic
+
+  // After a packet of this column: its kernel, and its counters' growth.
+  void update(bool skipped, uint64_t checks, uint64_t samples, uint64_t spanned) {
+    if (skipped) {
+      skipWork = kCheckCost * checks + samples;
+      basic = skipWork > spanned;
+    } else {
+      basic = spanned <= skipWork;
+    }
+  }
 };
 
 // FrameStats::raysTraversedSpace for one integrated ray: it started at the volume entry (sample 0, or
@@ -138,12 +174,41 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
 
   PacketQueue queue;
   const int packetLanes = fc.packetLanes;
+  // Exact mode picks each group's kernel per group column of the tile (ExactKernelChoice).
+  std::vector<ExactKernelChoice> columns;
+  if (fc.mode == RenderMode::Exact) columns.resize(size_t((rect.x1 - rect.x0 + kRayGroup - 1) / kRayGroup));
+  // Integrates the queued group: in packets of packetLanes rays, or ray by ray on the scalar kernels.
   auto flush = [&] {
     if (queue.size == 0) return;
-    Accum acc[kernels::kMaxPacketLanes];
-    kernels::integratePacket(g, queue.rays, queue.k0, queue.size, skipping, kShade, fc.shading, acc, c);
+    Accum acc[kRayGroup];
+    ExactKernelChoice* column = nullptr;
+    if (!columns.empty())
+      column = &columns[(queue.pixel[0] % size_t(out.width) - size_t(rect.x0)) / size_t(kRayGroup)];
+    const bool skip = skipping && !(column && column->basic);
+    const Counters before = c;
+    if (packetLanes > 0) {
+      for (int first = 0; first < queue.size; first += packetLanes)
+        kernels::integratePacket(g, queue.rays + first, queue.k0 + first,
+                                 std::min(packetLanes, queue.size - first), skip, kShade, fc.shading,
+                                 acc + first, c);
+    } else {
+      for (int i = 0; i < queue.size; ++i) {
+        if (skip)
+          kernels::integrateExact<kShade>(g, queue.rays[i], queue.k0[i], fc.shading, acc[i], c, noop);
+        else
+          kernels::integrateBasic<kShade>(g, queue.rays[i], queue.k0[i], fc.shading, acc[i], c);
+      }
+    }
+    if (skipping && !skip) local.raysIntegratedBasic += uint64_t(queue.size);
+    if (column)
+      column->update(skip, c.cellChecks - before.cellChecks, c.samples - before.samples,
+                     c.spanned - before.spanned);
     for (int i = 0; i < queue.size; ++i) {
-      local.raysTraversedSpace += traversedSpace(skipping, queue.fromEntry[i], queue.rays[i], acc[i]);
+      const Ray& ray = queue.rays[i];
+      // A skipping kernel knows the ray's first non-space sample; a group basic integrated in a skipping
+      // mode looks at the cell of its first sample.
+      local.raysTraversedSpace += skip ? traversedSpace(skipping, queue.fromEntry[i], ray, acc[i])
+                                       : skipping && queue.fromEntry[i] && startsInSpace(g, ray);
       writePixel(out, queue.pixel[i], acc[i], fc.entryOut);
     }
     queue.size = 0;
@@ -211,12 +276,12 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
           }
         }
         if (integrate) {
-          if (packetLanes > 0 && kernels::packetFits(ray)) {
+          if (kernels::packetFits(ray)) {
             queue.rays[queue.size] = ray;
             queue.k0[queue.size] = k0;
             queue.pixel[queue.size] = pix;
             queue.fromEntry[queue.size] = searched || k0 == 0;
-            if (++queue.size == packetLanes) flush();
+            if (++queue.size == kRayGroup) flush();
             continue;  // written by flush
           }
           if (skipping)

@@ -151,7 +151,7 @@ TEST(PacketKernels, EqualScalarKernelsOnRandomVolumesFunctionsAndRays) {
               (expected[i].argb[0] >= sh.cutoff ? terminated : endedOpen) += 1;
               scalarCounts.samples += one.samples, scalarCounts.shaded += one.shaded;
               scalarCounts.composited += one.composited, scalarCounts.cellChecks += one.cellChecks;
-              scalarCounts.leaps += one.leaps;
+              scalarCounts.leaps += one.leaps, scalarCounts.spanned += one.spanned;
             }
             kernels::integratePacket(g, rays, k0, n, skipping, shade, sh, actual, packetCounts);
             for (int i = 0; i < n; ++i)
@@ -165,6 +165,7 @@ TEST(PacketKernels, EqualScalarKernelsOnRandomVolumesFunctionsAndRays) {
             EXPECT_EQ(packetCounts.composited, scalarCounts.composited);
             EXPECT_EQ(packetCounts.cellChecks, scalarCounts.cellChecks);
             EXPECT_EQ(packetCounts.leaps, scalarCounts.leaps);
+            EXPECT_EQ(packetCounts.spanned, scalarCounts.spanned);
           }
     }
   });
@@ -230,9 +231,15 @@ TEST(PacketKernels, CheckPolicyKeepsExactEqualToBasic) {
                           (std::isinf(basic[i].depth) && std::isinf(scalar[i].depth)));
               ASSERT_TRUE(sameAccum(everyAcc, scalar[i])) << "entry depth moved";
               ASSERT_LE(mine.cellChecks, reference.cellChecks);
+              // What the skipping kernel spans is what basic samples from the same start (the renderer
+              // picks a packet's kernel by it).
+              ASSERT_EQ(mine.spanned, none.samples);
+              ASSERT_EQ(reference.spanned, none.samples);
+              ASSERT_EQ(none.spanned, none.samples);
               checksEvery += reference.cellChecks, checksTrusting += mine.cellChecks, ++rays;
               scalarCounts.samples += mine.samples, scalarCounts.cellChecks += mine.cellChecks;
               scalarCounts.leaps += mine.leaps, scalarCounts.composited += mine.composited;
+              scalarCounts.spanned += mine.spanned;
             }
             kernels::integratePacket(trusting, rayPack, k0, n, true, shade, sh, packed, packetCounts);
             for (int i = 0; i < n; ++i) ASSERT_TRUE(sameAccum(scalar[i], packed[i])) << "lane " << i;
@@ -240,6 +247,7 @@ TEST(PacketKernels, CheckPolicyKeepsExactEqualToBasic) {
             EXPECT_EQ(packetCounts.cellChecks, scalarCounts.cellChecks);
             EXPECT_EQ(packetCounts.leaps, scalarCounts.leaps);
             EXPECT_EQ(packetCounts.composited, scalarCounts.composited);
+            EXPECT_EQ(packetCounts.spanned, scalarCounts.spanned);
           }
       }
     }

@@ -1,8 +1,10 @@
 // What render() promises beyond the pixels: the oracle refuses to run without its basic depth (and
 // renderOracle provides it), and raysTraversedSpace counts the rays that crossed space cells themselves
-// from the volume entry, in every mode.
+// from the volume entry, in every mode; exact mode's per-group choice of basic integration keeps the
+// image basic's.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <stdexcept>
 
 #include "test_scenes.h"
@@ -94,6 +96,34 @@ TEST_F(RenderContract, RaysTraversedSpaceCountsRaysThatCrossedSpaceCellsFromTheE
   renderer.render(camera, settings(RenderMode::Preview), img, preview);
   EXPECT_GT(preview.raysTraversedSpace, 0u) << "some rays search to fill the footprints";
   EXPECT_LT(preview.raysTraversedSpace, crossing / 4) << "footprints spare most crossing rays the search";
+}
+
+TEST_F(RenderContract, ExactIntegratesWithBasicWhereSpaceRunsAreShortAndStaysEqualToBasic) {
+  // Expected from the geometry: rays in the upper half start in tissue and stop within a few voxels,
+  // where checking each cell costs more than sampling it; rays in the lower half cross 88 voxels of
+  // air first, where skipping pays. The kernel choice must take basic for some rays and not for all,
+  // and the image must stay basic's, pixel and depth.
+  // As halfCoveredWall, 96 voxels long: the lower half crosses 88 voxels of air.
+  auto longer = makeVolume({96, 32, 32}, {1.0, 1.0, 1.0}, -1000);
+  for (int z = 0; z < 32; ++z)
+    for (int y = 0; y < 32; ++y)
+      for (int x = 0; x < 96; ++x)
+        if (x >= 88 || (z >= 16 && x < 4)) longer->hu[longer->index(x, y, z)] = 40;
+  renderer.setVolume(longer);
+  renderer.prepare();
+  Image exactImage, basicImage;
+  FrameStats exact, basic;
+  renderer.render(camera, settings(RenderMode::Exact), exactImage, exact);
+  renderer.render(camera, settings(RenderMode::Basic), basicImage, basic);
+  EXPECT_EQ(exactImage.rgba, basicImage.rgba);
+  EXPECT_EQ(
+      std::memcmp(exactImage.depth.data(), basicImage.depth.data(), exactImage.depth.size() * sizeof(float)),
+      0);
+  EXPECT_GT(exact.raysIntegratedBasic, exact.raysCast / 4) << "short runs in the upper half";
+  EXPECT_LT(exact.raysIntegratedBasic, exact.raysCast * 3 / 4) << "long air runs in the lower half";
+  EXPECT_EQ(basic.raysIntegratedBasic, 0u) << "only exact chooses";
+  // Whichever kernel a group took, the rays that crossed space are still counted from the data.
+  EXPECT_GT(exact.raysTraversedSpace, 0u);
 }
 
 }  // namespace
