@@ -340,8 +340,11 @@ void addBenchCommand(CLI::App& app) {
               << median(preview.cells) << " cells projected, " << median(preview.footprint)
               << " px per footprint; preview/oracle time " << j["preview_over_oracle"].get<double>() << "\n";
     j["exact_rays_integrated_basic_pct"] = median(exact.basicPct);
-    std::cout << "exact: " << median(exact.basicPct)
-              << "% of rays integrated by basic, where that takes less work than skipping\n";
+    j["preview_rays_integrated_basic_pct"] = median(preview.basicPct);
+    j["oracle_rays_integrated_basic_pct"] = median(oracle.basicPct);
+    std::cout << "rays integrated by basic where that takes less work than skipping: exact "
+              << median(exact.basicPct) << "%, preview " << median(preview.basicPct) << "%, oracle "
+              << median(oracle.basicPct) << "%\n";
     if (o->reuse == "on")
       std::cout << "preview: " << median(preview.hintedPct) << "% of rays started from a reused hint, "
                 << median(preview.hintMs) << " ms to reproject the hints\n";

@@ -20,7 +20,7 @@ struct FrameStats {
   // cells: 0.
   uint64_t raysTraversedSpace = 0;
   uint64_t raysHinted = 0;           // preview rays that started from a reused hint (reuseHints)
-  uint64_t raysIntegratedBasic = 0;  // exact rays whose group the kernel choice gave basic integration
+  uint64_t raysIntegratedBasic = 0;  // rays of a skipping mode whose group the kernel choice gave basic
   uint64_t cellsProjected = 0;       // corridor footprints placed
   uint64_t footprintPixels = 0;      // distance-buffer entries filled by footprints
   uint64_t footprintTemplates = 0;   // parallel projection: one per frame; perspective: 0

@@ -56,6 +56,12 @@ struct RenderSettings {
   // with a one-voxel apron), built once per volume at the first frame that asks for it; off reads
   // Volume::hu. The same samples either way, so the same image and statistics.
   bool brickedSamples = false;
+  // Exact, preview and oracle integrate each group of 16 rays either with basic's kernel or with the
+  // skipping kernel, whichever the group above it in the tile found to take less work (renderer.cpp,
+  // KernelChoice). The image is the same either way (tested); only the time and the counters change.
+  // Off: the skipping kernel for every ray. Reuse hints need the skipping kernel's first non-space
+  // samples, so they leave it off.
+  bool kernelChoice = true;
   // Every field: a frame rendered with equal settings is the same image (the viewer relies on it).
   bool operator==(const RenderSettings&) const = default;
 };

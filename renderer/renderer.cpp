@@ -93,7 +93,8 @@ struct FrameContext {
   float* entryOut;             // reuseHints: each ray's first non-space sample, mm (+inf none), or null
   int tileSize;
   int tilesX, tilesY;
-  int packetLanes;  // rays per SIMD packet; 0: every ray on the scalar kernels
+  int packetLanes;    // rays per SIMD packet; 0: every ray on the scalar kernels
+  bool kernelChoice;  // a skipping mode picks each group's kernel (KernelChoice)
 };
 
 void writePixel(Image& out, size_t pix, const Accum& acc, float* entryOut) {
@@ -109,7 +110,7 @@ void writePixel(Image& out, size_t pix, const Accum& acc, float* entryOut) {
 // Rays whose start is decided, waiting to be integrated together in one SIMD packet. Starts are decided
 // pixel by pixel in raster order (the corridor's footprints depend on it) and a ray's result depends
 // only on its start, so integrating them later gives the very pixels the scalar kernels would.
-// Rays are integrated in groups of kRayGroup, one kernel choice per group (ExactKernelChoice): one
+// Rays are integrated in groups of kRayGroup, one kernel choice per group (KernelChoice): one
 // packet on AVX-512, two on AVX2, four on SSE4, or ray by ray without packets, so the choices and the
 // counters are the same on every target.
 constexpr int kRayGroup = kernels::kMaxPacketLanes;
@@ -128,16 +129,17 @@ bool startsInSpace(const Grid& g, const Ray& ray) {
   return ray.count <= 0 || g.codes[kernels::cellOf(g, kernels::sampleAt(g, ray, 0))] == 0;
 }
 
-// Exact mode's kernel per group of rays (kRayGroup). Basic integration from a ray's start gives the
-// skipping kernel's pixel and depth bit for bit (the segments the skipping kernel leaves out are
-// exactly zero in basic), so the choice changes only the time. Where space runs are short (airways,
-// folds, a wall close by) checking every cell costs more than sampling it. A group takes the kernel
-// its column (the group above it in the tile) left: the column turns to basic after a skipping group
-// whose cell checks (at kCheckCost samples each) and samples outnumbered the samples basic takes over
-// the same spans (Counters::spanned), and back to skipping once a basic group spans more samples than
-// that skipping group's work. The choice depends only on the tile's own rays, so the image and the
-// counters depend neither on the thread count nor on the packet width.
-struct ExactKernelChoice {
+// The kernel of a group of rays (kRayGroup) in a skipping mode (RenderSettings::kernelChoice). Basic
+// integration from a ray's start gives the skipping kernel's pixel and depth bit for bit (the segments
+// the skipping kernel leaves out are exactly zero in basic), so the choice changes only the time. Where
+// space runs are short (airways, folds, a wall close by, a preview ray started just before it) checking
+// every cell costs more than sampling it. A group takes the kernel its column (the group above it in
+// the tile) left: the column turns to basic after a skipping group whose cell checks (at kCheckCost
+// samples each) and samples outnumbered the samples basic takes over the same spans
+// (Counters::spanned), and back to skipping once a basic group spans more samples than that skipping
+// group's work. The choice depends only on the tile's own rays, so the image and the counters depend
+// neither on the thread count nor on the packet width.
+struct KernelChoice {
   static constexpr uint64_t kCheckCost = 2;
   bool basic = false;     // the column's next packet is integrated by basic
   uint64_t skipWork = 0;  // the work of the skipping packet that turned the column to basic
@@ -174,14 +176,14 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
 
   PacketQueue queue;
   const int packetLanes = fc.packetLanes;
-  // Exact mode picks each group's kernel per group column of the tile (ExactKernelChoice).
-  std::vector<ExactKernelChoice> columns;
-  if (fc.mode == RenderMode::Exact) columns.resize(size_t((rect.x1 - rect.x0 + kRayGroup - 1) / kRayGroup));
+  // Each group's kernel, per group column of the tile (KernelChoice).
+  std::vector<KernelChoice> columns;
+  if (fc.kernelChoice) columns.resize(size_t((rect.x1 - rect.x0 + kRayGroup - 1) / kRayGroup));
   // Integrates the queued group: in packets of packetLanes rays, or ray by ray on the scalar kernels.
   auto flush = [&] {
     if (queue.size == 0) return;
     Accum acc[kRayGroup];
-    ExactKernelChoice* column = nullptr;
+    KernelChoice* column = nullptr;
     if (!columns.empty())
       column = &columns[(queue.pixel[0] % size_t(out.width) - size_t(rect.x0)) / size_t(kRayGroup)];
     const bool skip = skipping && !(column && column->basic);
@@ -500,7 +502,8 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .tileSize = tileSize,
                   .tilesX = (w + tileSize - 1) / tileSize,
                   .tilesY = (h + tileSize - 1) / tileSize,
-                  .packetLanes = 0};
+                  .packetLanes = 0,
+                  .kernelChoice = false};
   std::optional<CorridorFrame> corridorFrame;
   if (fc.corridor) {
     corridorFrame.emplace(frame, vol, box.lo, box.hi, settings.corridor);
@@ -519,6 +522,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
     entryDepth_.assign(size_t(w) * size_t(h), std::numeric_limits<float>::infinity());
     fc.entryOut = entryDepth_.data();
   }
+  fc.kernelChoice = settings.kernelChoice && mode != RenderMode::Basic && !fc.entryOut;
   const auto hintStart = std::chrono::steady_clock::now();
   std::optional<CameraFrame> prevFrame;
   std::optional<HintCheck> hintCheck;

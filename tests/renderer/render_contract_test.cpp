@@ -98,12 +98,13 @@ TEST_F(RenderContract, RaysTraversedSpaceCountsRaysThatCrossedSpaceCellsFromTheE
   EXPECT_LT(preview.raysTraversedSpace, crossing / 4) << "footprints spare most crossing rays the search";
 }
 
-TEST_F(RenderContract, ExactIntegratesWithBasicWhereSpaceRunsAreShortAndStaysEqualToBasic) {
+TEST_F(RenderContract, KernelChoiceTakesBasicWhereSpaceRunsAreShortAndKeepsEveryImage) {
   // Expected from the geometry: rays in the upper half start in tissue and stop within a few voxels,
   // where checking each cell costs more than sampling it; rays in the lower half cross 88 voxels of
-  // air first, where skipping pays. The kernel choice must take basic for some rays and not for all,
-  // and the image must stay basic's, pixel and depth.
-  // As halfCoveredWall, 96 voxels long: the lower half crosses 88 voxels of air.
+  // air first, where skipping pays. In exact mode the choice must take basic for some rays and not for
+  // all, and exact must stay basic's image; in every skipping mode the image (pixels and depth) must be
+  // the one the skipping kernel alone gives.
+  // As halfCoveredWall, 96 voxels long.
   auto longer = makeVolume({96, 32, 32}, {1.0, 1.0, 1.0}, -1000);
   for (int z = 0; z < 32; ++z)
     for (int y = 0; y < 32; ++y)
@@ -111,19 +112,39 @@ TEST_F(RenderContract, ExactIntegratesWithBasicWhereSpaceRunsAreShortAndStaysEqu
         if (x >= 88 || (z >= 16 && x < 4)) longer->hu[longer->index(x, y, z)] = 40;
   renderer.setVolume(longer);
   renderer.prepare();
-  Image exactImage, basicImage;
-  FrameStats exact, basic;
-  renderer.render(camera, settings(RenderMode::Exact), exactImage, exact);
+  auto sameImage = [](const Image& a, const Image& b) {
+    return a.rgba == b.rgba &&
+           std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)) == 0;
+  };
+  Image basicImage;
+  FrameStats basic;
   renderer.render(camera, settings(RenderMode::Basic), basicImage, basic);
-  EXPECT_EQ(exactImage.rgba, basicImage.rgba);
-  EXPECT_EQ(
-      std::memcmp(exactImage.depth.data(), basicImage.depth.data(), exactImage.depth.size() * sizeof(float)),
-      0);
-  EXPECT_GT(exact.raysIntegratedBasic, exact.raysCast / 4) << "short runs in the upper half";
-  EXPECT_LT(exact.raysIntegratedBasic, exact.raysCast * 3 / 4) << "long air runs in the lower half";
-  EXPECT_EQ(basic.raysIntegratedBasic, 0u) << "only exact chooses";
-  // Whichever kernel a group took, the rays that crossed space are still counted from the data.
-  EXPECT_GT(exact.raysTraversedSpace, 0u);
+  EXPECT_EQ(basic.raysIntegratedBasic, 0u) << "only the skipping modes choose";
+  for (RenderMode mode : {RenderMode::Exact, RenderMode::Preview, RenderMode::Oracle}) {
+    SCOPED_TRACE(toString(mode));
+    RenderSettings choosing = settings(mode), skippingOnly = settings(mode);
+    skippingOnly.kernelChoice = false;
+    Image chosen, skipped;
+    FrameStats chosenStats, skippedStats;
+    if (mode == RenderMode::Oracle) {
+      renderer.renderOracle(camera, choosing, chosen, chosenStats);
+      renderer.renderOracle(camera, skippingOnly, skipped, skippedStats);
+    } else {
+      renderer.render(camera, choosing, chosen, chosenStats);
+      renderer.render(camera, skippingOnly, skipped, skippedStats);
+    }
+    EXPECT_TRUE(sameImage(chosen, skipped));
+    EXPECT_EQ(skippedStats.raysIntegratedBasic, 0u);
+    EXPECT_GT(chosenStats.raysIntegratedBasic, 0u);
+    // Whichever kernel a group took, the rays that crossed space are counted from the data.
+    EXPECT_EQ(chosenStats.raysTraversedSpace, skippedStats.raysTraversedSpace);
+    if (mode == RenderMode::Exact) {
+      EXPECT_TRUE(sameImage(chosen, basicImage));
+      EXPECT_GT(chosenStats.raysIntegratedBasic, chosenStats.raysCast / 4) << "short runs in the upper half";
+      EXPECT_LT(chosenStats.raysIntegratedBasic, chosenStats.raysCast * 3 / 4)
+          << "long air runs in the lower half";
+    }
+  }
 }
 
 }  // namespace
