@@ -62,6 +62,11 @@ void addViewOptions(CLI::App& cmd, ViewOptions& v) {
   cmd.add_option("--shade", v.shade, "Gradient shading on|off")->check(CLI::IsMember({"on", "off"}));
   cmd.add_option("--bricks", v.bricks, "Kernels read the samples from 8^3-cell bricks on|off (same image)")
       ->check(CLI::IsMember({"on", "off"}));
+  cmd.add_option(
+         "--kernel-choice", v.kernelChoice,
+         "Skipping modes integrate each group of 16 rays with basic where that takes less work on|off "
+         "(same image)")
+      ->check(CLI::IsMember({"on", "off"}));
   cmd.add_option("--tile", v.tileSize,
                  "Image tile size in pixels (threads take tiles; footprints clip to them)")
       ->check(CLI::Range(8, 4096));
@@ -295,6 +300,7 @@ RenderSettings settingsFromOptions(const ViewOptions& v) {
   s.stepMm = v.stepMm;
   s.shading = v.shade == "on";
   if (!v.bricks.empty()) s.brickedSamples = v.bricks == "on";
+  if (!v.kernelChoice.empty()) s.kernelChoice = v.kernelChoice == "on";
   s.tileSize = v.tileSize;
   s.opacityCutoff = v.opacityCutoff;
   s.corridor.blockCells = v.blockCells;

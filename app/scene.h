@@ -51,7 +51,8 @@ struct ViewOptions {
   std::string size = "256x256";
   double stepMm = 0.0;
   std::string shade = "on";
-  std::string bricks;  // "on" | "off"; empty: RenderSettings::brickedSamples' default
+  std::string bricks;        // "on" | "off"; empty: RenderSettings::brickedSamples' default
+  std::string kernelChoice;  // "on" | "off"; empty: RenderSettings::kernelChoice's default
   int tileSize = 64;
   double opacityCutoff = 0.98;
   int blockCells = CorridorSettings{}.blockCells;       // preview: edge of the projected block, in cells
