@@ -3,18 +3,18 @@ add_library(corridor_renderer STATIC
   volume.cpp transfer_function.cpp cell_grid.cpp camera.cpp footprint.cpp
   render_settings.cpp renderer.cpp image_metrics.cpp gradient_volume.cpp
   text_file.cpp ray_packets.cpp ray_setup.cpp gradient_bricks.cpp corridor.cpp
-  sample_bricks.cpp)
+  sample_bricks.cpp clear_walk.cpp)
 # The ray packets are compiled once per instruction set and dispatched at run time, so their file is
 # built for plain x86-64 whatever CORRIDOR_X86_64_V2 says (the last -march wins). SSSE3 is left out:
 # every CPU it would serve runs the EMU128 fallback.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT CORRIDOR_NATIVE)
-  set_source_files_properties(ray_packets.cpp ray_setup.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64")
+  set_source_files_properties(ray_packets.cpp ray_setup.cpp clear_walk.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64")
 endif()
-set_source_files_properties(ray_packets.cpp ray_setup.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(ray_packets.cpp ray_setup.cpp clear_walk.cpp PROPERTIES COMPILE_DEFINITIONS
   "HWY_DISABLED_TARGETS=HWY_SSSE3")
 # Private (renderer and its tests only): the kernels and packets, the corridor, footprints, gradients.
 corridor_headers(corridor_renderer PUBLIC renderer/camera.h renderer/cell_grid.h renderer/frame_stats.h
   renderer/image.h renderer/image_metrics.h renderer/packet_target.h renderer/render_settings.h renderer/renderer.h
   renderer/text_file.h renderer/transfer_function.h renderer/volume.h SELF_INCLUDING renderer/ray_packets.cpp
-  renderer/ray_setup.cpp)
+  renderer/ray_setup.cpp renderer/clear_walk.cpp)
 target_link_libraries(corridor_renderer PUBLIC glm::glm PRIVATE TBB::tbb hwy::hwy corridor_warnings)

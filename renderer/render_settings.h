@@ -37,6 +37,11 @@ struct CorridorSettings {
   // and after a jump (the eye moved more than 8 voxels or turned more than 10 degrees) does. Off by
   // default: in this build the checks cost more than the searches they save (README, issue 9).
   bool reuseHints = false;
+  // Preview rays walk at most this many samples from their start before the kernel takes them
+  // (renderer/clear_walk.h): the kernel starts at the sample before the first one that may be
+  // visible. The same pixels and depths, fewer kernel passes over the transparent samples in front of
+  // a wall. 0: off. Not with reuseHints, whose hints are each ray's own first non-space sample.
+  int clearWalkSamples = 16;
   bool operator==(const CorridorSettings&) const = default;
 };
 

@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "renderer/clear_walk.h"
 #include "renderer/corridor.h"
 #include "renderer/footprint.h"
 #include "renderer/gradient_bricks.h"
@@ -93,7 +94,8 @@ struct FrameContext {
   float* entryOut;             // reuseHints: each ray's first non-space sample, mm (+inf none), or null
   int tileSize;
   int tilesX, tilesY;
-  int packetLanes;  // rays per SIMD packet; 0: every ray on the scalar kernels
+  int packetLanes;      // rays per SIMD packet; 0: every ray on the scalar kernels
+  ClearWalk clearWalk;  // preview: the clear-sample walk (maxSamples 0: none)
 };
 
 void writePixel(Image& out, size_t pix, const Accum& acc, float* entryOut) {
@@ -114,6 +116,8 @@ struct PacketQueue {
   int64_t k0[kernels::kMaxPacketLanes];
   size_t pixel[kernels::kMaxPacketLanes];
   bool fromEntry[kernels::kMaxPacketLanes];  // started at sample 0 or searched from it
+  bool walk[kernels::kMaxPacketLanes];       // walks its clear samples first (clear_walk.h)
+  int walking = 0;                           // rays with walk set
   int size = 0;
 };
 
@@ -141,12 +145,21 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
   auto flush = [&] {
     if (queue.size == 0) return;
     Accum acc[kernels::kMaxPacketLanes];
+    if (queue.walking > 0) {
+      if (g.bricked) {  // the packet walk reads the linear layout
+        for (int i = 0; i < queue.size; ++i)
+          if (queue.walk[i]) queue.k0[i] = walkClearSamples(g, queue.rays[i], queue.k0[i], fc.clearWalk, c);
+      } else {
+        walkClearPacket(g, queue.rays, queue.k0, queue.walk, queue.size, fc.clearWalk, c);
+      }
+    }
     kernels::integratePacket(g, queue.rays, queue.k0, queue.size, skipping, kShade, fc.shading, acc, c);
     for (int i = 0; i < queue.size; ++i) {
       local.raysTraversedSpace += traversedSpace(skipping, queue.fromEntry[i], queue.rays[i], acc[i]);
       writePixel(out, queue.pixel[i], acc[i], fc.entryOut);
     }
     queue.size = 0;
+    queue.walking = 0;
   };
 
   // A row's rays are set up first, in SIMD (setupRayRow gives setupRay's rays bit for bit).
@@ -164,6 +177,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
         bool integrate = true;  // from k0, with the mode's kernel
         int64_t k0 = 0;
         bool searched = false;  // k0 is where a search from sample 0 found the first non-space sample
+        bool walk = false;      // walks its clear samples from k0 before the kernel takes it
         switch (fc.mode) {
           case RenderMode::Basic:
             break;
@@ -207,6 +221,9 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             } else {
               k0 = start.k0;
             }
+            // A start that clamped to the volume entry is not walked: raysTraversedSpace asks whether
+            // its first non-space sample is sample 0, which only the kernel's checks from there tell.
+            walk = fc.clearWalk.maxSamples > 0 && k0 > 0;
             break;
           }
         }
@@ -216,14 +233,18 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             queue.k0[queue.size] = k0;
             queue.pixel[queue.size] = pix;
             queue.fromEntry[queue.size] = searched || k0 == 0;
+            queue.walk[queue.size] = walk;
+            queue.walking += walk;
             if (++queue.size == packetLanes) flush();
             continue;  // written by flush
           }
+          const bool fromEntry = searched || k0 == 0;
+          if (walk) k0 = walkClearSamples(g, ray, k0, fc.clearWalk, c);
           if (skipping)
             kernels::integrateExact<kShade>(g, ray, k0, fc.shading, acc, c, noop);
           else
             kernels::integrateBasic<kShade>(g, ray, k0, fc.shading, acc, c);
-          local.raysTraversedSpace += traversedSpace(skipping, searched || k0 == 0, ray, acc);
+          local.raysTraversedSpace += traversedSpace(skipping, fromEntry, ray, acc);
         }
       } else if (fc.corridor) {
         buffer.markDone(px, py);
@@ -435,7 +456,8 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .tileSize = tileSize,
                   .tilesX = (w + tileSize - 1) / tileSize,
                   .tilesY = (h + tileSize - 1) / tileSize,
-                  .packetLanes = 0};
+                  .packetLanes = 0,
+                  .clearWalk = {}};
   std::optional<CorridorFrame> corridorFrame;
   if (fc.corridor) {
     corridorFrame.emplace(frame, vol, box.lo, box.hi, settings.corridor);
@@ -450,6 +472,11 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   hintStarts_.clear();
   const bool reuse = mode == RenderMode::Preview && settings.corridor.reuseHints &&
                      frame.projection == Projection::Perspective && fc.corridor;
+  if (mode == RenderMode::Preview && !reuse) {
+    fc.clearWalk.maxSamples = std::max(0, settings.corridor.clearWalkSamples);
+    fc.clearWalk.spaceBelowClear =
+        lut_.spaceRanges.size() == 1 && float(lut_.spaceRanges[0].second) < lut_.segmentClearBelowHu;
+  }
   if (reuse) {
     entryDepth_.assign(size_t(w) * size_t(h), std::numeric_limits<float>::infinity());
     fc.entryOut = entryDepth_.data();

@@ -13,6 +13,7 @@ add_executable(corridor_renderer_tests
   ${CMAKE_CURRENT_LIST_DIR}/renderer/wood_grain_test.cpp ${CMAKE_CURRENT_LIST_DIR}/renderer/segment_table_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/reuse_hints_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/corridor_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/renderer/clear_walk_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/render_contract_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/ray_setup_test.cpp)
 target_include_directories(corridor_renderer_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/renderer)

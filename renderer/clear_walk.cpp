@@ -1,0 +1,162 @@
+// Preview's clear-sample walk (clear_walk.h): the scalar reference, and the packet form compiled once
+// per instruction set by Highway's foreach_target and dispatched at run time.
+#include "renderer/clear_walk.h"
+
+#include <algorithm>
+
+#include "renderer/ray_packets.h"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "renderer/clear_walk.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace corridor {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using DF = hn::CappedTag<float, kernels::kMaxPacketLanes>;
+using DI = hn::RebindToSigned<DF>;
+using VF = hn::Vec<DF>;
+using VI = hn::Vec<DI>;
+
+// kernels::lerp: a separate multiply and add, never MulAdd (which may fuse).
+HWY_INLINE VF Lerp(VF a, VF b, VF t) {
+  return hn::Add(a, hn::Mul(t, hn::Sub(b, a)));
+}
+// std::max(x, lo) is (x < lo) ? lo : x and std::min(x, hi) is (hi < x) ? hi : x.
+HWY_INLINE VF StdMax(VF x, VF lo) {
+  return hn::IfThenElse(hn::Lt(x, lo), lo, x);
+}
+HWY_INLINE VF StdMin(VF x, VF hi) {
+  return hn::IfThenElse(hn::Lt(hi, x), hi, x);
+}
+// Little-endian 32-bit words at byte offsets from base (unaligned), as the packets read them.
+HWY_INLINE VI WordsAt(const void* base, VI byteOffsets) {
+  return hn::GatherOffset(DI(), static_cast<const int32_t*>(base), byteOffsets);
+}
+// A voxel (low half) and its x neighbour (high half) of a word of int16 samples, as floats.
+HWY_INLINE VF LowSample(VI w) {
+  return hn::ConvertTo(DF(), hn::ShiftRight<16>(hn::ShiftLeft<16>(w)));
+}
+HWY_INLINE VF HighSample(VI w) {
+  return hn::ConvertTo(DF(), hn::ShiftRight<16>(w));
+}
+
+void WalkClearPacket(const kernels::Grid& g, const kernels::Ray* rays, int64_t* k0, const bool* walk, int n,
+                     const ClearWalk& w, kernels::Counters& c) {
+  const DF df;
+  const DI di;
+  constexpr int kL = kernels::kMaxPacketLanes;
+  const int lanes = int(hn::Lanes(df));
+  HWY_ALIGN float ox[kL] = {}, oy[kL] = {}, oz[kL] = {}, dx[kL] = {}, dy[kL] = {}, dz[kL] = {}, step[kL] = {};
+  HWY_ALIGN int32_t kk[kL] = {}, endK[kL] = {}, cnt[kL] = {};
+  for (int i = 0; i < lanes; ++i) {
+    const bool on = i < n && walk[i];
+    const kernels::Ray& r = rays[i < n ? i : 0];
+    ox[i] = r.ox, oy[i] = r.oy, oz[i] = r.oz, dx[i] = r.dx, dy[i] = r.dy, dz[i] = r.dz, step[i] = r.step;
+    kk[i] = on ? int32_t(k0[i]) : 0;
+    cnt[i] = on ? int32_t(r.count) : 0;
+    endK[i] = on ? int32_t(std::min<int64_t>(r.count, k0[i] + int64_t(w.maxSamples))) : 0;
+  }
+  const VF vox = hn::Load(df, ox), voy = hn::Load(df, oy), voz = hn::Load(df, oz);
+  const VF vdx = hn::Load(df, dx), vdy = hn::Load(df, dy), vdz = hn::Load(df, dz), vstep = hn::Load(df, step);
+  const VI start = hn::Load(di, kk), end = hn::Load(di, endK);
+  VI k = start;
+  const VF zero = hn::Zero(df);
+  const VF maxX = hn::Set(df, g.maxX), maxY = hn::Set(df, g.maxY), maxZ = hn::Set(df, g.maxZ);
+  const VI cellMaxX = hn::Set(di, g.cnx - 1), cellMaxY = hn::Set(di, g.cny - 1),
+           cellMaxZ = hn::Set(di, g.cnz - 1);
+  const VI cnx = hn::Set(di, g.cnx), cny = hn::Set(di, g.cny), byteMask = hn::Set(di, 0xFF);
+  const VI rowStride = hn::Set(di, int32_t(g.rowStride)), sliceStride = hn::Set(di, int32_t(g.sliceStride));
+  const VI huY = hn::Set(di, int32_t(2 * g.sy)), huZ = hn::Set(di, int32_t(2 * g.sz));
+  const VI huYZ = hn::Set(di, int32_t(2 * (g.sy + g.sz)));
+  const VF clearBelow = hn::Set(df, g.segmentClearBelow);
+  const VI oneI = hn::Set(di, 1);
+  auto active = hn::Lt(k, end);
+  auto stopped = hn::Lt(end, start);  // all false: lanes that found a sample not below
+  uint64_t checks = 0, samples = 0;
+  while (!hn::AllFalse(di, active)) {
+    // locate()
+    const VF s = hn::Mul(hn::ConvertTo(df, k), vstep);
+    const VF x = hn::Add(vox, hn::Mul(s, vdx)), y = hn::Add(voy, hn::Mul(s, vdy)),
+             z = hn::Add(voz, hn::Mul(s, vdz));
+    const VF cx = StdMin(StdMax(x, zero), maxX), cy = StdMin(StdMax(y, zero), maxY),
+             cz = StdMin(StdMax(z, zero), maxZ);
+    const VI lix = hn::Min(hn::ConvertTo(di, cx), cellMaxX), liy = hn::Min(hn::ConvertTo(di, cy), cellMaxY);
+    const VI liz = hn::Min(hn::ConvertTo(di, cz), cellMaxZ);
+    auto sampling = active;
+    if (w.spaceBelowClear) {
+      checks += hn::CountTrue(di, active);
+      const VI cell = hn::IfThenElseZero(active, hn::Add(lix, hn::Mul(cnx, hn::Add(liy, hn::Mul(cny, liz)))));
+      const VI code = hn::And(WordsAt(g.codes, cell), byteMask);
+      sampling = hn::AndNot(hn::Eq(code, hn::Zero(di)), active);
+    }
+    auto below = hn::AndNot(sampling, active);  // space lanes: below without a value
+    if (!hn::AllFalse(di, sampling)) {
+      samples += hn::CountTrue(di, sampling);
+      // trilinear(), linear layout (packetsSupport: sx == 1); each word holds a voxel and its x neighbour.
+      const VF fx = hn::Sub(cx, hn::ConvertTo(df, lix)), fy = hn::Sub(cy, hn::ConvertTo(df, liy));
+      const VF fz = hn::Sub(cz, hn::ConvertTo(df, liz));
+      const VI voxel = hn::IfThenElseZero(
+          sampling, hn::Add(lix, hn::Add(hn::Mul(rowStride, liy), hn::Mul(sliceStride, liz))));
+      const VI off = hn::ShiftLeft<1>(voxel);
+      const VI w00 = WordsAt(g.hu, off), w10 = WordsAt(g.hu, hn::Add(off, huY));
+      const VI w01 = WordsAt(g.hu, hn::Add(off, huZ)), w11 = WordsAt(g.hu, hn::Add(off, huYZ));
+      const VF c00 = Lerp(LowSample(w00), HighSample(w00), fx),
+               c10 = Lerp(LowSample(w10), HighSample(w10), fx);
+      const VF c01 = Lerp(LowSample(w01), HighSample(w01), fx),
+               c11 = Lerp(LowSample(w11), HighSample(w11), fx);
+      const VF v = Lerp(Lerp(c00, c10, fy), Lerp(c01, c11, fy), fz);
+      below = hn::Or(below, hn::And(sampling, hn::RebindMask(di, hn::Lt(v, clearBelow))));
+    }
+    stopped = hn::Or(stopped, hn::AndNot(below, active));
+    k = hn::IfThenElse(below, hn::Add(k, oneI), k);
+    active = hn::And(below, hn::Lt(k, end));
+  }
+  c.cellChecks += checks;
+  c.samples += samples;
+  HWY_ALIGN int32_t kNow[kL], stop[kL];
+  hn::Store(k, di, kNow);
+  hn::Store(hn::VecFromMask(di, stopped), di, stop);
+  for (int i = 0; i < n; ++i) {
+    if (!walk[i]) continue;
+    // Stopped at kNow: the sample before it. Walked to the end: the last walked sample, or the ray's end.
+    const int64_t at = kNow[i];
+    k0[i] = stop[i] ? std::max(k0[i], at - 1) : (at == cnt[i] ? at : std::max(k0[i], at - 1));
+  }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace corridor
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace corridor {
+
+HWY_EXPORT(WalkClearPacket);
+
+int64_t walkClearSamples(const kernels::Grid& g, const kernels::Ray& ray, int64_t k0, const ClearWalk& w,
+                         kernels::Counters& c) {
+  const int64_t end = std::min<int64_t>(ray.count, k0 + std::max<int64_t>(w.maxSamples, 0));
+  for (int64_t k = k0; k < end; ++k) {
+    const kernels::Loc l = kernels::sampleAt(g, ray, k);
+    if (w.spaceBelowClear) {
+      ++c.cellChecks;
+      if (g.codes[kernels::cellOf(g, l)] == 0) continue;
+    }
+    ++c.samples;
+    if (!(kernels::trilinear(g, l) < g.segmentClearBelow)) return std::max(k0, k - 1);
+  }
+  // Every walked sample is below: the segment from the last one on is not known to be clear.
+  return end == ray.count ? ray.count : std::max(k0, end - 1);
+}
+
+void walkClearPacket(const kernels::Grid& g, const kernels::Ray* rays, int64_t* k0, const bool* walk, int n,
+                     const ClearWalk& w, kernels::Counters& c) {
+  HWY_DYNAMIC_DISPATCH(WalkClearPacket)(g, rays, k0, walk, n, w, c);
+}
+
+}  // namespace corridor
+#endif  // HWY_ONCE
