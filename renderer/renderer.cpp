@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "renderer/clear_walk.h"
 #include "renderer/corridor.h"
 #include "renderer/footprint.h"
 #include "renderer/gradient_bricks.h"
@@ -93,8 +94,9 @@ struct FrameContext {
   float* entryOut;             // reuseHints: each ray's first non-space sample, mm (+inf none), or null
   int tileSize;
   int tilesX, tilesY;
-  int packetLanes;    // rays per SIMD packet; 0: every ray on the scalar kernels
-  bool kernelChoice;  // a skipping mode picks each group's kernel (KernelChoice)
+  int packetLanes;      // rays per SIMD packet; 0: every ray on the scalar kernels
+  bool kernelChoice;    // a skipping mode picks each group's kernel (KernelChoice)
+  ClearWalk clearWalk;  // preview: the clear-sample walk (maxSamples 0: none)
 };
 
 void writePixel(Image& out, size_t pix, const Accum& acc, float* entryOut) {
@@ -119,6 +121,8 @@ struct PacketQueue {
   int64_t k0[kRayGroup];
   size_t pixel[kRayGroup];
   bool fromEntry[kRayGroup];  // started at sample 0 or searched from it
+  bool walk[kRayGroup];       // walks its clear samples first (clear_walk.h)
+  int walking = 0;            // rays with walk set
   int size = 0;
 };
 
@@ -183,6 +187,16 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
   auto flush = [&] {
     if (queue.size == 0) return;
     Accum acc[kRayGroup];
+    if (queue.walking > 0) {
+      if (packetLanes == 0 || g.bricked) {  // the packet walk reads the linear layout
+        for (int i = 0; i < queue.size; ++i)
+          if (queue.walk[i]) queue.k0[i] = walkClearSamples(g, queue.rays[i], queue.k0[i], fc.clearWalk, c);
+      } else {
+        for (int first = 0; first < queue.size; first += packetLanes)
+          walkClearPacket(g, queue.rays + first, queue.k0 + first, queue.walk + first,
+                          std::min(packetLanes, queue.size - first), fc.clearWalk, c);
+      }
+    }
     KernelChoice* column = nullptr;
     if (!columns.empty())
       column = &columns[(queue.pixel[0] % size_t(out.width) - size_t(rect.x0)) / size_t(kRayGroup)];
@@ -214,6 +228,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
       writePixel(out, queue.pixel[i], acc[i], fc.entryOut);
     }
     queue.size = 0;
+    queue.walking = 0;
   };
 
   // A row's rays are set up first, in SIMD (setupRayRow gives setupRay's rays bit for bit).
@@ -231,6 +246,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
         bool integrate = true;  // from k0, with the mode's kernel
         int64_t k0 = 0;
         bool searched = false;  // k0 is where a search from sample 0 found the first non-space sample
+        bool walk = false;      // walks its clear samples from k0 before the kernel takes it
         switch (fc.mode) {
           case RenderMode::Basic:
             break;
@@ -274,6 +290,9 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             } else {
               k0 = start.k0;
             }
+            // A start that clamped to the volume entry is not walked: raysTraversedSpace asks whether
+            // its first non-space sample is sample 0, which only the kernel's checks from there tell.
+            walk = fc.clearWalk.maxSamples > 0 && k0 > 0;
             break;
           }
         }
@@ -283,14 +302,18 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             queue.k0[queue.size] = k0;
             queue.pixel[queue.size] = pix;
             queue.fromEntry[queue.size] = searched || k0 == 0;
+            queue.walk[queue.size] = walk;
+            queue.walking += walk;
             if (++queue.size == kRayGroup) flush();
             continue;  // written by flush
           }
+          const bool fromEntry = searched || k0 == 0;
+          if (walk) k0 = walkClearSamples(g, ray, k0, fc.clearWalk, c);
           if (skipping)
             kernels::integrateExact<kShade>(g, ray, k0, fc.shading, acc, c, noop);
           else
             kernels::integrateBasic<kShade>(g, ray, k0, fc.shading, acc, c);
-          local.raysTraversedSpace += traversedSpace(skipping, searched || k0 == 0, ray, acc);
+          local.raysTraversedSpace += traversedSpace(skipping, fromEntry, ray, acc);
         }
       } else if (fc.corridor) {
         buffer.markDone(px, py);
@@ -503,7 +526,8 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .tilesX = (w + tileSize - 1) / tileSize,
                   .tilesY = (h + tileSize - 1) / tileSize,
                   .packetLanes = 0,
-                  .kernelChoice = false};
+                  .kernelChoice = false,
+                  .clearWalk = {}};
   std::optional<CorridorFrame> corridorFrame;
   if (fc.corridor) {
     corridorFrame.emplace(frame, vol, box.lo, box.hi, settings.corridor);
@@ -518,6 +542,11 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   hintStarts_.clear();
   const bool reuse = mode == RenderMode::Preview && settings.corridor.reuseHints &&
                      frame.projection == Projection::Perspective && fc.corridor;
+  if (mode == RenderMode::Preview && !reuse) {
+    fc.clearWalk.maxSamples = std::max(0, settings.corridor.clearWalkSamples);
+    fc.clearWalk.spaceBelowClear =
+        lut_.spaceRanges.size() == 1 && float(lut_.spaceRanges[0].second) < lut_.segmentClearBelowHu;
+  }
   if (reuse) {
     entryDepth_.assign(size_t(w) * size_t(h), std::numeric_limits<float>::infinity());
     fc.entryOut = entryDepth_.data();
