@@ -39,6 +39,25 @@ HWY_INLINE VF StdMin(VF x, VF hi) {
 HWY_INLINE VI WordsAt(const void* base, VI byteOffsets) {
   return hn::GatherOffset(DI(), static_cast<const int32_t*>(base), byteOffsets);
 }
+// The 64-bit words at byte offsets from base (unaligned), as their low and high 32-bit halves: what
+// WordsAt(base, o) and WordsAt(base, o + 4) give, from half as many gathered elements (two 64-bit
+// gathers of half the lanes each, then the halves of every word regrouped in lane order).
+HWY_INLINE void WordPairsAt(const void* base, VI byteOffsets, VI& low, VI& high) {
+#if HWY_TARGET == HWY_SCALAR
+  low = WordsAt(base, byteOffsets);
+  high = WordsAt(base, hn::Add(byteOffsets, hn::Set(DI(), 4)));
+#else
+  const DI di;
+  const hn::Half<DI> dh;
+  const hn::RepartitionToWide<DI> dw;
+  const int64_t* words = static_cast<const int64_t*>(base);
+  const auto first = hn::GatherOffset(dw, words, hn::PromoteTo(dw, hn::LowerHalf(dh, byteOffsets)));
+  const auto second = hn::GatherOffset(dw, words, hn::PromoteTo(dw, hn::UpperHalf(dh, byteOffsets)));
+  low = hn::ConcatEven(di, hn::BitCast(di, second), hn::BitCast(di, first));
+  high = hn::ConcatOdd(di, hn::BitCast(di, second), hn::BitCast(di, first));
+#endif
+}
+
 // Signed byte `kByte` (0 = lowest) of each word, as float: what bytesToFloats gives per lane.
 template <int kByte>
 HWY_INLINE VF ByteAsFloat(VI w) {
@@ -72,12 +91,39 @@ HWY_INLINE VF SegmentChannel(const float* table, VI e, VI row, VF fb, VF fa, int
   return Lerp(nearRow, farRow, fa);
 }
 
-// segmentCentre(): the centroid table at the (front, back) node pair with float index e, bilinear.
+// segmentSample(): the whole entry (opacity, weighted red, green, blue) at the node pair with float
+// index e, bilinear as SegmentChannel; each corner's opacity and red, and its green and blue, come
+// from one 64-bit word each.
+HWY_INLINE void SegmentEntry(const float* table, VI e, VI row, VF fb, VF fa, VF& a, VF& red, VF& green,
+                             VF& blue) {
+  const DF df;
+  const DI di;
+  const VI offset = hn::ShiftLeft<2>(e), nextBack = hn::Set(di, 16), blueGreen = hn::Set(di, 8);
+  const VI farOffset = hn::Add(offset, hn::ShiftLeft<2>(row));
+  VI ar[4], gb[4];
+  const VI corners[4] = {offset, hn::Add(offset, nextBack), farOffset, hn::Add(farOffset, nextBack)};
+  VI ra[4], bg[4];
+  for (int c = 0; c < 4; ++c) {
+    WordPairsAt(table, corners[c], ar[c], ra[c]);
+    WordPairsAt(table, hn::Add(corners[c], blueGreen), gb[c], bg[c]);
+  }
+  auto channel = [&](const VI* words) HWY_ATTR {
+    const VF nearRow = Lerp(hn::BitCast(df, words[0]), hn::BitCast(df, words[1]), fb);
+    const VF farRow = Lerp(hn::BitCast(df, words[2]), hn::BitCast(df, words[3]), fb);
+    return Lerp(nearRow, farRow, fa);
+  };
+  a = channel(ar), red = channel(ra), green = channel(gb), blue = channel(bg);
+}
+
+// segmentCentre(): the centroid table at the (front, back) node pair with float index e, bilinear;
+// each row's two nodes come from one 64-bit word.
 HWY_INLINE VF SegmentCentre(const float* table, VI e, VI row, VF fb, VF fa) {
   const DF df;
-  const VI one = hn::Set(DI(), 1), e1 = hn::Add(e, row);
-  const VF nearRow = Lerp(hn::GatherIndex(df, table, e), hn::GatherIndex(df, table, hn::Add(e, one)), fb);
-  const VF farRow = Lerp(hn::GatherIndex(df, table, e1), hn::GatherIndex(df, table, hn::Add(e1, one)), fb);
+  VI n0, n1, f0, f1;
+  WordPairsAt(table, hn::ShiftLeft<2>(e), n0, n1);
+  WordPairsAt(table, hn::ShiftLeft<2>(hn::Add(e, row)), f0, f1);
+  const VF nearRow = Lerp(hn::BitCast(df, n0), hn::BitCast(df, n1), fb);
+  const VF farRow = Lerp(hn::BitCast(df, f0), hn::BitCast(df, f1), fb);
   return Lerp(nearRow, farRow, fa);
 }
 
@@ -418,17 +464,6 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
       VI im = zeroI;
       VF fm = zero;
       SegmentCoordinate(middle, segLo, segHi, segScale, segLastLower, im, fm);
-      // Both halves' entries, (front, middle) then (middle, back), gathered before the lighting needs them.
-      VF halfA[2], halfR[2], halfG[2], halfB[2];
-      for (int h = 0; h < 2; ++h) {
-        const VI pair = h == 0 ? hn::Add(hn::Mul(ia, segNodes), im) : hn::Add(hn::Mul(im, segNodes), ib);
-        const VF wBack = h == 0 ? fm : fb, wFront = h == 0 ? fa : fm;
-        const VI eh = hn::IfThenElseZero(visible, hn::ShiftLeft<2>(pair));
-        halfA[h] = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 0);
-        halfR[h] = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 1);
-        halfG[h] = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 2);
-        halfB[h] = SegmentChannel(g.segments, eh, segRow, wBack, wFront, 3);
-      }
       VF light = one, specular = zero;  // composite()'s lit and specular: unlit unless shaded
       if constexpr (kShade) {
         // composite()'s centroid of the segment, located as locate() does.
@@ -475,9 +510,15 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
                           sz = GradientBricks::kStepZ;
         // Corners in interpolatedGradient's order: (0, sx), (sy, sy+sx), (sz, sz+sx), (sz+sy, sz+sy+sx).
         const int32_t offsets[8] = {0, sx, sy, sy + sx, sz, sz + sx, sz + sy, sz + sy + sx};
+        // Each corner pair (c, c + sx) from one 64-bit word at c: the +x corner is the 32 bits at c + 3.
         VI q[8];
-        for (int i = 0; i < 8; ++i)
-          q[i] = WordsAt(g.gradients->pool(), hn::Add(gBase, hn::Set(di, offsets[i])));
+        for (int i = 0; i < 8; i += 2) {
+          static_assert(GradientBricks::kStepX == 3);
+          VI low, high;
+          WordPairsAt(g.gradients->pool(), hn::Add(gBase, hn::Set(di, offsets[i])), low, high);
+          q[i] = low;
+          q[i + 1] = hn::Or(hn::And(hn::ShiftRight<24>(low), byteMask), hn::ShiftLeft<8>(high));
+        }
         const VF gx = GradientAxis<0>(q, mfx, mfy, mfz);
         const VF gy = GradientAxis<1>(q, mfx, mfy, mfz);
         const VF gz = GradientAxis<2>(q, mfx, mfy, mfz);
@@ -492,7 +533,11 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
       }
       auto going = visible;  // lanes still compositing this segment
       for (int h = 0; h < 2; ++h) {
-        VF ha = halfA[h], red = halfR[h], green = halfG[h], blue = halfB[h];
+        const VI pair = h == 0 ? hn::Add(hn::Mul(ia, segNodes), im) : hn::Add(hn::Mul(im, segNodes), ib);
+        const VF wBack = h == 0 ? fm : fb, wFront = h == 0 ? fa : fm;
+        const VI eh = hn::IfThenElseZero(going, hn::ShiftLeft<2>(pair));
+        VF ha, red, green, blue;
+        SegmentEntry(g.segments, eh, segRow, wBack, wFront, ha, red, green, blue);
         HalfSegment(ha, red, green, blue);
         const auto adds = hn::And(going, hn::RebindMask(di, hn::Gt(ha, zero)));
         if (hn::AllFalse(di, adds)) continue;
