@@ -13,8 +13,9 @@ endif()
 set_source_files_properties(ray_packets.cpp ray_setup.cpp clear_walk.cpp PROPERTIES COMPILE_DEFINITIONS
   "HWY_DISABLED_TARGETS=HWY_SSSE3")
 # Private (renderer and its tests only): the kernels and packets, the corridor, footprints, gradients.
+# SELF_INCLUDING: the per-instruction-set sources and the per-target header they share.
 corridor_headers(corridor_renderer PUBLIC renderer/camera.h renderer/cell_grid.h renderer/frame_stats.h
   renderer/image.h renderer/image_metrics.h renderer/packet_target.h renderer/render_settings.h renderer/renderer.h
   renderer/text_file.h renderer/transfer_function.h renderer/volume.h SELF_INCLUDING renderer/ray_packets.cpp
-  renderer/ray_setup.cpp renderer/clear_walk.cpp)
+  renderer/ray_setup.cpp renderer/clear_walk.cpp renderer/packet_ops-inl.h)
 target_link_libraries(corridor_renderer PUBLIC glm::glm PRIVATE TBB::tbb hwy::hwy corridor_warnings)

@@ -11,38 +11,23 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "renderer/packet_ops-inl.h"
+
 HWY_BEFORE_NAMESPACE();
 namespace corridor {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-using DF = hn::CappedTag<float, kernels::kMaxPacketLanes>;
-using DI = hn::RebindToSigned<DF>;
-using VF = hn::Vec<DF>;
-using VI = hn::Vec<DI>;
-
-// kernels::lerp: a separate multiply and add, never MulAdd (which may fuse).
-HWY_INLINE VF Lerp(VF a, VF b, VF t) {
-  return hn::Add(a, hn::Mul(t, hn::Sub(b, a)));
-}
-// std::max(x, lo) is (x < lo) ? lo : x and std::min(x, hi) is (hi < x) ? hi : x.
-HWY_INLINE VF StdMax(VF x, VF lo) {
-  return hn::IfThenElse(hn::Lt(x, lo), lo, x);
-}
-HWY_INLINE VF StdMin(VF x, VF hi) {
-  return hn::IfThenElse(hn::Lt(hi, x), hi, x);
-}
-// Little-endian 32-bit words at byte offsets from base (unaligned), as the packets read them.
-HWY_INLINE VI WordsAt(const void* base, VI byteOffsets) {
-  return hn::GatherOffset(DI(), static_cast<const int32_t*>(base), byteOffsets);
-}
-// A voxel (low half) and its x neighbour (high half) of a word of int16 samples, as floats.
-HWY_INLINE VF LowSample(VI w) {
-  return hn::ConvertTo(DF(), hn::ShiftRight<16>(hn::ShiftLeft<16>(w)));
-}
-HWY_INLINE VF HighSample(VI w) {
-  return hn::ConvertTo(DF(), hn::ShiftRight<16>(w));
-}
+using kernels::HWY_NAMESPACE::DF;
+using kernels::HWY_NAMESPACE::DI;
+using kernels::HWY_NAMESPACE::HighSample;
+using kernels::HWY_NAMESPACE::Lerp;
+using kernels::HWY_NAMESPACE::LowSample;
+using kernels::HWY_NAMESPACE::StdMax;
+using kernels::HWY_NAMESPACE::StdMin;
+using kernels::HWY_NAMESPACE::VF;
+using kernels::HWY_NAMESPACE::VI;
+using kernels::HWY_NAMESPACE::WordsAt;
 
 void WalkClearPacket(const kernels::Grid& g, const kernels::Ray* rays, int64_t* k0, const bool* walk, int n,
                      const ClearWalk& w, kernels::Counters& c) {

@@ -12,33 +12,15 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "renderer/packet_ops-inl.h"
+
 HWY_BEFORE_NAMESPACE();
 namespace corridor::kernels {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-using DF = hn::CappedTag<float, kMaxPacketLanes>;
-using DI = hn::RebindToSigned<DF>;
-using VF = hn::Vec<DF>;
-using VI = hn::Vec<DI>;
 using MI = decltype(hn::MaskFromVec(hn::Zero(DI())));
 
-// kernels::lerp lane by lane: a separate multiply and add, never MulAdd (which may fuse).
-HWY_INLINE VF Lerp(VF a, VF b, VF t) {
-  return hn::Add(a, hn::Mul(t, hn::Sub(b, a)));
-}
-// std::max(x, lo) is (x < lo) ? lo : x and std::min(x, hi) is (hi < x) ? hi : x.
-HWY_INLINE VF StdMax(VF x, VF lo) {
-  return hn::IfThenElse(hn::Lt(x, lo), lo, x);
-}
-HWY_INLINE VF StdMin(VF x, VF hi) {
-  return hn::IfThenElse(hn::Lt(hi, x), hi, x);
-}
-
-// Little-endian 32-bit words at byte offsets from base (unaligned).
-HWY_INLINE VI WordsAt(const void* base, VI byteOffsets) {
-  return hn::GatherOffset(DI(), static_cast<const int32_t*>(base), byteOffsets);
-}
 // The 64-bit words at byte offsets from base (unaligned), as their low and high 32-bit halves: what
 // WordsAt(base, o) and WordsAt(base, o + 4) give, from half as many gathered elements (two 64-bit
 // gathers of half the lanes each, then the halves of every word regrouped in lane order).
@@ -62,14 +44,6 @@ HWY_INLINE void WordPairsAt(const void* base, VI byteOffsets, VI& low, VI& high)
 template <int kByte>
 HWY_INLINE VF ByteAsFloat(VI w) {
   return hn::ConvertTo(DF(), hn::ShiftRight<24>(hn::ShiftLeft<24 - 8 * kByte>(w)));
-}
-
-// A voxel (low half) and its x neighbour (high half) of a 32-bit word of int16 samples, as floats.
-HWY_INLINE VF LowSample(VI w) {
-  return hn::ConvertTo(DF(), hn::ShiftRight<16>(hn::ShiftLeft<16>(w)));
-}
-HWY_INLINE VF HighSample(VI w) {
-  return hn::ConvertTo(DF(), hn::ShiftRight<16>(w));
 }
 
 // Node coordinate of v in the segment table (segmentNode): lower node i and weight f of the next.

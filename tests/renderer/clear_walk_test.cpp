@@ -17,8 +17,6 @@
 namespace corridor::test {
 namespace {
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
-
 // A ray from anywhere in the volume in a random direction (some axis-parallel), 0.35 mm step, with a
 // random start sample k0.
 kernels::Ray randomRay(std::mt19937& rng, const Volume& vol, int64_t& k0) {
@@ -27,17 +25,9 @@ kernels::Ray randomRay(std::mt19937& rng, const Volume& vol, int64_t& k0) {
   glm::dvec3 dir(n(rng), n(rng), n(rng));
   if (rng() % 5 == 0) dir.y = 0;
   dir /= std::sqrt(glm::dot(dir, dir));
-  const glm::dvec3 d = dir / vol.spacing;
-  kernels::Ray r{};
-  r.ox = float(u(rng) * (vol.dims.x - 1)), r.oy = float(u(rng) * (vol.dims.y - 1));
-  r.oz = float(u(rng) * (vol.dims.z - 1));
-  r.dx = float(d.x), r.dy = float(d.y), r.dz = float(d.z);
-  r.idx = d.x != 0 ? float(1 / d.x) : kInf, r.idy = d.y != 0 ? float(1 / d.y) : kInf;
-  r.idz = d.z != 0 ? float(1 / d.z) : kInf;
-  r.step = 0.35f, r.invStep = float(1.0 / 0.35);
-  r.lx = float(-dir.x), r.ly = float(-dir.y), r.lz = float(-dir.z);
-  r.tEnter = 3.0;
-  r.count = int64_t(rng() % 200);
+  const double x = u(rng) * (vol.dims.x - 1), y = u(rng) * (vol.dims.y - 1);
+  const double z = u(rng) * (vol.dims.z - 1);
+  const kernels::Ray r = rayFromVoxel(vol, {x, y, z}, dir, 3.0, int64_t(rng() % 200));
   k0 = r.count ? int64_t(rng() % uint64_t(r.count + 1)) : 0;
   return r;
 }

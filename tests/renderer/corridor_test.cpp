@@ -247,17 +247,9 @@ TEST(SearchFirstNonSpace, StopsWhereIntegrateExactEntersAndSplitsItsWork) {
       glm::dvec3 dir(n(rng), n(rng), n(rng));
       if (rng() % 5 == 0) dir.z = 0;  // an axis the ray does not move along
       dir /= std::sqrt(glm::dot(dir, dir));
-      const glm::dvec3 d = dir / vol->spacing;
-      kernels::Ray r{};
-      r.ox = float(u(rng) * (vol->dims.x - 1)), r.oy = float(u(rng) * (vol->dims.y - 1));
-      r.oz = float(u(rng) * (vol->dims.z - 1));
-      r.dx = float(d.x), r.dy = float(d.y), r.dz = float(d.z);
-      r.idx = d.x != 0 ? float(1 / d.x) : kInf, r.idy = d.y != 0 ? float(1 / d.y) : kInf;
-      r.idz = d.z != 0 ? float(1 / d.z) : kInf;
-      r.step = 0.35f, r.invStep = float(1.0 / 0.35);
-      r.lx = float(-dir.x), r.ly = float(-dir.y), r.lz = float(-dir.z);
-      r.tEnter = 5.0;
-      r.count = 1 + int64_t(rng() % 300);
+      const double x = u(rng) * (vol->dims.x - 1), y = u(rng) * (vol->dims.y - 1);
+      const double z = u(rng) * (vol->dims.z - 1);
+      const kernels::Ray r = rayFromVoxel(*vol, {x, y, z}, dir, 5.0, 1 + int64_t(rng() % 300));
 
       kernels::Accum whole;
       kernels::Counters wholeCount;

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <random>
 
+#include "renderer/ray_kernels.h"
 #include "renderer/renderer.h"
 #include "renderer/volume.h"
 
@@ -42,6 +44,25 @@ inline std::shared_ptr<Volume> makeRandomBlobs(uint32_t seed, glm::ivec3 dims, g
         v->hu[v->index(x, y, z)] = int16_t(std::lround(std::clamp(hu + noise(rng), -1024.0, 3071.0)));
       }
   return v;
+}
+
+// A kernel ray from voxel position `origin` along the world unit direction `dir`, with a 0.35 mm
+// step, as Renderer sets rays up: voxels per mm, their inverses (infinite on an axis the ray does not
+// move along) and the headlight towards the eye. tEnter and count are the caller's.
+inline kernels::Ray rayFromVoxel(const Volume& vol, glm::dvec3 origin, glm::dvec3 dir, double tEnter,
+                                 int64_t count) {
+  constexpr float inf = std::numeric_limits<float>::infinity();
+  const glm::dvec3 d = dir / vol.spacing;
+  kernels::Ray r{};
+  r.ox = float(origin.x), r.oy = float(origin.y), r.oz = float(origin.z);
+  r.dx = float(d.x), r.dy = float(d.y), r.dz = float(d.z);
+  r.idx = d.x != 0 ? float(1 / d.x) : inf, r.idy = d.y != 0 ? float(1 / d.y) : inf;
+  r.idz = d.z != 0 ? float(1 / d.z) : inf;
+  r.step = 0.35f, r.invStep = float(1.0 / 0.35);
+  r.lx = float(-dir.x), r.ly = float(-dir.y), r.lz = float(-dir.z);
+  r.tEnter = tEnter;
+  r.count = count;
+  return r;
 }
 
 inline Camera perspectiveLookAt(glm::dvec3 eye, glm::dvec3 target, double fov = 90.0) {
