@@ -49,6 +49,11 @@ function(corridor_headers target)
   file(GLOB own_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
   set(all_headers ${arg_PUBLIC} ${own_headers})
   list(REMOVE_DUPLICATES all_headers)
+  # A self-including header gets only its unguarded forwarder: writing the guarded one first would
+  # change the file at every configure and rebuild everything that includes it.
+  if(arg_SELF_INCLUDING)
+    list(REMOVE_ITEM all_headers ${arg_SELF_INCLUDING})
+  endif()
 
   set(root ${PROJECT_BINARY_DIR}/include/${target})
   foreach(header IN LISTS arg_PUBLIC)
