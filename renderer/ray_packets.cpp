@@ -53,20 +53,18 @@ HWY_INLINE void SegmentCoordinate(VF v, VF lo, VF hi, VF scale, VI lastLower, VI
   f = hn::Sub(u, hn::ConvertTo(DF(), i));
 }
 
-// Channel ch (0 = opacity) of the segment table, bilinear as segmentSample: e is the float index of
-// the (front, back) node pair, row the floats per front node, fb and fa the back and front weights.
-HWY_INLINE VF SegmentChannel(const float* table, VI e, VI row, VF fb, VF fa, int ch) {
+// segmentAlpha(): the segment table's opacity, bilinear: e is the float index of the (front, back)
+// node pair, row the floats per front node, fb and fa the back and front weights.
+HWY_INLINE VF SegmentAlpha(const float* table, VI e, VI row, VF fb, VF fa) {
   const DF df;
-  const DI di;
-  const VI e0 = hn::Add(e, hn::Set(di, ch)), e1 = hn::Add(e0, row);
-  const VI four = hn::Set(di, 4);
-  const VF nearRow = Lerp(hn::GatherIndex(df, table, e0), hn::GatherIndex(df, table, hn::Add(e0, four)), fb);
+  const VI e1 = hn::Add(e, row), four = hn::Set(DI(), 4);
+  const VF nearRow = Lerp(hn::GatherIndex(df, table, e), hn::GatherIndex(df, table, hn::Add(e, four)), fb);
   const VF farRow = Lerp(hn::GatherIndex(df, table, e1), hn::GatherIndex(df, table, hn::Add(e1, four)), fb);
   return Lerp(nearRow, farRow, fa);
 }
 
 // segmentSample(): the whole entry (opacity, weighted red, green, blue) at the node pair with float
-// index e, bilinear as SegmentChannel; each corner's opacity and red, and its green and blue, come
+// index e, bilinear as SegmentAlpha; each corner's opacity and red, and its green and blue, come
 // from one 64-bit word each.
 HWY_INLINE void SegmentEntry(const float* table, VI e, VI row, VF fb, VF fa, VF& a, VF& red, VF& green,
                              VF& blue) {
@@ -416,7 +414,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
       SegmentCoordinate(v, segLo, segHi, segScale, segLastLower, ib, fb);
       // Lanes without a lookup read node pair 0, which stays in cache, instead of missing on their own.
       e = hn::IfThenElseZero(looked, hn::ShiftLeft<2>(hn::Add(hn::Mul(ia, segNodes), ib)));
-      a = SegmentChannel(g.segments, e, segRow, fb, fa, 0);
+      a = SegmentAlpha(g.segments, e, segRow, fb, fa);
     }
     const auto visible = hn::And(looked, hn::RebindMask(di, hn::Gt(a, zero)));
     if (!hn::AllFalse(di, visible)) {

@@ -122,7 +122,6 @@ struct PacketQueue {
   size_t pixel[kRayGroup];
   bool fromEntry[kRayGroup];  // started at sample 0 or searched from it
   bool walk[kRayGroup];       // walks its clear samples first (clear_walk.h)
-  int walking = 0;            // rays with walk set
   int size = 0;
 };
 
@@ -145,10 +144,10 @@ bool startsInSpace(const Grid& g, const Ray& ray) {
 // neither on the thread count nor on the packet width.
 struct KernelChoice {
   static constexpr uint64_t kCheckCost = 2;
-  bool basic = false;     // the column's next packet is integrated by basic
-  uint64_t skipWork = 0;  // the work of the skipping packet that turned the column to basic
+  bool basic = false;     // the column's next group is integrated by basic
+  uint64_t skipWork = 0;  // the work of the skipping group that turned the column to basic
 
-  // After a packet of this column: its kernel, and its counters' growth.
+  // After a group of this column: its kernel, and its counters' growth.
   void update(bool skipped, uint64_t checks, uint64_t samples, uint64_t spanned) {
     if (skipped) {
       skipWork = kCheckCost * checks + samples;
@@ -187,7 +186,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
   auto flush = [&] {
     if (queue.size == 0) return;
     Accum acc[kRayGroup];
-    if (queue.walking > 0) {
+    if (std::any_of(queue.walk, queue.walk + queue.size, [](bool w) { return w; })) {
       if (packetLanes == 0 || g.bricked) {  // the packet walk reads the linear layout
         for (int i = 0; i < queue.size; ++i)
           if (queue.walk[i]) queue.k0[i] = walkClearSamples(g, queue.rays[i], queue.k0[i], fc.clearWalk, c);
@@ -228,7 +227,6 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
       writePixel(out, queue.pixel[i], acc[i], fc.entryOut);
     }
     queue.size = 0;
-    queue.walking = 0;
   };
 
   // A row's rays are set up first, in SIMD (setupRayRow gives setupRay's rays bit for bit).
@@ -303,7 +301,6 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
             queue.pixel[queue.size] = pix;
             queue.fromEntry[queue.size] = searched || k0 == 0;
             queue.walk[queue.size] = walk;
-            queue.walking += walk;
             if (++queue.size == kRayGroup) flush();
             continue;  // written by flush
           }
