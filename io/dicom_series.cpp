@@ -128,8 +128,8 @@ class DicomWalk {
     size_t at = 0;
     if (marked) {
       at = walkMeta();
-    } else {
-      explicit_ = false;  // a bare data set: GDCM tries implicit VR little endian
+    } else if (!guessBareEncoding()) {
+      return false;
     }
     try {
       walkDataSet(at, b_.size(), false, 0, &pixels);
@@ -169,6 +169,21 @@ class DicomWalk {
     static const std::set<std::string> kLong = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ",
                                                 "SV", "UC", "UN", "UR", "UT", "UV"};
     return kLong.count(vr) != 0;
+  }
+
+  // A bare data set (no preamble, no "DICM"): the encoding GDCM's FileMetaInformation::ReadCompat
+  // guesses from the first element, explicit VR little endian when its bytes 4-5 spell a VR and
+  // implicit otherwise. False for the first elements GDCM reads with asserts instead of checks (a
+  // fuzz finding: a bare group 0002 that ends with the file) or as big endian, which is not supported.
+  bool guessBareEncoding() {
+    if (b_.size() < 8) return false;  // not even one element header
+    const unsigned group = u16(0), element = u16(2);
+    if (group == 0x0002) return false;                 // file meta information without its preamble
+    if (group == 0x0800) return false;                 // big-endian ACR-NEMA
+    if (group == 0x0000 && element == 0x0000) return false;  // a command group length first
+    explicit_ = knownVr(b_.substr(4, 2));
+    const bool guessedBigEndian = group != 0x0008 && element != 0x0010 && (group > 0xFF || element > 0xFF);
+    return !(explicit_ && guessedBigEndian);
   }
 
   // Group 0002, explicit VR little endian; sets the data set's encoding from its transfer syntax.

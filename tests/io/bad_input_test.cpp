@@ -115,6 +115,17 @@ TEST(BadInput, DirectoriesWithoutDicom) {
   std::filesystem::create_directory(dir.file("cut"));
   testing::writeBytes(dir.file("cut/s0.dcm"), std::string("\x02\x00\x00\x00\x00", 5));
   expectRefused(dir.file("cut"), "no DICOM image files");
+  // Another: a bare file meta element (0002,0205) of length 0 and nothing after it; GDCM reads a
+  // bare group 0002 as implicit meta information and asserts when the file ends inside it. Big-endian
+  // ACR-NEMA (group 0800 first) and a command group length (0000,0000) first are skipped as well.
+  for (const std::string& bytes : {std::string("\x02\x00\x05\x02\x00\x00\x00\x00", 8),
+                                   std::string("\x00\x08\x00\x16\x00\x00\x00\x04UI.1", 12),
+                                   std::string("\x00\x00\x00\x00\x04\x00\x00\x00\x00\x00\x00\x00", 12)}) {
+    std::filesystem::remove_all(dir.file("bare"));
+    std::filesystem::create_directory(dir.file("bare"));
+    testing::writeBytes(dir.file("bare/s0.dcm"), bytes);
+    expectRefused(dir.file("bare"), "no DICOM image files");
+  }
 }
 
 TEST(BadInput, TruncatedAndMismatchedPayload) {
