@@ -178,8 +178,8 @@ class DicomWalk {
   bool guessBareEncoding() {
     if (b_.size() < 8) return false;  // not even one element header
     const unsigned group = u16(0), element = u16(2);
-    if (group == 0x0002) return false;                 // file meta information without its preamble
-    if (group == 0x0800) return false;                 // big-endian ACR-NEMA
+    if (group == 0x0002) return false;                       // file meta information without its preamble
+    if (group == 0x0800) return false;                       // big-endian ACR-NEMA
     if (group == 0x0000 && element == 0x0000) return false;  // a command group length first
     explicit_ = knownVr(b_.substr(4, 2));
     const bool guessedBigEndian = group != 0x0008 && element != 0x0010 && (group > 0xFF || element > 0xFF);

@@ -53,54 +53,57 @@ void WalkClearPacket(const kernels::Grid& g, const kernels::Ray* rays, int64_t* 
   const VF maxX = hn::Set(df, g.maxX), maxY = hn::Set(df, g.maxY), maxZ = hn::Set(df, g.maxZ);
   const VI cellMaxX = hn::Set(di, g.cnx - 1), cellMaxY = hn::Set(di, g.cny - 1),
            cellMaxZ = hn::Set(di, g.cnz - 1);
-  const VI cnx = hn::Set(di, g.cnx), cny = hn::Set(di, g.cny), byteMask = hn::Set(di, 0xFF);
   const VI rowStride = hn::Set(di, int32_t(g.rowStride)), sliceStride = hn::Set(di, int32_t(g.sliceStride));
   const VI huY = hn::Set(di, int32_t(2 * g.sy)), huZ = hn::Set(di, int32_t(2 * g.sz));
   const VI huYZ = hn::Set(di, int32_t(2 * (g.sy + g.sz)));
   const VF clearBelow = hn::Set(df, g.segmentClearBelow);
-  const VI oneI = hn::Set(di, 1);
   auto active = hn::Lt(k, end);
   auto stopped = hn::Lt(end, start);  // all false: lanes that found a sample not below
-  uint64_t checks = 0, samples = 0;
-  while (!hn::AllFalse(di, active)) {
-    // locate()
-    const VF s = hn::Mul(hn::ConvertTo(df, k), vstep);
+  uint64_t samples = 0;
+  // trilinear() of sample `at`, linear layout (packetsSupport: sx == 1); each word holds a voxel and its
+  // x neighbour.
+  auto valueAt = [&](VI at, auto on) HWY_ATTR {
+    const VF s = hn::Mul(hn::ConvertTo(df, at), vstep);
     const VF x = hn::Add(vox, hn::Mul(s, vdx)), y = hn::Add(voy, hn::Mul(s, vdy)),
              z = hn::Add(voz, hn::Mul(s, vdz));
     const VF cx = StdMin(StdMax(x, zero), maxX), cy = StdMin(StdMax(y, zero), maxY),
              cz = StdMin(StdMax(z, zero), maxZ);
     const VI lix = hn::Min(hn::ConvertTo(di, cx), cellMaxX), liy = hn::Min(hn::ConvertTo(di, cy), cellMaxY);
     const VI liz = hn::Min(hn::ConvertTo(di, cz), cellMaxZ);
-    auto sampling = active;
-    if (w.spaceBelowClear) {
-      checks += hn::CountTrue(di, active);
-      const VI cell = hn::IfThenElseZero(active, hn::Add(lix, hn::Mul(cnx, hn::Add(liy, hn::Mul(cny, liz)))));
-      const VI code = hn::And(WordsAt(g.codes, cell), byteMask);
-      sampling = hn::AndNot(hn::Eq(code, hn::Zero(di)), active);
+    const VF fx = hn::Sub(cx, hn::ConvertTo(df, lix)), fy = hn::Sub(cy, hn::ConvertTo(df, liy));
+    const VF fz = hn::Sub(cz, hn::ConvertTo(df, liz));
+    const VI voxel =
+        hn::IfThenElseZero(on, hn::Add(lix, hn::Add(hn::Mul(rowStride, liy), hn::Mul(sliceStride, liz))));
+    const VI off = hn::ShiftLeft<1>(voxel);
+    const VI w00 = WordsAt(g.hu, off), w10 = WordsAt(g.hu, hn::Add(off, huY));
+    const VI w01 = WordsAt(g.hu, hn::Add(off, huZ)), w11 = WordsAt(g.hu, hn::Add(off, huYZ));
+    const VF c00 = Lerp(LowSample(w00), HighSample(w00), fx), c10 = Lerp(LowSample(w10), HighSample(w10), fx);
+    const VF c01 = Lerp(LowSample(w01), HighSample(w01), fx), c11 = Lerp(LowSample(w11), HighSample(w11), fx);
+    return Lerp(Lerp(c00, c10, fy), Lerp(c01, c11, fy), fz);
+  };
+  // kPerPass samples per pass, k .. k + kPerPass - 1, gathered together: each counts only where every
+  // one before it is below (as walkClearSamples counts them).
+  constexpr int kPerPass = 2;
+  while (!hn::AllFalse(di, active)) {
+    VF v[kPerPass];
+    decltype(active) on[kPerPass];
+    for (int j = 0; j < kPerPass; ++j) {
+      on[j] = j == 0 ? active : hn::And(active, hn::Lt(hn::Add(k, hn::Set(di, j)), end));
+      v[j] = valueAt(hn::Add(k, hn::Set(di, j)), on[j]);
     }
-    auto below = hn::AndNot(sampling, active);  // space lanes: below without a value
-    if (!hn::AllFalse(di, sampling)) {
-      samples += hn::CountTrue(di, sampling);
-      // trilinear(), linear layout (packetsSupport: sx == 1); each word holds a voxel and its x neighbour.
-      const VF fx = hn::Sub(cx, hn::ConvertTo(df, lix)), fy = hn::Sub(cy, hn::ConvertTo(df, liy));
-      const VF fz = hn::Sub(cz, hn::ConvertTo(df, liz));
-      const VI voxel = hn::IfThenElseZero(
-          sampling, hn::Add(lix, hn::Add(hn::Mul(rowStride, liy), hn::Mul(sliceStride, liz))));
-      const VI off = hn::ShiftLeft<1>(voxel);
-      const VI w00 = WordsAt(g.hu, off), w10 = WordsAt(g.hu, hn::Add(off, huY));
-      const VI w01 = WordsAt(g.hu, hn::Add(off, huZ)), w11 = WordsAt(g.hu, hn::Add(off, huYZ));
-      const VF c00 = Lerp(LowSample(w00), HighSample(w00), fx),
-               c10 = Lerp(LowSample(w10), HighSample(w10), fx);
-      const VF c01 = Lerp(LowSample(w01), HighSample(w01), fx),
-               c11 = Lerp(LowSample(w11), HighSample(w11), fx);
-      const VF v = Lerp(Lerp(c00, c10, fy), Lerp(c01, c11, fy), fz);
-      below = hn::Or(below, hn::And(sampling, hn::RebindMask(di, hn::Lt(v, clearBelow))));
+    auto going = active;  // below at every sample so far
+    VI next = k;
+    for (int j = 0; j < kPerPass; ++j) {
+      const auto here = hn::And(going, on[j]);
+      samples += hn::CountTrue(di, here);
+      const auto below = hn::And(here, hn::RebindMask(di, hn::Lt(v[j], clearBelow)));
+      stopped = hn::Or(stopped, hn::AndNot(below, here));
+      next = hn::IfThenElse(below, hn::Add(k, hn::Set(di, j + 1)), next);
+      going = below;
     }
-    stopped = hn::Or(stopped, hn::AndNot(below, active));
-    k = hn::IfThenElse(below, hn::Add(k, oneI), k);
-    active = hn::And(below, hn::Lt(k, end));
+    k = next;
+    active = hn::And(going, hn::Lt(k, end));
   }
-  c.cellChecks += checks;
   c.samples += samples;
   HWY_ALIGN int32_t kNow[kL], stop[kL];
   hn::Store(k, di, kNow);
@@ -127,10 +130,6 @@ int64_t walkClearSamples(const kernels::Grid& g, const kernels::Ray& ray, int64_
   const int64_t end = std::min<int64_t>(ray.count, k0 + std::max<int64_t>(w.maxSamples, 0));
   for (int64_t k = k0; k < end; ++k) {
     const kernels::Loc l = kernels::sampleAt(g, ray, k);
-    if (w.spaceBelowClear) {
-      ++c.cellChecks;
-      if (g.codes[kernels::cellOf(g, l)] == 0) continue;
-    }
     ++c.samples;
     if (!(kernels::trilinear(g, l) < g.segmentClearBelow)) return std::max(k0, k - 1);
   }

@@ -9,7 +9,9 @@
 // of taking a full kernel pass each (the gradient, lookup and compositing masks of every lane).
 // walkClearSamples is the scalar reference; walkClearPacket walks a packet of rays in SIMD lanes
 // (Highway's run-time dispatch) with the same IEEE operations in the same order as locate() and
-// trilinear(), so both return the same samples and counts.
+// trilinear(), two samples per pass (their gathers overlap), so both return the same samples and counts.
+// Every walked sample is sampled: checking its cell first (a space cell's samples are below) measured
+// slower, the code's gather standing between the sample and its value.
 #include <cstdint>
 
 #include "renderer/ray_kernels.h"
@@ -19,17 +21,12 @@ namespace corridor {
 // Per-frame constants of the walk.
 struct ClearWalk {
   int maxSamples = 0;  // samples a ray walks at most; 0: no walk
-  // Every space cell's voxels lie below Grid::segmentClearBelow (one space range, the lowest): a
-  // sample in a space cell is below it without its value (a trilinear value never exceeds its largest
-  // corner; IEEE rounding is monotonic), so the walk checks the cell first and samples only
-  // non-space cells. Otherwise every walked sample is sampled.
-  bool spaceBelowClear = false;
 };
 
 // The sample to integrate from instead of k0 (k0 <= result <= ray.count): the sample before the first
 // of k0 .. k0 + maxSamples - 1 whose value is not below g.segmentClearBelow (k0 when that is k0), else
-// the last walked sample, or ray.count when the walk reached the ray's end. Counts the walk's cell
-// checks and samples in c.
+// the last walked sample, or ray.count when the walk reached the ray's end. Counts the walk's samples
+// in c.
 int64_t walkClearSamples(const kernels::Grid& g, const kernels::Ray& ray, int64_t k0, const ClearWalk& w,
                          kernels::Counters& c);
 

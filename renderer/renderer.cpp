@@ -541,8 +541,6 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                      frame.projection == Projection::Perspective && fc.corridor;
   if (mode == RenderMode::Preview && !reuse) {
     fc.clearWalk.maxSamples = std::max(0, settings.corridor.clearWalkSamples);
-    fc.clearWalk.spaceBelowClear =
-        lut_.spaceRanges.size() == 1 && float(lut_.spaceRanges[0].second) < lut_.segmentClearBelowHu;
   }
   if (reuse) {
     entryDepth_.assign(size_t(w) * size_t(h), std::numeric_limits<float>::infinity());

@@ -45,11 +45,7 @@ struct BlobScene {
     cells.classify(*volume, lut, 1);
     grid = kernels::makeGrid(*volume, cells, lut, nullptr);
   }
-  ClearWalk walk(int maxSamples) const {
-    return ClearWalk{.maxSamples = maxSamples,
-                     .spaceBelowClear = lut.spaceRanges.size() == 1 &&
-                                        float(lut.spaceRanges[0].second) < lut.segmentClearBelowHu};
-  }
+  ClearWalk walk(int maxSamples) const { return ClearWalk{.maxSamples = maxSamples}; }
 };
 
 TransferFunction higherThreshold() {
@@ -68,32 +64,28 @@ TEST(ClearWalk, PacketWalkGivesTheScalarWalksSamplesAndCountsOnEveryTarget) {
       kernels::forcePacketTarget(target);
       SCOPED_TRACE(kernels::packetTargetName());
       const int lanes = kernels::packetWidth();
-      for (int maxSamples : {1, 5, 16, 40}) {
-        for (bool spaceBelowClear : {true, false}) {
-          ClearWalk w = s.walk(maxSamples);
-          w.spaceBelowClear = w.spaceBelowClear && spaceBelowClear;
-          for (int packet = 0; packet < 30; ++packet) {
-            const int n = 1 + int(rng() % uint32_t(lanes));
-            kernels::Ray rays[kernels::kMaxPacketLanes];
-            int64_t k0[kernels::kMaxPacketLanes], packed[kernels::kMaxPacketLanes];
-            bool walk[kernels::kMaxPacketLanes];
-            for (int i = 0; i < n; ++i) {
-              rays[i] = randomRay(rng, *s.volume, k0[i]);
-              walk[i] = rng() % 4 != 0;
-              packed[i] = k0[i];
-            }
-            kernels::Counters packetCount, scalarCount;
-            walkClearPacket(s.grid, rays, packed, walk, n, w, packetCount);
-            for (int i = 0; i < n; ++i) {
-              const int64_t scalar =
-                  walk[i] ? walkClearSamples(s.grid, rays[i], k0[i], w, scalarCount) : k0[i];
-              ASSERT_EQ(packed[i], scalar) << "lane " << i << " of " << n << ", from " << k0[i];
-              walked += walk[i];
-              moved += scalar > k0[i];
-            }
-            EXPECT_EQ(packetCount.samples, scalarCount.samples);
-            EXPECT_EQ(packetCount.cellChecks, scalarCount.cellChecks);
+      for (int maxSamples : {1, 2, 3, 5, 16, 40}) {
+        const ClearWalk w = s.walk(maxSamples);
+        for (int packet = 0; packet < 60; ++packet) {
+          const int n = 1 + int(rng() % uint32_t(lanes));
+          kernels::Ray rays[kernels::kMaxPacketLanes];
+          int64_t k0[kernels::kMaxPacketLanes], packed[kernels::kMaxPacketLanes];
+          bool walk[kernels::kMaxPacketLanes];
+          for (int i = 0; i < n; ++i) {
+            rays[i] = randomRay(rng, *s.volume, k0[i]);
+            walk[i] = rng() % 4 != 0;
+            packed[i] = k0[i];
           }
+          kernels::Counters packetCount, scalarCount;
+          walkClearPacket(s.grid, rays, packed, walk, n, w, packetCount);
+          for (int i = 0; i < n; ++i) {
+            const int64_t scalar = walk[i] ? walkClearSamples(s.grid, rays[i], k0[i], w, scalarCount) : k0[i];
+            ASSERT_EQ(packed[i], scalar) << "lane " << i << " of " << n << ", from " << k0[i];
+            walked += walk[i];
+            moved += scalar > k0[i];
+          }
+          EXPECT_EQ(packetCount.samples, scalarCount.samples);
+          EXPECT_EQ(packetCount.cellChecks, scalarCount.cellChecks);
         }
       }
     }
