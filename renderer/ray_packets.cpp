@@ -288,6 +288,16 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
     const auto checking = hn::AndNot(hn::Lt(k, checkFrom), active);
     space = none;
     oneStep = none;
+    // The brick distance of every checking lane's cell, gathered beside its code rather than after it:
+    // only the lanes that skip use it, but the two gathers then overlap.
+    VI far = zeroI;
+    if (g.spaceSegmentsVanish && !hn::AllFalse(di, checking)) {
+      const VI brick = hn::IfThenElseZero(
+          checking, hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(lix),
+                            hn::Mul(bnx, hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(liy),
+                                                 hn::Mul(bny, hn::ShiftRight<CellGrid::kBrickShift>(liz))))));
+      far = hn::And(WordsAt(g.brickDistance, brick), byteMask);
+    }
     if (!hn::AllFalse(di, checking)) {
       checks += hn::CountTrue(di, checking);
       // Lanes not checking read the first code, which stays in cache, instead of missing on their own.
@@ -301,11 +311,6 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
     }
     const auto skip = g.spaceSegmentsVanish ? hn::AndNot(closing, space) : none;
     if (hn::AllFalse(di, skip)) return skip;
-    const VI brick = hn::IfThenElseZero(
-        skip, hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(lix),
-                      hn::Mul(bnx, hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(liy),
-                                           hn::Mul(bny, hn::ShiftRight<CellGrid::kBrickShift>(liz))))));
-    const VI far = hn::And(WordsAt(g.brickDistance, brick), byteMask);
     const auto leapable = hn::And(skip, hn::Gt(far, zeroI));
     VI next = hn::Add(k, oneI);
     if (!hn::AllFalse(di, leapable)) {
