@@ -257,6 +257,18 @@ class DicomWalk {
         sequence = true;  // an undefined length in implicit VR is a sequence
       }
       const bool undefined = length == 0xFFFFFFFFu;
+      // The Modality LUT's values must be decimal strings: GDCM's scanner reports one that is not as
+      // absent, and its image reader then takes some other number for it (a fuzz finding).
+      if (pixels && depth == 0 && group == 0x0028 && (element == 0x1052 || element == 0x1053) && !undefined &&
+          value + length <= end) {
+        for (size_t i = value; i < value + length; ++i) {
+          const char ch = b_[i];
+          const bool padding = ch == '\0' && i + 1 == value + length;
+          if (!padding && (ch == '\0' || !std::strchr("0123456789+-.eE \\", ch)))
+            bad((element == 0x1052 ? "RescaleIntercept" : "RescaleSlope") +
+                std::string(" is not a decimal string"));
+        }
+      }
       if (pixels && depth == 0 && group == 0x7FE0 && element == 0x0010) {
         pixels->found = true;
         pixels->undefinedLength = undefined;

@@ -121,6 +121,42 @@ TEST(DicomSeries, LargeGapAndDuplicatePositionAreRefused) {
   }
 }
 
+// Every byte occurrence of `from` in the file replaced by `to` (the same length).
+void patchBytes(const std::string& file, const std::string& from, const std::string& to) {
+  ASSERT_EQ(from.size(), to.size());
+  std::string bytes = testing::readBytes(file);
+  size_t at = bytes.find(from);
+  ASSERT_NE(at, std::string::npos) << from << " not in " << file;
+  for (; at != std::string::npos; at = bytes.find(from, at + to.size())) bytes.replace(at, from.size(), to);
+  testing::writeBytes(file, bytes);
+}
+
+// A series whose files say MR Image Storage is still read with its Modality LUT (HU, not stored
+// values): the fuzz finding below was such a file, and GDCM's handling of that class is its own.
+TEST(DicomSeries, ModalityLutAppliesWhateverTheSopClass) {
+  TempDir dir;
+  writeSeries(dir, {0, 2, 4});
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    patchBytes(entry.path().string(), std::string("1.2.840.10008.5.1.4.1.1.2\0", 26),
+               std::string("1.2.840.10008.5.1.4.1.1.4\0", 26));
+  Volume vol = loadVolume(dir.path().string());
+  EXPECT_EQ(vol.at(0, 0, 0), -1000);  // stored 24 + intercept -1024
+  EXPECT_EQ(vol.at(3, 2, 1), -897);
+}
+
+// GDCM's scanner reports a RescaleIntercept that is not a decimal string as absent, and its image
+// reader then asserted (MR Image Storage, a fuzz finding) or took another number for it: the walk
+// refuses it first.
+TEST(DicomSeries, ModalityLutThatIsNotADecimalStringIsRefused) {
+  TempDir dir;
+  writeSeries(dir, {0, 2, 4});
+  const std::string middle = (dir.path() / "s2.dcm").string();
+  ASSERT_TRUE(std::filesystem::exists(middle));
+  patchBytes(middle, "-1024", "-\xcf\xcf\xcd\xcb");
+  testing::expectRefused(dir.path().string(),
+                         "s2.dcm: malformed DICOM file (RescaleIntercept is not a decimal string)");
+}
+
 TEST(DicomSeries, SingleFileLoadsItsWholeSeries) {
   TempDir dir;
   writeSeries(dir, {0, 2, 4});
