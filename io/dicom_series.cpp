@@ -2,6 +2,7 @@
 
 #include <gdcmDirectory.h>
 #include <gdcmImage.h>
+#include <gdcmImageHelper.h>
 #include <gdcmImageReader.h>
 #include <gdcmPixelFormat.h>
 #include <gdcmScanner.h>
@@ -19,6 +20,7 @@
 #include <glm/geometric.hpp>
 #include <iterator>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -343,6 +345,11 @@ struct Scan {
 void scanDirectory(const std::string& directory, Scan& scan) {
   // Problems are reported as exceptions naming the file; GDCM's own stderr chatter would only
   // repeat them in a longer form.
+  // GDCM reads the Modality LUT (RescaleIntercept, RescaleSlope) by the SOP class: for MR Image
+  // Storage it asserts (aborts) when a slice has an intercept but no slope (a fuzz finding). Forced, it
+  // reads both from the data set for every class, a missing slope staying 1.
+  static std::once_flag forced;
+  std::call_once(forced, [] { gdcm::ImageHelper::SetForceRescaleInterceptSlope(true); });
   gdcm::Trace::WarningOff();
   gdcm::Trace::ErrorOff();
   gdcm::Trace::DebugOff();

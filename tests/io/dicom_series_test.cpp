@@ -144,6 +144,22 @@ TEST(DicomSeries, ModalityLutAppliesWhateverTheSopClass) {
   EXPECT_EQ(vol.at(3, 2, 1), -897);
 }
 
+// GDCM asserted (aborted) on an MR Image Storage slice with a RescaleIntercept but no RescaleSlope (a
+// fuzz finding); the loader has GDCM read the Modality LUT from the data set for every class, so the
+// missing slope is 1.
+TEST(DicomSeries, MrClassSliceWithAnInterceptButNoSlopeHasSlopeOne) {
+  TempDir dir;
+  writeSeries(dir, {0, 2, 4});
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    patchBytes(entry.path().string(), std::string("1.2.840.10008.5.1.4.1.1.2\0", 26),
+               std::string("1.2.840.10008.5.1.4.1.1.4\0", 26));
+    patchBytes(entry.path().string(), std::string("\x28\x00\x53\x10", 4), std::string("\x29\x00\x53\x10", 4));
+  }
+  Volume vol = loadVolume(dir.path().string());
+  EXPECT_EQ(vol.at(0, 0, 0), -1000);
+  EXPECT_EQ(vol.at(3, 2, 1), -897);
+}
+
 // GDCM's scanner reports a RescaleIntercept that is not a decimal string as absent, and its image
 // reader then asserted (MR Image Storage, a fuzz finding) or took another number for it: the walk
 // refuses it first.
