@@ -342,17 +342,23 @@ struct Scan {
   std::map<std::string, PixelDataExtent> pixels;  // per file, from its walk
 };
 
+// GDCM's process-wide settings, made once, before the first GDCM call of each public entry below.
+void configureGdcm() {
+  static std::once_flag configured;
+  std::call_once(configured, [] {
+    // Problems are reported as exceptions naming the file; GDCM's own stderr chatter would only
+    // repeat them in a longer form.
+    gdcm::Trace::WarningOff();
+    gdcm::Trace::ErrorOff();
+    gdcm::Trace::DebugOff();
+    // GDCM reads the Modality LUT (RescaleIntercept, RescaleSlope) by the SOP class: for MR Image
+    // Storage it asserts (aborts) when a slice has an intercept but no slope (a fuzz finding). Forced,
+    // it reads both from the data set for every class, a missing slope staying 1.
+    gdcm::ImageHelper::SetForceRescaleInterceptSlope(true);
+  });
+}
+
 void scanDirectory(const std::string& directory, Scan& scan) {
-  // Problems are reported as exceptions naming the file; GDCM's own stderr chatter would only
-  // repeat them in a longer form.
-  // GDCM reads the Modality LUT (RescaleIntercept, RescaleSlope) by the SOP class: for MR Image
-  // Storage it asserts (aborts) when a slice has an intercept but no slope (a fuzz finding). Forced, it
-  // reads both from the data set for every class, a missing slope staying 1.
-  static std::once_flag forced;
-  std::call_once(forced, [] { gdcm::ImageHelper::SetForceRescaleInterceptSlope(true); });
-  gdcm::Trace::WarningOff();
-  gdcm::Trace::ErrorOff();
-  gdcm::Trace::DebugOff();
   std::error_code ec;
   if (!std::filesystem::is_directory(directory, ec))
     throw std::runtime_error(directory + ": not a directory");
@@ -526,6 +532,7 @@ void appendFloatHu(const DecodedSlice& slice, size_t n, std::vector<float>& out)
 }  // namespace
 
 std::vector<DicomSeriesInfo> listDicomSeries(const std::string& directory) {
+  configureGdcm();
   Scan scan;
   scanDirectory(directory, scan);
   return scan.series;
@@ -533,6 +540,7 @@ std::vector<DicomSeriesInfo> listDicomSeries(const std::string& directory) {
 
 Volume loadDicomSeries(const std::string& directory, const std::string& seriesUid, LoadReport* report,
                        const LoadProgress& progress) {
+  configureGdcm();
   Scan scan;
   scanDirectory(directory, scan);
   if (progress) progress(0.05);

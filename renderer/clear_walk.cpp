@@ -20,14 +20,9 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 using kernels::HWY_NAMESPACE::DF;
 using kernels::HWY_NAMESPACE::DI;
-using kernels::HWY_NAMESPACE::HighSample;
-using kernels::HWY_NAMESPACE::Lerp;
-using kernels::HWY_NAMESPACE::LowSample;
-using kernels::HWY_NAMESPACE::StdMax;
-using kernels::HWY_NAMESPACE::StdMin;
+using kernels::HWY_NAMESPACE::SampleValue;
 using kernels::HWY_NAMESPACE::VF;
 using kernels::HWY_NAMESPACE::VI;
-using kernels::HWY_NAMESPACE::WordsAt;
 
 void WalkClearPacket(const kernels::Grid& g, const kernels::Ray* rays, int64_t* k0, const bool* walk, int n,
                      const ClearWalk& w, kernels::Counters& c) {
@@ -49,38 +44,10 @@ void WalkClearPacket(const kernels::Grid& g, const kernels::Ray* rays, int64_t* 
   const VF vdx = hn::Load(df, dx), vdy = hn::Load(df, dy), vdz = hn::Load(df, dz), vstep = hn::Load(df, step);
   const VI start = hn::Load(di, kk), end = hn::Load(di, endK);
   VI k = start;
-  const VF zero = hn::Zero(df);
-  const VF maxX = hn::Set(df, g.maxX), maxY = hn::Set(df, g.maxY), maxZ = hn::Set(df, g.maxZ);
-  const VI cellMaxX = hn::Set(di, g.cnx - 1), cellMaxY = hn::Set(di, g.cny - 1),
-           cellMaxZ = hn::Set(di, g.cnz - 1);
-  const VI rowStride = hn::Set(di, int32_t(g.rowStride)), sliceStride = hn::Set(di, int32_t(g.sliceStride));
-  const VI huY = hn::Set(di, int32_t(2 * g.sy)), huZ = hn::Set(di, int32_t(2 * g.sz));
-  const VI huYZ = hn::Set(di, int32_t(2 * (g.sy + g.sz)));
   const VF clearBelow = hn::Set(df, g.segmentClearBelow);
   auto active = hn::Lt(k, end);
   auto stopped = hn::Lt(end, start);  // all false: lanes that found a sample not below
   uint64_t samples = 0;
-  // trilinear() of sample `at`, linear layout (packetsSupport: sx == 1); each word holds a voxel and its
-  // x neighbour.
-  auto valueAt = [&](VI at, auto on) HWY_ATTR {
-    const VF s = hn::Mul(hn::ConvertTo(df, at), vstep);
-    const VF x = hn::Add(vox, hn::Mul(s, vdx)), y = hn::Add(voy, hn::Mul(s, vdy)),
-             z = hn::Add(voz, hn::Mul(s, vdz));
-    const VF cx = StdMin(StdMax(x, zero), maxX), cy = StdMin(StdMax(y, zero), maxY),
-             cz = StdMin(StdMax(z, zero), maxZ);
-    const VI lix = hn::Min(hn::ConvertTo(di, cx), cellMaxX), liy = hn::Min(hn::ConvertTo(di, cy), cellMaxY);
-    const VI liz = hn::Min(hn::ConvertTo(di, cz), cellMaxZ);
-    const VF fx = hn::Sub(cx, hn::ConvertTo(df, lix)), fy = hn::Sub(cy, hn::ConvertTo(df, liy));
-    const VF fz = hn::Sub(cz, hn::ConvertTo(df, liz));
-    const VI voxel =
-        hn::IfThenElseZero(on, hn::Add(lix, hn::Add(hn::Mul(rowStride, liy), hn::Mul(sliceStride, liz))));
-    const VI off = hn::ShiftLeft<1>(voxel);
-    const VI w00 = WordsAt(g.hu, off), w10 = WordsAt(g.hu, hn::Add(off, huY));
-    const VI w01 = WordsAt(g.hu, hn::Add(off, huZ)), w11 = WordsAt(g.hu, hn::Add(off, huYZ));
-    const VF c00 = Lerp(LowSample(w00), HighSample(w00), fx), c10 = Lerp(LowSample(w10), HighSample(w10), fx);
-    const VF c01 = Lerp(LowSample(w01), HighSample(w01), fx), c11 = Lerp(LowSample(w11), HighSample(w11), fx);
-    return Lerp(Lerp(c00, c10, fy), Lerp(c01, c11, fy), fz);
-  };
   // kPerPass samples per pass, k .. k + kPerPass - 1, gathered together: each counts only where every
   // one before it is below (as walkClearSamples counts them).
   constexpr int kPerPass = 2;
@@ -89,7 +56,7 @@ void WalkClearPacket(const kernels::Grid& g, const kernels::Ray* rays, int64_t* 
     decltype(active) on[kPerPass];
     for (int j = 0; j < kPerPass; ++j) {
       on[j] = j == 0 ? active : hn::And(active, hn::Lt(hn::Add(k, hn::Set(di, j)), end));
-      v[j] = valueAt(hn::Add(k, hn::Set(di, j)), on[j]);
+      v[j] = SampleValue(g, hn::Add(k, hn::Set(di, j)), vstep, vox, voy, voz, vdx, vdy, vdz);
     }
     auto going = active;  // below at every sample so far
     VI next = k;

@@ -1,7 +1,7 @@
-// Private to the renderer: the lane types and the small lane-by-lane operations every packet kernel
-// shares (ray_packets.cpp, clear_walk.cpp), compiled per instruction set with the file that includes
-// it (Highway's per-target header pattern: the guard toggles with HWY_TARGET_TOGGLE). Each operation
-// performs the scalar code's IEEE operations in the scalar code's order.
+// Private to the renderer: the lane types and the lane-by-lane operations every packet kernel shares
+// (ray_packets.cpp, clear_walk.cpp), up to a sample's trilinear value, compiled per instruction set
+// with the file that includes it (Highway's per-target header pattern: the guard toggles with
+// HWY_TARGET_TOGGLE). Each operation performs the scalar code's IEEE operations in the scalar code's order.
 #if defined(CORRIDOR_RENDERER_PACKET_OPS_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef CORRIDOR_RENDERER_PACKET_OPS_INL_H_
 #undef CORRIDOR_RENDERER_PACKET_OPS_INL_H_
@@ -46,6 +46,59 @@ HWY_INLINE VF LowSample(VI w) {
 }
 HWY_INLINE VF HighSample(VI w) {
   return hn::ConvertTo(DF(), hn::ShiftRight<16>(w));
+}
+
+// sampleIndex() lane by lane. Linear: x + row * y + slice * z. Bricked: the brick's first sample
+// (brick strides), then the voxel within it at 1, 9 and 81 samples per step (shifts and adds).
+HWY_INLINE VI SampleIndex(bool bricked, VI row, VI slice, VI brickX, VI brickY, VI brickZ, VI ix, VI iy,
+                          VI iz) {
+  if (!bricked) return hn::Add(ix, hn::Add(hn::Mul(row, iy), hn::Mul(slice, iz)));
+  static_assert(SampleBricks::kStepY == 9 && SampleBricks::kStepZ == 81);
+  constexpr int shift = SampleBricks::kCellShift;
+  const VI mask = hn::Set(DI(), SampleBricks::kCellMask);
+  const VI brick =
+      hn::Add(hn::Add(hn::Mul(hn::ShiftRight<shift>(ix), brickX), hn::Mul(hn::ShiftRight<shift>(iy), brickY)),
+              hn::Mul(hn::ShiftRight<shift>(iz), brickZ));
+  const VI y = hn::And(iy, mask), z = hn::And(iz, mask);
+  const VI y9 = hn::Add(hn::ShiftLeft<3>(y), y);
+  const VI z81 = hn::Add(hn::Add(hn::ShiftLeft<6>(z), hn::ShiftLeft<4>(z)), z);
+  return hn::Add(hn::Add(brick, hn::And(ix, mask)), hn::Add(y9, z81));
+}
+
+HWY_INLINE VI SampleIndex(const Grid& g, VI ix, VI iy, VI iz) {
+  const DI di;
+  return SampleIndex(g.bricked, hn::Set(di, int32_t(g.rowStride)), hn::Set(di, int32_t(g.sliceStride)),
+                     hn::Set(di, int32_t(g.brickStrideX)), hn::Set(di, int32_t(g.brickStrideY)),
+                     hn::Set(di, int32_t(g.brickStrideZ)), ix, iy, iz);
+}
+
+// Value at s mm from sample 0 (locate() and trilinear()) where only the value is needed.
+HWY_INLINE VF ValueAt(const Grid& g, VF s, VF ox, VF oy, VF oz, VF dx, VF dy, VF dz) {
+  const DF df;
+  const DI di;
+  const VF x = hn::Add(ox, hn::Mul(s, dx)), y = hn::Add(oy, hn::Mul(s, dy)), z = hn::Add(oz, hn::Mul(s, dz));
+  const VF zero = hn::Zero(df);
+  const VF cx = StdMin(StdMax(x, zero), hn::Set(df, g.maxX)),
+           cy = StdMin(StdMax(y, zero), hn::Set(df, g.maxY));
+  const VF cz = StdMin(StdMax(z, zero), hn::Set(df, g.maxZ));
+  const VI lix = hn::Min(hn::ConvertTo(di, cx), hn::Set(di, g.cnx - 1));
+  const VI liy = hn::Min(hn::ConvertTo(di, cy), hn::Set(di, g.cny - 1));
+  const VI liz = hn::Min(hn::ConvertTo(di, cz), hn::Set(di, g.cnz - 1));
+  const VF fx = hn::Sub(cx, hn::ConvertTo(df, lix)), fy = hn::Sub(cy, hn::ConvertTo(df, liy));
+  const VF fz = hn::Sub(cz, hn::ConvertTo(df, liz));
+  const VI huOffset = hn::ShiftLeft<1>(SampleIndex(g, lix, liy, liz));
+  const VI w00 = WordsAt(g.hu, huOffset),
+           w10 = WordsAt(g.hu, hn::Add(huOffset, hn::Set(di, int32_t(2 * g.sy))));
+  const VI w01 = WordsAt(g.hu, hn::Add(huOffset, hn::Set(di, int32_t(2 * g.sz))));
+  const VI w11 = WordsAt(g.hu, hn::Add(huOffset, hn::Set(di, int32_t(2 * (g.sy + g.sz)))));
+  const VF c00 = Lerp(LowSample(w00), HighSample(w00), fx), c10 = Lerp(LowSample(w10), HighSample(w10), fx);
+  const VF c01 = Lerp(LowSample(w01), HighSample(w01), fx), c11 = Lerp(LowSample(w11), HighSample(w11), fx);
+  return Lerp(Lerp(c00, c10, fy), Lerp(c01, c11, fy), fz);
+}
+
+// Value of sample k.
+HWY_INLINE VF SampleValue(const Grid& g, VI k, VF step, VF ox, VF oy, VF oz, VF dx, VF dy, VF dz) {
+  return ValueAt(g, hn::Mul(hn::ConvertTo(DF(), k), step), ox, oy, oz, dx, dy, dz);
 }
 
 }  // namespace HWY_NAMESPACE
