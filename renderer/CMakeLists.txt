@@ -6,9 +6,18 @@ add_library(corridor_renderer STATIC
   sample_bricks.cpp clear_walk.cpp)
 # The ray packets are compiled once per instruction set and dispatched at run time, so their file is
 # built for plain x86-64 whatever CORRIDOR_X86_64_V2 says (the last -march wins). SSSE3 is left out:
-# every CPU it would serve runs the EMU128 fallback.
+# every CPU it would serve runs the EMU128 fallback. Sanitizer builds (ASan, TSan) instead take SSE4
+# with AES and CLMul (Highway's SSE4 baseline) as their baseline, so Highway leaves out EMU128 and
+# builds SSE4, AVX2 and AVX-512 only: under ASan the EMU128 copy took three quarters of the file's
+# compile time (343 of 451 s). The Release build and its tests keep every target.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT CORRIDOR_NATIVE)
-  set_source_files_properties(ray_packets.cpp ray_setup.cpp clear_walk.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64")
+  if(CORRIDOR_SANITIZE OR CORRIDOR_TSAN)
+    set(packet_baseline "-march=x86-64-v2;-maes;-mpclmul")
+  else()
+    set(packet_baseline "-march=x86-64")
+  endif()
+  set_source_files_properties(ray_packets.cpp ray_setup.cpp clear_walk.cpp PROPERTIES COMPILE_OPTIONS
+    "${packet_baseline}")
 endif()
 set_source_files_properties(ray_packets.cpp ray_setup.cpp clear_walk.cpp PROPERTIES COMPILE_DEFINITIONS
   "HWY_DISABLED_TARGETS=HWY_SSSE3")

@@ -35,9 +35,31 @@ HWY_INLINE VF StdMin(VF x, VF hi) {
   return hn::IfThenElse(hn::Lt(hi, x), hi, x);
 }
 
+// Sanitizer builds: every lane's `bytes` bytes at base + byteOffsets are checked before a gather reads
+// them (ray_packets.h, CORRIDOR_CHECK_GATHERS). Nothing otherwise.
+HWY_INLINE void CheckGatherLanes(const void* base, VI byteOffsets, int bytes) {
+#if CORRIDOR_CHECK_GATHERS
+  HWY_ALIGN int32_t offsets[kMaxPacketLanes];
+  hn::Store(byteOffsets, DI(), offsets);
+  checkGatheredBytes(base, offsets, int(hn::Lanes(DI())), bytes);
+#else
+  (void)base, (void)byteOffsets, (void)bytes;
+#endif
+}
+
 // Little-endian 32-bit words at byte offsets from base (unaligned).
 HWY_INLINE VI WordsAt(const void* base, VI byteOffsets) {
+  CheckGatherLanes(base, byteOffsets, 4);
   return hn::GatherOffset(DI(), static_cast<const int32_t*>(base), byteOffsets);
+}
+// table[index] lane by lane, for float and int32 tables.
+HWY_INLINE VF FloatsAt(const float* table, VI index) {
+  CheckGatherLanes(table, hn::ShiftLeft<2>(index), 4);
+  return hn::GatherIndex(DF(), table, index);
+}
+HWY_INLINE VI IntsAt(const int32_t* table, VI index) {
+  CheckGatherLanes(table, hn::ShiftLeft<2>(index), 4);
+  return hn::GatherIndex(DI(), table, index);
 }
 
 // A voxel (low half) and its x neighbour (high half) of a 32-bit word of int16 samples, as floats.

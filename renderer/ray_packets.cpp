@@ -5,7 +5,13 @@
 // Compiled once per instruction set by Highway's foreach_target; integratePacket dispatches at run time.
 #include "renderer/ray_packets.h"
 
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+
+#if CORRIDOR_CHECK_GATHERS
+#include <sanitizer/asan_interface.h>
+#endif
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "renderer/ray_packets.cpp"
@@ -32,6 +38,7 @@ HWY_INLINE void WordPairsAt(const void* base, VI byteOffsets, VI& low, VI& high)
   const DI di;
   const hn::Half<DI> dh;
   const hn::RepartitionToWide<DI> dw;
+  CheckGatherLanes(base, byteOffsets, 8);
   const int64_t* words = static_cast<const int64_t*>(base);
   const auto first = hn::GatherOffset(dw, words, hn::PromoteTo(dw, hn::LowerHalf(dh, byteOffsets)));
   const auto second = hn::GatherOffset(dw, words, hn::PromoteTo(dw, hn::UpperHalf(dh, byteOffsets)));
@@ -56,10 +63,9 @@ HWY_INLINE void SegmentCoordinate(VF v, VF lo, VF hi, VF scale, VI lastLower, VI
 // segmentAlpha(): the segment table's opacity, bilinear: e is the float index of the (front, back)
 // node pair, row the floats per front node, fb and fa the back and front weights.
 HWY_INLINE VF SegmentAlpha(const float* table, VI e, VI row, VF fb, VF fa) {
-  const DF df;
   const VI e1 = hn::Add(e, row), four = hn::Set(DI(), 4);
-  const VF nearRow = Lerp(hn::GatherIndex(df, table, e), hn::GatherIndex(df, table, hn::Add(e, four)), fb);
-  const VF farRow = Lerp(hn::GatherIndex(df, table, e1), hn::GatherIndex(df, table, hn::Add(e1, four)), fb);
+  const VF nearRow = Lerp(FloatsAt(table, e), FloatsAt(table, hn::Add(e, four)), fb);
+  const VF farRow = Lerp(FloatsAt(table, e1), FloatsAt(table, hn::Add(e1, four)), fb);
   return Lerp(nearRow, farRow, fa);
 }
 
@@ -409,7 +415,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
                     hn::Mul(bnx, hn::Add(hn::ShiftRight<CellGrid::kBrickShift>(miy),
                                          hn::Mul(bny, hn::ShiftRight<CellGrid::kBrickShift>(miz)))));
         const int32_t* states = reinterpret_cast<const int32_t*>(g.gradients->states());
-        VI state = hn::GatherIndex(di, states, brick);
+        VI state = IntsAt(states, brick);
         const VI firstSlot = hn::Set(di, int32_t(GradientBricks::kFirstSlot));
         const auto unbuilt = hn::And(visible, hn::Lt(state, firstSlot));
         if (!hn::AllFalse(di, unbuilt)) {
@@ -418,7 +424,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
           hn::Store(hn::VecFromMask(di, unbuilt), di, need);
           for (int i = 0; i < lanes; ++i)
             if (need[i]) g.gradients->ensure(size_t(brickIndex[i]));
-          state = hn::GatherIndex(di, states, brick);
+          state = IntsAt(states, brick);
         }
         const VI bytesPerVoxel = hn::Set(di, int32_t(GradientBricks::kStepX)),
                  voxelsPerAxis = hn::Set(di, GradientBricks::kVoxelsPerAxis),
@@ -578,6 +584,22 @@ const char* packetTargetName() {
 std::vector<int64_t> packetTargets() {
   return hwy::SupportedAndGeneratedTargets();
 }
+
+#if CORRIDOR_CHECK_GATHERS
+void checkGatheredBytes(const void* base, const int32_t* byteOffsets, int lanes, int bytes) {
+  for (int i = 0; i < lanes; ++i) {
+    const char* at = static_cast<const char*>(base) + byteOffsets[i];
+    if (const void* bad = __asan_region_is_poisoned(const_cast<char*>(at), size_t(bytes))) {
+      std::fprintf(stderr,
+                   "corridor: packet gather lane %d of %d reads %d bytes at offset %d: not addressable\n", i,
+                   lanes, bytes, int(byteOffsets[i]));
+      // ASan's own report (with the allocation the address belongs to) for the first bad byte.
+      (void)*static_cast<const volatile char*>(bad);
+      std::abort();
+    }
+  }
+}
+#endif
 
 void forcePacketTarget(int64_t target) {
   hwy::SetSupportedTargetsForTest(target);

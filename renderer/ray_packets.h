@@ -16,6 +16,25 @@ namespace corridor::kernels {
 // Upper bound on packetWidth() for every target.
 constexpr int kMaxPacketLanes = 16;
 
+// Sanitizer builds check every gathered lane's bytes against AddressSanitizer's shadow memory before the
+// gather (checkGatheredBytes): ASan does not instrument the x86 gather instructions of the SSE4, AVX2 and
+// AVX-512 packets, so an out-of-bounds lane would otherwise go unseen.
+#if defined(__SANITIZE_ADDRESS__)
+#define CORRIDOR_CHECK_GATHERS 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CORRIDOR_CHECK_GATHERS 1
+#endif
+#endif
+#ifndef CORRIDOR_CHECK_GATHERS
+#define CORRIDOR_CHECK_GATHERS 0
+#endif
+#if CORRIDOR_CHECK_GATHERS
+// Reports (as ASan reports a bad load, and aborts) the first of `lanes` lanes whose `bytes` bytes at
+// base + byteOffsets[lane] are not all addressable.
+void checkGatheredBytes(const void* base, const int32_t* byteOffsets, int lanes, int bytes);
+#endif
+
 // True when the grid's index arithmetic fits the packets' 32-bit lanes (volumes below about 700 million
 // voxels) and each voxel has an x neighbour (dims.x > 1); otherwise rays stay on the scalar kernels.
 bool packetsSupport(const Grid& g);

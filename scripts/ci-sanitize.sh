@@ -2,7 +2,9 @@
 # AddressSanitizer + UndefinedBehaviorSanitizer (+ float-cast-overflow, clang) build of the loader, parser and renderer tests (and
 # the corridor binary for the command-line bad-input test) and the scene module's tests, run with
 # ctest -L 'io|renderer|scene-unit|reading-unit'. The
-# renderer tests cover the ray kernels' unaligned 4-byte gradient loads and table lookups. Only those
+# renderer tests cover the ray kernels' unaligned 4-byte gradient loads and table lookups; every lane
+# of every packet gather is checked against ASan's shadow memory (CORRIDOR_CHECK_GATHERS), on the SSE4,
+# AVX2 and AVX-512 packets this build compiles (not Highway's EMU128 fallback: renderer/CMakeLists.txt). Only those
 # targets are built, without the viewer, to stay within a few minutes on 2 cores. The build directory
 # (scripts/configure-asan.sh) is the one the fuzz stage builds its targets in afterwards.
 # Usage: scripts/ci-sanitize.sh   env: BUILD (default build-sanitize), JOBS (default 2)

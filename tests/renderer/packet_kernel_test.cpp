@@ -177,6 +177,48 @@ TEST(PacketKernels, EqualScalarKernelsOnRandomVolumesFunctionsAndRays) {
   EXPECT_GT(partialPackets, 10u);
 }
 
+// Sanitizer builds check every lane of every packet gather (CORRIDOR_CHECK_GATHERS): ASan itself does
+// not see the addresses of x86 gather instructions. A grid whose samples end one row early makes the
+// packets of every target read past the end, and each must be reported.
+TEST(PacketKernels, SanitizerBuildsReportAGatherPastTheSamples) {
+#if !CORRIDOR_CHECK_GATHERS
+  GTEST_SKIP() << "packet gathers are checked in AddressSanitizer builds only";
+#else
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  std::mt19937 rng(5);
+  const auto scn = classifiedRandomScene(7, glm::ivec3(28, 21, 25), glm::dvec3(0.7, 0.9, 1.1), rng);
+  const Volume& vol = *scn->volume;
+  Grid g = kernels::makeGrid(vol, scn->cells, scn->lut, &scn->gradients);
+  ASSERT_TRUE(kernels::packetsSupport(g));
+  // Every sample but the last row (y and z at their maximum), in a heap block of its own.
+  const size_t kept = g.sampleCount - size_t(vol.dims.x);
+  std::vector<int16_t> truncated(g.hu, g.hu + kept);
+  g.hu = truncated.data();
+  // Rays along x through the last cells in y and z: their trilinear corners include the missing row.
+  Ray rays[kernels::kMaxPacketLanes];
+  int64_t k0[kernels::kMaxPacketLanes] = {};
+  for (Ray& r : rays) {
+    r.ox = 0.f, r.oy = float(vol.dims.y) - 1.5f, r.oz = float(vol.dims.z) - 1.5f;
+    r.dx = float(1 / vol.spacing.x), r.dy = 0.f, r.dz = 0.f;
+    r.idx = float(vol.spacing.x), r.idy = r.idz = std::numeric_limits<float>::infinity();
+    r.step = 0.35f, r.invStep = float(1 / 0.35);
+    r.lx = -1.f, r.ly = r.lz = 0.f;
+    r.tEnter = 0;
+    r.count = int64_t((vol.dims.x - 1) * vol.spacing.x / 0.35);
+  }
+  forEachTarget([&] {
+    const int n = kernels::packetWidth();
+    EXPECT_DEATH(
+        {
+          Accum acc[kernels::kMaxPacketLanes];
+          Counters c;
+          kernels::integratePacket(g, rays, k0, n, false, false, kernels::Shading{0.98f}, acc, c);
+        },
+        "packet gather lane .* not addressable");
+  });
+#endif
+}
+
 // The skipping kernel's check policy (Grid::trustChecks, uncheckedSamples) changes which samples are
 // checked, never the pixel: scalar and packet kernels under any policy equal basic casting bit for bit
 // (colour and depth), the packets equal the scalar kernel's counters under the same policy, and a
