@@ -5,9 +5,11 @@
 // Compiled once per instruction set by Highway's foreach_target; integratePacket dispatches at run time.
 #include "renderer/ray_packets.h"
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <utility>
 
 #if CORRIDOR_CHECK_GATHERS
 #include <sanitizer/asan_interface.h>
@@ -586,9 +588,28 @@ std::vector<int64_t> packetTargets() {
 }
 
 #if CORRIDOR_CHECK_GATHERS
+namespace {
+// True when ASan's shadow bytes of the first and the last 8-byte granule of [at, at + bytes) are zero
+// (every byte of both granules addressable), so the region (bytes <= 8) certainly is; false means
+// "ask __asan_region_is_poisoned". Reads the shadow itself, hence not instrumented.
+__attribute__((no_sanitize("address"))) bool surelyAddressable(const char* at, int bytes) {
+  static const auto mapping = [] {
+    size_t scale = 0, offset = 0;
+    __asan_get_shadow_mapping(&scale, &offset);
+    return std::pair<size_t, size_t>(scale, offset);
+  }();
+  const uintptr_t first = reinterpret_cast<uintptr_t>(at), last = first + uintptr_t(bytes) - 1;
+  // No lambda here: it would be instrumented, and ASan's check of a shadow byte faults.
+  const int8_t* shadowFirst = reinterpret_cast<const int8_t*>((first >> mapping.first) + mapping.second);
+  const int8_t* shadowLast = reinterpret_cast<const int8_t*>((last >> mapping.first) + mapping.second);
+  return *shadowFirst == 0 && *shadowLast == 0;
+}
+}  // namespace
+
 void checkGatheredBytes(const void* base, const int32_t* byteOffsets, int lanes, int bytes) {
   for (int i = 0; i < lanes; ++i) {
     const char* at = static_cast<const char*>(base) + byteOffsets[i];
+    if (surelyAddressable(at, bytes)) continue;
     if (const void* bad = __asan_region_is_poisoned(const_cast<char*>(at), size_t(bytes))) {
       std::fprintf(stderr,
                    "corridor: packet gather lane %d of %d reads %d bytes at offset %d: not addressable\n", i,
