@@ -187,7 +187,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
     if (queue.size == 0) return;
     Accum acc[kRayGroup];
     if (std::any_of(queue.walk, queue.walk + queue.size, [](bool w) { return w; })) {
-      if (packetLanes == 0 || g.bricked) {  // the packet walk reads the linear layout
+      if (packetLanes == 0) {
         for (int i = 0; i < queue.size; ++i)
           if (queue.walk[i]) queue.k0[i] = walkClearSamples(g, queue.rays[i], queue.k0[i], fc.clearWalk, c);
       } else {

@@ -1,6 +1,7 @@
 // Preview's clear-sample walk (renderer/clear_walk.h): the packet walk returns the scalar walk's samples
-// and counts on every instruction set; integrating from the walked sample gives the pixel and depth
-// integrating from the start gives; a preview frame is the same image with and without the walk.
+// and counts on every instruction set, from either sample layout; integrating from the walked sample gives
+// the pixel and depth integrating from the start gives; a preview frame is the same image with and without
+// the walk.
 #include "renderer/clear_walk.h"
 
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 
 #include "io/scene/phantom_colon.h"
 #include "renderer/ray_packets.h"
+#include "renderer/sample_bricks.h"
 #include "test_scenes.h"
 
 namespace corridor::test {
@@ -34,16 +36,19 @@ kernels::Ray randomRay(std::mt19937& rng, const Volume& vol, int64_t& k0) {
 
 // Random blobs under the colon preset and under a function whose first visible value is higher, so
 // that more of the blobs' edges are non-space but transparent.
+// With `bricked`, the kernels read the samples from SampleBricks.
 struct BlobScene {
   std::shared_ptr<Volume> volume;
   TransferLut lut;
   CellGrid cells;
+  SampleBricks bricks;
   kernels::Grid grid;
-  BlobScene(uint32_t seed, const TransferFunction& tf)
+  BlobScene(uint32_t seed, const TransferFunction& tf, bool bricked = false)
       : volume(makeRandomBlobs(seed, {40, 32, 30}, {0.7, 0.8, 1.0})) {
     lut.build(tf, 0.35);
     cells.classify(*volume, lut, 1);
-    grid = kernels::makeGrid(*volume, cells, lut, nullptr);
+    if (bricked) bricks.build(*volume, 1);
+    grid = kernels::makeGrid(*volume, cells, lut, nullptr, bricked ? &bricks : nullptr);
   }
   ClearWalk walk(int maxSamples) const { return ClearWalk{.maxSamples = maxSamples}; }
 };
@@ -56,9 +61,12 @@ TransferFunction higherThreshold() {
 TEST(ClearWalk, PacketWalkGivesTheScalarWalksSamplesAndCountsOnEveryTarget) {
   std::mt19937 rng(7);
   uint64_t moved = 0, walked = 0;
-  for (int scene = 0; scene < 2; ++scene) {
-    const BlobScene s(uint32_t(60 + scene),
-                      scene == 0 ? TransferFunction::colonoscopyPreset() : higherThreshold());
+  for (int scene = 0; scene < 4; ++scene) {
+    const bool bricked = scene >= 2;  // the samples from SampleBricks
+    SCOPED_TRACE(bricked ? "bricked samples" : "linear samples");
+    const BlobScene s(uint32_t(60 + scene % 2),
+                      scene % 2 == 0 ? TransferFunction::colonoscopyPreset() : higherThreshold(), bricked);
+    ASSERT_EQ(s.grid.bricked, bricked);
     ASSERT_TRUE(kernels::packetsSupport(s.grid));
     for (int64_t target : kernels::packetTargets()) {
       kernels::forcePacketTarget(target);
