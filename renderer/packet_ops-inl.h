@@ -94,21 +94,27 @@ HWY_INLINE VI SampleIndex(const Grid& g, VI ix, VI iy, VI iz) {
                      hn::Set(di, int32_t(g.brickStrideZ)), ix, iy, iz);
 }
 
-// Value at s mm from sample 0 (locate() and trilinear()) where only the value is needed.
-HWY_INLINE VF ValueAt(const Grid& g, VF s, VF ox, VF oy, VF oz, VF dx, VF dy, VF dz) {
+// locate() lane by lane: the cell (ix, iy, iz) of voxel position (x, y, z), clamped to the volume, and
+// the weights (fx, fy, fz) within it.
+HWY_INLINE void Locate(const Grid& g, VF x, VF y, VF z, VI& ix, VI& iy, VI& iz, VF& fx, VF& fy, VF& fz) {
   const DF df;
   const DI di;
-  const VF x = hn::Add(ox, hn::Mul(s, dx)), y = hn::Add(oy, hn::Mul(s, dy)), z = hn::Add(oz, hn::Mul(s, dz));
   const VF zero = hn::Zero(df);
   const VF cx = StdMin(StdMax(x, zero), hn::Set(df, g.maxX)),
            cy = StdMin(StdMax(y, zero), hn::Set(df, g.maxY));
   const VF cz = StdMin(StdMax(z, zero), hn::Set(df, g.maxZ));
-  const VI lix = hn::Min(hn::ConvertTo(di, cx), hn::Set(di, g.cnx - 1));
-  const VI liy = hn::Min(hn::ConvertTo(di, cy), hn::Set(di, g.cny - 1));
-  const VI liz = hn::Min(hn::ConvertTo(di, cz), hn::Set(di, g.cnz - 1));
-  const VF fx = hn::Sub(cx, hn::ConvertTo(df, lix)), fy = hn::Sub(cy, hn::ConvertTo(df, liy));
-  const VF fz = hn::Sub(cz, hn::ConvertTo(df, liz));
-  const VI huOffset = hn::ShiftLeft<1>(SampleIndex(g, lix, liy, liz));
+  ix = hn::Min(hn::ConvertTo(di, cx), hn::Set(di, g.cnx - 1));
+  iy = hn::Min(hn::ConvertTo(di, cy), hn::Set(di, g.cny - 1));
+  iz = hn::Min(hn::ConvertTo(di, cz), hn::Set(di, g.cnz - 1));
+  fx = hn::Sub(cx, hn::ConvertTo(df, ix)), fy = hn::Sub(cy, hn::ConvertTo(df, iy));
+  fz = hn::Sub(cz, hn::ConvertTo(df, iz));
+}
+
+// trilinear() lane by lane: the value at weights (fx, fy, fz) in the cell whose corner (0, 0, 0) is
+// sample `voxel` (SampleIndex); each 32-bit word holds a voxel (low half) and its x neighbour (high).
+HWY_INLINE VF Trilinear(const Grid& g, VI voxel, VF fx, VF fy, VF fz) {
+  const DI di;
+  const VI huOffset = hn::ShiftLeft<1>(voxel);
   const VI w00 = WordsAt(g.hu, huOffset),
            w10 = WordsAt(g.hu, hn::Add(huOffset, hn::Set(di, int32_t(2 * g.sy))));
   const VI w01 = WordsAt(g.hu, hn::Add(huOffset, hn::Set(di, int32_t(2 * g.sz))));
@@ -116,6 +122,15 @@ HWY_INLINE VF ValueAt(const Grid& g, VF s, VF ox, VF oy, VF oz, VF dx, VF dy, VF
   const VF c00 = Lerp(LowSample(w00), HighSample(w00), fx), c10 = Lerp(LowSample(w10), HighSample(w10), fx);
   const VF c01 = Lerp(LowSample(w01), HighSample(w01), fx), c11 = Lerp(LowSample(w11), HighSample(w11), fx);
   return Lerp(Lerp(c00, c10, fy), Lerp(c01, c11, fy), fz);
+}
+
+// Value at s mm from sample 0 (locate() and trilinear()) where only the value is needed.
+HWY_INLINE VF ValueAt(const Grid& g, VF s, VF ox, VF oy, VF oz, VF dx, VF dy, VF dz) {
+  VI ix, iy, iz;
+  VF fx, fy, fz;
+  Locate(g, hn::Add(ox, hn::Mul(s, dx)), hn::Add(oy, hn::Mul(s, dy)), hn::Add(oz, hn::Mul(s, dz)), ix, iy, iz,
+         fx, fy, fz);
+  return Trilinear(g, SampleIndex(g, ix, iy, iz), fx, fy, fz);
 }
 
 // Value of sample k.

@@ -194,10 +194,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
   const VI count = hn::Load(di, cnt);
 
   const VF zero = hn::Zero(df), one = hn::Set(df, 1.f), half = hn::Set(df, 0.5f);
-  const VF maxX = hn::Set(df, g.maxX), maxY = hn::Set(df, g.maxY), maxZ = hn::Set(df, g.maxZ);
   const VI oneI = hn::Set(di, 1), zeroI = hn::Zero(di), byteMask = hn::Set(di, 0xFF);
-  const VI cellMaxX = hn::Set(di, g.cnx - 1), cellMaxY = hn::Set(di, g.cny - 1),
-           cellMaxZ = hn::Set(di, g.cnz - 1);
   const VI cnx = hn::Set(di, g.cnx), cny = hn::Set(di, g.cny), bnx = hn::Set(di, g.bnx),
            bny = hn::Set(di, g.bny);
   const bool bricked = g.bricked;
@@ -205,9 +202,6 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
            sampleBrickY = hn::Set(di, int32_t(g.brickStrideY)),
            sampleBrickZ = hn::Set(di, int32_t(g.brickStrideZ));
   const VI rowStride = hn::Set(di, int32_t(g.rowStride)), sliceStride = hn::Set(di, int32_t(g.sliceStride));
-  // Byte offsets of the y, z and y+z neighbours' int16 samples.
-  const VI huY = hn::Set(di, int32_t(2 * g.sy)), huZ = hn::Set(di, int32_t(2 * g.sz));
-  const VI huYZ = hn::Set(di, int32_t(2 * (g.sy + g.sz)));
   const VF cutoff = hn::Set(df, sh.cutoff);
   const VF segLo = hn::Set(df, g.segmentLo), segHi = hn::Set(df, g.segmentHi);
   const VF segScale = hn::Set(df, g.segmentScale);
@@ -291,13 +285,9 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
     const VF s = hn::Mul(hn::ConvertTo(df, k), vstep);
     const VF x = hn::Add(vox, hn::Mul(s, vdx)), y = hn::Add(voy, hn::Mul(s, vdy)),
              z = hn::Add(voz, hn::Mul(s, vdz));
-    // locate()
-    const VF cx = StdMin(StdMax(x, zero), maxX), cy = StdMin(StdMax(y, zero), maxY);
-    const VF cz = StdMin(StdMax(z, zero), maxZ);
-    const VI lix = hn::Min(hn::ConvertTo(di, cx), cellMaxX), liy = hn::Min(hn::ConvertTo(di, cy), cellMaxY);
-    const VI liz = hn::Min(hn::ConvertTo(di, cz), cellMaxZ);
-    const VF fx = hn::Sub(cx, hn::ConvertTo(df, lix)), fy = hn::Sub(cy, hn::ConvertTo(df, liy));
-    const VF fz = hn::Sub(cz, hn::ConvertTo(df, liz));
+    VI lix, liy, liz;
+    VF fx, fy, fz;
+    Locate(g, x, y, z, lix, liy, liz, fx, fy, fz);
 
     auto sampling = live;
     auto space = none;    // basic never asks; nor do lanes the check policy leaves unchecked
@@ -315,9 +305,9 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         const VF rs = hn::Mul(hn::ConvertTo(df, k), vstep);
         const VF rx = hn::Add(vox, hn::Mul(rs, vdx)), ry = hn::Add(voy, hn::Mul(rs, vdy)),
                  rz = hn::Add(voz, hn::Mul(rs, vdz));
-        const VI rix = hn::Min(hn::ConvertTo(di, StdMin(StdMax(rx, zero), maxX)), cellMaxX);
-        const VI riy = hn::Min(hn::ConvertTo(di, StdMin(StdMax(ry, zero), maxY)), cellMaxY);
-        const VI riz = hn::Min(hn::ConvertTo(di, StdMin(StdMax(rz, zero), maxZ)), cellMaxZ);
+        VI rix, riy, riz;
+        VF unusedX, unusedY, unusedZ;  // weights: only the cell is checked
+        Locate(g, rx, ry, rz, rix, riy, riz, unusedX, unusedY, unusedZ);
         auto roundSpace = none, roundOneStep = none;
         const auto again = checkAndSkip(active, rix, riy, riz, rx, ry, rz, roundSpace, roundOneStep);
         pending = hn::Or(pending, hn::AndNot(again, active));
@@ -341,15 +331,10 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
       }
     }
 
-    // trilinear(): each 32-bit word holds a voxel (low half) and its x neighbour (high half).
-    const VI voxel =
-        SampleIndex(bricked, rowStride, sliceStride, sampleBrickX, sampleBrickY, sampleBrickZ, lix, liy, liz);
-    const VI huOffset = hn::ShiftLeft<1>(voxel);
-    const VI w00 = WordsAt(g.hu, huOffset), w10 = WordsAt(g.hu, hn::Add(huOffset, huY));
-    const VI w01 = WordsAt(g.hu, hn::Add(huOffset, huZ)), w11 = WordsAt(g.hu, hn::Add(huOffset, huYZ));
-    const VF c00 = Lerp(LowSample(w00), HighSample(w00), fx), c10 = Lerp(LowSample(w10), HighSample(w10), fx);
-    const VF c01 = Lerp(LowSample(w01), HighSample(w01), fx), c11 = Lerp(LowSample(w11), HighSample(w11), fx);
-    const VF v = Lerp(Lerp(c00, c10, fy), Lerp(c01, c11, fy), fz);
+    const VF v = Trilinear(
+        g,
+        SampleIndex(bricked, rowStride, sliceStride, sampleBrickX, sampleBrickY, sampleBrickZ, lix, liy, liz),
+        fx, fy, fz);
     samples += hn::CountTrue(di, sampling);
 
     // The segment from sample k - 1, re-evaluated where it was skipped (integrateExact's !held).
@@ -402,14 +387,10 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         // composite()'s centroid of the segment, located as locate() does.
         const VF centre = SegmentCentre(g.segmentCentres, hn::ShiftRight<2>(e), segNodes, fb, fa);
         const VF sm = hn::Mul(hn::Add(hn::ConvertTo(df, hn::Sub(k, oneI)), centre), vstep);
-        const VF mx = StdMin(StdMax(hn::Add(vox, hn::Mul(sm, vdx)), zero), maxX);
-        const VF my = StdMin(StdMax(hn::Add(voy, hn::Mul(sm, vdy)), zero), maxY);
-        const VF mz = StdMin(StdMax(hn::Add(voz, hn::Mul(sm, vdz)), zero), maxZ);
-        const VI mix = hn::Min(hn::ConvertTo(di, mx), cellMaxX),
-                 miy = hn::Min(hn::ConvertTo(di, my), cellMaxY);
-        const VI miz = hn::Min(hn::ConvertTo(di, mz), cellMaxZ);
-        const VF mfx = hn::Sub(mx, hn::ConvertTo(df, mix)), mfy = hn::Sub(my, hn::ConvertTo(df, miy));
-        const VF mfz = hn::Sub(mz, hn::ConvertTo(df, miz));
+        VI mix, miy, miz;
+        VF mfx, mfy, mfz;
+        Locate(g, hn::Add(vox, hn::Mul(sm, vdx)), hn::Add(voy, hn::Mul(sm, vdy)),
+               hn::Add(voz, hn::Mul(sm, vdz)), mix, miy, miz, mfx, mfy, mfz);
         // interpolatedGradient(): the cell's gradient brick, built first where a lane needs it; each
         // corner's int8 x, y, z in one word.
         const VI brick =
