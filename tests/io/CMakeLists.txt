@@ -11,6 +11,7 @@ add_executable(corridor_io_tests
   io_test_support.cpp volume_formats_test.cpp dicom_series_test.cpp bad_input_test.cpp lumen_centerline_test.cpp
   phantom_colon_test.cpp gas_segments_test.cpp air_regions_test.cpp hu_conversion_test.cpp durable_file_test.cpp
   patient_frame_test.cpp colon_path_test.cpp)
+target_sources(corridor_io_tests PRIVATE colon_segments_test.cpp)
 target_include_directories(corridor_io_tests SYSTEM PRIVATE ${CORRIDOR_TEST_GDCM_INCLUDE})
 target_compile_definitions(corridor_io_tests PRIVATE CORRIDOR_PROJECT_ROOT="${PROJECT_SOURCE_DIR}")
 # White-box: the HU conversion, the memory budget and the stderr capture are io's private headers.
