@@ -77,6 +77,12 @@ ReadingSession sampleSession() {
   s.segment = {true, {140, 60, 71}};
   s.identity = {{250, 150, 200}, {0.7, 0.7, 1.0}, {-87.5, -52.5, 0.0}, "0123456789abcdef"};
   s.measurement = {{100, 48, 64}, {104.5, 48, 64}};
+  s.findings[0].morphology = Morphology::Pedunculated;
+  s.findings[0].diameter2dMm = 8.25;
+  s.findings[0].segment = "splenic flexure";
+  s.findings[0].distanceFromRectumMm = 612.5;
+  s.findings[0].cRads = "C3";
+  s.study = {"C2", "E1", "CT", "1.2.3.4", "20261224", "CT colonography", "3", "supine 1 mm"};
   return s;
 }
 
@@ -109,7 +115,7 @@ TEST(SessionFile, OtherVersionsTruncatedAndMalformedFilesAreRefusedWithOneLineAn
   const ReadingSession original = sampleSession();
   const std::string good = sessionToJson(original);
   std::string otherVersion = good;
-  otherVersion.replace(otherVersion.find("\"version\": 3"), 12, "\"version\": 4");
+  otherVersion.replace(otherVersion.find("\"version\": 4"), 12, "\"version\": 5");
   std::string wrongType = good;
   wrongType.replace(wrongType.find("\"size_mm\": 7.35"), 15, "\"size_mm\": \"7\"");
   std::string missing = good;
@@ -121,7 +127,7 @@ TEST(SessionFile, OtherVersionsTruncatedAndMalformedFilesAreRefusedWithOneLineAn
     std::string text;
     const char* reason;  // part of the message
   } cases[] = {
-      {"version4.json", otherVersion, "version 4 is not understood"},
+      {"version5.json", otherVersion, "version 5 is not understood"},
       {"truncated.json", good.substr(0, good.size() / 2), "truncated"},
       {"malformed.json", "{\"format\": \"corridor-reading-session\", version: 1}", "malformed"},
       {"empty.json", "", "malformed or truncated"},
@@ -164,8 +170,21 @@ TEST(SessionFile, VersionOneFilesAreReadWithDefaultsForLaterFields) {
   j.erase("segment");
   j.erase("measurement");
   j["scan"].erase("identity");
+  j.erase("study");
+  for (auto& f : j["findings"])
+    for (const char* key : {"morphology", "diameter_2d_mm", "segment", "distance_from_rectum_mm", "c_rads"})
+      f.erase(key);
   const ReadingSession back = sessionFromJson(j.dump());
   ReadingSession expected = s;
+  expected.study = {};
+  for (Finding& f : expected.findings) {
+    const Finding defaults;
+    f.morphology = defaults.morphology;
+    f.diameter2dMm = defaults.diameter2dMm;
+    f.segment = defaults.segment;
+    f.distanceFromRectumMm = defaults.distanceFromRectumMm;
+    f.cRads = defaults.cRads;
+  }
   expected.transfer.file.clear();
   expected.view.showPanel = ViewSettings{}.showPanel;
   expected.view.autopilotSpeedMmPerS = ViewSettings{}.autopilotSpeedMmPerS;
@@ -177,6 +196,85 @@ TEST(SessionFile, VersionOneFilesAreReadWithDefaultsForLaterFields) {
   // Version 2 needs them: a file that says 2 without the segment is refused.
   j["version"] = 2;
   EXPECT_THROW(sessionFromJson(j.dump()), std::runtime_error);
+}
+
+// Version 4's report fields: a version-3 file reads them as not given; in a version-4 file each is
+// required and checked, and a damaged one is refused by name.
+TEST(SessionFile, FindingReportFieldsAreCheckedAndOlderFilesReadWithout) {
+  const ReadingSession s = sampleSession();
+  const nlohmann::json good = nlohmann::json::parse(sessionToJson(s));
+  EXPECT_EQ(good["findings"][0]["morphology"], "pedunculated");
+  EXPECT_TRUE(good["findings"][1]["distance_from_rectum_mm"].is_null());
+  nlohmann::json v3 = good;
+  v3["version"] = 3;
+  v3.erase("study");
+  for (auto& f : v3["findings"]) f.erase("morphology");
+  const ReadingSession old = sessionFromJson(v3.dump());
+  EXPECT_EQ(old.findings[0].morphology, Morphology::Unspecified);
+  EXPECT_EQ(old.study, StudyReport{});
+  EXPECT_EQ(old.findings[0].sizeMm, s.findings[0].sizeMm);
+  const struct {
+    const char* field;
+    nlohmann::json value;
+    const char* reason;
+  } damaged[] = {
+      {"morphology", "polypoid", "findings[0].morphology must be"},
+      {"morphology", 3, "findings[0].morphology is not a string"},
+      {"diameter_2d_mm", -1, "findings[0].diameter_2d_mm outside"},
+      {"segment", "caecum", "findings[0].segment \"caecum\" is not a colon segment"},
+      {"distance_from_rectum_mm", -3, "findings[0].distance_from_rectum_mm outside"},
+      {"c_rads", "C5", "findings[0].c_rads must be empty or C1 to C4"},
+      {"c_rads", "C0", "findings[0].c_rads must be empty or C1 to C4"},
+  };
+  for (const auto& d : damaged) {
+    nlohmann::json j = good;
+    j["findings"][0][d.field] = d.value;
+    try {
+      sessionFromJson(j.dump());
+      ADD_FAILURE() << d.field << " = " << d.value.dump() << " was accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(d.reason), std::string::npos) << e.what();
+    }
+  }
+  nlohmann::json noStudy = good;
+  noStudy.erase("study");
+  EXPECT_THROW(sessionFromJson(noStudy.dump()), std::runtime_error);
+  nlohmann::json badCategory = good;
+  badCategory["study"]["e_rads"] = "C1";
+  try {
+    sessionFromJson(badCategory.dump());
+    ADD_FAILURE() << "e_rads C1 accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("study.e_rads must be empty or E0 to E4"), std::string::npos)
+        << e.what();
+  }
+}
+
+// C-RADS from sizes: the thresholds of the C-RADS table (6 and 10 mm, three intermediate polyps, a mass).
+TEST(SessionFile, CategoriesAreSuggestedFromSizesAndTheReadersWin) {
+  auto polyp = [](double size2d, double size3d, Morphology m = Morphology::Sessile) {
+    Finding f;
+    f.diameter2dMm = size2d;
+    f.sizeMm = size3d;
+    f.morphology = m;
+    return f;
+  };
+  EXPECT_EQ(suggestedCategory(polyp(0, 0)), "");
+  EXPECT_EQ(suggestedCategory(polyp(0, 5.9)), "C1");
+  EXPECT_EQ(suggestedCategory(polyp(6, 12)), "C2");  // the 2-D diameter is the reported size
+  EXPECT_EQ(suggestedCategory(polyp(0, 10)), "C3");
+  EXPECT_EQ(suggestedCategory(polyp(0, 0, Morphology::Mass)), "C4");
+  EXPECT_EQ(suggestedColonicCategory({}), "C1");
+  EXPECT_EQ(suggestedColonicCategory({polyp(4, 0), polyp(7, 0)}), "C2");
+  EXPECT_EQ(suggestedColonicCategory({polyp(7, 0), polyp(8, 0)}), "C2");
+  EXPECT_EQ(suggestedColonicCategory({polyp(7, 0), polyp(8, 0), polyp(9, 0)}), "C3");
+  Finding read = polyp(4, 0);
+  read.cRads = "C4";
+  EXPECT_EQ(suggestedColonicCategory({polyp(7, 0), read}), "C4");
+  EXPECT_EQ(morphologyFromName("flat"), Morphology::Flat);
+  EXPECT_FALSE(morphologyFromName("Flat"));
+  EXPECT_TRUE(isExtracolonicCategory("E4"));
+  EXPECT_FALSE(isExtracolonicCategory("E5"));
 }
 
 TEST(SessionFile, SliceFlipsAndTurnsAreKeptAndOptional) {

@@ -4,6 +4,7 @@
 # Built without the viewer too (top-level CMakeLists.txt), so `corridor coverage` is always there.
 add_library(corridor_reading STATIC slice_view.cpp slice_overlay.cpp picking.cpp session_file.cpp findings_report.cpp wall_coverage.cpp coverage_flight.cpp
   slice_measurements.cpp oblique_slice.cpp)
+target_sources(corridor_reading PRIVATE reading_session.cpp)
 # Also ui/autopilot.h and ui/fly_camera.h (aliases of the scene module's follower and the renderer's pose,
 # header-only as used here), which coverage_flight.h includes in builds without the viewer's libraries.
 corridor_headers(corridor_reading PUBLIC ui/reading/coverage_flight.h ui/reading/findings_report.h

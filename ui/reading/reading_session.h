@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <glm/vec3.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,14 +14,36 @@
 
 namespace corridor::reading {
 
+// The shape of a colonic lesion as a colonography report names it (C-RADS): sessile (broad-based),
+// pedunculated (on a stalk), flat (height under about 3 mm), mass (a lesion of 3 cm or more, likely
+// malignant). Unspecified until the reader says.
+enum class Morphology { Unspecified, Sessile, Pedunculated, Flat, Mass };
+const char* morphologyName(
+    Morphology morphology);  // "unspecified", "sessile", "pedunculated", "flat", "mass"
+std::optional<Morphology> morphologyFromName(const std::string& name);
+
+// C-RADS categories as text: colonic "C0".."C4", extracolonic "E0".."E4"; "" not assessed.
+bool isColonicCategory(const std::string& text);       // "C0".."C4"
+bool isExtracolonicCategory(const std::string& text);  // "E0".."E4"
+
 // A finding: a lesion the reader marked at a picked point.
 struct Finding {
   int id = 0;                  // 1, 2, ... in the order marked; stable across save and load
   glm::dvec3 positionMm{0.0};  // world mm (the volume's frame)
   glm::ivec3 voxel{0};         // nearest voxel index of positionMm
-  double sizeMm = 0;           // largest diameter; 0: not measured
+  double sizeMm = 0;           // the 3-D measure: two points picked on the wall, mm; 0: not measured
   std::string note;
   Camera camera;  // the view that showed it: flying back restores this camera
+  // Version 4:
+  Morphology morphology = Morphology::Unspecified;
+  double diameter2dMm = 0;  // largest 2-D diameter, the slice caliper, mm; 0: not measured
+  // Where it lies on the whole-colon path (io/lumen/colon_segments.h), as last computed; "" and -1
+  // when not known. The report computes them again from the scan.
+  std::string segment;
+  double distanceFromRectumMm = -1;
+  std::string cRads;  // the reader's C-RADS category for this lesion ("C1".."C4"); "": from its size
+  // The report's size: the largest 2-D diameter when measured, else the 3-D measure (0: neither).
+  double reportedSizeMm() const { return diameter2dMm > 0 ? diameter2dMm : sizeMm; }
   bool operator==(const Finding&) const = default;
 };
 
@@ -86,11 +109,27 @@ struct ScanIdentity {
   bool operator==(const ScanIdentity&) const = default;
 };
 
+// What the report says about the whole study: the reader's C-RADS categories and the identity of
+// the scan as its reader gave it (LoadReport; DICOM fields are empty for other formats).
+struct StudyReport {
+  std::string colonic;       // "C0".."C4"; "": suggested from the findings (suggestedColonicCategory)
+  std::string extracolonic;  // "E0".."E4"; "": not assessed
+  std::string modality, studyUid, studyDate, studyDescription, seriesNumber, seriesDescription;
+  bool operator==(const StudyReport&) const = default;
+};
+
+// C-RADS from sizes, when the reader gave no category: a mass C4; a polyp of 10 mm or more, or three
+// or more of 6-9 mm, C3; one or two of 6-9 mm C2; otherwise (none, or all under 6 mm) C1. A finding
+// with no size counts only by its morphology. The reader's category always wins.
+std::string suggestedCategory(const Finding& finding);  // "" for an unmeasured non-mass
+std::string suggestedColonicCategory(const std::vector<Finding>& findings);
+
 struct ReadingSession {
   // Version 2 added transfer_function.file, view.show_panel, view.autopilot_speed_mm_s and segment;
-  // version 3 added scan.identity and measurement. Versions 1 and 2 are still read (those fields take
+  // version 3 added scan.identity and measurement; version 4 the findings' morphology, 2-D diameter,
+  // segment, distance and category, and study. Versions 1 to 3 are still read (those fields take
   // their defaults).
-  static constexpr int kVersion = 3;
+  static constexpr int kVersion = 4;
   static constexpr int kOldestReadableVersion = 1;
   std::string scanPath;  // file or DICOM directory as given; empty for the built-in phantom
   std::string seriesUid;
@@ -106,6 +145,7 @@ struct ReadingSession {
   ViewSettings view;
   SegmentChoice segment;
   std::vector<glm::dvec3> measurement;  // the points of the measurement in progress (0 to 2), world mm
+  StudyReport study;                    // version 4
   bool operator==(const ReadingSession&) const = default;
 
   // Adds a finding with the next id (one above the largest so far) and returns it.

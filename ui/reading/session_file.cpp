@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/lumen/colon_segments.h"
 #include "renderer/text_file.h"
 
 namespace corridor::reading {
@@ -216,6 +217,24 @@ std::string sessionToJson(const ReadingSession& s) {
                         {"flip_vertical", d.flipVertical},
                         {"quarter_turns", d.quarterTurns}});
   json out = j;
+  // Version 4: each finding's report fields, and the study.
+  for (size_t i = 0; i < s.findings.size(); ++i) {
+    const Finding& f = s.findings[i];
+    json& entry = out["findings"][i];
+    entry["morphology"] = morphologyName(f.morphology);
+    entry["diameter_2d_mm"] = f.diameter2dMm;
+    entry["segment"] = f.segment;
+    entry["distance_from_rectum_mm"] = f.distanceFromRectumMm >= 0 ? json(f.distanceFromRectumMm) : json();
+    entry["c_rads"] = f.cRads;
+  }
+  out["study"] = {{"c_rads", s.study.colonic},
+                  {"e_rads", s.study.extracolonic},
+                  {"modality", s.study.modality},
+                  {"study_uid", s.study.studyUid},
+                  {"study_date", s.study.studyDate},
+                  {"study_description", s.study.studyDescription},
+                  {"series_number", s.study.seriesNumber},
+                  {"series_description", s.study.seriesDescription}};
   out["scan"]["patient_frame"] = s.patientFrame;
   out["scan"]["patient_position"] = s.patientPosition;
   out["view"]["slice_displays"] = displays;  // axial, coronal, sagittal
@@ -411,6 +430,44 @@ ReadingSession sessionFromJson(const std::string& text) {
     const json holder = {{"point", measurement[i]}};
     s.measurement.push_back(r.vec(holder, "point", "measurement[" + std::to_string(i) + "]"));
   }
+  if (version.get<long long>() < 4) return s;
+  for (size_t i = 0; i < findings.size(); ++i) {
+    const std::string w = "findings[" + std::to_string(i) + "]";
+    Finding& f = s.findings[i];
+    const std::string morphology = r.text(findings[i], "morphology", w);
+    const std::optional<Morphology> m = morphologyFromName(morphology);
+    if (!m)
+      throw std::runtime_error(w + ".morphology must be unspecified, sessile, pedunculated, flat or mass");
+    f.morphology = *m;
+    f.diameter2dMm = r.number(findings[i], "diameter_2d_mm", w);
+    if (f.diameter2dMm < 0 || f.diameter2dMm > 1e4)
+      throw std::runtime_error(w + ".diameter_2d_mm outside [0, 10000] mm");
+    f.segment = r.text(findings[i], "segment", w);
+    if (!f.segment.empty() && !colonSegmentFromName(f.segment))
+      throw std::runtime_error(w + ".segment \"" + f.segment + "\" is not a colon segment");
+    const json& distance = r.at(findings[i], "distance_from_rectum_mm", w);
+    if (!distance.is_null()) {
+      f.distanceFromRectumMm = r.number(findings[i], "distance_from_rectum_mm", w);
+      if (f.distanceFromRectumMm < 0 || f.distanceFromRectumMm > SessionLimits::kMaxCoordinateMm)
+        throw std::runtime_error(w + ".distance_from_rectum_mm outside [0, 1e6] mm");
+    }
+    f.cRads = r.text(findings[i], "c_rads", w);
+    if (!f.cRads.empty() && (!isColonicCategory(f.cRads) || f.cRads == "C0"))
+      throw std::runtime_error(w + ".c_rads must be empty or C1 to C4");
+  }
+  const json& study = r.at(j, "study", top);
+  s.study.colonic = r.text(study, "c_rads", "study");
+  if (!s.study.colonic.empty() && !isColonicCategory(s.study.colonic))
+    throw std::runtime_error("study.c_rads must be empty or C0 to C4");
+  s.study.extracolonic = r.text(study, "e_rads", "study");
+  if (!s.study.extracolonic.empty() && !isExtracolonicCategory(s.study.extracolonic))
+    throw std::runtime_error("study.e_rads must be empty or E0 to E4");
+  s.study.modality = r.text(study, "modality", "study");
+  s.study.studyUid = r.text(study, "study_uid", "study");
+  s.study.studyDate = r.text(study, "study_date", "study");
+  s.study.studyDescription = r.text(study, "study_description", "study");
+  s.study.seriesNumber = r.text(study, "series_number", "study");
+  s.study.seriesDescription = r.text(study, "series_description", "study");
   return s;
 }
 

@@ -9,8 +9,12 @@
 // b]]}, "view": {"render_mode", "shading", "render_scale", "window_width", "window_level", "window_preset",
 // "show_slices", "show_coverage_tint", "show_panel", "autopilot_speed_mm_s"}, "segment": null | {"voxel":
 // [i,j,k]}}; version 1 lacks transfer_function.file, view.show_panel, view.autopilot_speed_mm_s and
-// segment (read as their defaults); CAMERA = {"position", "forward", "up": [x,y,z] world mm,
-// "projection": "perspective" | "parallel", "fov_deg", "view_width_mm"}.
+// segment (read as their defaults); version 3 adds scan.identity and "measurement"; version 4 adds to
+// each finding "morphology" (unspecified|sessile|pedunculated|flat|mass), "diameter_2d_mm", "segment"
+// ("" or a colon segment name), "distance_from_rectum_mm" (null or mm), "c_rads" ("" or C1..C4), and
+// "study": {"c_rads" ("" or C0..C4), "e_rads" ("" or E0..E4), "modality", "study_uid", "study_date",
+// "study_description", "series_number", "series_description"}; CAMERA = {"position", "forward", "up": [x,y,z]
+// world mm, "projection": "perspective" | "parallel", "fov_deg", "view_width_mm"}.
 #include <condition_variable>
 #include <mutex>
 #include <optional>
