@@ -16,5 +16,6 @@ void addReportCommand(CLI::App& app);
 void addCoverageCommand(CLI::App& app);
 void addInfoCommand(CLI::App& app);
 void addFlightQualityCommand(CLI::App& app);  // viewer builds: needs ui/flight_quality
+void addFindingsCommand(CLI::App& app);       // the findings report of a reading session
 
 }  // namespace corridor::app

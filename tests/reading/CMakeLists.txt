@@ -2,6 +2,7 @@
 add_executable(corridor_reading_tests slice_view_test.cpp picking_test.cpp session_test.cpp coverage_test.cpp
   slice_measurements_test.cpp)
 target_sources(corridor_reading_tests PRIVATE translucency_test.cpp)  # the translucency view
+target_sources(corridor_reading_tests PRIVATE findings_report_test.cpp)  # the findings report
 target_link_libraries(corridor_reading_tests PRIVATE corridor_reading GTest::gtest_main corridor_warnings)
 gtest_discover_tests(corridor_reading_tests PROPERTIES LABELS "reading-unit" DISCOVERY_TIMEOUT 60)
 
