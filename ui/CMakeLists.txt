@@ -36,5 +36,10 @@ target_link_libraries(corridor_ui PUBLIC corridor_ui_core corridor_reading corri
   PRIVATE corridor_shaders PkgConfig::GLFW3 PkgConfig::OSMESA corridor_warnings)
 # Private: the frame presenter and the offscreen and window sessions (the screenshot tests see them).
 corridor_headers(corridor_ui PUBLIC ui/input_routing.h ui/overlay_texture.h ui/reading_view.h ui/viewer_app.h
-  ui/viewer_run.h)
+  ui/viewer_run.h
+  ui/reading/coverage_tracker.h ui/reading/segment_jobs.h ui/reading/session_keeper.h ui/reading/slice_column.h)
+# The reading view's parts (ImGui and the viewer's types, so in corridor_ui though they sit in ui/reading/):
+# the coverage build, the gas segment jobs, the session keeper, the slice column and the panel section.
+target_sources(corridor_ui PRIVATE reading/coverage_tracker.cpp reading/segment_jobs.cpp reading/session_keeper.cpp
+  reading/slice_column.cpp reading/reading_panel.cpp)
 add_subdirectory(reading)
