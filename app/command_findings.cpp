@@ -9,8 +9,6 @@
 
 #include "app/cli_validators.h"
 #include "app/commands.h"
-#include "io/lumen/colon_path.h"
-#include "io/scene/flight_path.h"
 #include "io/scene/scene_source.h"
 #include "ui/reading/findings_report.h"
 #include "ui/reading/session_file.h"
@@ -42,10 +40,15 @@ void addFindingsCommand(CLI::App& app) {
     }
     reading::ReadingSession session;
     reading::loadSession(o->session, session);  // throws "session file 'PATH': reason"
+    // The built-in phantom: a session with no scan path, or the phantom's scene name ("phantom colon
+    // WxHxD", as the viewer records it) when no file has that name; its dims from the identity.
+    std::error_code ec;
+    const bool phantom = session.scanPath.empty() || (session.scanPath.rfind("phantom colon ", 0) == 0 &&
+                                                      !std::filesystem::exists(session.scanPath, ec));
     SceneRequest request;
-    request.volumePath = session.scanPath;
+    if (!phantom) request.volumePath = session.scanPath;
     request.seriesUid = session.seriesUid;
-    if (session.scanPath.empty() && session.identity.known()) request.phantom.dims = session.identity.dims;
+    if (phantom && session.identity.known()) request.phantom.dims = session.identity.dims;
     OpenedScene opened = openScene(request);
     // The session's findings are world mm of one scan: another scan's session is refused.
     const reading::ScanIdentity rendered = reading::scanIdentityOf(*opened.renderedVolume());
@@ -58,37 +61,20 @@ void addFindingsCommand(CLI::App& app) {
                  opened.report.seriesUid;
     if (!mismatch.empty())
       throw std::runtime_error("session file '" + o->session + "': " + mismatch + "; no report written");
-    reading::ReportScan scan;
-    scan.volume = opened.renderedVolume();
-    scan.transfer = opened.transfer.tf;
-    scan.frame = opened.report.patientFrame;
-    scan.patientPosition = opened.report.patientPosition;
-    scan.name = session.scanPath.empty() ? "built-in phantom (" + opened.name + ")" : session.scanPath;
-    scan.seriesUid = opened.report.seriesUid;
-    scan.identity.modality = opened.report.modality;
-    scan.identity.studyUid = opened.report.studyUid;
-    scan.identity.studyDate = opened.report.studyDate;
-    scan.identity.studyDescription = opened.report.studyDescription;
-    scan.identity.seriesNumber = opened.report.seriesNumber;
-    scan.identity.seriesDescription = opened.report.seriesDescription;
-    {
-      ColonPathOptions pathOptions;
-      pathOptions.frame = patientAxesOf(scan.frame);
-      std::cerr << "corridor: finding the whole-colon path\n";
-      try {
-        scan.colon = findColonPath(*scan.volume, pathOptions);
-        std::cerr << "corridor: colon path " << std::fixed << std::setprecision(0) << scan.colon->lengthMm
-                  << " mm, " << scan.colon->landmarks.size() << " landmarks\n";
-      } catch (const std::runtime_error& e) {
-        scan.colonNote = e.what();
-        std::cerr << "corridor: note: " << scan.name << ": no whole-colon path (" << e.what() << ")\n";
-      }
-    }
+    const std::string name = phantom ? "built-in phantom (" + opened.name + ")" : session.scanPath;
+    std::cerr << "corridor: finding the whole-colon path\n";
+    const reading::ReportScan scan =
+        reading::reportScanOf(opened.renderedVolume(), opened.transfer.tf, opened.report, name);
+    if (scan.colon)
+      std::cerr << "corridor: colon path " << std::fixed << std::setprecision(0) << scan.colon->lengthMm
+                << " mm, " << scan.colon->landmarks.size() << " landmarks\n";
+    else
+      std::cerr << "corridor: note: " << name << ": no whole-colon path (" << scan.colonNote << ")\n";
     reading::ReportOptions options;
     options.imageSize = o->size;
     options.threads = o->threads;
-    const reading::FindingsReport report = reading::buildFindingsReport(session, scan, options);
-    reading::writeFindingsReport(report, o->html, o->json);
+    const reading::FindingsReport report =
+        reading::writeReportOfSession(session, scan, o->html, o->json, options);
     std::cout << "findings report: " << report.findings.size() << " finding"
               << (report.findings.size() == 1 ? "" : "s") << ", C-RADS " << report.colonic << " ("
               << report.colonicSource << ") -> " << o->html << (o->json.empty() ? "" : ", " + o->json)

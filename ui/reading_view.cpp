@@ -10,6 +10,7 @@
 
 #include "io/png_image.h"
 #include "ui/input_events.h"
+#include "ui/reading/findings_report.h"
 #include "ui/viewer_keys.h"
 
 namespace corridor::ui {
@@ -88,6 +89,7 @@ bool ReadingView::restyleShown(FinishedFrame& shown) {
 
 void ReadingView::draw(const ReadingFrame& frame) {
   nowS_ = frame.nowS;
+  lastCamera_ = currentCamera(frame);
   if (!frame.scene || !frame.scene->volume) return;
   const std::shared_ptr<const Volume>& scan =
       frame.scene->unsubtracted ? frame.scene->unsubtracted : frame.scene->volume;
@@ -117,6 +119,9 @@ void ReadingView::draw(const ReadingFrame& frame) {
         break;
     }
     segments_.start(options_.listSegments);
+    reportTransfer_ = frame.scene->tf;  // what the report's 3-D images are rendered with
+    reportLoad_ = frame.scene->report;
+    reportName_ = frame.scene->name;
   }
   segments_.follow(*frame.scene);
   if (options_.trackCoverage && frame.cells)
@@ -224,14 +229,15 @@ void ReadingView::drawHelp() {
   ImGui::End();
 }
 
-void ReadingView::markFinding(const ReadingFrame& frame) {
+void ReadingView::markFinding(const Camera& camera) {
   reading::Finding f;
   f.positionMm = *picked_;
   f.voxel = glm::ivec3(glm::round(volume_->voxelOf(*picked_)));
   f.sizeMm =
       measurement_.complete() ? reading::largestDiameterMm({*measurement_.from, *measurement_.to}) : 0.0;
   f.note = note_;
-  f.camera = currentCamera(frame);
+  f.camera = camera;
+  if (slices_.caliper().to) f.diameter2dMm = slices_.caliper().lengthMm;  // the 2-D caliper, when drawn
   const reading::Finding& added = keeper_.session().addFinding(f);
   note_[0] = '\0';
   message_ = "Finding " + std::to_string(added.id) + " marked";
@@ -318,8 +324,29 @@ bool ReadingView::key(int key, bool ctrl) {
     restoreAutosave();
     return true;
   }
+  if (ctrl && key == 'S') {
+    keeper_.save();  // the outcome goes to message_
+    return true;
+  }
+  if (ctrl && key == 'E') {
+    exportFindings();
+    return true;
+  }
   if (ctrl) return false;
   switch (key) {
+    case 'N':
+      if (picked_) {
+        markFinding(lastCamera_);
+      } else {
+        message_ = "Pick a point on the wall first (click in the 3-D view)";
+      }
+      return true;
+    case 'O':
+      cycleMorphology();
+      return true;
+    case 'C':
+      cycleColonicCategory();
+      return true;
     case keys::F1:
       showHelp_ = !showHelp_;
       return true;
@@ -420,7 +447,33 @@ void ReadingView::requestClose(bool canAsk) {
   keeper_.requestClose(canAsk);
 }
 void ReadingView::exportFindings() {
-  keeper_.exportFindings();
+  if (!volume_) {
+    message_ = "No scan to report on yet";
+    return;
+  }
+  const std::string name =
+      reportLoad_.format.empty() ? "built-in phantom (" + reportName_ + ")" : reportName_;
+  keeper_.exportFindings(reading::reportScanOf(volume_, reportTransfer_, reportLoad_, name));
+}
+
+void ReadingView::cycleMorphology() {
+  reading::ReadingSession& session = keeper_.session();
+  if (session.findings.empty()) {
+    message_ = "No finding yet: pick a point and press N to mark one";
+    return;
+  }
+  reading::Finding& f = session.findings.back();
+  f.morphology = reading::Morphology((int(f.morphology) + 1) % (int(reading::Morphology::Mass) + 1));
+  message_ = "Finding " + std::to_string(f.id) + ": " + reading::morphologyName(f.morphology);
+}
+
+void ReadingView::cycleColonicCategory() {
+  std::string& c = keeper_.session().study.colonic;
+  c = c.empty() ? "C0" : c == "C4" ? "" : "C" + std::to_string(c[1] - '0' + 1);
+  message_ = "C-RADS colonic: " +
+             (c.empty() ? "suggested from the findings (" +
+                              reading::suggestedColonicCategory(keeper_.session().findings) + ")"
+                        : reading::categoryMeaning(c));
 }
 void ReadingView::discardAutosave() {
   keeper_.discardAutosave();

@@ -109,12 +109,14 @@ class ReadingView {
   // 3-D view picks; returns true when it used the event.
   bool mouseDown(int button, double x, double y);
   bool mouseUp(int button, double x, double y);
-  // F1, Escape, M (measure), V (slices), Ctrl+Q; '?' arrives as a character. True when used.
+  // F1, Escape, M (measure), V (slices), N (mark a finding at the pick), O (its morphology), C (the
+  // study's C-RADS), Ctrl+S (save), Ctrl+E (export), Ctrl+Q; '?' arrives as a character. True when used.
   bool key(int key, bool ctrl);
   bool character(unsigned codepoint);
 
-  // Writes <report base>-findings.md (the "Export findings" button): the findings table and the
-  // screenshot taken when each was marked. The outcome goes to message().
+  // Writes the findings report (ui/reading/findings_report.h, what `corridor findings` writes) as
+  // <report base>-report.html with its images and <report base>-report.json (the "Export findings"
+  // button, Ctrl+E). Finds the whole-colon path first (seconds). The outcome goes to message().
   void exportFindings();
 
   // Segments. Fly list entry `index` (its centerline is computed in the background the first time),
@@ -207,16 +209,24 @@ class ReadingView {
   // The shown frame's picture with the translucency view over it (the picture itself when it is off).
   std::shared_ptr<const Image> withTranslucency(const std::shared_ptr<const Image>& picture) const;
   void drawTranslucencyControls();
+  void drawFindingReportFields();  // each finding's morphology, the study's C-RADS categories
   void sliceClicked(const SliceClick& click, const ReadingFrame& frame);
   void moveToSlicePoint(const ReadingFrame& frame, const reading::ObliqueSlice& plane,
                         const glm::dvec3& world);
   void pickAt(const glm::dvec3& world);  // the pick, and the slices re-centred on it
   void clearPick();
-  void markFinding(const ReadingFrame& frame);
+  void markFinding(const Camera& camera);
+  void cycleMorphology();       // O: the last finding's morphology, in turn
+  void cycleColonicCategory();  // C: the study's C-RADS colonic category, in turn ("" suggested, C0..C4)
   Camera currentCamera(const ReadingFrame& frame) const;
 
   ReadingOptions options_;
   std::string message_;
+  Camera lastCamera_;  // the camera of the last frame drawn (N marks a finding with it)
+  // What the findings report needs of the scene (set when a scan arrives).
+  TransferFunction reportTransfer_ = TransferFunction::colonoscopyPreset();
+  LoadReport reportLoad_;
+  std::string reportName_;
   double nowS_ = 0;
   CoverageTracker coverage_;
   SessionKeeper keeper_;

@@ -19,6 +19,8 @@ inline constexpr const char* kViewerKeys[][2] = {
     {"Shift+click gas on a slice", "fly that gas region as a segment, with its own centerline"},
     {"V", "show or hide the slices (full-window 3-D view)"},
     {"T", "translucency: colour the wall round the pick by what is behind"},
+    {"N / O / C", "mark a finding / its morphology / the C-RADS category"},
+    {"Ctrl+S / Ctrl+E", "save the session / export the findings report"},
     {"U", "tagged scans: the cleansed or the unsubtracted rendering"},
     {"Tab", "show or hide the panel"},
     {"F1 or ?", "this help"},

@@ -76,3 +76,10 @@ gtest_discover_tests(corridor_reading_screenshot_tests PROPERTIES LABELS "readin
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # The translucency view of a candidate, in the same window (tests/reading/baselines).
 target_sources(corridor_reading_screenshot_tests PRIVATE translucency_screenshot_test.cpp)
+# The findings demonstration (docs/reading/finding_demo.events) in the reading layout, then `corridor
+# findings` on the session it leaves: the report's JSON keys and images, and a damaged session refused.
+if(TARGET corridor AND CORRIDOR_BUILD_VIEWER)
+  add_test(NAME reading.finding_demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/finding_demo_test.sh $<TARGET_FILE:corridor>
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/finding_demo)
+  set_tests_properties(reading.finding_demo PROPERTIES LABELS "reading;cli" TIMEOUT 300)
+endif()

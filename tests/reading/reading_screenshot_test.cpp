@@ -530,12 +530,16 @@ TEST(ReadingViewer, MarkingAFindingSavesItsViewAndTheReportShowsIt) {
   ASSERT_TRUE(app->shown().image);
   EXPECT_EQ(shot.width, app->shown().image->width);
   EXPECT_EQ(shot.height, app->shown().image->height);
+  // Export writes the findings report `corridor findings` writes: the page, its images, the JSON.
   app->reading()->exportFindings();
-  std::ifstream in(dir / "case-findings.md");
+  std::ifstream in(dir / "case-report.html");
   std::stringstream report;
   report << in.rdbuf();
-  EXPECT_NE(report.str().find("| 1 |"), std::string::npos) << report.str();
-  EXPECT_NE(report.str().find("![finding 1](case-finding-1.png)"), std::string::npos) << report.str();
+  EXPECT_NE(report.str().find("<h2>Finding 1"), std::string::npos) << app->reading()->message();
+  EXPECT_NE(report.str().find("src=\"case-report-finding-1-3d.png\""), std::string::npos);
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "case-report-finding-1-3d.png"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "case-report-finding-1-2d.png"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "case-report.json"));
   app.reset();
   std::filesystem::remove_all(dir);
 }

@@ -223,6 +223,40 @@ FindingsReport buildFindingsReport(const ReadingSession& session, const ReportSc
   return r;
 }
 
+ReportScan reportScanOf(std::shared_ptr<const Volume> volume, const TransferFunction& transfer,
+                        const LoadReport& report, const std::string& name) {
+  ReportScan scan;
+  scan.volume = std::move(volume);
+  scan.transfer = transfer;
+  scan.frame = report.patientFrame;
+  scan.patientPosition = report.patientPosition;
+  scan.name = name;
+  scan.seriesUid = report.seriesUid;
+  scan.identity.modality = report.modality;
+  scan.identity.studyUid = report.studyUid;
+  scan.identity.studyDate = report.studyDate;
+  scan.identity.studyDescription = report.studyDescription;
+  scan.identity.seriesNumber = report.seriesNumber;
+  scan.identity.seriesDescription = report.seriesDescription;
+  if (!scan.volume) return scan;
+  ColonPathOptions options;
+  options.frame = report.patientFrame == PatientFrame::RAS ? PatientAxes::ras() : PatientAxes::lps();
+  try {
+    scan.colon = findColonPath(*scan.volume, options);
+  } catch (const std::runtime_error& e) {
+    scan.colonNote = e.what();
+  }
+  return scan;
+}
+
+FindingsReport writeReportOfSession(const ReadingSession& session, const ReportScan& scan,
+                                    const std::string& htmlPath, const std::string& jsonPath,
+                                    const ReportOptions& options) {
+  FindingsReport report = buildFindingsReport(session, scan, options);
+  writeFindingsReport(report, htmlPath, jsonPath);
+  return report;
+}
+
 std::string findingImagePath(const std::string& htmlPath, int findingId, const char* kind) {
   const fs::path p(htmlPath);
   const std::string name = p.stem().string() + "-finding-" + std::to_string(findingId) + "-" + kind + ".png";
@@ -405,8 +439,9 @@ std::string findingsReportHtml(const FindingsReport& r, const std::string& htmlP
         << "\"><figcaption>3-D endoluminal view from the finding's camera; the finding "
         << (rf.inView ? "ringed in red" : "lies outside this view") << ".</figcaption></figure>\n";
       h << "<figure><img src=\"" << html(slice) << "\" alt=\"axial slice through finding " << f.id
-        << "\"><figcaption>Axial slice through the finding (" << html(mmText(r.sliceFieldMm, 0)) << " field, window "
-        << std::setprecision(0) << r.session.view.window.width << "/" << r.session.view.window.level
+        << "\"><figcaption>Axial slice through the finding (" << html(mmText(r.sliceFieldMm, 0))
+        << " field, window " << std::setprecision(0) << r.session.view.window.width << "/"
+        << r.session.view.window.level
         << " HU); the finding ringed in red.</figcaption></figure>\n</div>\n</div>\n";
     }
   }

@@ -84,6 +84,16 @@ std::string findingsReportHtml(const FindingsReport& report, const std::string& 
 void writeFindingsReport(const FindingsReport& report, const std::string& htmlPath,
                          const std::string& jsonPath);
 
+// The scan as opened, for the report: the whole-colon path found on `volume` in the patient frame of
+// its reader's `report` (none, with colonNote saying why, when no gas segment looks like colon), and
+// the identity fields of `report`. Takes seconds (the path search).
+ReportScan reportScanOf(std::shared_ptr<const Volume> volume, const TransferFunction& transfer,
+                        const LoadReport& report, const std::string& name);
+// buildFindingsReport, then writeFindingsReport: what `corridor findings` and the viewer's Export do.
+FindingsReport writeReportOfSession(const ReadingSession& session, const ReportScan& scan,
+                                    const std::string& htmlPath, const std::string& jsonPath,
+                                    const ReportOptions& options = {});
+
 // C-RADS category meanings, one line each: "C2: intermediate polyp or indeterminate finding", ...
 std::string categoryMeaning(const std::string& category);
 

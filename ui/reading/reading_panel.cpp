@@ -44,8 +44,10 @@ void ReadingView::drawPanelSection(const ReadingFrame& frame) {
     ImGui::TextDisabled("Click the wall in the 3-D view to pick a point");
   ImGui::InputText("Note", note_, sizeof note_);
   tooltip("A short note stored with the next finding");
-  if (ImGui::Button("Mark finding") && picked_) markFinding(frame);
-  tooltip("Record a finding at the picked point, with the measured size and this view");
+  if (ImGui::Button("Mark finding") && picked_) markFinding(currentCamera(frame));
+  tooltip(
+      "Record a finding at the picked point (N), with the measured size (3-D measure, and the 2-D caliper "
+      "when drawn) and this view");
   ImGui::SameLine();
   if (ImGui::Button("Bookmark view")) {
     session.bookmarks.push_back(
@@ -67,6 +69,7 @@ void ReadingView::drawPanelSection(const ReadingFrame& frame) {
     }
     tooltip("Fly back to the view that showed this finding");
   }
+  if (!session.findings.empty()) drawFindingReportFields();
   for (size_t b = 0; b < session.bookmarks.size(); ++b) {
     const std::string label = session.bookmarks[b].name + "##bookmark" + std::to_string(b);
     if (ImGui::Selectable(label.c_str())) cameraMove_ = session.bookmarks[b].camera;
@@ -95,12 +98,61 @@ void ReadingView::drawPanelSection(const ReadingFrame& frame) {
   }
   drawSegmentList();
   if (ImGui::Button("Save session")) keeper_.save();
-  tooltip("Write findings, bookmarks, coverage, camera and view settings to the session file");
+  tooltip("Write findings, bookmarks, coverage, camera and view settings to the session file (Ctrl+S)");
   ImGui::SameLine();
   if (ImGui::Button("Export findings")) exportFindings();
-  tooltip("Write the findings list as a Markdown report next to the session file");
+  tooltip(
+      "Write the findings report next to the session file (Ctrl+E): HTML with a 3-D and a 2-D image per "
+      "finding, and JSON, as `corridor findings` writes it");
   slices_.drawTools(frame.scene->report);
   if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
+}
+
+void ReadingView::drawFindingReportFields() {
+  reading::ReadingSession& session = keeper_.session();
+  static constexpr reading::Morphology kMorphologies[] = {
+      reading::Morphology::Unspecified, reading::Morphology::Sessile, reading::Morphology::Pedunculated,
+      reading::Morphology::Flat, reading::Morphology::Mass};
+  for (reading::Finding& f : session.findings) {
+    ImGui::PushID(f.id);
+    ImGui::SetNextItemWidth(130);
+    if (ImGui::BeginCombo("##morphology", reading::morphologyName(f.morphology))) {
+      for (reading::Morphology m : kMorphologies)
+        if (ImGui::Selectable(reading::morphologyName(m), m == f.morphology)) f.morphology = m;
+      ImGui::EndCombo();
+    }
+    tooltip("This finding's morphology (O: the last finding's, in turn)");
+    ImGui::SameLine();
+    if (f.diameter2dMm > 0)
+      ImGui::Text("finding %d, 2-D %.1f mm", f.id, f.diameter2dMm);
+    else
+      ImGui::Text("finding %d", f.id);
+    ImGui::PopID();
+  }
+  static constexpr const char* kColonic[] = {"", "C0", "C1", "C2", "C3", "C4"};
+  static constexpr const char* kExtracolonic[] = {"", "E0", "E1", "E2", "E3", "E4"};
+  const std::string suggested = "suggested " + reading::suggestedColonicCategory(session.findings);
+  ImGui::SetNextItemWidth(130);
+  if (ImGui::BeginCombo("C-RADS colonic",
+                        session.study.colonic.empty() ? suggested.c_str() : session.study.colonic.c_str())) {
+    for (const char* c : kColonic)
+      if (ImGui::Selectable(*c ? c : suggested.c_str(), session.study.colonic == c))
+        session.study.colonic = c;
+    ImGui::EndCombo();
+  }
+  tooltip(
+      "The study's C-RADS colonic category for the report (C: in turn); unset, it is suggested from the "
+      "findings' sizes");
+  ImGui::SetNextItemWidth(130);
+  if (ImGui::BeginCombo("Extracolonic", session.study.extracolonic.empty()
+                                            ? "not assessed"
+                                            : session.study.extracolonic.c_str())) {
+    for (const char* c : kExtracolonic)
+      if (ImGui::Selectable(*c ? c : "not assessed", session.study.extracolonic == c))
+        session.study.extracolonic = c;
+    ImGui::EndCombo();
+  }
+  tooltip("The study's C-RADS extracolonic category (E0-E4)");
 }
 
 void ReadingView::drawTranslucencyControls() {

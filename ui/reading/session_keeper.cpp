@@ -280,17 +280,13 @@ SessionKeeper::Answer SessionKeeper::drawQuestions(int windowW, int windowH) {
   return answer;
 }
 
-void SessionKeeper::exportFindings() {
-  const std::string report = reportBase() + "-findings.md";
+void SessionKeeper::exportFindings(const reading::ReportScan& scan) {
+  const std::string html = reportBase() + "-report.html", json = reportBase() + "-report.json";
   try {
-    reading::exportFindingsReport(report, session_, [&](const reading::Finding& f) {
-      for (const auto& [id, path] : findingShots_)
-        if (id == f.id) return std::filesystem::path(path).filename().string();  // next to the report
-      return std::string();
-    });
-    message_ = "Wrote " + report;
+    const reading::FindingsReport report = reading::writeReportOfSession(session_, scan, html, json);
+    message_ = "Wrote " + html + " and " + json + " (C-RADS " + report.colonic + ")";
   } catch (const std::exception& e) {
-    message_ = e.what();
+    message_ = std::string("Report not written: ") + e.what();
   }
 }
 

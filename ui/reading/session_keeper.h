@@ -13,6 +13,7 @@
 #include "io/durable_file.h"
 #include "renderer/volume.h"
 #include "ui/reading/coverage_tracker.h"
+#include "ui/reading/findings_report.h"
 #include "ui/reading/reading_session.h"
 #include "ui/reading/session_file.h"
 
@@ -55,7 +56,8 @@ class SessionKeeper {
 
   // Writes the session file (or `path`); false with the reason in the message when it could not.
   bool save(const std::string& path = "", bool overwriteChanged = false);
-  void exportFindings();           // <report base>-findings.md
+  // <report base>-report.html and -report.json (reading::writeReportOfSession).
+  void exportFindings(const reading::ReportScan& scan);
   std::string reportBase() const;  // the session path without its extension, or "corridor-reading"
   void addFindingShot(int findingId, std::string path) {
     findingShots_.emplace_back(findingId, std::move(path));
