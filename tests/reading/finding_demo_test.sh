@@ -38,4 +38,15 @@ test $status -eq 2 || { echo "FAIL: a damaged session exited $status"; exit 1; }
 test "$(wc -l < "$out/damaged.log")" -eq 1 || { echo "FAIL: more than one line for a damaged session"; cat "$out/damaged.log"; exit 1; }
 grep -q "morphology must be" "$out/damaged.log" || { cat "$out/damaged.log"; exit 1; }
 test ! -e "$out/damaged.html" || { echo "FAIL: a report was written for a damaged session"; exit 1; }
+# A session of another scan (its voxel hash changed) is refused before anything is written.
+sed 's/"voxel_hash": "[0-9a-f]*"/"voxel_hash": "0123456789abcdef"/' "$session" > "$out/other.json"
+set +e
+"$corridor" findings "$out/other.json" --html "$out/other.html" > "$out/other.log" 2>&1
+status=$?
+set -e
+test $status -eq 2 || { echo "FAIL: another scan's session exited $status"; cat "$out/other.log"; exit 1; }
+grep -q "^corridor: error: session file '.*other.json': .*no report written" "$out/other.log" ||
+  { cat "$out/other.log"; exit 1; }
+test "$(wc -l < "$out/other.log")" -eq 1 || { echo "FAIL: more than one line"; cat "$out/other.log"; exit 1; }
+test ! -e "$out/other.html" || { echo "FAIL: a report was written for another scan's session"; exit 1; }
 echo "finding demo: $(grep -E '"segment"' "$json" | head -1 | sed 's/^ *//') $(grep -E '"distance_from_rectum_mm"' "$json" | head -1 | sed 's/^ *//')"
