@@ -103,6 +103,17 @@ TEST(FindingsReport, PhantomPolypsAreLocatedMarkedAndWritten) {
   EXPECT_EQ(report.colonic, "C3");
   EXPECT_EQ(report.colonicSource, "findings");
 
+  // A point far from the colon (a corner of the volume) gets no segment and no distance.
+  ReadingSession far = reading.session;
+  far.findings.resize(1);
+  far.findings[0].positionMm = reading.phantom.volume.worldMin();
+  ReportOptions small;
+  small.imageSize = 32;
+  const FindingsReport farReport = buildFindingsReport(far, reading.scan, small);
+  EXPECT_GT(farReport.findings[0].offPathMm, 50.0);
+  EXPECT_EQ(farReport.findings[0].finding.segment, "undetermined");
+  EXPECT_LT(farReport.findings[0].finding.distanceFromRectumMm, 0.0);
+
   TempDir dir;
   const std::string htmlPath = dir.file("report.html"), jsonPath = dir.file("report.json");
   writeFindingsReport(report, htmlPath, jsonPath);

@@ -25,6 +25,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr Rgba kFindingColour{255, 60, 60, 255};
+constexpr double kMaxOffPathMm = 50.0;  // farther from the whole-colon path: segment undetermined
 constexpr Rgba kOutlineColour{0, 0, 0, 255};
 
 // A ring of `radius` pixels, drawn twice (a dark outline inside and outside, then the colour) so it
@@ -199,9 +200,13 @@ FindingsReport buildFindingsReport(const ReadingSession& session, const ReportSc
     out.finding = f;
     if (scan.colon && scan.colon->points.size() >= 2) {
       const PathProjection at = projectOntoPath(scan.colon->points, f.positionMm);
-      out.finding.segment = colonSegmentName(segmentAtArc(spans, at.arcMm));
-      out.finding.distanceFromRectumMm = at.arcMm;
       out.offPathMm = at.offPathMm;
+      // A finding on the wall lies about a lumen radius from the path; one much farther is not on
+      // this colon's path (another loop, a point outside the colon): no segment or distance is given.
+      const bool near = at.offPathMm <= kMaxOffPathMm;
+      out.finding.segment =
+          colonSegmentName(near ? segmentAtArc(spans, at.arcMm) : ColonSegment::Undetermined);
+      out.finding.distanceFromRectumMm = near ? at.arcMm : -1.0;
     }
     if (isColonicCategory(f.cRads)) {
       out.category = f.cRads, out.categorySource = "reader";
