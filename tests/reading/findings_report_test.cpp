@@ -44,8 +44,16 @@ int redPixels(const Image& image) {
   return n;
 }
 
+// The phantom at half the voxels per axis (its extent and anatomy unchanged): the path search and the
+// key images in about a second.
+ColonPhantomOptions halfResolution() {
+  ColonPhantomOptions o;
+  o.dims = {125, 75, 100};
+  return o;
+}
+
 struct PhantomReading {
-  ColonPhantom phantom = makeColonPhantom({});
+  ColonPhantom phantom = makeColonPhantom(halfResolution());
   ReadingSession session;
   ReportScan scan;
   PhantomReading() {
@@ -78,8 +86,14 @@ struct PhantomReading {
   }
 };
 
+// Built once (the phantom and its whole-colon path take seconds); tests copy what they change.
+const PhantomReading& phantomReading() {
+  static const PhantomReading reading;
+  return reading;
+}
+
 TEST(FindingsReport, PhantomPolypsAreLocatedMarkedAndWritten) {
-  const PhantomReading reading;
+  const PhantomReading& reading = phantomReading();
   ReportOptions options;
   options.imageSize = 128;
   const FindingsReport report = buildFindingsReport(reading.session, reading.scan, options);
@@ -149,11 +163,11 @@ TEST(FindingsReport, PhantomPolypsAreLocatedMarkedAndWritten) {
 }
 
 TEST(FindingsReport, AReportThatCannotBeWrittenLeavesNothing) {
-  PhantomReading reading;
-  reading.session.findings.resize(1);
+  ReadingSession session = phantomReading().session;
+  session.findings.resize(1);
   ReportOptions options;
   options.imageSize = 64;
-  const FindingsReport report = buildFindingsReport(reading.session, reading.scan, options);
+  const FindingsReport report = buildFindingsReport(session, phantomReading().scan, options);
   TempDir dir;
   // The HTML's target is a directory: refused after the images and the JSON were staged.
   fs::create_directories(dir.file("report.html"));
@@ -172,11 +186,11 @@ TEST(FindingsReport, ThePageRendersInHeadlessChromium) {
   if (std::system("command -v chromium >/dev/null 2>&1") != 0)
     GTEST_SKIP()
         << "chromium is not installed (apt-get install chromium); the page is not checked in a browser";
-  PhantomReading reading;
-  reading.session.findings.resize(2);
+  ReadingSession session = phantomReading().session;
+  session.findings.resize(2);
   ReportOptions options;
   options.imageSize = 128;
-  const FindingsReport report = buildFindingsReport(reading.session, reading.scan, options);
+  const FindingsReport report = buildFindingsReport(session, phantomReading().scan, options);
   TempDir dir;
   writeFindingsReport(report, dir.file("report.html"), "");
   const std::string shot = dir.file("page.png");
