@@ -24,8 +24,8 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 cd "$BUILD"
 start=$SECONDS
 # The three colon-path cases on whole phantoms (31 s of one core under ASan) run in the Release ctest stage;
-# the colon path's other cases run here. So does the segment naming of the phantom's polyps (the same
-# whole-phantom path search).
+# the colon path's other cases run here. The segment naming of the phantom's polyps (the same
+# whole-phantom path search) runs in the Release stage only, too.
 ctest -L 'io|renderer|scene-unit|reading-unit' --output-on-failure -j "$JOBS" --timeout 600 \
   -E '^(ColonPath\.(PhantomRunsRectumToCecumAndLeavesTheGasPocketOut|ACollapsedSectionSplitsTheColonAndTheGapIsJumped|CleansedTaggedPhantomIsJoinedAcrossItsCollapsedSection)|ColonSegments\.EachPhantomPolypIsNamedAsItsConstructionSays)$'
 echo "sanitizer tests: $((SECONDS - start)) s"
