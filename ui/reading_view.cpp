@@ -417,6 +417,13 @@ void ReadingView::syncSession(const ReadingFrame& frame) {
   if (!keeper_.foreignPending()) session.seriesUid = frame.scene->seriesUid;
   session.patientFrame = toString(frame.scene->report.patientFrame);
   session.patientPosition = frame.scene->report.patientPosition;
+  if (!keeper_.foreignPending()) {  // the scan's identity as its reader gave it, for the report
+    const LoadReport& r = frame.scene->report;
+    reading::StudyReport& study = session.study;
+    study.modality = r.modality, study.studyUid = r.studyUid, study.studyDate = r.studyDate;
+    study.studyDescription = r.studyDescription, study.seriesNumber = r.seriesNumber;
+    study.seriesDescription = r.seriesDescription;
+  }
   session.camera = currentCamera(frame);
   session.transfer.name = frame.panel.transfer;
   session.transfer.shiftHu = frame.panel.shiftHu;
