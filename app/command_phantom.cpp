@@ -1,5 +1,5 @@
 // corridor phantom colon -o colon.mha [--dims WxHxD] [--spacing SXxSYxSZ] [--seed N] [--no-gas-pocket]
-// [--path-out FILE] [--compress] [--tagged-fluid]
+// [--path-out FILE] [--compress] [--tagged-fluid] [--position supine|prone]
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -41,7 +41,7 @@ glm::dvec3 parseSpacing(const std::string& text) {
 
 void addPhantomCommand(CLI::App& app) {
   struct Options {
-    std::string kind, output, pathOut, dims = "250x150x200", spacing;
+    std::string kind, output, pathOut, dims = "250x150x200", spacing, position = "supine";
     uint64_t seed = 1;
     bool noGasPocket = false, compress = false, taggedFluid = false;
   };
@@ -60,6 +60,10 @@ void addPhantomCommand(CLI::App& app) {
   cmd->add_flag("--tagged-fluid", o->taggedFluid,
                 "Tagged fluid (oral contrast) pools at the dependent side, a polyp submerged in each, a "
                 "collapsed section splitting the gas; writes OUTPUT without extension + .truth.json");
+  cmd->add_option("--position", o->position,
+                  "supine | prone (implies --tagged-fluid): prone is the same colon deformed as lying on the "
+                  "belly, fluid on the anterior side, the collapsed section elsewhere")
+      ->check(CLI::IsMember({"supine", "prone"}));
   cmd->add_option("--seed", o->seed, "Noise seed");
   cmd->add_option("--path-out", o->pathOut,
                   "Centerline file (default: OUTPUT without extension + .path.txt)");
@@ -70,7 +74,8 @@ void addPhantomCommand(CLI::App& app) {
     po.seed = o->seed;
     po.gasPocket = !o->noGasPocket;
     if (!o->spacing.empty()) po.spacingMm = parseSpacing(o->spacing);
-    po.tagging.enabled = o->taggedFluid;
+    po.tagging.enabled = o->taggedFluid || o->position == "prone";
+    if (o->position == "prone") po.tagging.position = PatientPosition::Prone;
     ColonPhantom ph = makeColonPhantom(po);
     saveVolumeMha(o->output, ph.volume, o->compress);
     const auto dot = o->output.rfind('.');

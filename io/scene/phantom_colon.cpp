@@ -7,6 +7,7 @@
 #include <cmath>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -152,6 +153,8 @@ Tissue classicTissue(const glm::dvec3& w) {
 // as in DICOM's LPS frame; +x is the patient's left).
 struct CtAbdomen {
   double cx = 0, cy = 0, heightMm = 0;
+  double halfWidthMm = kBodyHalfWidthMm, halfDepthMm = kBodyHalfDepthMm;
+  double tableSide = 1.0;  // +1: the table under the back (supine); -1: under the belly (prone)
 
   Tissue at(const glm::dvec3& w) const {
     constexpr double kSkinHu = 30, kSubcutaneousFatHu = -105, kVisceralFatHu = -90, kAbdominalMuscleHu = 45;
@@ -159,7 +162,7 @@ struct CtAbdomen {
     constexpr double kDiscHu = 80, kCsfHu = 15;
     const double dx = w.x - cx, dy = w.y - cy;
     Tissue t;
-    const double skin = ellipseDistance(dx, dy, kBodyHalfWidthMm, kBodyHalfDepthMm);  // < 0 inside
+    const double skin = ellipseDistance(dx, dy, halfWidthMm, halfDepthMm);  // < 0 inside
     if (skin >= kPvHalfMm) {
       // Clear of the body: all air (the outside blend is 1, so the body's tissue would not count).
       t.hu = kAirHu;
@@ -170,7 +173,7 @@ struct CtAbdomen {
     }
     const double depth = -skin;
     // Subcutaneous fat thicker at the flanks, then the muscle wall, then visceral fat.
-    const double u = dx / kBodyHalfWidthMm, v = dy / kBodyHalfDepthMm;
+    const double u = dx / halfWidthMm, v = dy / halfDepthMm;
     const double flank = (u * u) / (u * u + v * v + 1e-12);
     const double fatMm = 12.0 + 10.0 * flank;
     double hu = kSkinHu;
@@ -208,9 +211,10 @@ struct CtAbdomen {
   }
 
   // The table under the patient, narrower than the field of view.
-  static void addTable(double dx, double dy, Tissue& t) {
+  void addTable(double dx, double dy, Tissue& t) const {
     constexpr double kTableHu = 150;
-    const double table = std::max(std::fabs(dy - (kBodyHalfDepthMm + 10.0)) - 4.0, std::fabs(dx) - 140.0);
+    const double table =
+        std::max(std::fabs(dy - tableSide * (halfDepthMm + 10.0)) - 4.0, std::fabs(dx) - 140.0);
     if (table < kPvHalfMm) {
       t.hu = mix(kAirHu + (t.hu - kAirHu) * (1.0 - t.outsideBlend), kTableHu, insideOf(table));
       t.outsideBlend = 0.0;
@@ -229,24 +233,50 @@ struct Layout {
   glm::dvec3 map(const glm::dvec3& classic) const {
     return ct ? offset + (classic - glm::dvec3(87.5, 52.5, 22.0)) * scale : classic;
   }
+  glm::dvec3 unmap(const glm::dvec3& world) const {
+    return ct ? (world - offset) / scale + glm::dvec3(87.5, 52.5, 22.0) : world;
+  }
+  // The prone deformation in world mm (identity supine), and its Jacobian by central differences.
+  bool prone = false;
+  glm::dvec3 deform(const glm::dvec3& world) const {
+    return prone ? map(proneDeformation(unmap(world))) : world;
+  }
+  glm::dmat3 jacobian(const glm::dvec3& world) const {
+    glm::dmat3 j(1.0);
+    if (!prone) return j;
+    constexpr double h = 0.01;
+    for (int a = 0; a < 3; ++a) {
+      glm::dvec3 e(0.0);
+      e[a] = h;
+      j[a] = (deform(world + e) - deform(world - e)) / (2.0 * h);
+    }
+    return j;
+  }
 };
 
-Layout makeLayout(const Volume& vol, bool ct) {
+Layout makeLayout(const Volume& vol, bool ct, bool prone) {
   Layout l;
   l.ct = ct;
+  l.prone = prone;
   if (ct) {
     const glm::dvec3 extent = glm::dvec3(vol.dims) * vol.spacing;
     l.abdomen.cx = 0.5 * extent.x;
     l.abdomen.cy = 0.5 * extent.y - 5.0;
     l.abdomen.heightMm = extent.z;
+    if (prone) {
+      // Lying on the belly: the abdomen flattened antero-posteriorly, the table on the anterior side.
+      l.abdomen.halfDepthMm = kBodyHalfDepthMm - 10.0;
+      l.abdomen.halfWidthMm = kBodyHalfWidthMm + 5.0;
+      l.abdomen.tableSide = -1.0;
+    }
     // Spread the colon over the abdomen: across to 65 mm inside the skin, in front of the spine,
     // from 35 mm above the bottom of the scan to 105 mm below its top.
     l.scale = glm::dvec3((kBodyHalfWidthMm - 65.0) / 47.5, 1.5, (extent.z - 140.0) / 150.0);
     l.offset = glm::dvec3(l.abdomen.cx, l.abdomen.cy - 15.0, 35.0);
   }
   for (const glm::dvec3& p : kPathControl) l.control.push_back(l.map(p));
-  l.pocket.a = l.map(kPocketA);
-  l.pocket.b = l.map(kPocketB);
+  l.pocket.a = l.map(prone ? proneDeformation(kPocketA) : kPocketA);
+  l.pocket.b = l.map(prone ? proneDeformation(kPocketB) : kPocketB);
   l.pocket.radiusMm = ct ? kPocketRadiusCtMm : kPocketRadiusClassicMm;
   return l;
 }
@@ -271,15 +301,27 @@ constexpr double kCollapseRampMm = 3.0;
 // ends and the collapsed section); each fills its stretch up to a level `depthFraction` of the lumen
 // diameter above its lowest wall, and reaches along the path as far as the lumen dips below that level.
 TaggedLayout makeTaggedLayout(const TaggedFluidOptions& opt, const std::vector<glm::dvec3>& path,
-                              const std::vector<double>& arc, const std::vector<double>& radius) {
+                              const std::vector<double>& arc, const std::vector<double>& radius,
+                              const std::vector<size_t>& polypIndex = {}) {
   TaggedLayout t;
   const size_t np = path.size();
   t.gravity = gravityDirection(opt.position);
   t.poolOf.assign(np, -1);
   t.collapse.assign(np, 0.0);
-  // The collapsed section: in the transverse colon's first half, clear of polyps and pools.
+  // The collapsed section: supine in the transverse colon's first half, prone in the descending
+  // colon, clear of polyps and pools.
   const double total = arc.back();
   t.collapseFrom = 0.455 * total;
+  if (opt.position == PatientPosition::Prone) {
+    // In the descending colon, as far along the colon from every polyp as it can be.
+    double bestClearance = -1;
+    for (double from = 0.2 * total; from + opt.collapsedMm <= 0.42 * total; from += 1.0) {
+      double clearance = std::numeric_limits<double>::infinity();
+      for (size_t i : polypIndex)
+        clearance = std::min(clearance, std::max({from - arc[i], arc[i] - from - opt.collapsedMm, 0.0}));
+      if (clearance > bestClearance) bestClearance = clearance, t.collapseFrom = from;
+    }
+  }
   t.collapseTo = t.collapseFrom + opt.collapsedMm;
   for (size_t i = 0; i < np; ++i)
     t.collapse[i] =
@@ -325,8 +367,20 @@ glm::dvec3 gravityDirection(PatientPosition position) {
   switch (position) {
     case PatientPosition::Supine:
       return {0.0, 1.0, 0.0};
+    case PatientPosition::Prone:
+      return {0.0, -1.0, 0.0};
   }
   return {0.0, 1.0, 0.0};
+}
+
+const char* positionName(PatientPosition position) {
+  return position == PatientPosition::Prone ? "prone" : "supine";
+}
+
+glm::dvec3 proneDeformation(const glm::dvec3& p) {
+  constexpr double cx = 87.5, cy = 52.5;
+  const double w = smoothstep(125.0, 160.0, p.z) * std::exp(-((p.x - cx) / 28.0) * ((p.x - cx) / 28.0));
+  return {cx + 1.04 * (p.x - cx), cy + 0.85 * (p.y - cy) - 3.0 - 8.0 * w, p.z - 10.0 * w};
 }
 
 double GasPocket::volumeMl() const {
@@ -366,11 +420,16 @@ ColonPhantom makeColonPhantom(const ColonPhantomOptions& opt) {
   vol.origin = glm::dvec3(0.0);
   vol.hu.assign(vol.voxelCount(), int16_t(kAirHu));
   ph.ctGeometry = bool(opt.spacingMm);
-  const Layout layout = makeLayout(vol, ph.ctGeometry);
+  const bool tagged = opt.tagging.enabled;
+  const bool prone = tagged && opt.tagging.position == PatientPosition::Prone;
+  ph.position = prone ? PatientPosition::Prone : PatientPosition::Supine;
+  const Layout layout = makeLayout(vol, ph.ctGeometry, prone);
   if (opt.gasPocket) ph.gasPocket = layout.pocket;
 
-  // Centerline at 1 mm with a rotation-minimising frame for the fold and polyp angles.
-  const std::vector<glm::dvec3> path = resampledPath(layout.control, 1.0);
+  // Centerline at 1 mm with a rotation-minimising frame for the fold and polyp angles. Everything is
+  // placed on the supine colon first; prone, it is then moved by the deformation (below).
+  std::vector<glm::dvec3> path = resampledPath(layout.control, 1.0);
+  const std::vector<glm::dvec3> supinePath = path;
   const size_t np = path.size();
   std::vector<glm::dvec3> tangent(np), normal(np), binormal(np);
   std::vector<double> radius(np), arc(np, 0.0);
@@ -405,20 +464,22 @@ ColonPhantom makeColonPhantom(const ColonPhantomOptions& opt) {
     polypIndex.push_back(i);
   }
 
-  const bool tagged = opt.tagging.enabled;
   TaggedLayout tl;
   if (tagged) {
-    tl = makeTaggedLayout(opt.tagging, path, arc, radius);
+    // The submerged polyps are placed by the supine pools, prone too: one colon, one set of polyps.
+    TaggedFluidOptions supine = opt.tagging;
+    supine.position = PatientPosition::Supine;
+    const TaggedLayout supineLayout = makeTaggedLayout(supine, path, arc, radius);
     ph.taggedFluid = true;
-    ph.gravity = tl.gravity;
     // One polyp on the dependent wall at each pool's lowest point, wholly under the fluid.
     const double submergedDiam[] = {8.0, 7.0};
-    for (size_t k = 0; k < tl.pools.size(); ++k) {
+    for (size_t k = 0; k < supineLayout.pools.size(); ++k) {
+      const TaggedLayout::Pool& pool = supineLayout.pools[k];
       // At the pool's lowest point, or a fold period along it when another polyp is close.
-      size_t i = tl.pools[k].lowest;
+      size_t i = pool.lowest;
       for (const double shift : {0.0, -kFoldPeriod, kFoldPeriod}) {
-        const double at = double(tl.pools[k].lowest) + shift;
-        if (at < double(tl.pools[k].first) || at > double(tl.pools[k].last)) continue;
+        const double at = double(pool.lowest) + shift;
+        if (at < double(pool.first) || at > double(pool.last)) continue;
         bool clear = true;
         for (const Polyp& p : ph.polyps) clear = clear && glm::length(p.centre - path[size_t(at)]) > 25.0;
         if (clear) {
@@ -426,10 +487,39 @@ ColonPhantom makeColonPhantom(const ColonPhantomOptions& opt) {
           break;
         }
       }
-      const glm::dvec3 down = glm::normalize(tl.gravity - glm::dot(tl.gravity, tangent[i]) * tangent[i]);
+      const glm::dvec3 g = supineLayout.gravity;
+      const glm::dvec3 down = glm::normalize(g - glm::dot(g, tangent[i]) * tangent[i]);
       ph.polyps.push_back({path[i] + (radius[i] - 0.3 * submergedDiam[k]) * down, submergedDiam[k]});
       polypIndex.push_back(i);
     }
+  }
+  if (prone) {
+    // The same colon, moved: each centerline point by the deformation, each direction across the
+    // lumen (the frame, a polyp's offset) by its Jacobian, kept across the moved centerline and at its
+    // length, so a polyp stays at its distance from the axis and at its place among the folds.
+    std::vector<glm::dmat3> jac(np);
+    for (size_t i = 0; i < np; ++i) jac[i] = layout.jacobian(path[i]);
+    const auto across = [&](size_t i, const glm::dvec3& v, const glm::dvec3& t) {
+      glm::dvec3 m = jac[i] * v;
+      m -= glm::dot(m, t) * t;
+      return glm::normalize(m) * glm::length(v);
+    };
+    for (size_t i = 0; i < np; ++i) path[i] = layout.deform(supinePath[i]);
+    for (size_t i = 0; i < np; ++i) {
+      glm::dvec3 a = path[i > 0 ? i - 1 : 0], b = path[std::min(i + 1, np - 1)];
+      tangent[i] = glm::normalize(b - a);
+      normal[i] = across(i, normal[i], tangent[i]);
+      binormal[i] = glm::cross(tangent[i], normal[i]);
+    }
+    for (size_t p = 0; p < ph.polyps.size(); ++p) {
+      const size_t i = polypIndex[p];
+      ph.polyps[p].centre = path[i] + across(i, ph.polyps[p].centre - supinePath[i], tangent[i]);
+    }
+  }
+  for (size_t p = 0; p < ph.polyps.size(); ++p) ph.polyps[p].centerlineIndex = polypIndex[p] / 2;
+  if (tagged) {
+    tl = makeTaggedLayout(opt.tagging, path, arc, radius, polypIndex);
+    ph.gravity = tl.gravity;
     for (size_t p = 0; p < ph.polyps.size(); ++p) {
       const int pool = tl.poolOf[polypIndex[p]];
       const double top = glm::dot(tl.gravity, ph.polyps[p].centre) - 0.5 * ph.polyps[p].diameterMm;
@@ -549,8 +639,11 @@ ColonPhantom makeColonPhantom(const ColonPhantomOptions& opt) {
   const size_t last = ph.centerline.size() - 1;
   ph.landmarks.rectum = 0;
   ph.landmarks.caecum = last;
-  ph.landmarks.splenicFlexure = nearestIndex(ph.centerline, layout.control[6]);
-  ph.landmarks.hepaticFlexure = nearestIndex(ph.centerline, layout.control[8]);
+  // The flexures by the supine colon's control points; prone they are the same material points.
+  std::vector<glm::dvec3> supineCenterline;
+  for (size_t i = 0; i < np; i += 2) supineCenterline.push_back(supinePath[i]);
+  ph.landmarks.splenicFlexure = nearestIndex(supineCenterline, layout.control[6]);
+  ph.landmarks.hepaticFlexure = nearestIndex(supineCenterline, layout.control[8]);
   if (tagged) {
     // Path indices (1 mm) to the published centerline's (every second one), inside the span.
     auto span = [&](size_t first, size_t last1mm) {

@@ -20,13 +20,29 @@
 namespace corridor {
 
 // How the patient lies on the table; gravity pulls tagged fluid towards the dependent side. The
-// phantom's frame is DICOM's LPS (+y posterior, where the table and spine are), so supine pulls +y.
-enum class PatientPosition { Supine };
+// phantom's frame is DICOM's LPS (+y posterior, where the spine is), so supine pulls +y, prone -y.
+// Prone, the phantom is the supine colon moved by one smooth deformation (proneDeformation), with the
+// table on the anterior side and, in the CT geometry, the abdomen flattened antero-posteriorly.
+enum class PatientPosition { Supine, Prone };
 glm::dvec3 gravityDirection(PatientPosition position);  // unit vector, world frame
+const char* positionName(PatientPosition position);     // "supine", "prone"
+
+// The prone deformation of the phantom's colon, on the classic layout's coordinates (mm of the
+// 175 x 105 x 200 box; the CT layout maps them affinely into its abdomen): with c = (87.5, 52.5) the
+// box's axis, x' = cx + 1.04 (x - cx) (spread across), y' = cy + 0.85 (y - cy) - 3 (flattened
+// antero-posteriorly and moved anteriorly, towards the table), and the transverse colon displaced
+// caudally by 10 mm and anteriorly by 8 mm under the weight w = smoothstep(125, 160, z) x
+// exp(-((x - cx) / 28)^2) (1 in the middle of the transverse colon, near 0 at the flexures). Smooth
+// and one to one over the box; every point of the colon's geometry (centerline, wall, folds, polyps,
+// the gas pocket) moves with it, so the prone truth is exact.
+glm::dvec3 proneDeformation(const glm::dvec3& classicMm);
 
 struct TaggedFluidOptions {
   bool enabled = false;  // off: no pools, no collapsed section, no extra polyp (today's phantom)
   PatientPosition position = PatientPosition::Supine;
+  // The collapsed section (collapsedMm long) lies supine in the transverse colon's first half (from
+  // 45.5 % of the colon's length); prone in the descending colon (between 20 % and 42 % of it), where
+  // it is farthest along the colon from any polyp: a section open in one scan, collapsed in the other.
   double fluidHu[2] = {600.0, 480.0};  // the two pools' contrast, HU (oral contrast: about +400..+700)
   double depthFraction = 0.42;         // fluid depth at a pool's lowest point, fraction of the lumen diameter
   double collapsedMm = 25.0;           // length of the collapsed section (lumen filled with soft tissue)
@@ -50,6 +66,9 @@ struct Polyp {
   glm::dvec3 centre;  // world mm
   double diameterMm;
   bool submerged = false;  // wholly under tagged fluid
+  // The published centerline point it sits beside (ColonPhantom::centerline): the same index in the
+  // supine and the prone phantom, which are one colon.
+  size_t centerlineIndex = 0;
 };
 
 // A stretch of the centerline, by arc length from its first point (the rectum), mm, and by index
@@ -82,11 +101,14 @@ struct GasPocket {
 
 struct ColonPhantom {
   Volume volume;
-  std::vector<glm::dvec3> centerline;  // world mm, about 2 mm apart, rectum to caecum
-  std::vector<double> lumenRadiusMm;   // nominal lumen radius at each centerline point (before folds)
+  // World mm, rectum to caecum, every 2 mm of the supine colon's arc length (prone: the same material
+  // points, moved; so index i is one point of the colon in both).
+  std::vector<glm::dvec3> centerline;
+  std::vector<double> lumenRadiusMm;  // nominal lumen radius at each centerline point (before folds)
   std::vector<Polyp> polyps;
   std::optional<GasPocket> gasPocket;  // the second gas segment, when options.gasPocket
   bool ctGeometry = false;
+  PatientPosition position = PatientPosition::Supine;  // prone: the colon moved by proneDeformation
   // With options.tagging.enabled (empty or zero otherwise):
   bool taggedFluid = false;
   glm::dvec3 gravity{0.0};

@@ -1,6 +1,8 @@
 #include "io/scene/phantom_truth.h"
 
+#include <algorithm>
 #include <fstream>
+#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -26,6 +28,16 @@ json spanJson(const PathSpan& s, const std::vector<glm::dvec3>& centerline) {
 
 std::string phantomTruthJson(const ColonPhantom& ph) {
   json j;
+  // Arc length along this scan's published centerline (prone: of the moved centerline).
+  std::vector<double> arc(ph.centerline.size(), 0.0);
+  for (size_t i = 1; i < arc.size(); ++i)
+    arc[i] = arc[i - 1] + glm::length(ph.centerline[i] - ph.centerline[i - 1]);
+  j["position"] = positionName(ph.position);
+  if (ph.position == PatientPosition::Prone)
+    j["deformation"] =
+        "proneDeformation (io/scene/phantom_colon.h) of the supine colon: spread 4 % across, flattened 15 % "
+        "antero-posteriorly and 3 mm anterior, the transverse colon 10 mm caudal and 8 mm anterior (classic "
+        "box mm, mapped into the CT abdomen); the same seed and dims give the supine scan of this colon";
   j["dims"] = json::array({ph.volume.dims.x, ph.volume.dims.y, ph.volume.dims.z});
   j["spacing_mm"] = point(ph.volume.spacing);
   j["tagged_fluid"] = ph.taggedFluid;
@@ -41,8 +53,12 @@ std::string phantomTruthJson(const ColonPhantom& ph) {
   j["pools"] = pools;
   json polyps = json::array();
   for (const Polyp& p : ph.polyps)
-    polyps.push_back(
-        {{"centre", point(p.centre)}, {"diameter_mm", p.diameterMm}, {"submerged", p.submerged}});
+    polyps.push_back({{"id", polyps.size()},
+                      {"centre", point(p.centre)},
+                      {"diameter_mm", p.diameterMm},
+                      {"submerged", p.submerged},
+                      {"centerline_index", p.centerlineIndex},
+                      {"arc_mm", arc.at(std::min(p.centerlineIndex, arc.size() - 1))}});
   j["polyps"] = polyps;
   json segments = json::array();
   for (const PathSpan& s : ph.lumenSegments) segments.push_back(spanJson(s, ph.centerline));
@@ -53,7 +69,9 @@ std::string phantomTruthJson(const ColonPhantom& ph) {
                        {"b", point(ph.gasPocket->b)},
                        {"radius_mm", ph.gasPocket->radiusMm},
                        {"ml", ph.gasPocket->volumeMl()}};
-  const auto landmark = [&](size_t i) { return json{{"index", i}, {"point", point(ph.centerline.at(i))}}; };
+  const auto landmark = [&](size_t i) {
+    return json{{"index", i}, {"point", point(ph.centerline.at(i))}, {"arc_mm", arc.at(i)}};
+  };
   j["landmarks"] = {{"rectum", landmark(ph.landmarks.rectum)},
                     {"splenic_flexure", landmark(ph.landmarks.splenicFlexure)},
                     {"hepatic_flexure", landmark(ph.landmarks.hepaticFlexure)},
