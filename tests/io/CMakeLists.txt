@@ -55,3 +55,4 @@ gtest_discover_tests(corridor_cleansing_tests PROPERTIES LABELS "io" DISCOVERY_T
 
 # Cleansing on the real untagged abdomen CT (skips when ../shared/data is absent).
 target_sources(corridor_io_tests PRIVATE cleansing_real_scan_test.cpp)
+target_sources(corridor_io_tests PRIVATE supine_prone_test.cpp)
