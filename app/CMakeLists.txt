@@ -17,6 +17,7 @@ add_executable(corridor main.cpp command_coverage.cpp)
 target_link_libraries(corridor PRIVATE corridor_app_core corridor_reading corridor_warnings)
 corridor_headers(corridor)  # app/*.h, private to the executable
 target_sources(corridor PRIVATE command_info.cpp)
+target_sources(corridor PRIVATE command_pair.cpp)
 
 if(CORRIDOR_BUILD_VIEWER)
   target_sources(corridor PRIVATE command_view.cpp command_flight_quality.cpp)

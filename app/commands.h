@@ -15,6 +15,7 @@ void addFlythroughCommand(CLI::App& app);
 void addReportCommand(CLI::App& app);
 void addCoverageCommand(CLI::App& app);
 void addInfoCommand(CLI::App& app);
+void addPairCommand(CLI::App& app);           // supine and prone scans in correspondence
 void addFlightQualityCommand(CLI::App& app);  // viewer builds: needs ui/flight_quality
 
 }  // namespace corridor::app

@@ -25,5 +25,6 @@ int main(int argc, char** argv) {
   corridor::app::addFlythroughCommand(app);
   corridor::app::addReportCommand(app);
   corridor::app::addInfoCommand(app);
+  corridor::app::addPairCommand(app);
   return corridor::app::runCommandLine(app, argc, argv, std::cerr);
 }
