@@ -306,7 +306,7 @@ void addPairCommand(CLI::App& app) {
           errors.push_back(e1);
           errors.push_back(e2);
           polyps.push_back(p);
-          std::cout << "polyp " << i << " (" << pa[i].value("diameter_mm", 0.0) << " mm"
+          std::cout << "polyp " << i << " (" << std::lround(pa[i].value("diameter_mm", 0.0)) << " mm"
                     << (pa[i].value("submerged", false) ? ", submerged supine" : "")
                     << (pb[i].value("submerged", false) ? ", submerged prone" : "") << "): " << std::fixed
                     << std::setprecision(1) << e1 << " mm supine->prone, " << e2 << " mm prone->supine\n"

@@ -103,3 +103,31 @@ if(CORRIDOR_BUILD_VIEWER)
   corridor_cli_test(cli.flight_quality_missing_poses 2 "corridor: error: .*no-such-poses.jsonl: cannot read"
     flight-quality --phantom colon --dims 64x40x52 --poses ${CLI_OUT}/no-such-poses.jsonl)
 endif()
+# corridor pair: a supine and a prone phantom of one colon (docs/reading/supine_prone.md), scored
+# against their truths; one scan without a colon (reported alone); scans of different extents (not
+# linked); no path in either (an error); a missing file.
+corridor_cli_test(cli.pair_phantom_supine 0 "3 polyps submerged" phantom colon --tagged-fluid --dims 125x75x100
+  -o ${CLI_OUT}/pair_supine.mha)
+corridor_cli_test(cli.pair_phantom_prone 0 "0 polyps submerged" phantom colon --position prone --dims 125x75x100
+  -o ${CLI_OUT}/pair_prone.mha)
+set_tests_properties(cli.pair_phantom_supine cli.pair_phantom_prone PROPERTIES FIXTURES_SETUP pair_phantoms)
+corridor_cli_test(cli.pair 0 "landmarks matched 4 of 4.*polyps: median error"
+  pair ${CLI_OUT}/pair_supine.mha ${CLI_OUT}/pair_prone.mha --json ${CLI_OUT}/pair.json)
+set_tests_properties(cli.pair PROPERTIES FIXTURES_REQUIRED pair_phantoms FIXTURES_SETUP pair_json)
+add_test(NAME cli.pair_json COMMAND ${CMAKE_COMMAND} -DFILE=${CLI_OUT}/pair.json -DMAX_MM=25 -DMEDIAN_MM=10
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_pair_json.cmake)
+set_tests_properties(cli.pair_json PROPERTIES LABELS "cli" FIXTURES_REQUIRED pair_json)
+# A scan of the same extent with no gas at all: soft tissue (uchar 65) in 32^3 voxels over 175x105x200 mm.
+string(REPEAT "A" 32768 CLI_PAIR_BLANK)
+file(WRITE ${CLI_OUT}/pair_blank.raw "${CLI_PAIR_BLANK}")
+file(WRITE ${CLI_OUT}/pair_blank.nhdr "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 32 32 32\nspacings: 5.47 3.28 6.25\nencoding: raw\ndata file: pair_blank.raw\n")
+file(WRITE ${CLI_OUT}/pair_tiny.nhdr "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 32 32 32\nspacings: 1 1 1\nencoding: raw\ndata file: pair_blank.raw\n")
+corridor_cli_test(cli.pair_one_path 0 "note: [^\n]*pair_blank.nhdr: no whole-colon path.*note: not linked: only the supine scan has a whole-colon path.*supine: [0-9]+ mm, prone: no path"
+  pair ${CLI_OUT}/pair_supine.mha ${CLI_OUT}/pair_blank.nhdr)
+corridor_cli_test(cli.pair_incompatible 0 "note: not linked: the scans' extents differ too much for one patient"
+  pair ${CLI_OUT}/pair_supine.mha ${CLI_OUT}/pair_tiny.nhdr)
+set_tests_properties(cli.pair_one_path cli.pair_incompatible PROPERTIES FIXTURES_REQUIRED pair_phantoms)
+corridor_cli_test(cli.pair_no_path 2 "corridor: error: [^\n]*no whole-colon path in either scan"
+  pair ${CLI_OUT}/pair_blank.nhdr ${CLI_OUT}/pair_blank.nhdr)
+corridor_cli_test(cli.pair_missing 2 "corridor: error: [^\n]*no-such.mha: no such file"
+  pair ${CLI_OUT}/no-such.mha ${CLI_OUT}/pair_blank.nhdr)
