@@ -23,8 +23,9 @@ export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$ROOT/scripts/lsan-suppressions
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 cd "$BUILD"
 start=$SECONDS
-# The three colon-path cases on whole phantoms (31 s of one core under ASan) run in the Release ctest stage;
+# The three colon-path cases on whole phantoms (31 s of one core under ASan) and the supine-prone pair of
+# whole phantoms run in the Release ctest stage;
 # the colon path's other cases run here.
 ctest -L 'io|renderer|scene-unit|reading-unit' --output-on-failure -j "$JOBS" --timeout 600 \
-  -E '^ColonPath\.(PhantomRunsRectumToCecumAndLeavesTheGasPocketOut|ACollapsedSectionSplitsTheColonAndTheGapIsJumped|CleansedTaggedPhantomIsJoinedAcrossItsCollapsedSection)$'
+  -E '^ColonPath\.(PhantomRunsRectumToCecumAndLeavesTheGasPocketOut|ACollapsedSectionSplitsTheColonAndTheGapIsJumped|CleansedTaggedPhantomIsJoinedAcrossItsCollapsedSection)$|^SupineProne\.'
 echo "sanitizer tests: $((SECONDS - start)) s"
