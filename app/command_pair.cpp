@@ -239,8 +239,13 @@ void addPairCommand(CLI::App& app) {
       options.frameB = patientAxesOf(pro.scene.report.patientFrame);
       options.gapsA = sup.colon->gaps;
       options.gapsB = pro.colon->gaps;
-      const std::vector<glm::dvec3>&a = sup.colon->points, &b = pro.colon->points;
-      const PathCorrespondence c = correspondPaths(a, sup.colon->landmarks, b, pro.colon->landmarks, options);
+      // Both paths smoothed (a centerline wanders near a segment's end and between folds; the colon's
+      // axis does not), then put in correspondence; findings are placed on and carried between these.
+      const std::vector<glm::dvec3> a = smoothedPath(sup.colon->points, sup.colon->gaps, kPairSmoothingMm),
+                                    b = smoothedPath(pro.colon->points, pro.colon->gaps, kPairSmoothingMm);
+      const PathCorrespondence c =
+          correspondPaths(a, landmarksPlacedOn(a, sup.colon->landmarks, sup.colon->gaps), b,
+                          landmarksPlacedOn(b, pro.colon->landmarks, pro.colon->gaps), options);
       j["method"] = c.method;
       json knots = json::array();
       for (size_t k = 0; k < c.knotsA.size(); ++k) knots.push_back({c.knotsA[k], c.knotsB[k]});

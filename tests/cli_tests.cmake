@@ -114,7 +114,7 @@ set_tests_properties(cli.pair_phantom_supine cli.pair_phantom_prone PROPERTIES F
 corridor_cli_test(cli.pair 0 "landmarks matched 4 of 4.*polyps: median error"
   pair ${CLI_OUT}/pair_supine.mha ${CLI_OUT}/pair_prone.mha --json ${CLI_OUT}/pair.json)
 set_tests_properties(cli.pair PROPERTIES FIXTURES_REQUIRED pair_phantoms FIXTURES_SETUP pair_json)
-add_test(NAME cli.pair_json COMMAND ${CMAKE_COMMAND} -DFILE=${CLI_OUT}/pair.json -DMAX_MM=25 -DMEDIAN_MM=10
+add_test(NAME cli.pair_json COMMAND ${CMAKE_COMMAND} -DFILE=${CLI_OUT}/pair.json -DMAX_MM=15 -DMEDIAN_MM=10
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_pair_json.cmake)
 set_tests_properties(cli.pair_json PROPERTIES LABELS "cli" FIXTURES_REQUIRED pair_json)
 # A scan of the same extent with no gas at all: soft tissue (uchar 65) in 32^3 voxels over 175x105x200 mm.

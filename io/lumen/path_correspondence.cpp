@@ -117,6 +117,45 @@ void warpByShape(const std::vector<glm::dvec3>& pathA, const std::vector<glm::dv
 
 }  // namespace
 
+std::vector<glm::dvec3> smoothedPath(const std::vector<glm::dvec3>& path, const std::vector<PathGap>& gaps,
+                                     double halfMm) {
+  if (!(halfMm > 0) || path.size() < 3) return path;
+  std::vector<double> arc(path.size(), 0.0);
+  for (size_t i = 1; i < path.size(); ++i) arc[i] = arc[i - 1] + glm::length(path[i] - path[i - 1]);
+  // Which gas segment each point is on: the number of gaps that end at or before it.
+  std::vector<int> piece(path.size(), 0);
+  for (size_t i = 0; i < path.size(); ++i)
+    for (const PathGap& g : gaps) piece[i] += arc[i] >= g.toMm - 1e-6 ? 1 : 0;
+  std::vector<glm::dvec3> out(path.size());
+  size_t lo = 0, hi = 0;
+  for (size_t i = 0; i < path.size(); ++i) {
+    while (arc[i] - arc[lo] > halfMm) ++lo;
+    while (hi + 1 < path.size() && arc[hi + 1] - arc[i] <= halfMm) ++hi;
+    glm::dvec3 sum(0.0);
+    double n = 0;
+    for (size_t j = lo; j <= hi; ++j)
+      if (piece[j] == piece[i]) sum += path[j], n += 1;
+    out[i] = sum / n;
+  }
+  return out;
+}
+
+std::vector<ColonLandmark> landmarksPlacedOn(const std::vector<glm::dvec3>& path,
+                                             const std::vector<ColonLandmark>& landmarks,
+                                             const std::vector<PathGap>& gaps) {
+  std::vector<ColonLandmark> out = landmarks;
+  for (ColonLandmark& l : out) {
+    if (l.kind == ColonLandmark::Kind::Rectum)
+      l.arcMm = 0.0;
+    else if (l.kind == ColonLandmark::Kind::Cecum)
+      l.arcMm = pathLength(path);
+    else
+      l.arcMm = placeOnPath(path, l.positionMm, gaps).arcMm;
+    l.positionMm = pointAtArc(path, l.arcMm);
+  }
+  return out;
+}
+
 double pathLength(const std::vector<glm::dvec3>& path) {
   double length = 0;
   for (size_t i = 1; i < path.size(); ++i) length += glm::length(path[i] - path[i - 1]);

@@ -78,6 +78,19 @@ struct PathPlace {
 PathPlace placeOnPath(const std::vector<glm::dvec3>& path, const glm::dvec3& point,
                       const std::vector<PathGap>& gaps = {});
 
+// The path with each point the mean of the points within halfMm of it along the path, never across a
+// gap (each gas segment is smoothed on its own, so a gap's ends stay where they are). The arc length
+// of the result is the path's to within the smoothing of its turns.
+std::vector<glm::dvec3> smoothedPath(const std::vector<glm::dvec3>& path, const std::vector<PathGap>& gaps,
+                                     double halfMm);
+// Landmarks moved onto another version of their path (its smoothed copy): the rectum at its start,
+// the cecum at its end, the flexures at their nearest place on it (never on a gap's jump).
+std::vector<ColonLandmark> landmarksPlacedOn(const std::vector<glm::dvec3>& path,
+                                             const std::vector<ColonLandmark>& landmarks,
+                                             const std::vector<PathGap>& gaps);
+// The smoothing `corridor pair` applies to both paths before their correspondence, mm (half window).
+inline constexpr double kPairSmoothingMm = 10.0;
+
 double pathLength(const std::vector<glm::dvec3>& path);
 glm::dvec3 pointAtArc(const std::vector<glm::dvec3>& path, double arcMm);  // clamped to the ends
 // Unit direction of the path at arcMm: from the point halfWindowMm behind to the one ahead.

@@ -10,6 +10,7 @@
 #include "io/lumen/colon_path.h"
 #include "io/lumen/electronic_cleansing.h"
 #include "io/lumen/path_correspondence.h"
+#include "io/scene/flight_path.h"
 #include "io/scene/phantom_colon.h"
 #include "io/scene/phantom_truth.h"
 
@@ -223,10 +224,8 @@ TEST(PathCorrespondence, ShapeRefinementFindsAStretchTheLandmarksMiss) {
   EXPECT_LT(warpedError, 0.8 * linearError) << "linear " << linearError << ", warped " << warpedError;
 }
 
-// The classic phantom pair end to end, as `corridor pair` runs it: cleansed, both whole-colon paths,
-// every landmark on both, and each polyp carried to the other scan near its truth. The target
-// is 15 mm; on this pair the polyps beside the prone collapsed section miss it by a few mm
-// (docs/reading/supine_prone.md), so this asserts the measured behaviour with a little room.
+// The classic phantom pair end to end, as `corridor pair` runs it: cleansed, both whole-colon paths
+// smoothed, every landmark on both, and each polyp carried to the other scan within 15 mm of its truth.
 TEST(SupineProne, ClassicPhantomPairCarriesEveryPolypNearItsTruth) {
   ColonPhantomOptions o;
   o.tagging.enabled = true;
@@ -235,39 +234,45 @@ TEST(SupineProne, ClassicPhantomPairCarriesEveryPolypNearItsTruth) {
   const ColonPhantom pro = makeColonPhantom(o);
   const CleansingResult cs = cleanseTaggedFluid(sup.volume), cp = cleanseTaggedFluid(pro.volume);
   ASSERT_TRUE(cs.report.detected && cp.report.detected);
-  const ColonPath ps = findColonPath(*cs.cleansed), pp = findColonPath(*cp.cleansed);
+  // The path as every flight finds it (io/scene/flight_path.h): ends trimmed at the flight's clearance.
+  ColonPathOptions pathOptions;
+  pathOptions.endClearanceMm = kFlightWallClearanceMm;
+  const ColonPath ps = findColonPath(*cs.cleansed, pathOptions),
+                  pp = findColonPath(*cp.cleansed, pathOptions);
   ASSERT_EQ(ps.landmarks.size(), 4u);
   ASSERT_EQ(pp.landmarks.size(), 4u);
   PathCorrespondenceOptions options;
   options.gapsA = ps.gaps;
   options.gapsB = pp.gaps;
-  const PathCorrespondence c = correspondPaths(ps.points, ps.landmarks, pp.points, pp.landmarks, options);
+  const std::vector<glm::dvec3> a = smoothedPath(ps.points, ps.gaps, kPairSmoothingMm),
+                                b = smoothedPath(pp.points, pp.gaps, kPairSmoothingMm);
+  EXPECT_NEAR(pathLength(a), pathLength(ps.points), 0.1 * pathLength(ps.points));
+  const std::vector<ColonLandmark> la = landmarksPlacedOn(a, ps.landmarks, ps.gaps),
+                                   lb = landmarksPlacedOn(b, pp.landmarks, pp.gaps);
+  const PathCorrespondence c = correspondPaths(a, la, b, lb, options);
   EXPECT_EQ(c.landmarks.size(), 4u);
   EXPECT_TRUE(c.unmatched.empty());
   std::vector<double> errors;
   for (size_t i = 0; i < sup.polyps.size(); ++i) {
-    const double ab = glm::distance(carryPoint(c, ps.points, pp.points, sup.polyps[i].centre).positionMm,
-                                    pro.polyps[i].centre);
-    const double ba = glm::distance(
-        carryPoint(c, ps.points, pp.points, pro.polyps[i].centre, false).positionMm, sup.polyps[i].centre);
-    EXPECT_LT(ab, 20.0) << "polyp " << i << " supine to prone";
-    EXPECT_LT(ba, 20.0) << "polyp " << i << " prone to supine";
+    const double ab =
+        glm::distance(carryPoint(c, a, b, sup.polyps[i].centre).positionMm, pro.polyps[i].centre);
+    const double ba =
+        glm::distance(carryPoint(c, a, b, pro.polyps[i].centre, false).positionMm, sup.polyps[i].centre);
+    EXPECT_LT(ab, 15.0) << "polyp " << i << " supine to prone";
+    EXPECT_LT(ba, 15.0) << "polyp " << i << " prone to supine";
     errors.push_back(ab);
     errors.push_back(ba);
   }
   std::sort(errors.begin(), errors.end());
   EXPECT_LT(errors[errors.size() / 2], 10.0);
-  // Most predictions within the 15 mm.
-  EXPECT_GE(std::count_if(errors.begin(), errors.end(), [](double e) { return e < 15.0; }), 11);
   // Without the shape refinement (the landmark-stretched map alone) the worst is clearly worse.
   options.refineByShape = false;
-  const PathCorrespondence linear =
-      correspondPaths(ps.points, ps.landmarks, pp.points, pp.landmarks, options);
+  const PathCorrespondence linear = correspondPaths(a, la, b, lb, options);
   double linearWorst = 0;
   for (size_t i = 0; i < sup.polyps.size(); ++i)
     linearWorst = std::max(
-        linearWorst, glm::distance(carryPoint(linear, ps.points, pp.points, sup.polyps[i].centre).positionMm,
-                                   pro.polyps[i].centre));
+        linearWorst,
+        glm::distance(carryPoint(linear, a, b, sup.polyps[i].centre).positionMm, pro.polyps[i].centre));
   std::cout << "classic phantom pair: median " << errors[errors.size() / 2] << " mm, worst " << errors.back()
             << " mm; landmarks only: worst " << linearWorst << " mm\n";
   EXPECT_GT(linearWorst, errors.back());
