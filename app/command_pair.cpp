@@ -156,7 +156,6 @@ std::string incompatibility(const PairScan& a, const PairScan& b) {
       return why.str();
     }
   }
-  if (ra.patientFrame != rb.patientFrame) return "";  // both frames are known: the method compares none
   return "";
 }
 
