@@ -26,5 +26,6 @@ int main(int argc, char** argv) {
   corridor::app::addReportCommand(app);
   corridor::app::addInfoCommand(app);
   corridor::app::addFindingsCommand(app);
+  corridor::app::addPairCommand(app);
   return corridor::app::runCommandLine(app, argc, argv, std::cerr);
 }
