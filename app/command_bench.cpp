@@ -83,6 +83,7 @@ void addBenchCommand(CLI::App& app) {
     bool pairBricks = false;
     std::string reuse = "off";
     std::string only;
+    std::string simd = "best";
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd =
@@ -112,9 +113,13 @@ void addBenchCommand(CLI::App& app) {
                   "Render only this method along the path (for profiling): time and per-sample counters, no "
                   "comparison with basic (oracle still renders basic for its depths)")
       ->check(CLI::IsMember({"basic", "exact", "preview", "oracle"}));
+  cmd->add_option("--simd", o->simd,
+                  "Run the ray packets on this instruction set: best, AVX3 (or AVX512), AVX2, SSE4, EMU128");
   cmd->add_flag("--vtk", o->vtk, "Also time VTK's CPU ray caster on the same views (needs X: xvfb-run -a)");
   cmd->callback([o] {
     RenderSettings settings = settingsFromOptions(o->view);  // refuse absurd sizes before loading
+    if (!kernels::selectPacketTarget(o->simd.c_str()))
+      throw std::runtime_error("--simd " + o->simd + ": not an instruction set this build and CPU run");
     Scene scene = loadScene(o->scene);
     // A scan without --path (and no --camera/--look) flies the path every flight takes.
     if (!(o->view.camera.size() == 3 && o->view.look.size() == 3)) ensureFlightPath(scene);

@@ -5,10 +5,12 @@
 // Compiled once per instruction set by Highway's foreach_target; integratePacket dispatches at run time.
 #include "renderer/ray_packets.h"
 
+#include <cctype>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 #include <utility>
 
 #if CORRIDOR_CHECK_GATHERS
@@ -606,6 +608,29 @@ void checkGatheredBytes(const void* base, const int32_t* byteOffsets, int lanes,
 void forcePacketTarget(int64_t target) {
   hwy::SetSupportedTargetsForTest(target);
   hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+}
+
+bool selectPacketTarget(const char* name) {
+  auto lower = [](std::string s) {
+    for (char& ch : s) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    return s;
+  };
+  std::string wanted = lower(name ? name : "");
+  if (wanted == "best") {
+    forcePacketTarget(0);
+    return true;
+  }
+  if (wanted == "avx512") wanted = "avx3";
+  const std::string before = lower(packetTargetName());
+  forcePacketTarget(0);  // every target this CPU runs, to choose among
+  int64_t found = 0, previous = 0;
+  for (const int64_t target : packetTargets()) {
+    const std::string targetName = lower(hwy::TargetName(target));
+    if (targetName == wanted) found = target;
+    if (targetName == before) previous = target;
+  }
+  forcePacketTarget(found ? found : previous);
+  return found != 0;
 }
 
 }  // namespace corridor::kernels

@@ -2,6 +2,7 @@
 // packets were compiled for that this machine runs (each forced in turn).
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstring>
 #include <iostream>
 #include <set>
@@ -343,6 +344,29 @@ TEST_F(PacketPhantom, EveryModeIdenticalWithAndWithoutPacketsOnEveryTarget) {
       }
     }
   });
+}
+
+TEST(PacketKernels, SelectPacketTargetRunsTheNamedTargetAndRefusesOthers) {
+  ASSERT_TRUE(kernels::selectPacketTarget("best"));
+  const std::string best = kernels::packetTargetName();
+  for (const int64_t target : kernels::packetTargets()) {
+    kernels::forcePacketTarget(target);
+    std::string name = kernels::packetTargetName(), lower = name;
+    for (char& ch : lower) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    kernels::forcePacketTarget(0);
+    ASSERT_TRUE(kernels::selectPacketTarget(lower.c_str())) << name;
+    EXPECT_EQ(kernels::packetTargetName(), name);
+    if (name == "AVX3") {
+      ASSERT_TRUE(kernels::selectPacketTarget("AVX512"));
+      EXPECT_EQ(std::string(kernels::packetTargetName()), "AVX3");
+    }
+  }
+  const std::string before = kernels::packetTargetName();
+  EXPECT_FALSE(kernels::selectPacketTarget("no-such-target"));
+  EXPECT_FALSE(kernels::selectPacketTarget(""));
+  EXPECT_EQ(kernels::packetTargetName(), before) << "a refused name changes nothing";
+  ASSERT_TRUE(kernels::selectPacketTarget("BEST"));
+  EXPECT_EQ(kernels::packetTargetName(), best);
 }
 
 }  // namespace
