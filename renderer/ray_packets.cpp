@@ -31,26 +31,6 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 using MI = decltype(hn::MaskFromVec(hn::Zero(DI())));
 
-// The 64-bit words at byte offsets from base (unaligned), as their low and high 32-bit halves: what
-// WordsAt(base, o) and WordsAt(base, o + 4) give, from half as many gathered elements (two 64-bit
-// gathers of half the lanes each, then the halves of every word regrouped in lane order).
-HWY_INLINE void WordPairsAt(const void* base, VI byteOffsets, VI& low, VI& high) {
-#if HWY_TARGET == HWY_SCALAR
-  low = WordsAt(base, byteOffsets);
-  high = WordsAt(base, hn::Add(byteOffsets, hn::Set(DI(), 4)));
-#else
-  const DI di;
-  const hn::Half<DI> dh;
-  const hn::RepartitionToWide<DI> dw;
-  CheckGatherLanes(base, byteOffsets, 8);
-  const int64_t* words = static_cast<const int64_t*>(base);
-  const auto first = hn::GatherOffset(dw, words, hn::PromoteTo(dw, hn::LowerHalf(dh, byteOffsets)));
-  const auto second = hn::GatherOffset(dw, words, hn::PromoteTo(dw, hn::UpperHalf(dh, byteOffsets)));
-  low = hn::ConcatEven(di, hn::BitCast(di, second), hn::BitCast(di, first));
-  high = hn::ConcatOdd(di, hn::BitCast(di, second), hn::BitCast(di, first));
-#endif
-}
-
 // Signed byte `kByte` (0 = lowest) of each word, as float: what bytesToFloats gives per lane.
 template <int kByte>
 HWY_INLINE VF ByteAsFloat(VI w) {
@@ -64,50 +44,195 @@ HWY_INLINE void SegmentCoordinate(VF v, VF lo, VF hi, VF scale, VI lastLower, VI
   f = hn::Sub(u, hn::ConvertTo(DF(), i));
 }
 
+#if HWY_TARGET == HWY_SCALAR
+// Highway's one-lane target: every table read below is one load already.
 // segmentAlpha(): the segment table's opacity, bilinear: e is the float index of the (front, back)
-// node pair, row the floats per front node, fb and fa the back and front weights.
-HWY_INLINE VF SegmentAlpha(const float* table, VI e, VI row, VF fb, VF fa) {
-  const VI e1 = hn::Add(e, row), four = hn::Set(DI(), 4);
+// node pair, rowFloats the floats per front node, fb and fa the back and front weights.
+HWY_INLINE VF SegmentAlpha(const float* table, VI e, int rowFloats, VF fb, VF fa) {
+  const VI e1 = hn::Add(e, hn::Set(DI(), rowFloats)), four = hn::Set(DI(), 4);
   const VF nearRow = Lerp(FloatsAt(table, e), FloatsAt(table, hn::Add(e, four)), fb);
   const VF farRow = Lerp(FloatsAt(table, e1), FloatsAt(table, hn::Add(e1, four)), fb);
   return Lerp(nearRow, farRow, fa);
 }
+// segmentSample(): the whole entry (opacity, weighted red, green, blue), bilinear as SegmentAlpha.
+HWY_INLINE void SegmentEntry(const float* table, VI e, int rowFloats, VF fb, VF fa, VF& a, VF& red, VF& green,
+                             VF& blue) {
+  VF channel[4];
+  for (int c = 0; c < 4; ++c) channel[c] = SegmentAlpha(table + c, e, rowFloats, fb, fa);
+  a = channel[0], red = channel[1], green = channel[2], blue = channel[3];
+}
+// segmentCentre(): the centroid table at node pair e (rowFloats floats per front node), bilinear.
+HWY_INLINE VF SegmentCentre(const float* table, VI e, int rowFloats, VF fb, VF fa) {
+  const VI e1 = hn::Add(e, hn::Set(DI(), rowFloats)), one = hn::Set(DI(), 1);
+  const VF nearRow = Lerp(FloatsAt(table, e), FloatsAt(table, hn::Add(e, one)), fb);
+  const VF farRow = Lerp(FloatsAt(table, e1), FloatsAt(table, hn::Add(e1, one)), fb);
+  return Lerp(nearRow, farRow, fa);
+}
+// The 64-bit words at base + byteOffsets + o[w] as their low and high 32-bit halves.
+HWY_INLINE void FourWordPairsAt(const void* base, VI byteOffsets, const int32_t o[4], VI low[4], VI high[4]) {
+  for (int w = 0; w < 4; ++w) {
+    const VI at = hn::Add(byteOffsets, hn::Set(DI(), o[w]));
+    low[w] = WordsAt(base, at);
+    high[w] = WordsAt(base, hn::Add(at, hn::Set(DI(), 4)));
+  }
+}
+#else
+// Packets of 4, 8 or 16 lanes read a table as per-lane loads of 128-bit blocks (ray q + 4b in block
+// b of lane group q's vector), compute on the blocks where the arithmetic allows, and transpose the
+// four groups back into lanes: loads and shuffles, where gathers fetch every 32 or 64 bits on their
+// own (microcoded on AMD Zen 4).
+// The vector whose 128-bit block b is blockOf(q + 4b): lane group q of a packet, one ray per block.
+template <int q, class D, class BlockOf>
+HWY_INLINE hn::Vec<D> GroupOfBlocks(D d, BlockOf blockOf) {
+  constexpr size_t kBlocks = hn::MaxLanes(D()) * sizeof(hn::TFromD<D>) / 16;
+  if constexpr (kBlocks == 1) {
+    return blockOf(q);
+  } else if constexpr (kBlocks == 2) {
+    return hn::Combine(d, blockOf(q + 4), blockOf(q));
+  } else {
+    static_assert(kBlocks == 4 && q >= 0, "packets of 4, 8 or 16 lanes");
+    const hn::Half<D> dh;
+    return hn::Combine(d, hn::Combine(dh, blockOf(q + 12), blockOf(q + 8)),
+                       hn::Combine(dh, blockOf(q + 4), blockOf(q)));
+  }
+}
+
+// Lanes 4b + j of c_i hold lane i of block b of s_j (the four groups' blocks in lane order).
+template <class D, class V>
+HWY_INLINE void TransposeBlocks(D d, V s0, V s1, V s2, V s3, V& c0, V& c1, V& c2, V& c3) {
+  const hn::Repartition<uint64_t, D> d64;
+  const V t0 = hn::InterleaveLower(d, s0, s1), t1 = hn::InterleaveLower(d, s2, s3);
+  const V t2 = hn::InterleaveUpper(d, s0, s1), t3 = hn::InterleaveUpper(d, s2, s3);
+  c0 = hn::BitCast(d, hn::InterleaveLower(d64, hn::BitCast(d64, t0), hn::BitCast(d64, t1)));
+  c1 = hn::BitCast(d, hn::InterleaveUpper(d64, hn::BitCast(d64, t0), hn::BitCast(d64, t1)));
+  c2 = hn::BitCast(d, hn::InterleaveLower(d64, hn::BitCast(d64, t2), hn::BitCast(d64, t3)));
+  c3 = hn::BitCast(d, hn::InterleaveUpper(d64, hn::BitCast(d64, t2), hn::BitCast(d64, t3)));
+}
+
+// Entries of the segment table are four floats (opacity, weighted red, green, blue) in one 128-bit
+// block. For lane group q (0..3) of a packet, the entries at table + index[q + 4b] (`first`) and the
+// entries 4 floats further on (`second`, the next back node), ray q + 4b in 128-bit block b: plain
+// loads and block shuffles where gathers would fetch every float on its own.
+template <int q>
+HWY_INLINE void EntryPairBlocks(const float* table, const int32_t* index, VF& first, VF& second) {
+  const DF df;
+  constexpr size_t kBlocks = hn::MaxLanes(DF()) / 4;
+  if constexpr (kBlocks == 1) {
+    first = hn::LoadU(df, table + index[q]);
+    second = hn::LoadU(df, table + index[q] + 4);
+  } else if constexpr (kBlocks == 2) {
+    const VF lo = hn::LoadU(df, table + index[q]), hi = hn::LoadU(df, table + index[q + 4]);
+    first = hn::ConcatLowerLower(df, hi, lo);
+    second = hn::ConcatUpperUpper(df, hi, lo);
+  } else {
+    static_assert(kBlocks == 4 && q >= 0, "packets of 4, 8 or 16 lanes");
+    const hn::Half<DF> dh;
+    const auto l0 = hn::LoadU(dh, table + index[q]), l1 = hn::LoadU(dh, table + index[q + 4]);
+    const auto l2 = hn::LoadU(dh, table + index[q + 8]), l3 = hn::LoadU(dh, table + index[q + 12]);
+    first = hn::Combine(df, hn::ConcatLowerLower(dh, l3, l2), hn::ConcatLowerLower(dh, l1, l0));
+    second = hn::Combine(df, hn::ConcatUpperUpper(dh, l3, l2), hn::ConcatUpperUpper(dh, l1, l0));
+  }
+}
+
+// Lane group q of SegmentEntry: the bilinear entry of rays q + 4b, one ray per block, with each
+// ray's weights broadcast over its block (the same IEEE operations per channel as lane by lane).
+template <int q>
+HWY_INLINE VF SegmentEntryGroup(const float* table, const int32_t* index, int rowFloats, VF fb, VF fa) {
+  VF n0, n1, f0, f1;
+  EntryPairBlocks<q>(table, index, n0, n1);
+  EntryPairBlocks<q>(table + rowFloats, index, f0, f1);
+  const VF wb = hn::Broadcast<q>(fb), wa = hn::Broadcast<q>(fa);
+  return Lerp(Lerp(n0, n1, wb), Lerp(f0, f1, wb), wa);
+}
 
 // segmentSample(): the whole entry (opacity, weighted red, green, blue) at the node pair with float
-// index e, bilinear as SegmentAlpha; each corner's opacity and red, and its green and blue, come
-// from one 64-bit word each.
-HWY_INLINE void SegmentEntry(const float* table, VI e, VI row, VF fb, VF fa, VF& a, VF& red, VF& green,
+// index e, bilinear as SegmentAlpha (rowFloats floats per front node). Each row's two corners are
+// one 32-byte run of the table: they are loaded per lane, interpolated four channels at a time, and
+// the four groups' blocks transposed into the channels' lanes.
+HWY_INLINE void SegmentEntry(const float* table, VI e, int rowFloats, VF fb, VF fa, VF& a, VF& red, VF& green,
                              VF& blue) {
   const DF df;
   const DI di;
-  const VI offset = hn::ShiftLeft<2>(e), nextBack = hn::Set(di, 16), blueGreen = hn::Set(di, 8);
-  const VI farOffset = hn::Add(offset, hn::ShiftLeft<2>(row));
-  VI ar[4], gb[4];
-  const VI corners[4] = {offset, hn::Add(offset, nextBack), farOffset, hn::Add(farOffset, nextBack)};
-  VI ra[4], bg[4];
-  for (int c = 0; c < 4; ++c) {
-    WordPairsAt(table, corners[c], ar[c], ra[c]);
-    WordPairsAt(table, hn::Add(corners[c], blueGreen), gb[c], bg[c]);
-  }
-  auto channel = [&](const VI* words) HWY_ATTR {
-    const VF nearRow = Lerp(hn::BitCast(df, words[0]), hn::BitCast(df, words[1]), fb);
-    const VF farRow = Lerp(hn::BitCast(df, words[2]), hn::BitCast(df, words[3]), fb);
-    return Lerp(nearRow, farRow, fa);
-  };
-  a = channel(ar), red = channel(ra), green = channel(gb), blue = channel(bg);
+  HWY_ALIGN int32_t index[kMaxPacketLanes];
+  hn::Store(e, di, index);
+  const VF s0 = SegmentEntryGroup<0>(table, index, rowFloats, fb, fa);
+  const VF s1 = SegmentEntryGroup<1>(table, index, rowFloats, fb, fa);
+  const VF s2 = SegmentEntryGroup<2>(table, index, rowFloats, fb, fa);
+  const VF s3 = SegmentEntryGroup<3>(table, index, rowFloats, fb, fa);
+  // Block b of s_q is ray q + 4b's (a, r, g, b): the transpose puts each channel in lane order.
+  TransposeBlocks(df, s0, s1, s2, s3, a, red, green, blue);
 }
 
-// segmentCentre(): the centroid table at the (front, back) node pair with float index e, bilinear;
-// each row's two nodes come from one 64-bit word.
-HWY_INLINE VF SegmentCentre(const float* table, VI e, VI row, VF fb, VF fa) {
+// SegmentAlpha from the entries' 32-byte runs (SegmentEntryGroup), opacity only.
+HWY_INLINE VF SegmentAlpha(const float* table, VI e, int rowFloats, VF fb, VF fa) {
   const DF df;
-  VI n0, n1, f0, f1;
-  WordPairsAt(table, hn::ShiftLeft<2>(e), n0, n1);
-  WordPairsAt(table, hn::ShiftLeft<2>(hn::Add(e, row)), f0, f1);
-  const VF nearRow = Lerp(hn::BitCast(df, n0), hn::BitCast(df, n1), fb);
-  const VF farRow = Lerp(hn::BitCast(df, f0), hn::BitCast(df, f1), fb);
-  return Lerp(nearRow, farRow, fa);
+  const DI di;
+  HWY_ALIGN int32_t index[kMaxPacketLanes];
+  hn::Store(e, di, index);
+  const VF s0 = SegmentEntryGroup<0>(table, index, rowFloats, fb, fa);
+  const VF s1 = SegmentEntryGroup<1>(table, index, rowFloats, fb, fa);
+  const VF s2 = SegmentEntryGroup<2>(table, index, rowFloats, fb, fa);
+  const VF s3 = SegmentEntryGroup<3>(table, index, rowFloats, fb, fa);
+  const hn::Repartition<uint64_t, DF> d64;
+  const VF t0 = hn::InterleaveLower(df, s0, s1), t1 = hn::InterleaveLower(df, s2, s3);
+  return hn::BitCast(df, hn::InterleaveLower(d64, hn::BitCast(d64, t0), hn::BitCast(d64, t1)));
 }
+
+// Two floats at p (lanes 0, 1) and two at q (lanes 2, 3) of one 128-bit block.
+HWY_INLINE hn::Vec<hn::Full128<float> > TwoPairs(const float* p, const float* q) {
+  const hn::Full128<float> d4;
+  const hn::Full64<float> d2;
+  return hn::Combine(d4, hn::LoadU(d2, q), hn::LoadU(d2, p));
+}
+
+// Lane group q of SegmentCentre: rays q + 4b, block b = (near node pair, far node pair).
+template <int q>
+HWY_INLINE VF CentreGroup(const float* table, const int32_t* index, int rowFloats, VF fb, VF fa) {
+  const DF df;
+  auto pairs = [&](int ray) HWY_ATTR { return TwoPairs(table + index[ray], table + index[ray] + rowFloats); };
+  const VF v = GroupOfBlocks<q>(df, pairs);
+  // Lanes 0 and 2: the near and far rows at fb; then lane 0: those at fa (lanes 1 and 3 unused).
+  const VF rows = Lerp(v, hn::Shuffle2301(v), hn::Broadcast<q>(fb));
+  return Lerp(rows, hn::Shuffle1032(rows), hn::Broadcast<q>(fa));
+}
+
+// SegmentCentre from two 8-byte loads per lane.
+HWY_INLINE VF SegmentCentre(const float* table, VI e, int rowFloats, VF fb, VF fa) {
+  const DF df;
+  const DI di;
+  HWY_ALIGN int32_t index[kMaxPacketLanes];
+  hn::Store(e, di, index);
+  const VF s0 = CentreGroup<0>(table, index, rowFloats, fb, fa),
+           s1 = CentreGroup<1>(table, index, rowFloats, fb, fa);
+  const VF s2 = CentreGroup<2>(table, index, rowFloats, fb, fa),
+           s3 = CentreGroup<3>(table, index, rowFloats, fb, fa);
+  const hn::Repartition<uint64_t, DF> d64;
+  const VF t0 = hn::InterleaveLower(df, s0, s1), t1 = hn::InterleaveLower(df, s2, s3);
+  return hn::BitCast(df, hn::InterleaveLower(d64, hn::BitCast(d64, t0), hn::BitCast(d64, t1)));
+}
+
+// The 64-bit words at base + byteOffsets + o[w] (w = 0..3, unaligned) as their low and high 32-bit
+// halves in lane order (WordsAt at o[w] and o[w] + 4), from 8-byte loads, two to a block.
+HWY_INLINE void FourWordPairsAt(const void* base, VI byteOffsets, const int32_t o[4], VI low[4], VI high[4]) {
+  const DI di;
+  HWY_ALIGN int32_t offset[kMaxPacketLanes];
+  hn::Store(byteOffsets, di, offset);
+  const char* bytes = static_cast<const char*>(base);
+  for (int half = 0; half < 2; ++half) {
+    const int32_t first = o[2 * half], second = o[2 * half + 1];
+    auto blockOf = [&](int ray) HWY_ATTR {
+      const hn::Full128<int32_t> d4;
+      const hn::Full64<int32_t> d2;
+      const char* at = bytes + offset[ray];
+      return hn::Combine(d4, hn::LoadU(d2, reinterpret_cast<const int32_t*>(at + second)),
+                         hn::LoadU(d2, reinterpret_cast<const int32_t*>(at + first)));
+    };
+    const VI s0 = GroupOfBlocks<0>(di, blockOf), s1 = GroupOfBlocks<1>(di, blockOf);
+    const VI s2 = GroupOfBlocks<2>(di, blockOf), s3 = GroupOfBlocks<3>(di, blockOf);
+    TransposeBlocks(di, s0, s1, s2, s3, low[2 * half], high[2 * half], low[2 * half + 1], high[2 * half + 1]);
+  }
+}
+#endif  // HWY_TARGET == HWY_SCALAR
 
 // halfSegment(): the entry's opacity a and weighted colour scaled by (1 - sqrt(1 - a)) / a; zero where
 // a is not positive.
@@ -208,7 +333,6 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
   const VF segLo = hn::Set(df, g.segmentLo), segHi = hn::Set(df, g.segmentHi);
   const VF segScale = hn::Set(df, g.segmentScale);
   const VI segLastLower = hn::Set(di, g.segmentNodes - 2), segNodes = hn::Set(di, g.segmentNodes);
-  const VI segRow = hn::Set(di, 4 * g.segmentNodes);
   const VI kStart = k;
   const VF clearBelow = hn::Set(df, g.segmentClearBelow);
   const VF ka = hn::Set(df, Shading::ka), kd = hn::Set(df, Shading::kd), ks = hn::Set(df, Shading::ks);
@@ -362,7 +486,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
       SegmentCoordinate(v, segLo, segHi, segScale, segLastLower, ib, fb);
       // Lanes without a lookup read node pair 0, which stays in cache, instead of missing on their own.
       e = hn::IfThenElseZero(looked, hn::ShiftLeft<2>(hn::Add(hn::Mul(ia, segNodes), ib)));
-      a = SegmentAlpha(g.segments, e, segRow, fb, fa);
+      a = SegmentAlpha(g.segments, e, 4 * g.segmentNodes, fb, fa);
     }
     const auto visible = hn::And(looked, hn::RebindMask(di, hn::Gt(a, zero)));
     if (!hn::AllFalse(di, visible)) {
@@ -387,7 +511,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
       VF light = one, specular = zero;  // composite()'s lit and specular: unlit unless shaded
       if constexpr (kShade) {
         // composite()'s centroid of the segment, located as locate() does.
-        const VF centre = SegmentCentre(g.segmentCentres, hn::ShiftRight<2>(e), segNodes, fb, fa);
+        const VF centre = SegmentCentre(g.segmentCentres, hn::ShiftRight<2>(e), g.segmentNodes, fb, fa);
         const VF sm = hn::Mul(hn::Add(hn::ConvertTo(df, hn::Sub(k, oneI)), centre), vstep);
         VI mix, miy, miz;
         VF mfx, mfy, mfz;
@@ -428,12 +552,13 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         const int32_t offsets[8] = {0, sx, sy, sy + sx, sz, sz + sx, sz + sy, sz + sy + sx};
         // Each corner pair (c, c + sx) from one 64-bit word at c: the +x corner is the 32 bits at c + 3.
         VI q[8];
-        for (int i = 0; i < 8; i += 2) {
-          static_assert(GradientBricks::kStepX == 3);
-          VI low, high;
-          WordPairsAt(g.gradients->pool(), hn::Add(gBase, hn::Set(di, offsets[i])), low, high);
-          q[i] = low;
-          q[i + 1] = hn::Or(hn::And(hn::ShiftRight<24>(low), byteMask), hn::ShiftLeft<8>(high));
+        static_assert(GradientBricks::kStepX == 3);
+        const int32_t pairOffsets[4] = {offsets[0], offsets[2], offsets[4], offsets[6]};
+        VI low[4], high[4];
+        FourWordPairsAt(g.gradients->pool(), gBase, pairOffsets, low, high);
+        for (int i = 0; i < 4; ++i) {
+          q[2 * i] = low[i];
+          q[2 * i + 1] = hn::Or(hn::And(hn::ShiftRight<24>(low[i]), byteMask), hn::ShiftLeft<8>(high[i]));
         }
         const VF gx = GradientAxis<0>(q, mfx, mfy, mfz);
         const VF gy = GradientAxis<1>(q, mfx, mfy, mfz);
@@ -453,7 +578,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         const VF wBack = h == 0 ? fm : fb, wFront = h == 0 ? fa : fm;
         const VI eh = hn::IfThenElseZero(going, hn::ShiftLeft<2>(pair));
         VF ha, red, green, blue;
-        SegmentEntry(g.segments, eh, segRow, wBack, wFront, ha, red, green, blue);
+        SegmentEntry(g.segments, eh, 4 * g.segmentNodes, wBack, wFront, ha, red, green, blue);
         HalfSegment(ha, red, green, blue);
         const auto adds = hn::And(going, hn::RebindMask(di, hn::Gt(ha, zero)));
         if (hn::AllFalse(di, adds)) continue;
