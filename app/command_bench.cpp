@@ -114,7 +114,8 @@ void addBenchCommand(CLI::App& app) {
                   "comparison with basic (oracle still renders basic for its depths)")
       ->check(CLI::IsMember({"basic", "exact", "preview", "oracle"}));
   cmd->add_option("--simd", o->simd,
-                  "Run the ray packets on this instruction set: best, AVX3 (or AVX512), AVX2, SSE4, EMU128");
+                  "Run the ray packets on this instruction set: best, AVX3 (or AVX512), AVX2, SSE4, SCALAR "
+                  "(as this build has them)");
   cmd->add_flag("--vtk", o->vtk, "Also time VTK's CPU ray caster on the same views (needs X: xvfb-run -a)");
   cmd->callback([o] {
     RenderSettings settings = settingsFromOptions(o->view);  // refuse absurd sizes before loading

@@ -103,3 +103,8 @@ if(CORRIDOR_BUILD_VIEWER)
   corridor_cli_test(cli.flight_quality_missing_poses 2 "corridor: error: .*no-such-poses.jsonl: cannot read"
     flight-quality --phantom colon --dims 64x40x52 --poses ${CLI_OUT}/no-such-poses.jsonl)
 endif()
+# bench --simd: the packets on one named instruction set, said in the header; an unknown one is refused.
+corridor_cli_test(cli.bench_simd 0 "packets SSE4, 4 lanes.*exact .* 0\n" bench --phantom colon --dims 64x40x52
+  --frames 2 --size 64x64 --simd sse4)
+corridor_cli_test(cli.bench_simd_unknown 2 "corridor: error: --simd nope: not an instruction set"
+  bench --phantom colon --dims 64x40x52 --frames 2 --size 64x64 --simd nope)
