@@ -81,6 +81,7 @@ HWY_INLINE void FourWordPairsAt(const void* base, VI byteOffsets, const int32_t 
 // b of lane group q's vector), compute on the blocks where the arithmetic allows, and transpose the
 // four groups back into lanes: loads and shuffles, where gathers fetch every 32 or 64 bits on their
 // own (microcoded on AMD Zen 4).
+
 // The vector whose 128-bit block b is blockOf(q + 4b): lane group q of a packet, one ray per block.
 template <int q, class D, class BlockOf>
 HWY_INLINE hn::Vec<D> GroupOfBlocks(D d, BlockOf blockOf) {
