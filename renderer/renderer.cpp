@@ -94,9 +94,10 @@ struct FrameContext {
   float* entryOut;             // reuseHints: each ray's first non-space sample, mm (+inf none), or null
   int tileSize;
   int tilesX, tilesY;
-  int packetLanes;      // rays per SIMD packet; 0: every ray on the scalar kernels
-  bool kernelChoice;    // a skipping mode picks each group's kernel (KernelChoice)
-  ClearWalk clearWalk;  // preview: the clear-sample walk (maxSamples 0: none)
+  int packetLanes;                     // rays per SIMD packet; 0: every ray on the scalar kernels
+  bool kernelChoice;                   // a skipping mode picks each group's kernel (KernelChoice)
+  ClearWalk clearWalk;                 // preview: the clear-sample walk (maxSamples 0: none)
+  const uint8_t* pixelMask = nullptr;  // RenderControl::pixelMask: cast only pixels marked non-zero
 };
 
 void writePixel(Image& out, size_t pix, const Accum& acc, float* entryOut) {
@@ -236,6 +237,7 @@ void renderTile(const FrameContext& fc, int tile, Image& out, FrameStats& local)
     setupRayRow(fc.raySetup, py, rect.x0, rect.x1 - rect.x0, rowRays.data(), rowHits.data());
     for (int px = rect.x0; px < rect.x1; ++px) {
       const size_t pix = size_t(py) * size_t(out.width) + size_t(px);
+      if (fc.pixelMask && !fc.pixelMask[pix]) continue;  // kept as it is (its buffer entry unused)
       ++local.raysCast;
       Accum acc;
       const Ray& ray = rowRays[size_t(px - rect.x0)];
@@ -540,7 +542,8 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
                   .tilesY = (h + tileSize - 1) / tileSize,
                   .packetLanes = 0,
                   .kernelChoice = false,
-                  .clearWalk = {}};
+                  .clearWalk = {},
+                  .pixelMask = nullptr};
   std::optional<CorridorFrame> corridorFrame;
   if (fc.corridor) {
     corridorFrame.emplace(frame, vol, box.lo, box.hi, settings.corridor);
@@ -587,8 +590,20 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   std::mutex statsMutex;
 
   const bool masked = control.tileMask && control.tileMask->size() == size_t(fc.tilesX) * size_t(fc.tilesY);
+  const bool pixelMasked = control.pixelMask && control.pixelMask->size() == size_t(w) * size_t(h);
+  if (pixelMasked) fc.pixelMask = control.pixelMask->data();
+  auto tileHasMarkedPixel = [&](int tile) {
+    const int tx = tile % fc.tilesX, ty = tile / fc.tilesX;
+    const int x0 = tx * tileSize, x1 = std::min(w, (tx + 1) * tileSize);
+    for (int y = ty * tileSize, y1 = std::min(h, (ty + 1) * tileSize); y < y1; ++y) {
+      const uint8_t* row = fc.pixelMask + size_t(y) * size_t(w);
+      if (std::any_of(row + x0, row + x1, [](uint8_t m) { return m != 0; })) return true;
+    }
+    return false;
+  };
   auto runTile = [&](int tile) {
     if (masked && !(*control.tileMask)[size_t(tile)]) return;
+    if (pixelMasked && !tileHasMarkedPixel(tile)) return;
     if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
       cancelled = true;
       return;
@@ -631,7 +646,7 @@ bool Renderer::render(const Camera& camera, const RenderSettings& settings, Imag
   if (reuse) {
     // A cancelled frame (or one whose tiles were skipped) has first hits partly unwritten: it is no
     // source for the next frame's hints.
-    hintSource_.valid = !stats.tilesCancelled && !masked;
+    hintSource_.valid = !stats.tilesCancelled && !masked && !pixelMasked;
     hintSource_.camera = camera;
     hintSource_.width = w;
     hintSource_.height = h;

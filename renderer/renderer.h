@@ -34,6 +34,11 @@ struct RenderControl {
   // When set (one entry per tile, raster order): only tiles marked non-zero are cast; the others' pixels
   // in the output image are left as they were (renderer/refined_frame.h casts tiles again this way).
   const std::vector<uint8_t>* tileMask = nullptr;
+  // When set (one entry per pixel, row-major, width * height): only pixels marked non-zero are cast
+  // and written; the others keep the output image's colour and depth (renderer/reprojection.h casts
+  // the pixels it cannot reuse this way). Tiles without a marked pixel are skipped. Cast pixels go the
+  // mode's own way (preview rays still start from the corridor); the frame is no reuseHints source.
+  const std::vector<uint8_t>* pixelMask = nullptr;
 };
 
 // The order in which a frame's tilesX x tilesY tiles (tileSize pixels, clipped to width x height) are

@@ -16,7 +16,8 @@ add_executable(corridor_renderer_tests
   ${CMAKE_CURRENT_LIST_DIR}/renderer/clear_walk_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/render_contract_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer/ray_setup_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/renderer/refined_frame_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/renderer/refined_frame_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/renderer/reprojection_test.cpp)
 target_include_directories(corridor_renderer_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/renderer)
 # White-box: the kernels, packets, corridor, footprints and gradients are the renderer's private headers.
 target_link_libraries(corridor_renderer_tests PRIVATE corridor_renderer corridor_renderer_internals corridor_io corridor_scene
