@@ -37,6 +37,8 @@ struct ViewerCommandOptions {
   bool noPanelCache = false;
   int tilePresentMs = 250;
   int refineFlight = 0;
+  std::string flightMethods = "full";
+  int reuseMaxAge = 4;
   std::string scriptPath;
   double seconds = 0;
   std::string grabPath;
@@ -84,6 +86,17 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
                  "Preview flight pictures refined where neighbouring colours differ by more than this "
                  "(0..255; 0 = cast in full; docs/flight_quality.md)")
       ->check(CLI::Range(0, 255));
+  cmd.add_option("--flight-methods", o.flightMethods,
+                 "Comma-separated flight methods the frame budget chooses among by measured error per ms: "
+                 "full, refined, reprojected (docs/flight_quality.md)")
+      ->check([](const std::string& text) {
+        std::vector<ui::FlightMethod> m;
+        return ui::parseFlightMethods(text, m) ? std::string()
+                                               : "expected full, refined or reprojected, comma-separated";
+      });
+  cmd.add_option("--reuse-age", o.reuseMaxAge,
+                 "Reprojected flight pictures: a reused pixel is at most this many pictures past its cast")
+      ->check(CLI::Range(1, 64));
   cmd.add_option("--script", o.scriptPath, "Replay key/mouse events from this file (see docs/viewer.md)");
   cmd.add_option("--seconds", o.seconds,
                  headless ? "Virtual seconds to run (default: the script's length)"
@@ -222,6 +235,8 @@ PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headle
   config.cachePanel = !o.noPanelCache;
   config.stillTilePresentIntervalS = o.tilePresentMs / 1000.0;
   config.flightRefineThreshold = o.refineFlight;
+  ui::parseFlightMethods(o.flightMethods, config.budget.methods);
+  config.budget.reuseMaxAge = o.reuseMaxAge;
   config.freezeTimings = o.freezeTimings;
   config.autopilotPlaying = o.autopilot;
   // A scan is opened to be read: slices beside the 3-D view, as on a reading workstation. The built-in

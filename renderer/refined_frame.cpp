@@ -1,6 +1,7 @@
 #include "renderer/refined_frame.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -102,15 +103,36 @@ bool renderRefined(Renderer& renderer, const Camera& camera, const RenderSetting
   coarseControl.cancel = control.cancel;
   if (!renderer.render(camera, coarseSettings, coarse, stats.coarse, nullptr, coarseControl)) return false;
   upsampleBilinear(coarse, settings.width, settings.height, out);
-  const std::vector<uint8_t> mask = tilesToRefine(coarse, settings.width, settings.height, refine);
+  std::vector<uint8_t> mask = tilesToRefine(coarse, settings.width, settings.height, refine);
   stats.tilesTotal = int(mask.size());
   stats.tilesRefined = int(std::count(mask.begin(), mask.end(), uint8_t(1)));
+  const int t = std::max(2, refine.tilePx);
+  const int tilesX = (settings.width + t - 1) / t;
+  std::vector<std::pair<size_t, std::array<uint8_t, 3>>> checks;  // checked pixels' interpolated colour
+  if (refine.checkEvery > 0)
+    for (size_t i = 0; i < mask.size(); ++i) {
+      if (mask[i] || (int(i) + refine.checkPhase) % refine.checkEvery != 0) continue;
+      mask[i] = 2;
+      ++stats.tilesChecked;
+      const int tx = int(i) % tilesX, ty = int(i) / tilesX;
+      for (int y = ty * t; y < std::min(settings.height, (ty + 1) * t); ++y)
+        for (int x = tx * t; x < std::min(settings.width, (tx + 1) * t); ++x) {
+          const size_t j = size_t(y) * size_t(settings.width) + size_t(x);
+          checks.push_back({j, {out.rgba[j * 4], out.rgba[j * 4 + 1], out.rgba[j * 4 + 2]}});
+        }
+    }
   RenderSettings fineSettings = settings;
   fineSettings.tileSize = std::max(2, refine.tilePx);
   RenderControl fineControl = control;
   fineControl.tileMask = &mask;
-  const bool complete =
-      stats.tilesRefined == 0 || renderer.render(camera, fineSettings, out, stats.fine, nullptr, fineControl);
+  const bool complete = stats.tilesRefined + stats.tilesChecked == 0 ||
+                        renderer.render(camera, fineSettings, out, stats.fine, nullptr, fineControl);
+  for (const auto& [j, rgb] : checks)
+    for (int c = 0; c < 3; ++c) {
+      const double e = double(out.rgba[j * 4 + size_t(c)]) - double(rgb[size_t(c)]);
+      stats.checkedSquaredError += e * e;
+    }
+  stats.checkedPixels = checks.size();
   stats.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return complete;
 }

@@ -17,11 +17,24 @@ struct RefineSettings {
   int colourThreshold = 8;        // largest channel difference (0..255) between neighbouring coarse pixels
   double depthThresholdMm = 3.0;  // largest first-hit depth difference between them, world mm
   int tilePx = 16;                // refinement tiles, full-size pixels (the fine pass's tile size)
+  // Error check: of the tiles left interpolated, those with (tile index + checkPhase) % checkEvery == 0
+  // are cast too, and their interpolated pixels compared with the cast ones (RefinedFrameStats::checked);
+  // 0: none. A viewer advances checkPhase every picture so the checks sweep the picture.
+  int checkEvery = 0;
+  int checkPhase = 0;
 };
 
 struct RefinedFrameStats {
-  FrameStats coarse, fine;  // the two passes
-  int tilesRefined = 0, tilesTotal = 0;
+  FrameStats coarse, fine;               // the two passes
+  int tilesRefined = 0, tilesTotal = 0;  // tilesRefined excludes the checked tiles
+  int tilesChecked = 0;
+  // The checked tiles' pixels: interpolated against cast, the sum of squared RGB differences (levels).
+  uint64_t checkedPixels = 0;
+  double checkedSquaredError = 0;
+  // Mean squared error per channel of an interpolated pixel (levels^2), -1 when nothing was checked.
+  double measuredInterpolationMse() const {
+    return checkedPixels ? checkedSquaredError / (3.0 * double(checkedPixels)) : -1;
+  }
   double ms = 0;  // both passes, the upsampling and the tile choice
   uint64_t raysCast() const { return coarse.raysCast + fine.raysCast; }
 };

@@ -284,6 +284,19 @@ void reprojectHistory(const ReprojectionHistory& history, const CameraFrame& fra
   stats.refreshed = refresh;
 }
 
+void keepAsHistory(const Camera& camera, const RenderSettings& settings, const TransferFunction& tf,
+                   const Image& image, ReprojectionHistory& history) {
+  history.valid = true;
+  history.camera = camera;
+  history.settings = settings;
+  history.settings.width = image.width;
+  history.settings.height = image.height;
+  if (!(history.tf == tf)) history.tf = tf;
+  history.image = image;
+  history.age.assign(image.pixelCount(), 0);
+  history.picture = 0;
+}
+
 bool renderReprojected(Renderer& renderer, const Camera& camera, const RenderSettings& settings,
                        const ReprojectionSettings& reproject, ReprojectionHistory& history, Image& out,
                        ReprojectionStats& stats, const RenderControl& control) {

@@ -97,4 +97,9 @@ bool renderReprojected(Renderer& renderer, const Camera& camera, const RenderSet
                        const ReprojectionSettings& reproject, ReprojectionHistory& history, Image& out,
                        ReprojectionStats& stats, const RenderControl& control = {});
 
+// history becomes the picture `image` cast in full (every pixel age 0) of camera and settings, e.g. a
+// flight picture made another way, so that the next reprojected picture starts from it.
+void keepAsHistory(const Camera& camera, const RenderSettings& settings, const TransferFunction& tf,
+                   const Image& image, ReprojectionHistory& history);
+
 }  // namespace corridor

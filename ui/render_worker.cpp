@@ -8,6 +8,7 @@
 
 #include "renderer/refined_frame.h"
 #include "renderer/renderer.h"
+#include "renderer/reprojection.h"
 #include "ui/thread_cpu.h"
 
 namespace corridor::ui {
@@ -18,7 +19,27 @@ double steadyNowS() {
 
 bool FrameRequest::sameImageAs(const FrameRequest& other) const {
   return camera == other.camera && settings == other.settings && tf == other.tf &&
-         refineThreshold == other.refineThreshold;
+         refineThreshold == other.refineThreshold && reuseMaxAge == other.reuseMaxAge;
+}
+
+void applyFlightChoice(FrameRequest& request, const FlightChoice& choice,
+                       const FrameBudgetSettings& settings) {
+  if (request.settings.mode != RenderMode::Preview) return;
+  request.refineThreshold =
+      choice.method == FlightMethod::Refined ? std::max(1, settings.refineThreshold) : 0;
+  request.reuseMaxAge = choice.method == FlightMethod::Reprojected ? std::max(1, settings.reuseMaxAge) : 0;
+}
+
+FlightMeasure flightMeasure(const FinishedFrame& frame) {
+  FlightMeasure m;
+  const FrameRequest& r = frame.request;
+  m.method = r.reuseMaxAge > 0 ? FlightMethod::Reprojected
+                               : (r.refineThreshold > 0 ? FlightMethod::Refined : FlightMethod::Full);
+  m.scale = r.scale;
+  m.renderMs = frame.stats.ms;
+  m.methodMse = m.method == FlightMethod::Full ? 0.0 : frame.methodMse;
+  m.halfScaleMse = frame.halfScaleMse;
+  return m;
 }
 
 FrameRequest predictedFlightFrame(const FrameRequest& request, double atS, double maxAheadS) {
@@ -41,6 +62,8 @@ FrameRequest predictedFlightFrame(const FrameRequest& request, double atS, doubl
 
 struct RenderWorker::RendererBox {
   Renderer renderer;
+  ReprojectionHistory history;  // the last reprojected (or reprojection-ready) flight picture
+  int refineChecks = 0;         // pictures refined so far: the phase of their checked tiles
 };
 
 RenderWorker::RenderWorker(std::shared_ptr<const Volume> volume, const TransferFunction& tf,
@@ -231,18 +254,52 @@ void RenderWorker::run() {
     if (unshadedStandIn) settings.shading = false;
     const double cpuStartMs = callingThreadCpuMs();
     bool complete = false;
-    if (request.moving && request.refineThreshold > 0 && settings.mode == RenderMode::Preview) {
+    double methodMse = -1, reusedShare = 0;
+    if (request.moving && request.reuseMaxAge > 0 && settings.mode == RenderMode::Preview) {
+      ReprojectionSettings reproject;
+      reproject.maxAge = request.reuseMaxAge;
+      reproject.refreshPeriod = request.reuseMaxAge;
+      ReprojectionStats reprojected;
+      complete = renderReprojected(renderer, request.camera, settings, reproject, box_->history, *image,
+                                   reprojected, control);
+      stats = reprojected.cast;
+      stats.ms = reprojected.ms;
+      reusedShare = reprojected.reusedShare();
+      if (reprojected.full)
+        methodMse = 0;
+      else if (reprojected.checked > 0)
+        methodMse = reprojected.measuredReuseMse() * reusedShare;
+    } else if (request.moving && request.refineThreshold > 0 && settings.mode == RenderMode::Preview) {
       RefineSettings refine;
       refine.colourThreshold = request.refineThreshold;
+      refine.checkEvery = 16;
+      refine.checkPhase = box_->refineChecks++ % refine.checkEvery;
       RefinedFrameStats refined;
       complete = renderRefined(renderer, request.camera, settings, refine, *image, refined, control);
       stats = refined.coarse;
       stats.addCounters(refined.fine);
       stats.ms = refined.ms;
+      const int left = refined.tilesTotal - refined.tilesRefined;
+      if (refined.checkedPixels > 0 && refined.tilesTotal > 0)
+        methodMse =
+            refined.measuredInterpolationMse() * double(left - refined.tilesChecked) / refined.tilesTotal;
+      else if (left == 0)
+        methodMse = 0;
     } else {
       complete = renderer.render(request.camera, settings, *image, stats, nullptr, control);
     }
     const double workerCpuMs = callingThreadCpuMs() - cpuStartMs;
+    if (complete && request.moving && request.reuseMaxAge == 0 && settings.mode == RenderMode::Preview &&
+        box_->history.valid) {
+      // Reprojection is in use: the next reprojected picture starts from this one (a refined one is
+      // partly interpolated, not cast: none).
+      if (request.refineThreshold == 0)
+        keepAsHistory(request.camera, settings, renderer.transferFunction(), *image, box_->history);
+      else
+        box_->history.clear();
+    }
+    // The budget's upscaling measure, only for flight frames (a few ms at most, every fourth row).
+    const double halfMse = complete && request.moving ? halfScaleMse(*image) : -1;
     std::shared_ptr<const CellGrid> newCells;
     uint64_t hash = request.tf.opacityHash();
     if (hash != classifiedFor) {
@@ -260,6 +317,9 @@ void RenderWorker::run() {
       latest_.requestWaitMs = requestWaitMs;
       latest_.publishedAtS = steadyNowS();
       latest_.workerCpuMs = workerCpuMs;
+      latest_.methodMse = methodMse;
+      latest_.halfScaleMse = halfMse;
+      latest_.reusedShare = reusedShare;
       ++latest_.serial;
     }
     if (unshadedStandIn && complete) {

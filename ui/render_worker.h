@@ -28,6 +28,7 @@
 #include "renderer/renderer.h"
 #include "renderer/transfer_function.h"
 #include "renderer/volume.h"
+#include "ui/frame_budget.h"
 
 namespace corridor::ui {
 
@@ -40,13 +41,16 @@ struct FrameRequest {
   double scale = 1.0;        // settings' size as a share of the window's (for the presenter and reports)
   // Preview flight frames: > 0 casts them refined (renderer/refined_frame.h) with this colour threshold.
   int refineThreshold = 0;
+  // Preview flight frames: > 0 makes them from the last flight picture (renderer/reprojection.h) with
+  // this age bound, casting only the pixels it cannot reuse.
+  int reuseMaxAge = 0;
   // Flight frames: how the camera moves (world mm and unit vectors per second, from the UI's last
   // frames) and when it was at `camera` (steadyNowS). The worker extrapolates from them to render the
   // next flight picture at once (see setFlightPrediction). They do not change the image.
   glm::dvec3 positionPerS{0.0}, forwardPerS{0.0}, upPerS{0.0};
   double cameraAtS = 0;
-  // Same camera, settings, transfer function and refinement (moving, progressive and scale do not
-  // change pixels).
+  // Same camera, settings, transfer function, refinement and reuse (moving, progressive and scale do
+  // not change pixels).
   bool sameImageAs(const FrameRequest& other) const;
 };
 
@@ -82,7 +86,18 @@ struct FinishedFrame {
   // threads not included), ms: set against stats.ms it says whether a slow frame did more work or
   // waited for a core.
   double workerCpuMs = 0;
+  // Flight frames: the method's own error measured on this picture and the picture's halved-scale
+  // error (FlightMeasure; < 0: not measured), and the share of its pixels reused from the last picture.
+  double methodMse = -1, halfScaleMse = -1;
+  double reusedShare = 0;
 };
+
+// How a flight request is made: the budget's method for a preview flight frame (refined at
+// settings.refineThreshold, reprojected with settings.reuseMaxAge, or cast in full).
+void applyFlightChoice(FrameRequest& request, const FlightChoice& choice,
+                       const FrameBudgetSettings& settings);
+// The budget's record of a finished flight frame.
+FlightMeasure flightMeasure(const FinishedFrame& frame);
 
 // Seconds on std::chrono::steady_clock: the clock of FinishedFrame's timings.
 double steadyNowS();

@@ -146,6 +146,7 @@ FrameRequest ViewerApp::currentRequest(double nowS, int windowW, int windowH) co
   r.progressive = false;
   r.scale = scale;
   if (r.settings.mode == RenderMode::Preview) r.refineThreshold = config_.flightRefineThreshold;
+  if (config_.flightRefineThreshold == 0) applyFlightChoice(r, budget_.choice(), config_.budget);
   return r;
 }
 
@@ -581,7 +582,7 @@ void ViewerApp::notePictureShown(double nowS, bool flying) {
   frameMsHistory_.push_back(float(ms));
   if (frameMsHistory_.size() > 120) frameMsHistory_.pop_front();
   if (r.moving) {
-    if (config_.movingScale <= 0) budget_.notePicture(r.scale, ms);
+    if (config_.movingScale <= 0) budget_.notePicture(flightMeasure(shown_));
     if (flying) {
       ++report_.flyingPictures;
       report_.flyingScales.push_back(r.scale);
