@@ -1,11 +1,15 @@
 // corridor flight-quality (VOLUME | --phantom colon) --poses DIR/flight.jsonl: picture error against render
 // time of the flight settings the frame budget can choose, on the poses a viewer run dumped
 // (corridor view --report --dump-flight DIR). Each pose's exact frame at the view's size is the reference;
-// each candidate (preview at a scale, cast in full or refined, renderer/refined_frame.h) is upsampled as
-// the window shows it (ui/flight_quality.h) and scored; render times are the minimum of --repeat runs.
+// each candidate (preview at a scale, cast in full, refined, renderer/refined_frame.h, or reprojected,
+// renderer/reprojection.h) is upsampled as the window shows it (ui/flight_quality.h) and scored; render
+// times are the minimum of --repeat runs. A reprojected candidate is the last picture of a flight
+// forward to the pose (--flight-step-mm a picture, 2 x its age bound pictures from a full cast), so its
+// reused pixels are as old as they get in steady flight.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <glm/geometric.hpp>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -16,6 +20,7 @@
 #include "app/scene.h"
 #include "renderer/image_metrics.h"
 #include "renderer/refined_frame.h"
+#include "renderer/reprojection.h"
 #include "ui/flight_quality.h"
 
 namespace corridor::app {
@@ -58,8 +63,9 @@ double median(std::vector<double> v) {
 void addFlightQualityCommand(CLI::App& app) {
   struct Options {
     SceneOptions scene;
-    std::string poses, scales = "0.125,0.19,0.25,0.35,0.5", refine = "0", jsonPath;
+    std::string poses, scales = "0.125,0.19,0.25,0.35,0.5", refine = "0", reuse = "0", jsonPath;
     int threads = 2, repeat = 3, maxPoses = 8;
+    double flightStepMm = 1.5;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -70,6 +76,12 @@ void addFlightQualityCommand(CLI::App& app) {
                   "Flight picture scales (share of the view's width), comma-separated");
   cmd->add_option("--refine", o->refine,
                   "Refinement colour thresholds (0..255, comma-separated; 0 = cast in full)");
+  cmd->add_option("--reuse", o->reuse,
+                  "Reprojection age bounds (1..64, comma-separated; 0 = none): pictures made from the last "
+                  "one");
+  cmd->add_option("--flight-step-mm", o->flightStepMm,
+                  "Reprojected candidates: mm flown between pictures (45 mm/s at 30 pictures/s: 1.5)")
+      ->check(CLI::Range(0.01, 100.0));
   cmd->add_option("--threads", o->threads, "Worker threads (0 = all)")->check(threadCount());
   cmd->add_option("--repeat", o->repeat, "Runs per candidate (the minimum time is kept)")
       ->check(CLI::Range(1, 100));
@@ -79,6 +91,10 @@ void addFlightQualityCommand(CLI::App& app) {
   cmd->callback([o] {
     const std::vector<double> scales = parseNumbers(o->scales, "--scales");
     const std::vector<double> thresholds = parseNumbers(o->refine, "--refine");
+    const std::vector<double> ages = parseNumbers(o->reuse, "--reuse");
+    for (double a : ages)
+      if (a > 64 || a != std::floor(a))
+        throw std::runtime_error("--reuse: " + std::to_string(a) + " is not in 0..64");
     for (double s : scales)
       if (s <= 0 || s > 1) throw std::runtime_error("--scales: " + std::to_string(s) + " is not in (0, 1]");
     std::ifstream in(o->poses);
@@ -111,12 +127,15 @@ void addFlightQualityCommand(CLI::App& app) {
     renderer.setVolume(scene.volume);
     renderer.setTransferFunction(scene.tf);
     struct Row {
-      double scale, threshold;
+      double scale, threshold, age;
       std::vector<double> psnr, ms, rays, refinedShare;
     };
     std::vector<Row> rows;
-    for (double s : scales)
-      for (double t : thresholds) rows.push_back(Row{s, t, {}, {}, {}, {}});
+    for (double s : scales) {
+      for (double t : thresholds) rows.push_back(Row{s, t, 0, {}, {}, {}, {}});
+      for (double a : ages)
+        if (a > 0) rows.push_back(Row{s, 0, a, {}, {}, {}, {}});
+    }
     for (const nlohmann::json& j : poses) {
       Camera camera;
       camera.position = vec3Of(j, "position");
@@ -141,8 +160,31 @@ void addFlightQualityCommand(CLI::App& app) {
         s.height = std::max(16, int(std::lround(h * row.scale)));
         Image picture;
         double best = 1e300, rays = 0, share = 0;
+        ReprojectionHistory approach;
+        ReprojectionSettings reproject;
+        if (row.age > 0) {
+          // The flight to the pose: a full cast 2 x age pictures back along the view, then reprojected
+          // picture by picture up to the one before the pose.
+          reproject.maxAge = int(row.age);
+          reproject.refreshPeriod = int(row.age);
+          const int steps = 2 * int(row.age);
+          const glm::dvec3 ahead = glm::normalize(camera.forward);
+          for (int k = steps; k >= 1; --k) {
+            Camera before = camera;
+            before.position -= ahead * (o->flightStepMm * k);
+            ReprojectionStats rs;
+            renderReprojected(renderer, before, s, reproject, approach, picture, rs);
+          }
+        }
         for (int r = 0; r < o->repeat; ++r) {
-          if (row.threshold > 0) {
+          if (row.age > 0) {
+            ReprojectionHistory history = approach;
+            ReprojectionStats rs;
+            renderReprojected(renderer, camera, s, reproject, history, picture, rs);
+            best = std::min(best, rs.ms);
+            rays = double(rs.cast.raysCast);
+            share = rs.reusedShare();
+          } else if (row.threshold > 0) {
             RefineSettings refine;
             refine.colourThreshold = int(std::lround(row.threshold));
             RefinedFrameStats rs;
@@ -167,22 +209,25 @@ void addFlightQualityCommand(CLI::App& app) {
     nlohmann::json out = nlohmann::json::array();
     std::cout << "flight settings on " << poses.size() << " poses of " << o->poses << " (" << o->threads
               << " threads, min of " << o->repeat << " runs; medians over the poses)\n"
-              << "scale  refine  PSNR dB (min)   render ms   rays      refined tiles\n"
+              << "scale  refine  reuse  PSNR dB (min)   render ms   rays      refined tiles / reused pixels\n"
               << std::fixed;
     for (const Row& row : rows) {
       const double minPsnr = *std::min_element(row.psnr.begin(), row.psnr.end());
       std::cout << std::setprecision(3) << std::setw(5) << row.scale << "  " << std::setw(6)
-                << std::setprecision(0) << row.threshold << "  " << std::setprecision(2) << std::setw(6)
-                << median(row.psnr) << " (" << minPsnr << ")  " << std::setw(9) << median(row.ms) << "  "
-                << std::setprecision(0) << std::setw(8) << median(row.rays) << "  " << std::setprecision(2)
-                << std::setw(5) << 100.0 * median(row.refinedShare) << " %\n";
+                << std::setprecision(0) << row.threshold << "  " << std::setw(5) << row.age << "  "
+                << std::setprecision(2) << std::setw(6) << median(row.psnr) << " (" << minPsnr << ")  "
+                << std::setw(9) << median(row.ms) << "  " << std::setprecision(0) << std::setw(8)
+                << median(row.rays) << "  " << std::setprecision(2) << std::setw(5)
+                << 100.0 * median(row.refinedShare) << " %\n";
       out.push_back({{"scale", row.scale},
                      {"refine_threshold", row.threshold},
+                     {"reuse_max_age", row.age},
                      {"psnr_db_median", median(row.psnr)},
                      {"psnr_db_min", minPsnr},
                      {"render_ms_median", median(row.ms)},
                      {"rays_median", median(row.rays)},
-                     {"refined_tile_share_median", median(row.refinedShare)}});
+                     {row.age > 0 ? "reused_pixel_share_median" : "refined_tile_share_median",
+                      median(row.refinedShare)}});
     }
     if (!o->jsonPath.empty()) {
       std::ofstream f(o->jsonPath);
