@@ -24,6 +24,7 @@ bool FrameRequest::sameImageAs(const FrameRequest& other) const {
 
 void applyFlightChoice(FrameRequest& request, const FlightChoice& choice,
                        const FrameBudgetSettings& settings) {
+  request.measureError = settings.methods.size() > 1;
   if (request.settings.mode != RenderMode::Preview) return;
   request.refineThreshold =
       choice.method == FlightMethod::Refined ? std::max(1, settings.refineThreshold) : 0;
@@ -298,8 +299,9 @@ void RenderWorker::run() {
       else
         box_->history.clear();
     }
-    // The budget's upscaling measure, only for flight frames (a few ms at most, every fourth row).
-    const double halfMse = complete && request.moving ? halfScaleMse(*image) : -1;
+    // The budget's upscaling measure, only for flight frames when it chooses among methods (a few ms at
+    // most, every fourth row).
+    const double halfMse = complete && request.moving && request.measureError ? halfScaleMse(*image) : -1;
     std::shared_ptr<const CellGrid> newCells;
     uint64_t hash = request.tf.opacityHash();
     if (hash != classifiedFor) {

@@ -44,6 +44,8 @@ struct FrameRequest {
   // Preview flight frames: > 0 makes them from the last flight picture (renderer/reprojection.h) with
   // this age bound, casting only the pixels it cannot reuse.
   int reuseMaxAge = 0;
+  // Flight frames: measure FinishedFrame::halfScaleMse (the budget chooses among methods).
+  bool measureError = false;
   // Flight frames: how the camera moves (world mm and unit vectors per second, from the UI's last
   // frames) and when it was at `camera` (steadyNowS). The worker extrapolates from them to render the
   // next flight picture at once (see setFlightPrediction). They do not change the image.
