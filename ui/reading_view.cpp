@@ -447,6 +447,7 @@ void ReadingView::applyRestore() {
   if (session.measurement.size() >= 1) measurement_.from = session.measurement[0];
   if (session.measurement.size() >= 2) measurement_.to = session.measurement[1];
   if (session.segment.chosen) segments_.restoreSegment(session.segment.voxel);
+  slices_.restorePlanes(session.view);  // after forgetScan, and only a centre inside this scan
 }
 
 void ReadingView::restoreAutosave() {

@@ -377,6 +377,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
     if (std::optional<Camera> to = reading_->takeCameraMove()) {  // fly-to: a finding, a slice click
       camera_.setPose(to->position, to->forward, to->up);
       autopilot_.setPlaying(false);
+      loadedSceneAutopilot_ = false;  // nor does a centerline arriving later fly it away
     }
     if (std::optional<ViewerPanelSettings> restored = reading_->takeRestoredPanel()) {  // --session
       const char* modes[] = {"auto", "preview", "exact", "basic"};

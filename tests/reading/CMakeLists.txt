@@ -52,6 +52,13 @@ if(TARGET corridor AND CORRIDOR_BUILD_VIEWER)
   set_tests_properties(reading.cli_scan_opens_reading_layout reading.cli_scan_no_reading
     reading.cli_phantom_fly_through_layout reading.cli_no_reading_with_reading PROPERTIES LABELS "reading;cli"
     FIXTURES_REQUIRED small_phantom)
+  # The autosave goes where desktop programs keep state ($XDG_STATE_HOME/corridor/), named for the scan
+  # (stem and identity), and nothing is written into the directory the viewer was started in.
+  add_test(NAME reading.cli_autosave_in_state_home COMMAND sh -c
+    "rm -rf \"$1\" && mkdir -p \"$1/cwd\" && cd \"$1/cwd\" && XDG_STATE_HOME=\"$1/state\" \"$0\" screenshot \"$2\" --autosave on --window 320x200 --seconds 0.1 --grab \"$1/shot.png\" >/dev/null 2>&1; echo \"exit $?\"; ls \"$1/state/corridor\"; ls -A \"$1/cwd\" | wc -l"
+    ${CORRIDOR_EXE} ${CMAKE_CURRENT_BINARY_DIR}/autosave_run ${CLI_OUT}/small.mha)
+  set_tests_properties(reading.cli_autosave_in_state_home PROPERTIES LABELS "reading;cli" FIXTURES_REQUIRED small_phantom
+    PASS_REGULAR_EXPRESSION "^exit 0\nsmall-[0-9a-f]+\\.autosave\\.json\n0\n$")
   # A session file of another version stops the viewer before it opens, with one line.
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/session_v7.json "{\"format\": \"corridor-reading-session\", \"version\": 7}\n")
   add_test(NAME reading.cli_session_other_version COMMAND sh -c "\"$0\" \"$@\" 2>&1; echo \"corridor exit $?\"" ${CORRIDOR_EXE}

@@ -976,3 +976,81 @@ TEST(ReadingViewer, SessionSegmentSurvivesTheCleansedVolumeArriving) {
 
 }  // namespace
 }  // namespace corridor::ui
+
+namespace corridor::ui {
+namespace {
+
+// A reading reopens where it was left: the camera (the autopilot stays paused, also when the scan's
+// centerline arrives after the session was applied), the layout (panel hidden, oblique view shown)
+// and the slices (their centre at the pick, a scrolled view, a flipped view, the window). The first
+// run flies the autopilot, picks, scrolls and hides the panel through scripted input; what the viewer
+// would save is written as the session and opened on the same scan again. (A session's window and
+// level: SessionRestoresTheViewerPanelSettings.)
+TEST(ReadingViewer, AReopenedSessionIsWhereItWasAndItsCameraStaysPut) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "corridor_reading_reopen_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string scan = (dir / "colon.mha").string(), sessionPath = (dir / "s.json").string();
+  saveVolumeMha(scan, *colonScene().volume);
+  SceneLoadRequest request;
+  request.volumePath = scan;
+  ViewerConfig config = readingConfig();
+  reading::ReadingSession saved;
+  {
+    auto app = std::make_unique<ViewerApp>(ViewerScene{}, config);
+    app->startLoading(request);
+    app->reading()->setSliceDisplay(1, reading::SliceDisplay{}.flippedOnScreenVertically());
+    // Pick the wall, scroll the axial view two planes and hide the panel (Tab).
+    RunOptions r = window(
+        "0.6 mouse_move 420 170\n0.7 click\n"
+        "0.9 mouse_move 615 70\n1.0 scroll 1\n1.1 scroll 1\n"
+        "1.9 key_press TAB\n");
+    r.seconds = 2.2;
+    runOffscreen(*app, r);
+    ASSERT_FALSE(app->loading());
+    app->reading()->setObliqueVisible(true);
+    RunOptions more = window();
+    more.seconds = 0.1;
+    runOffscreen(*app, more);  // the session follows what is on screen
+    saved = app->reading()->session();
+    ASSERT_TRUE(saved.view.sliceCentreMm.has_value());  // the pick
+    EXPECT_EQ(*saved.view.sliceCentreMm, *app->reading()->picked());
+    EXPECT_EQ(saved.view.sliceOffsets[0], 2);
+    EXPECT_FALSE(saved.view.showPanel);
+    EXPECT_TRUE(saved.view.showOblique);
+    EXPECT_EQ(saved.view.sliceDisplays[1], reading::SliceDisplay{}.flippedOnScreenVertically());
+    // The autopilot flew: the camera is not where the scan starts.
+    EXPECT_GT(glm::length(saved.camera.position - app->scene().startCamera.position), 1.0);
+  }
+  reading::saveSession(sessionPath, saved);
+  config.readingOptions.sessionPath = sessionPath;
+  auto app = std::make_unique<ViewerApp>(ViewerScene{}, config);
+  app->startLoading(request);
+  // Looked at in steps over the first three seconds: the loader's centerline arrives meanwhile.
+  for (double seconds : {0.3, 1.0, 1.7}) {  // 3 s in all
+    RunOptions r = window();
+    r.seconds = seconds;
+    r.settle = false;
+    runOffscreen(*app, r);
+    EXPECT_EQ(app->pose().position, saved.camera.position) << "after " << seconds << " s more";
+    EXPECT_EQ(app->pose().forward, saved.camera.forward);
+    EXPECT_EQ(app->pose().up, saved.camera.up);
+    EXPECT_FALSE(app->autopilot().playing());
+  }
+  ASSERT_FALSE(app->loading());
+  EXPECT_NE(app->status().find("centerline"), std::string::npos) << app->status();
+  EXPECT_FALSE(app->autopilot().path().empty());  // it has a path to fly when the reader asks
+  const ReadingView& reading = *app->reading();
+  EXPECT_EQ(reading.sliceCentre(), saved.view.sliceCentreMm);
+  EXPECT_EQ(reading.sliceDisplay(1), saved.view.sliceDisplays[1]);
+  EXPECT_TRUE(reading.obliqueVisible());
+  EXPECT_TRUE(reading.slicesVisible());
+  EXPECT_EQ(app->viewArea().x, 0);  // no panel left of the 3-D view
+  EXPECT_EQ(reading.session().view, saved.view);
+  EXPECT_EQ(reading.session().camera.position, saved.camera.position);
+  app.reset();
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace corridor::ui

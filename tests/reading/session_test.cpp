@@ -213,6 +213,47 @@ TEST(SessionFile, SliceFlipsAndTurnsAreKeptAndOptional) {
   }
 }
 
+// Where the slices pass, how far each view is scrolled and the oblique view: kept, optional (a session
+// written before them reads with the slices through the camera), refused when out of range.
+TEST(SessionFile, SlicePlacesAndTheObliqueViewAreKeptAndOptional) {
+  ReadingSession s;
+  s.view.sliceCentreMm = glm::dvec3(12.5, -3.25, 40);
+  s.view.sliceOffsets = {2, 0, -7, 1};
+  s.view.showOblique = true;
+  const std::string text = sessionToJson(s);
+  EXPECT_EQ(sessionFromJson(text).view, s.view);
+  s.view.sliceCentreMm.reset();  // through the camera
+  EXPECT_EQ(sessionFromJson(sessionToJson(s)).view, s.view);
+  nlohmann::json j = nlohmann::json::parse(text);
+  j["view"].erase("slices");
+  const ViewSettings before = sessionFromJson(j.dump()).view;
+  EXPECT_FALSE(before.sliceCentreMm);
+  EXPECT_EQ(before.sliceOffsets, (std::array<int, 4>{}));
+  EXPECT_FALSE(before.showOblique);
+  for (const nlohmann::json& offsets :
+       {nlohmann::json::array({0, 0, 0}), nlohmann::json::array({0, 0, 0, 1.5}),
+        nlohmann::json::array({0, 0, 0, 1000000000})}) {
+    j = nlohmann::json::parse(text);
+    j["view"]["slices"]["offsets"] = offsets;
+    try {
+      sessionFromJson(j.dump());
+      ADD_FAILURE() << "offsets " << offsets.dump() << " accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("view.slices.offsets"), std::string::npos) << e.what();
+    }
+  }
+  // A centre outside the scan is dropped with a note; the slices then pass through the camera.
+  ReadingSession outside;
+  outside.view.sliceCentreMm = glm::dvec3(1e5, 0, 0);
+  Volume v;
+  v.dims = {4, 4, 4};
+  v.hu.assign(64, 0);
+  const std::vector<std::string> notes = dropOutsideVolume(outside, v);
+  EXPECT_FALSE(outside.view.sliceCentreMm);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("centre"), std::string::npos) << notes[0];
+}
+
 TEST(SessionFile, AutosaverWritesEachChangeOnce) {
   TempDir dir;
   Autosaver autosave(dir.file("auto.json"));

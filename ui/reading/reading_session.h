@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <glm/vec3.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,12 @@ struct ViewSettings {
   double autopilotSpeedMmPerS = 15.0;  // AutopilotSettings::speedMmPerS
   // Flip and rotation of the axial, coronal and sagittal views ("slice_displays", optional in a file).
   std::array<SliceDisplay, 3> sliceDisplays{};
+  // Where the slices are ("slices", optional in a file): the point they pass through (the last pick;
+  // none: through the camera), the planes each view (axial, coronal, sagittal, oblique) is scrolled
+  // from it, and whether the oblique fourth view is shown.
+  std::optional<glm::dvec3> sliceCentreMm;
+  std::array<int, 4> sliceOffsets{};
+  bool showOblique = false;
   bool operator==(const ViewSettings&) const = default;
 };
 

@@ -219,6 +219,9 @@ std::string sessionToJson(const ReadingSession& s) {
   out["scan"]["patient_frame"] = s.patientFrame;
   out["scan"]["patient_position"] = s.patientPosition;
   out["view"]["slice_displays"] = displays;  // axial, coronal, sagittal
+  out["view"]["slices"] = {{"centre_mm", s.view.sliceCentreMm ? vec3(*s.view.sliceCentreMm) : json()},
+                           {"offsets", s.view.sliceOffsets},
+                           {"show_oblique", s.view.showOblique}};
   return out.dump(2) + "\n";
 }
 
@@ -394,6 +397,21 @@ ReadingSession sessionFromJson(const std::string& text) {
       d.quarterTurns = int(turns);
     }
   }
+  if (view.contains("slices")) {  // optional: sessions written before it have none
+    const json& slices = r.at(view, "slices", "view");
+    if (!r.at(slices, "centre_mm", "view.slices").is_null())
+      s.view.sliceCentreMm = r.vec(slices, "centre_mm", "view.slices");
+    const json& offsets = r.array(slices, "offsets", "view.slices", 4);
+    for (size_t i = 0; i < 4; ++i) {
+      if (!offsets[i].is_number_integer() ||
+          std::abs(offsets[i].get<double>()) > SessionLimits::kMaxSliceOffset)
+        throw std::runtime_error("view.slices.offsets[" + std::to_string(i) +
+                                 "] is not a whole number within " +
+                                 std::to_string(SessionLimits::kMaxSliceOffset));
+      s.view.sliceOffsets[i] = offsets[i].get<int>();
+    }
+    s.view.showOblique = r.flag(slices, "show_oblique", "view.slices");
+  }
   if (!v2) return s;
   s.view.showPanel = r.flag(view, "show_panel", "view");
   s.view.autopilotSpeedMmPerS = r.number(view, "autopilot_speed_mm_s", "view");
@@ -516,6 +534,10 @@ std::vector<std::string> dropOutsideVolume(ReadingSession& session, const Volume
   if (session.measurement.size() != points) {
     session.measurement.clear();
     notes.push_back("dropped the measurement: a point is outside the scan");
+  }
+  if (session.view.sliceCentreMm && !insideWorld(*session.view.sliceCentreMm)) {
+    session.view.sliceCentreMm.reset();
+    notes.push_back("the slices pass through the camera: their centre is outside the scan");
   }
   if (session.segment.chosen && !insideGrid(session.segment.voxel)) {
     session.segment = {};

@@ -31,6 +31,7 @@ struct SessionLimits {
   static constexpr size_t kMaxTextChars = 4096;  // a note or a bookmark name
   static constexpr int kMaxNesting = 8;          // JSON depth (the format needs 5)
   static constexpr double kMaxCoordinateMm = 1e6;
+  static constexpr int kMaxSliceOffset = 100000;  // planes a slice view is scrolled from its centre
 };
 
 std::string sessionToJson(const ReadingSession& session);

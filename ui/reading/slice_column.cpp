@@ -46,6 +46,12 @@ void SliceColumn::restoreView(const reading::ViewSettings& view) {
     if (view.windowPreset == reading::windowPresets()[i].name) windowPreset_ = int(i);
   showSlices_ = view.showSlices;
   for (int i = 0; i < 3; ++i) display_[i] = view.sliceDisplays[size_t(i)];
+  showOblique_ = view.showOblique;
+}
+
+void SliceColumn::restorePlanes(const reading::ViewSettings& view) {
+  centre_ = view.sliceCentreMm;
+  for (int i = 0; i < 4; ++i) offset_[i] = view.sliceOffsets[size_t(i)];
 }
 
 void SliceColumn::saveView(reading::ViewSettings& view) const {
@@ -53,6 +59,9 @@ void SliceColumn::saveView(reading::ViewSettings& view) const {
   view.windowPreset = windowPreset_ < 0 ? "custom" : reading::windowPresets()[size_t(windowPreset_)].name;
   view.showSlices = showSlices_;
   for (int i = 0; i < 3; ++i) view.sliceDisplays[size_t(i)] = display_[i];
+  view.sliceCentreMm = centre_;
+  for (int i = 0; i < 4; ++i) view.sliceOffsets[size_t(i)] = offset_[i];
+  view.showOblique = showOblique_;
 }
 
 void SliceColumn::forgetScan() {

@@ -75,8 +75,10 @@ class SliceColumn {
  public:
   explicit SliceColumn(std::string& message);  // outcomes (caliper, region) replace `message`
 
-  // The settings a session keeps: window, preset, slices shown, flips.
+  // The settings a session keeps: window, preset, slices and the oblique view shown, flips; and (once
+  // the scan is in, restorePlanes) where the slices pass and how far each view is scrolled.
   void restoreView(const reading::ViewSettings& view);
+  void restorePlanes(const reading::ViewSettings& view);
   void saveView(reading::ViewSettings& view) const;
   // A new scan: images, scrolling and marks of the old one go.
   void forgetScan();
