@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 
@@ -208,6 +209,55 @@ TEST(SliceView, WindowPresetsAndDragging) {
   EXPECT_EQ(wider.level, colon.level);
   EXPECT_GT(higher.level, colon.level);
   EXPECT_GE(colon.dragged(-1e6, 0).width, 1.0);
+}
+
+// Every view, flipped and turned, on an anisotropic volume of distinct samples: each pixel is the
+// bilinear blend of the stored samples around its point in the slice's voxel plane, read here one by
+// one through Volume::at (renderSlice reads a sagittal or turned plane through a gathered copy).
+TEST(SliceView, EveryViewAndDisplayBlendsTheStoredSamplesOfItsPlane) {
+  Volume v;
+  v.dims = {13, 11, 9};
+  v.spacing = {0.7, 0.9, 1.6};
+  v.origin = {-4, 3, 20};
+  v.hu.resize(v.voxelCount());
+  for (size_t i = 0; i < v.hu.size(); ++i) v.hu[i] = int16_t((i * 7919) % 2000 - 1000);
+  const WindowLevel window{2000, 0};
+  const glm::dvec3 at = v.worldOf(glm::dvec3(6.3, 4.6, 3.2));
+  for (SliceAxis axis : {SliceAxis::Axial, SliceAxis::Coronal, SliceAxis::Sagittal})
+    for (int turns = 0; turns < 4; ++turns)
+      for (bool flip : {false, true}) {
+        SliceDisplay display;
+        for (int t = 0; t < turns; ++t) display = display.rotatedClockwise();
+        if (flip) display = display.flippedOnScreenHorizontally();
+        const SliceGeometry g = SliceGeometry::through(v, axis, at, PatientFrame::LPS, display);
+        const Image image = renderSlice(v, g, window);
+        ASSERT_EQ(image.width, g.width);
+        auto coordinate = [&](const glm::dvec2& pixel, int a) {
+          const double f = std::clamp(v.voxelOf(g.toWorld(pixel))[a], 0.0, double(v.dims[a] - 1));
+          const int i0 = std::min(int(f), std::max(v.dims[a] - 2, 0));
+          return std::pair<int, double>(i0, f - i0);
+        };
+        int differing = 0;
+        for (int y = 0; y < g.height; ++y)
+          for (int x = 0; x < g.width; ++x) {
+            const auto [r0, rt] = coordinate({x + 0.5, 0.5}, g.rightAxis);
+            const auto [d0, dt] = coordinate({0.5, y + 0.5}, g.downAxis);
+            auto sample = [&](int r, int d) {
+              glm::ivec3 voxel(0);
+              voxel[g.normalAxis] = g.sliceIndex;
+              voxel[g.rightAxis] = std::min(r, v.dims[g.rightAxis] - 1);
+              voxel[g.downAxis] = std::min(d, v.dims[g.downAxis] - 1);
+              return double(v.at(voxel.x, voxel.y, voxel.z));
+            };
+            const double top = sample(r0, d0) * (1 - rt) + sample(r0 + 1, d0) * rt;
+            const double bottom = sample(r0, d0 + 1) * (1 - rt) + sample(r0 + 1, d0 + 1) * rt;
+            const double lo = window.level - 0.5 * window.width;
+            const double grey =
+                std::clamp(((top * (1 - dt) + bottom * dt) - lo) * (255.0 / window.width), 0.0, 255.0);
+            differing += image.rgba[(size_t(y) * size_t(g.width) + size_t(x)) * 4] != uint8_t(grey + 0.5);
+          }
+        EXPECT_EQ(differing, 0) << "axis " << int(axis) << ", " << turns << " turns, flip " << flip;
+      }
 }
 
 TEST(SliceView, VoxelUnderAPixelIsTheStoredSample) {

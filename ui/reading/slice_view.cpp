@@ -189,11 +189,33 @@ Image renderSlice(const Volume& volume, const SliceGeometry& slice, const Window
     size_t offset0, offset1;  // sample offsets along the axis (index * stride)
     double t;                 // weight of offset1
   };
-  auto taps = [&](int count, int axis, int n, bool alongX) {
+  auto strideOf = [&](int axis) {
+    return axis == 0   ? size_t(1)
+           : axis == 1 ? size_t(volume.dims.x)
+                       : size_t(volume.dims.x) * size_t(volume.dims.y);
+  };
+  glm::ivec3 planeVoxel(0);
+  planeVoxel[slice.normalAxis] = slice.sliceIndex;
+  const int16_t* plane = volume.hu.data() + volume.index(planeVoxel.x, planeVoxel.y, planeVoxel.z);
+  size_t rightStride = strideOf(ra), downStride = strideOf(da);
+  // A plane whose image rows do not run along x (the sagittal view: y and z) is first gathered into
+  // a contiguous copy, each sample read once: read in place, every pixel's four taps are a row or a
+  // slab of the volume apart, a cache miss each (about 40x slower on a 512x512x430 scan). The values,
+  // and so the image, are the same.
+  std::vector<int16_t> gathered;
+  if (rightStride != 1) {
+    gathered.resize(size_t(nr) * size_t(nd));
+    for (int d = 0; d < nd; ++d) {
+      const int16_t* from = plane + size_t(d) * downStride;
+      int16_t* to = gathered.data() + size_t(d) * size_t(nr);
+      for (int r = 0; r < nr; ++r) to[r] = from[size_t(r) * rightStride];
+    }
+    plane = gathered.data();
+    rightStride = 1;
+    downStride = size_t(nr);
+  }
+  auto taps = [&](int count, int axis, int n, size_t stride, bool alongX) {
     std::vector<Tap> out(static_cast<size_t>(count));
-    const size_t stride = axis == 0   ? 1
-                          : axis == 1 ? size_t(volume.dims.x)
-                                      : size_t(volume.dims.x) * size_t(volume.dims.y);
     for (int i = 0; i < count; ++i) {
       const glm::dvec2 pixel = alongX ? glm::dvec2(i + 0.5, 0.5) : glm::dvec2(0.5, i + 0.5);
       const double f = std::clamp(volume.voxelOf(slice.toWorld(pixel))[axis], 0.0, double(n - 1));
@@ -202,10 +224,8 @@ Image renderSlice(const Volume& volume, const SliceGeometry& slice, const Window
     }
     return out;
   };
-  const std::vector<Tap> columns = taps(slice.width, ra, nr, true), rows = taps(slice.height, da, nd, false);
-  glm::ivec3 planeVoxel(0);
-  planeVoxel[slice.normalAxis] = slice.sliceIndex;
-  const int16_t* plane = volume.hu.data() + volume.index(planeVoxel.x, planeVoxel.y, planeVoxel.z);
+  const std::vector<Tap> columns = taps(slice.width, ra, nr, rightStride, true),
+                         rows = taps(slice.height, da, nd, downStride, false);
   const double lo = window.level - 0.5 * window.width, scale = 255.0 / window.width;
   for (int y = 0; y < slice.height; ++y) {
     const Tap& row = rows[size_t(y)];
