@@ -2,6 +2,7 @@
 add_executable(corridor_reading_tests slice_view_test.cpp picking_test.cpp session_test.cpp coverage_test.cpp
   slice_measurements_test.cpp)
 target_sources(corridor_reading_tests PRIVATE translucency_test.cpp)  # the translucency view
+target_sources(corridor_reading_tests PRIVATE findings_report_test.cpp)  # the findings report
 target_link_libraries(corridor_reading_tests PRIVATE corridor_reading GTest::gtest_main corridor_warnings)
 gtest_discover_tests(corridor_reading_tests PROPERTIES LABELS "reading-unit" DISCOVERY_TIMEOUT 60)
 
@@ -82,3 +83,10 @@ gtest_discover_tests(corridor_reading_screenshot_tests PROPERTIES LABELS "readin
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # The translucency view of a candidate, in the same window (tests/reading/baselines).
 target_sources(corridor_reading_screenshot_tests PRIVATE translucency_screenshot_test.cpp)
+# The findings demonstration (docs/reading/finding_demo.events) in the reading layout, then `corridor
+# findings` on the session it leaves: the report's JSON keys and images, and a damaged session refused.
+if(TARGET corridor AND CORRIDOR_BUILD_VIEWER)
+  add_test(NAME reading.finding_demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/finding_demo_test.sh $<TARGET_FILE:corridor>
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/finding_demo)
+  set_tests_properties(reading.finding_demo PROPERTIES LABELS "reading;cli" TIMEOUT 300)
+endif()
