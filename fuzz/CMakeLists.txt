@@ -13,10 +13,10 @@ endfunction()
 # their <library>_internals targets (include directories only, no code).
 # The parser sources are compiled straight into each target so that only they are instrumented.
 corridor_fuzz_target(fuzz_transfer_function fuzz_transfer_function.cpp ${PROJECT_SOURCE_DIR}/renderer/transfer_function.cpp
-  ${PROJECT_SOURCE_DIR}/renderer/text_file.cpp)
-target_link_libraries(fuzz_transfer_function PRIVATE corridor_renderer_internals TBB::tbb)  # the segment table builds in parallel
+  ${PROJECT_SOURCE_DIR}/io/transfer_function_file.cpp ${PROJECT_SOURCE_DIR}/io/text_file.cpp)
+target_link_libraries(fuzz_transfer_function PRIVATE corridor_io_internals corridor_renderer_internals TBB::tbb)  # the segment table builds in parallel
 corridor_fuzz_target(fuzz_path_file fuzz_path_file.cpp ${PROJECT_SOURCE_DIR}/io/path_file.cpp
-  ${PROJECT_SOURCE_DIR}/renderer/text_file.cpp ${PROJECT_SOURCE_DIR}/io/durable_file.cpp)  # savePath writes through it
+  ${PROJECT_SOURCE_DIR}/io/text_file.cpp ${PROJECT_SOURCE_DIR}/io/durable_file.cpp)  # savePath writes through it
 target_link_libraries(fuzz_path_file PRIVATE corridor_io_internals corridor_renderer_internals)
 corridor_fuzz_target(fuzz_volume_header fuzz_volume_header.cpp ${PROJECT_SOURCE_DIR}/io/volume_header.cpp)
 target_link_libraries(fuzz_volume_header PRIVATE corridor_volume_header_internals)

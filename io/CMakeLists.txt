@@ -27,10 +27,11 @@ list(TRANSFORM CORRIDOR_VOLUME_LOADER_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR
   OUTPUT_VARIABLE CORRIDOR_VOLUME_LOADER_PATHS)
 set(CORRIDOR_VOLUME_LOADER_SOURCES ${CORRIDOR_VOLUME_LOADER_PATHS} CACHE INTERNAL "volume loader sources")
 
-add_library(corridor_io STATIC path_file.cpp png_image.cpp ${CORRIDOR_VOLUME_LOADER_SOURCES})
+add_library(corridor_io STATIC path_file.cpp png_image.cpp text_file.cpp transfer_function_file.cpp ${CORRIDOR_VOLUME_LOADER_SOURCES})
 # Private: the readers' internals (volume_file.h, volume_readers.h, voxel_payload.h, hu_conversion.h,
 # vtk_volume_image.h, ...).
-corridor_headers(corridor_io PUBLIC io/dicom_series.h io/durable_file.h io/path_file.h io/png_image.h io/volume_io.h)
+corridor_headers(corridor_io PUBLIC io/dicom_series.h io/durable_file.h io/path_file.h io/png_image.h io/volume_io.h
+  io/text_file.h io/transfer_function_file.h)
 target_link_libraries(corridor_io PUBLIC corridor_renderer corridor_volume_header
   PRIVATE ${VTK_LIBRARIES} ${GDCM_CORE_LIBRARIES} ZLIB::ZLIB PkgConfig::LIBDEFLATE TBB::tbb PkgConfig::STB corridor_warnings)
 target_include_directories(corridor_io SYSTEM PRIVATE ${GDCM_INCLUDE_DIR})

@@ -8,33 +8,24 @@
 #include <stdexcept>
 
 #include "io/durable_file.h"
-#include "renderer/text_file.h"
+#include "io/text_file.h"
 
 namespace corridor {
 
 std::vector<glm::dvec3> parsePath(const std::string& text) {
   std::vector<glm::dvec3> points;
-  std::istringstream in(text);
-  std::string line;
-  int lineNo = 0;
-  while (std::getline(in, line)) {
-    ++lineNo;
-    if (auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
-    std::istringstream fields(line);
-    std::string probe;
-    if (!(fields >> probe)) continue;
-    std::istringstream whole(line);
+  forEachContentLine(text, [&points](std::istringstream& fields, int lineNo) {
     glm::dvec3 p;
     std::string extra;
-    if (!(whole >> p.x >> p.y >> p.z))
+    if (!(fields >> p.x >> p.y >> p.z))
       throw std::runtime_error("line " + std::to_string(lineNo) + ": expected 'x y z' in mm");
-    if (whole >> extra)
+    if (fields >> extra)
       throw std::runtime_error("line " + std::to_string(lineNo) + ": unexpected text '" + extra + "'");
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       throw std::runtime_error("line " + std::to_string(lineNo) + ": coordinate is not finite");
     points.push_back(p);
     if (points.size() > 10'000'000) throw std::runtime_error("more than 10 million waypoints");
-  }
+  });
   if (points.empty()) throw std::runtime_error("no waypoints");
   // A camera flying the path needs a direction: one point, or one point repeated, gives none.
   const bool distinct =

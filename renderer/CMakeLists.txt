@@ -2,7 +2,7 @@
 add_library(corridor_renderer STATIC
   volume.cpp transfer_function.cpp cell_grid.cpp camera.cpp footprint.cpp
   render_settings.cpp renderer.cpp image_metrics.cpp gradient_volume.cpp
-  text_file.cpp ray_packets.cpp ray_setup.cpp gradient_bricks.cpp corridor.cpp
+  ray_packets.cpp ray_setup.cpp gradient_bricks.cpp corridor.cpp
   sample_bricks.cpp clear_walk.cpp refined_frame.cpp)
 # The ray packets are compiled once per instruction set and dispatched at run time, so their file is
 # built for plain x86-64 whatever CORRIDOR_X86_64_V2 says (the last -march wins). SSSE3 is left out:
@@ -25,6 +25,6 @@ set_source_files_properties(ray_packets.cpp ray_setup.cpp clear_walk.cpp PROPERT
 # SELF_INCLUDING: the per-instruction-set sources and the per-target header they share.
 corridor_headers(corridor_renderer PUBLIC renderer/camera.h renderer/cell_grid.h renderer/frame_stats.h
   renderer/image.h renderer/image_metrics.h renderer/packet_target.h renderer/render_settings.h renderer/renderer.h
-  renderer/text_file.h renderer/transfer_function.h renderer/volume.h renderer/refined_frame.h SELF_INCLUDING renderer/ray_packets.cpp
+  renderer/transfer_function.h renderer/volume.h renderer/refined_frame.h SELF_INCLUDING renderer/ray_packets.cpp
   renderer/ray_setup.cpp renderer/clear_walk.cpp renderer/packet_ops-inl.h)
 target_link_libraries(corridor_renderer PUBLIC glm::glm PRIVATE TBB::tbb hwy::hwy corridor_warnings)

@@ -8,10 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
-
-#include "renderer/text_file.h"
 
 namespace corridor {
 
@@ -28,48 +25,6 @@ TransferFunction::TransferFunction(std::vector<ControlPoint> points) : points_(s
   }
   std::stable_sort(points_.begin(), points_.end(),
                    [](const ControlPoint& a, const ControlPoint& b) { return a.hu < b.hu; });
-}
-
-TransferFunction TransferFunction::parse(const std::string& text) {
-  std::vector<ControlPoint> points;
-  std::istringstream in(text);
-  std::string line;
-  int lineNo = 0;
-  while (std::getline(in, line)) {
-    ++lineNo;
-    if (auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
-    std::istringstream fields(line);
-    std::string first;
-    if (!(fields >> first)) continue;  // blank or comment-only line
-    std::istringstream whole(line);
-    ControlPoint p;
-    std::string extra;
-    if (!(whole >> p.hu >> p.opacity >> p.r >> p.g >> p.b))
-      throw std::runtime_error("line " + std::to_string(lineNo) + ": expected 'HU opacity r g b'");
-    if (whole >> extra)
-      throw std::runtime_error("line " + std::to_string(lineNo) + ": unexpected text '" + extra + "'");
-    try {
-      TransferFunction check({p});
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error("line " + std::to_string(lineNo) + ": " + e.what());
-    }
-    points.push_back(p);
-    if (points.size() > 100000) throw std::runtime_error("more than 100000 control points");
-  }
-  if (points.empty()) throw std::runtime_error("no control points");
-  return TransferFunction(std::move(points));
-}
-
-TransferFunction TransferFunction::load(const std::string& path) {
-  return parseTextFile(path, "transfer function file", [](const std::string& text) { return parse(text); });
-}
-
-std::string TransferFunction::serialize() const {
-  std::ostringstream out;
-  out << "# HU opacity r g b\n";
-  for (const ControlPoint& p : points_)
-    out << p.hu << ' ' << p.opacity << ' ' << p.r << ' ' << p.g << ' ' << p.b << '\n';
-  return out.str();
 }
 
 TransferFunction TransferFunction::colonoscopyPreset() {

@@ -1,6 +1,6 @@
 #pragma once
 // Piecewise-linear transfer function HU -> (opacity, RGB), and the per-frame lookup table the
-// ray casters read.
+// ray casters read. Its file format is read and written by io/transfer_function_file.h.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -21,12 +21,6 @@ class TransferFunction {
  public:
   TransferFunction() = default;
   explicit TransferFunction(std::vector<ControlPoint> points);  // throws std::invalid_argument
-
-  // Text format: one control point per line, "HU opacity r g b"; '#' starts a comment.
-  // Throws std::runtime_error naming the line on malformed input.
-  static TransferFunction parse(const std::string& text);
-  static TransferFunction load(const std::string& path);
-  std::string serialize() const;
 
   // Colonoscopy preset: air clear, mucosa opaque and pink from about -600 HU up.
   static TransferFunction colonoscopyPreset();

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "renderer/text_file.h"
+#include "io/text_file.h"
 
 namespace corridor::ui {
 
@@ -42,16 +42,10 @@ int buttonFromName(const std::string& name) {
 
 std::vector<ScriptedEvent> parseEventScript(const std::string& text) {
   std::vector<ScriptedEvent> events;
-  std::istringstream lines(text);
-  std::string line;
-  int lineNo = 0;
   double lastTime = 0;
-  while (std::getline(lines, line)) {
-    ++lineNo;
-    line = line.substr(0, line.find('#'));
-    std::istringstream fields(line);
+  forEachContentLine(text, [&events, &lastTime](std::istringstream& fields, int lineNo) {
     std::string first;
-    if (!(fields >> first)) continue;
+    fields >> first;
     auto fail = [&](const std::string& why) {
       throw std::runtime_error("event script line " + std::to_string(lineNo) + ": " + why);
     };
@@ -113,7 +107,7 @@ std::vector<ScriptedEvent> parseEventScript(const std::string& text) {
     }
     std::string extra;
     if (fields >> extra) fail("unexpected '" + extra + "'");
-  }
+  });
   return events;
 }
 

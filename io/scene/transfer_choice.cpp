@@ -1,5 +1,7 @@
 #include "io/scene/transfer_choice.h"
 
+#include "io/transfer_function_file.h"
+
 namespace corridor {
 
 std::string choosePreset(const Volume& volume, const std::vector<glm::dvec3>& path, std::string* why) {
@@ -18,7 +20,7 @@ TransferChoice chooseTransferFunction(const std::string& tfPath, const std::stri
                                       const ScanStart& gas) {
   TransferChoice c;
   if (!tfPath.empty()) {
-    c.tf = TransferFunction::load(tfPath);
+    c.tf = loadTransferFunction(tfPath);
     c.reason = "transfer function from " + tfPath;
     c.userChosen = true;
   } else if (!preset.empty()) {

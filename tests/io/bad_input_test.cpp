@@ -19,6 +19,7 @@
 
 #include "io/path_file.h"
 #include "io/stderr_capture.h"
+#include "io/transfer_function_file.h"
 #include "io/volume_io.h"
 #include "renderer/renderer.h"
 #include "renderer/transfer_function.h"
@@ -242,7 +243,7 @@ TEST(BadInput, MalformedTransferFunctionAndPathFiles) {
   TempDir dir;
   testing::writeBytes(dir.file("bad.tf"), "-1000 0 0 0 0\n-600 banana 1 1 1\n");
   try {
-    TransferFunction::load(dir.file("bad.tf"));
+    loadTransferFunction(dir.file("bad.tf"));
     FAIL();
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("bad.tf"), std::string::npos) << e.what();
@@ -497,9 +498,9 @@ TEST(HostileInput, TextInputsMustBeRegularFiles) {
     }
   };
   // Would block for ever on open() without a writer if it were opened as a file.
-  refusedWith([&] { TransferFunction::load(dir.file("fifo.tf")); }, "fifo.tf", "not a regular file");
+  refusedWith([&] { loadTransferFunction(dir.file("fifo.tf")); }, "fifo.tf", "not a regular file");
   refusedWith([&] { loadPath(dir.file("fifo.tf")); }, "fifo.tf", "not a regular file");
-  refusedWith([&] { TransferFunction::load(dir.file("folder.txt")); }, "folder.txt", "is a directory");
+  refusedWith([&] { loadTransferFunction(dir.file("folder.txt")); }, "folder.txt", "is a directory");
   refusedWith([&] { loadPath(dir.file("folder.txt")); }, "folder.txt", "is a directory");
 }
 

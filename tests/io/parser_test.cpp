@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "io/memory_budget.h"
 #include "io/path_file.h"
+#include "io/text_file.h"
+#include "io/transfer_function_file.h"
 #include "io/volume_header.h"
-#include "renderer/transfer_function.h"
 #include "tests/io/nifti_fixture.h"
 
 namespace corridor {
@@ -81,8 +84,40 @@ TEST(Parsers, PathAndTransferFunctionRejectGarbage) {
   EXPECT_THROW(parsePath("1 2 nan\n"), std::runtime_error);
   EXPECT_THROW(parsePath("1 2 3 4\n"), std::runtime_error);
   EXPECT_EQ(parsePath("# c\n1 2 3 # tail\n\n4 5 6\n").size(), 2u);
-  EXPECT_THROW(TransferFunction::parse("-1000 2 0 0 0\n"), std::exception);
-  EXPECT_THROW(TransferFunction::parse("x"), std::exception);
+  EXPECT_THROW(parseTransferFunction("-1000 2 0 0 0\n"), std::exception);
+  EXPECT_THROW(parseTransferFunction("x"), std::exception);
+}
+
+// The one line walker every line-oriented format reads through: comments cut, blank lines skipped,
+// every line counted.
+TEST(TextFile, ContentLinesSkipCommentsAndCountEveryLine) {
+  std::vector<std::pair<int, std::string>> seen;
+  forEachContentLine("# head\n a b # tail\n\n \t\r\n#\nc\nd#e", [&](std::istringstream& fields, int lineNo) {
+    std::string word, rest;
+    fields >> word;
+    while (fields >> rest) word += "+" + rest;
+    seen.emplace_back(lineNo, word);
+  });
+  const std::vector<std::pair<int, std::string>> expected = {{2, "a+b"}, {6, "c"}, {7, "d"}};
+  EXPECT_EQ(seen, expected);
+}
+
+TEST(TransferFunctionFile, ParsesCommentsAndRejectsMalformedLines) {
+  TransferFunction tf = parseTransferFunction("# colon\n-1000 0 0 0 0\n\n  -400 0.5 1 0.5 0.4  # wall\n");
+  ASSERT_EQ(tf.points().size(), 2u);
+  EXPECT_DOUBLE_EQ(tf.opacityAt(-700), 0.25);
+  EXPECT_EQ(parseTransferFunction(formatTransferFunction(tf)),
+            tf);  // format and parse round-trip every point
+  for (const char* bad : {"-1000 0 0 0\n", "-1000 0 0 0 0 7\n", "x 0 0 0 0\n", "0 1.5 0 0 0\n",
+                          "0 nan 0 0 0\n", "", "# nothing\n", "1e9 0 0 0 0\n"}) {
+    EXPECT_THROW(parseTransferFunction(bad), std::runtime_error) << "input: " << bad;
+  }
+  try {
+    parseTransferFunction("0 0 0 0 0\n0 0 0 0\n");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
+  }
 }
 
 // Issue 13: numbers in headers are checked finite, whole and in range before use (these were

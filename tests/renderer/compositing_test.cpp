@@ -138,22 +138,5 @@ TEST(Stages, OnlyWhatTheSceneNeedsRuns) {
   EXPECT_FALSE(s.ranGradients);
 }
 
-TEST(TransferFunctionFile, ParsesCommentsAndRejectsMalformedLines) {
-  TransferFunction tf = TransferFunction::parse("# colon\n-1000 0 0 0 0\n\n  -400 0.5 1 0.5 0.4  # wall\n");
-  ASSERT_EQ(tf.points().size(), 2u);
-  EXPECT_DOUBLE_EQ(tf.opacityAt(-700), 0.25);
-  EXPECT_EQ(TransferFunction::parse(tf.serialize()), tf);  // serialize and parse round-trip every point
-  for (const char* bad : {"-1000 0 0 0\n", "-1000 0 0 0 0 7\n", "x 0 0 0 0\n", "0 1.5 0 0 0\n",
-                          "0 nan 0 0 0\n", "", "# nothing\n", "1e9 0 0 0 0\n"}) {
-    EXPECT_THROW(TransferFunction::parse(bad), std::runtime_error) << "input: " << bad;
-  }
-  try {
-    TransferFunction::parse("0 0 0 0 0\n0 0 0 0\n");
-    FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
-  }
-}
-
 }  // namespace
 }  // namespace corridor::test

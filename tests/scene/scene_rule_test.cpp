@@ -10,6 +10,7 @@
 #include "io/path_file.h"
 #include "io/scene/centerline_follower.h"
 #include "io/scene/scene_source.h"
+#include "io/transfer_function_file.h"
 #include "io/volume_io.h"
 
 namespace corridor {
@@ -116,7 +117,7 @@ TEST(SceneRule, TheUsersChoiceWinsAndSaysSo) {
   const OpenedScene file = openScene(request);
   EXPECT_TRUE(file.transfer.preset.empty());
   EXPECT_EQ(file.transfer.reason, "transfer function from " + tfFile);
-  EXPECT_EQ(file.transfer.tf, TransferFunction::parse(ramp));  // the file's points, not a preset's
+  EXPECT_EQ(file.transfer.tf, parseTransferFunction(ramp));  // the file's points, not a preset's
 
   request.startPose = CameraPose{glm::dvec3(20, 20, 30), glm::dvec3(0, 0, 1), glm::dvec3(0, -1, 0)};
   const OpenedScene posed = openScene(request);

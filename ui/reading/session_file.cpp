@@ -15,7 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "renderer/text_file.h"
+#include "io/text_file.h"
 
 namespace corridor::reading {
 namespace {

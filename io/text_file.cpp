@@ -1,4 +1,4 @@
-#include "renderer/text_file.h"
+#include "io/text_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
