@@ -553,64 +553,61 @@ void appendFloatHu(const DecodedSlice& slice, size_t n, std::vector<float>& out)
   throw std::logic_error("appendFloatHu: a type sampleTypeOf does not give");
 }
 
-}  // namespace
+// loadDicomSeries's steps, in the order it runs them: choose the series, read every slice's header,
+// sort the slices and check the geometry, check the sizes, read the pixels, convert onto an even grid.
 
-std::vector<DicomSeriesInfo> listDicomSeries(const std::string& directory) {
-  configureGdcm();
-  Scan scan;
-  scanDirectory(directory, scan);
-  return scan.series;
+// The series `seriesUid` names, or the largest when it is empty.
+const DicomSeriesInfo& chooseSeries(const Scan& scan, const std::string& directory,
+                                    const std::string& seriesUid) {
+  if (seriesUid.empty()) return scan.series.front();
+  auto it = std::find_if(scan.series.begin(), scan.series.end(),
+                         [&](const DicomSeriesInfo& s) { return s.uid == seriesUid; });
+  if (it == scan.series.end())
+    throw std::runtime_error(directory + ": no series " + seriesUid + " (" +
+                             std::to_string(scan.series.size()) +
+                             " series present; list them with --list-series)");
+  return *it;
 }
 
-Volume loadDicomSeries(const std::string& directory, const std::string& seriesUid, LoadReport* report,
-                       const LoadProgress& progress) {
-  configureGdcm();
-  Scan scan;
-  scanDirectory(directory, scan);
-  if (progress) progress(0.05);
-  const DicomSeriesInfo* chosen = &scan.series.front();
-  if (!seriesUid.empty()) {
-    auto it = std::find_if(scan.series.begin(), scan.series.end(),
-                           [&](const DicomSeriesInfo& s) { return s.uid == seriesUid; });
-    if (it == scan.series.end())
-      throw std::runtime_error(directory + ": no series " + seriesUid + " (" +
-                               std::to_string(scan.series.size()) +
-                               " series present; list them with --list-series)");
-    chosen = &*it;
-  }
-  if (report) {
-    report->format = "DICOM series";
-    report->seriesUid = chosen->uid;
-    report->seriesInDirectory = int(scan.series.size());
-    report->patientFrame = PatientFrame::LPS;  // DICOM patient coordinates
-    report->frameAssumed = false;
-    report->frameSource = "DICOM patient coordinates (LPS)";
-    report->patientPosition = chosen->patientPosition.empty() ? "unknown" : chosen->patientPosition;
-    report->modality = chosen->modality;
-    report->studyUid = chosen->studyUid;
-    report->studyDate = chosen->studyDate;
-    report->studyDescription = chosen->studyDescription;
-    report->seriesNumber = chosen->seriesNumber;
-    report->seriesDescription = chosen->description;
-    if (scan.series.size() > 1 && seriesUid.empty())
-      report->notes.push_back(std::to_string(scan.series.size()) +
-                              " series in the directory; loaded the largest, " + chosen->uid + " (" +
-                              std::to_string(chosen->files.size()) +
-                              " slices); choose another with --series UID");
-  }
-  const std::string where = directory + ": series " + chosen->uid;
-  if (chosen->files.size() < 2)
-    throw std::runtime_error(where + ": 2-D image (one slice; a 3-D CT volume is needed)");
+// What the load report says of the series, its patient frame and the other series beside it.
+void describeSeries(LoadReport& report, const Scan& scan, const DicomSeriesInfo& chosen, bool chosenByUid) {
+  report.format = "DICOM series";
+  report.seriesUid = chosen.uid;
+  report.seriesInDirectory = int(scan.series.size());
+  report.patientFrame = PatientFrame::LPS;  // DICOM patient coordinates
+  report.frameAssumed = false;
+  report.frameSource = "DICOM patient coordinates (LPS)";
+  report.patientPosition = chosen.patientPosition.empty() ? "unknown" : chosen.patientPosition;
+  report.modality = chosen.modality;
+  report.studyUid = chosen.studyUid;
+  report.studyDate = chosen.studyDate;
+  report.studyDescription = chosen.studyDescription;
+  report.seriesNumber = chosen.seriesNumber;
+  report.seriesDescription = chosen.description;
+  if (scan.series.size() > 1 && !chosenByUid)
+    report.notes.push_back(
+        std::to_string(scan.series.size()) + " series in the directory; loaded the largest, " + chosen.uid +
+        " (" + std::to_string(chosen.files.size()) + " slices); choose another with --series UID");
+}
 
-  // Geometry of every slice, from its own header.
-  struct Slice {
-    std::string file;
-    glm::dvec3 position;
-    double along = 0;  // position projected on the slice normal, mm
-  };
+// One slice file and where it lies.
+struct Slice {
+  std::string file;
+  glm::dvec3 position;
+  double along = 0;  // position projected on the slice normal, mm
+};
+
+// Every slice's geometry from its own header, in the series' file order, with the orientation and
+// pixel spacing they all share.
+struct SliceHeaders {
   std::vector<Slice> slices;
-  std::vector<double> orientation, pixelSpacing;
-  for (const std::string& f : chosen->files) {
+  std::vector<double> orientation;   // ImageOrientationPatient: row direction, then column direction
+  std::vector<double> pixelSpacing;  // PixelSpacing: between rows, then between columns (mm)
+};
+
+SliceHeaders readSliceHeaders(const Scan& scan, const DicomSeriesInfo& chosen, const std::string& where) {
+  SliceHeaders headers;
+  for (const std::string& f : chosen.files) {
     const gdcm::Scanner::TagToValue& tags = scan.scanner.GetMapping(f.c_str());
     auto value = [&](const gdcm::Tag& t) -> const char* {
       auto it = tags.find(t);
@@ -631,7 +628,7 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
     if (ori.size() != 6) throw std::runtime_error(f + ": no valid ImageOrientationPatient");
     if (ps.size() != 2 || !(ps[0] > 0 && ps[1] > 0) || !std::isfinite(ps[0]) || !std::isfinite(ps[1]))
       throw std::runtime_error(f + ": PixelSpacing is missing, zero or not finite");
-    if (rows.empty() || cols.empty() || int(rows[0]) != chosen->rows || int(cols[0]) != chosen->columns)
+    if (rows.empty() || cols.empty() || int(rows[0]) != chosen.rows || int(cols[0]) != chosen.columns)
       throw std::runtime_error(f + ": slice size differs from the rest of the series");
     for (double v : pos)
       if (!std::isfinite(v) || std::fabs(v) > kMaxOriginMm)
@@ -645,26 +642,50 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
       throw std::runtime_error(why.str());
     }
     checkPixelModule(f, value);
-    if (orientation.empty()) {
-      orientation = ori;
-      pixelSpacing = ps;
+    if (headers.orientation.empty()) {
+      headers.orientation = ori;
+      headers.pixelSpacing = ps;
     } else {
       for (size_t i = 0; i < 6; ++i)
-        if (!(std::fabs(ori[i] - orientation[i]) < 1e-4))
+        if (!(std::fabs(ori[i] - headers.orientation[i]) < 1e-4))
           throw std::runtime_error(where + ": slice orientation changes within the series (" + name(f) + ")");
-      if (std::fabs(ps[0] - pixelSpacing[0]) > 1e-4 || std::fabs(ps[1] - pixelSpacing[1]) > 1e-4)
+      if (std::fabs(ps[0] - headers.pixelSpacing[0]) > 1e-4 ||
+          std::fabs(ps[1] - headers.pixelSpacing[1]) > 1e-4)
         throw std::runtime_error(where + ": PixelSpacing changes within the series (" + name(f) + ")");
     }
-    slices.push_back({f, glm::dvec3(pos[0], pos[1], pos[2])});
+    headers.slices.push_back({f, glm::dvec3(pos[0], pos[1], pos[2])});
   }
-  if (chosen->rows < 2 || chosen->columns < 2 || chosen->rows > 16384 || chosen->columns > 16384)
-    throw std::runtime_error(where + ": slice size " + std::to_string(chosen->columns) + "x" +
-                             std::to_string(chosen->rows) + " is zero or absurd");
-  glm::dvec3 rowDir(orientation[0], orientation[1], orientation[2]);  // direction of increasing column
-  glm::dvec3 colDir(orientation[3], orientation[4], orientation[5]);  // direction of increasing row
+  return headers;
+}
+
+// The series' grid: slices sorted along the normal, the voxel axes and the slice spacing.
+struct SeriesGeometry {
+  std::vector<Slice> slices;  // sorted by `along`
+  int rows = 0, columns = 0;
+  glm::dvec3 rowDir{}, colDir{}, normal{};  // unit: increasing column, increasing row, slice normal
+  std::vector<double> pixelSpacing;         // between rows, then between columns (mm)
+  double spacing = 0;                       // median gap between slices (mm)
+  double smallestGap = 0, largestGap = 0;   // mm
+  bool even = true;                         // every gap within 1 % (+ 1 um) of the median
+  size_t perSlice() const { return size_t(rows) * size_t(columns); }
+};
+
+// Checks the slice size and the orientation, sorts the slices along the normal and checks their
+// gaps: duplicates and gaps over 4x the median spacing are refused.
+SeriesGeometry sortAndCheckGeometry(SliceHeaders headers, const DicomSeriesInfo& chosen,
+                                    const std::string& where) {
+  SeriesGeometry g;
+  g.rows = chosen.rows;
+  g.columns = chosen.columns;
+  if (g.rows < 2 || g.columns < 2 || g.rows > 16384 || g.columns > 16384)
+    throw std::runtime_error(where + ": slice size " + std::to_string(g.columns) + "x" +
+                             std::to_string(g.rows) + " is zero or absurd");
+  const std::vector<double>& orientation = headers.orientation;
+  g.rowDir = glm::dvec3(orientation[0], orientation[1], orientation[2]);
+  g.colDir = glm::dvec3(orientation[3], orientation[4], orientation[5]);
   // Direction cosines are unit vectors (rounding within the tolerance is normalised away); longer
   // ones are refused rather than allowed to scale the voxel size, as are non-orthogonal ones.
-  for (glm::dvec3* dir : {&rowDir, &colDir}) {
+  for (glm::dvec3* dir : {&g.rowDir, &g.colDir}) {
     const double len = glm::length(*dir);
     if (!(std::fabs(len - 1.0) <= kDirectionTolerance)) {
       std::ostringstream why;
@@ -674,18 +695,21 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
     }
     *dir /= len;
   }
-  if (!(std::fabs(glm::dot(rowDir, colDir)) <= kDirectionTolerance))
+  if (!(std::fabs(glm::dot(g.rowDir, g.colDir)) <= kDirectionTolerance))
     throw std::runtime_error(where +
                              ": ImageOrientationPatient row and column directions are not orthogonal");
-  glm::dvec3 normal = glm::cross(rowDir, colDir);
-  if (!(glm::length(normal) > 0.5))
+  g.normal = glm::cross(g.rowDir, g.colDir);
+  if (!(glm::length(g.normal) > 0.5))
     throw std::runtime_error(where + ": ImageOrientationPatient is degenerate");
-  normal = glm::normalize(normal);
+  g.normal = glm::normalize(g.normal);
+  g.pixelSpacing = std::move(headers.pixelSpacing);
   // gdcm::IPPSorter sorts the same way (position along the row x column normal) but is not used: it
   // re-reads every file through its own scanner, fails without naming the file on duplicates or a
   // changing orientation (with no tolerance by default), and reports no spacing (0) for an uneven
   // series, which is resampled here at the median spacing; only this one sort would be left to it.
-  for (Slice& s : slices) s.along = glm::dot(s.position, normal);
+  g.slices = std::move(headers.slices);
+  std::vector<Slice>& slices = g.slices;
+  for (Slice& s : slices) s.along = glm::dot(s.position, g.normal);
   std::sort(slices.begin(), slices.end(), [](const Slice& a, const Slice& b) { return a.along < b.along; });
 
   std::vector<double> gaps;
@@ -699,7 +723,6 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
                                name(slices[i + 1].file) +
                                "); several acquisitions in one series are not supported");
   if (!(spacing > 1e-3)) throw std::runtime_error(where + ": slice spacing is zero");
-  bool even = true;
   for (size_t i = 0; i < gaps.size(); ++i) {
     if (gaps[i] > 4.0 * spacing + 1e-3) {
       std::ostringstream why;
@@ -708,35 +731,52 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
           << " mm apart); refusing to interpolate over it";
       throw std::runtime_error(why.str());
     }
-    if (std::fabs(gaps[i] - spacing) > 0.01 * spacing + 1e-3) even = false;
+    if (std::fabs(gaps[i] - spacing) > 0.01 * spacing + 1e-3) g.even = false;
   }
+  g.spacing = spacing;
+  g.smallestGap = sortedGaps.front();
+  g.largestGap = sortedGaps.back();
+  return g;
+}
 
-  // Decode every slice (GDCM handles the transfer syntax), rescale to HU.
-  const int rows = chosen->rows, columns = chosen->columns;
-  const size_t perSlice = size_t(rows) * size_t(columns);
-  // Sizes before anything is reserved: the grid (resampling adds at most 4 slices per gap), the
-  // memory it takes (float HU, float resampled, int16 volume), and each slice file's pixel data.
-  const double extentSlices = (slices.back().along - slices.front().along) / spacing + 1.0;
-  const double voxels = double(perSlice) * std::max(double(slices.size()), extentSlices);
+// Sizes before anything is reserved: the grid (resampling adds at most 4 slices per gap), the memory
+// it takes (float HU, float resampled, int16 volume), and each slice file's pixel data.
+void checkSeriesSize(const Scan& scan, const SeriesGeometry& g, const std::string& where) {
+  const std::vector<Slice>& slices = g.slices;
+  const double extentSlices = (slices.back().along - slices.front().along) / g.spacing + 1.0;
+  const double voxels = double(g.perSlice()) * std::max(double(slices.size()), extentSlices);
   if (voxels > double(kMaxVoxels))
     throw std::runtime_error(where + ": " + std::to_string(int64_t(voxels)) +
                              " voxels exceed the limit of 2^30");
-  checkVolumeGeometry(glm::ivec3(columns, rows, int(std::max(double(slices.size()), extentSlices))),
-                      glm::dvec3(pixelSpacing[1], pixelSpacing[0], spacing), slices.front().position);
-  checkMemoryBudget(where, int64_t(voxels) * (even ? 6 : 10));
+  checkVolumeGeometry(glm::ivec3(g.columns, g.rows, int(std::max(double(slices.size()), extentSlices))),
+                      glm::dvec3(g.pixelSpacing[1], g.pixelSpacing[0], g.spacing), slices.front().position);
+  checkMemoryBudget(where, int64_t(voxels) * (g.even ? 6 : 10));
   for (const Slice& slice : slices) {
     const double bitsAllocated = decimals(scan.scanner.GetValue(slice.file.c_str(), kBitsAllocated))[0];
-    checkPixelDataLength(slice.file, scan.pixels[slice.file], int64_t(perSlice) * int64_t(bitsAllocated / 8));
+    const auto extent = scan.pixels.find(slice.file);  // every series file was walked
+    checkPixelDataLength(slice.file, extent == scan.pixels.end() ? PixelDataExtent{} : extent->second,
+                         int64_t(g.perSlice()) * int64_t(bitsAllocated / 8));
   }
-  // Evenly spaced slices are converted straight into the volume (the one HU conversion of
-  // io/hu_conversion.h); uneven ones are rescaled to float first, to be resampled between slices.
-  std::vector<int16_t> samples;
-  std::vector<float> hu;
-  HuConversionCounts counts;
-  if (even)
-    samples.resize(perSlice * slices.size());
+}
+
+// The series' voxels in slice order: int16 HU when the spacing is even (the one HU conversion of
+// io/hu_conversion.h, straight into the volume), float HU otherwise, to be resampled between slices.
+struct SeriesPixels {
+  std::vector<int16_t> samples;  // even spacing
+  std::vector<float> hu;         // uneven spacing
+  HuConversionCounts counts;     // of the int16 conversion
+};
+
+// Decodes every slice (GDCM handles the transfer syntax) and rescales it to HU; progress runs from
+// 0.05 to 0.95.
+SeriesPixels readSlicePixels(const SeriesGeometry& g, const LoadProgress& progress) {
+  const size_t perSlice = g.perSlice();
+  const std::vector<Slice>& slices = g.slices;
+  SeriesPixels pixels;
+  if (g.even)
+    pixels.samples.resize(perSlice * slices.size());
   else
-    hu.reserve(perSlice * slices.size());
+    pixels.hu.reserve(perSlice * slices.size());
   DecodedSlice decoded;
   for (size_t s = 0; s < slices.size(); ++s) {
     gdcm::ImageReader reader;
@@ -751,60 +791,90 @@ Volume loadDicomSeries(const std::string& directory, const std::string& seriesUi
     if (!read)
       throw std::runtime_error(slices[s].file + ": cannot read DICOM image (truncated or corrupt)" +
                                (readerSaid.empty() ? "" : " (" + readerSaid + ")"));
-    decodeSlice(slices[s].file, reader.GetImage(), rows, columns, decoded);
-    if (even) {
+    decodeSlice(slices[s].file, reader.GetImage(), g.rows, g.columns, decoded);
+    if (g.even) {
       const HuConversionCounts c = convertToHu(decoded.buffer.data(), decoded.type, perSlice, decoded.slope,
-                                               decoded.intercept, samples.data() + perSlice * s);
-      counts.clippedLow += c.clippedLow;
-      counts.clippedHigh += c.clippedHigh;
-      counts.nonFinite += c.nonFinite;
+                                               decoded.intercept, pixels.samples.data() + perSlice * s);
+      pixels.counts.clippedLow += c.clippedLow;
+      pixels.counts.clippedHigh += c.clippedHigh;
+      pixels.counts.nonFinite += c.nonFinite;
     } else {
-      appendFloatHu(decoded, perSlice, hu);
+      appendFloatHu(decoded, perSlice, pixels.hu);
     }
     if (progress) progress(0.05 + 0.9 * double(s + 1) / double(slices.size()));
   }
+  return pixels;
+}
 
-  // Onto an even grid along the normal: a copy when the spacing is even, else linear interpolation.
-  int depth = int(slices.size());
-  std::vector<float> even3d;
-  if (!even) {
-    const double extent = slices.back().along - slices.front().along;
-    depth = int(std::lround(extent / spacing)) + 1;
-    even3d.resize(perSlice * size_t(depth));
-    size_t below = 0;
-    for (int k = 0; k < depth; ++k) {
-      double at = slices.front().along + k * spacing;
-      while (below + 2 < slices.size() && slices[below + 1].along <= at) ++below;
-      double t =
-          std::clamp((at - slices[below].along) / (slices[below + 1].along - slices[below].along), 0.0, 1.0);
-      const float* a = hu.data() + perSlice * below;
-      const float* b = a + perSlice;
-      float* out = even3d.data() + perSlice * size_t(k);
-      for (size_t i = 0; i < perSlice; ++i) out[i] = float(a[i] + t * (b[i] - a[i]));
-    }
-    if (report) {
-      std::ostringstream note;
-      note << "uneven slice spacing (" << sortedGaps.front() << " to " << sortedGaps.back()
-           << " mm; missing slices?): resampled linearly to " << depth << " slices " << spacing
-           << " mm apart";
-      report->notes.push_back(note.str());
-    }
-    hu.swap(even3d);
+// Onto an even grid along the normal: the int16 samples as read when the spacing is even, else the
+// float HU interpolated linearly at the median spacing (with a note) and converted. Returns the
+// number of slices of the grid.
+int convertToEvenGrid(const SeriesGeometry& g, SeriesPixels& pixels, LoadReport* report) {
+  const std::vector<Slice>& slices = g.slices;
+  if (g.even) return int(slices.size());
+  const size_t perSlice = g.perSlice();
+  const double extent = slices.back().along - slices.front().along;
+  const int depth = int(std::lround(extent / g.spacing)) + 1;
+  std::vector<float> even3d(perSlice * size_t(depth));
+  size_t below = 0;
+  for (int k = 0; k < depth; ++k) {
+    double at = slices.front().along + k * g.spacing;
+    while (below + 2 < slices.size() && slices[below + 1].along <= at) ++below;
+    double t =
+        std::clamp((at - slices[below].along) / (slices[below + 1].along - slices[below].along), 0.0, 1.0);
+    const float* a = pixels.hu.data() + perSlice * below;
+    const float* b = a + perSlice;
+    float* out = even3d.data() + perSlice * size_t(k);
+    for (size_t i = 0; i < perSlice; ++i) out[i] = float(a[i] + t * (b[i] - a[i]));
   }
-  if (!even) {
-    samples.resize(hu.size());
-    counts = convertToHu(hu.data(), SampleType::Float32, hu.size(), 1.0, 0.0, samples.data());
+  if (report) {
+    std::ostringstream note;
+    note << "uneven slice spacing (" << g.smallestGap << " to " << g.largestGap
+         << " mm; missing slices?): resampled linearly to " << depth << " slices " << g.spacing
+         << " mm apart";
+    report->notes.push_back(note.str());
   }
-  addHuConversionNotes(report, counts);
+  pixels.hu.swap(even3d);
+  pixels.samples.resize(pixels.hu.size());
+  pixels.counts =
+      convertToHu(pixels.hu.data(), SampleType::Float32, pixels.hu.size(), 1.0, 0.0, pixels.samples.data());
+  return depth;
+}
+
+}  // namespace
+
+std::vector<DicomSeriesInfo> listDicomSeries(const std::string& directory) {
+  configureGdcm();
+  Scan scan;
+  scanDirectory(directory, scan);
+  return scan.series;
+}
+
+Volume loadDicomSeries(const std::string& directory, const std::string& seriesUid, LoadReport* report,
+                       const LoadProgress& progress) {
+  configureGdcm();
+  Scan scan;
+  scanDirectory(directory, scan);
+  if (progress) progress(0.05);
+  const DicomSeriesInfo& chosen = chooseSeries(scan, directory, seriesUid);
+  if (report) describeSeries(*report, scan, chosen, !seriesUid.empty());
+  const std::string where = directory + ": series " + chosen.uid;
+  if (chosen.files.size() < 2)
+    throw std::runtime_error(where + ": 2-D image (one slice; a 3-D CT volume is needed)");
+  const SeriesGeometry g = sortAndCheckGeometry(readSliceHeaders(scan, chosen, where), chosen, where);
+  checkSeriesSize(scan, g, where);
+  SeriesPixels pixels = readSlicePixels(g, progress);
+  const int depth = convertToEvenGrid(g, pixels, report);
+  addHuConversionNotes(report, pixels.counts);
   glm::dmat3 axes;
-  axes[0] = rowDir * pixelSpacing[1];
-  axes[1] = colDir * pixelSpacing[0];
-  axes[2] = normal * spacing;
+  axes[0] = g.rowDir * g.pixelSpacing[1];
+  axes[1] = g.colDir * g.pixelSpacing[0];
+  axes[2] = g.normal * g.spacing;
   if (report)
     for (int a = 0; a < 3; ++a) report->storedAxes[size_t(a)] = patientDirection(PatientFrame::LPS, axes[a]);
   try {
-    Volume vol =
-        volumeFromGrid(std::move(samples), glm::ivec3(columns, rows, depth), axes, slices.front().position);
+    Volume vol = volumeFromGrid(std::move(pixels.samples), glm::ivec3(g.columns, g.rows, depth), axes,
+                                g.slices.front().position);
     if (progress) progress(1.0);
     return vol;
   } catch (const std::runtime_error& e) {
