@@ -6,7 +6,7 @@ include(GoogleTest)
 # The one baseline-image comparison every suite uses (tests/support/baseline_compare.h).
 add_library(corridor_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/baseline_compare.cpp)
 target_include_directories(corridor_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(corridor_test_support PUBLIC corridor_renderer corridor_io PRIVATE corridor_warnings)
+target_link_libraries(corridor_test_support PUBLIC corridor_renderer corridor_io GTest::gtest PRIVATE corridor_warnings)
 include(${CMAKE_CURRENT_SOURCE_DIR}/renderer_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/private_headers.cmake)  # a private header from app/ or ui/ fails

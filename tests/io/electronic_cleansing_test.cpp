@@ -406,9 +406,7 @@ TEST_F(ElectronicCleansing, SubmergedPolypScreenshotBaselines) {
     Image img;
     FrameStats stats;
     ASSERT_TRUE(r.render(cam, s, img, stats));
-    const test::BaselineResult res =
-        test::compareWithBaseline(img, std::string(CORRIDOR_IO_BASELINES) + "/" + name + ".png");
-    EXPECT_TRUE(res.passed) << res.message;
+    EXPECT_MATCHES_BASELINE(img, std::string(CORRIDOR_IO_BASELINES) + "/" + name + ".png");
   }
 }
 

@@ -35,14 +35,8 @@ const ViewerScene& colonScene() {
 }
 
 void expectMatchesBaseline(const Rgba8Image& image, const std::string& name) {
-  test::BaselineTolerance t;
-  t.channelTolerance = 2;
-  t.maxDifferingShare = 0.002;
-  t.minPsnrDb = 40.0;
-  auto r = test::compareWithBaseline(image.rgba.data(), image.width, image.height,
-                                     std::string(CORRIDOR_READING_BASELINES) + "/" + name, t);
-  EXPECT_TRUE(r.passed) << r.message;
-  std::printf("%s\n", r.message.c_str());
+  EXPECT_MATCHES_BASELINE(image, std::string(CORRIDOR_READING_BASELINES) + "/" + name,
+                          test::screenshotTolerance());
 }
 
 RunOptions window(const std::string& script = "") {

@@ -84,15 +84,8 @@ TEST(ReadingScreenshot, TranslucencyViewColoursThePolypAsSoftTissue) {
   const size_t viewPixels = size_t(area.width) * size_t(area.height);
   EXPECT_GT(differing, viewPixels / 20);
   EXPECT_LT(differing, viewPixels * 3 / 4);
-  test::BaselineTolerance t;
-  t.channelTolerance = 2;
-  t.maxDifferingShare = 0.002;
-  t.minPsnrDb = 40.0;
-  auto r =
-      test::compareWithBaseline(image.rgba.data(), image.width, image.height,
-                                std::string(CORRIDOR_READING_BASELINES) + "/reading_translucency.png", t);
-  EXPECT_TRUE(r.passed) << r.message;
-  std::printf("%s\n", r.message.c_str());
+  EXPECT_MATCHES_BASELINE(image, std::string(CORRIDOR_READING_BASELINES) + "/reading_translucency.png",
+                          test::screenshotTolerance());
 }
 
 TEST(ReadingScreenshot, TranslucencyTurnsOffAgainOnTheSamePicture) {

@@ -24,9 +24,7 @@ class RenderBaseline : public ::testing::Test {
     r.setTransferFunction(TransferFunction::colonoscopyPreset());
     Image img = renderWith(r, cam, mode, 128, 112);
     // Default tolerance: no pixel may differ by more than 2/255 (the renderer is deterministic).
-    BaselineResult res =
-        compareWithBaseline(img, std::string(CORRIDOR_RENDER_BASELINES) + "/" + name + ".png");
-    EXPECT_TRUE(res.passed) << res.message;
+    EXPECT_MATCHES_BASELINE(img, std::string(CORRIDOR_RENDER_BASELINES) + "/" + name + ".png");
   }
   static ColonPhantom* phantom_;
 };

@@ -8,7 +8,13 @@
 // red, others a dimmed grey copy of the baseline) are written to failureDir and their paths printed in
 // the message. With CORRIDOR_UPDATE_BASELINES=1 in the environment the baseline is (re)written from the
 // actual image instead and the comparison passes.
+//
+// Image tests check with EXPECT_MATCHES_BASELINE(picture, baselinePath[, tolerance]): `picture` is
+// anything with width, height and rgba (the renderer's Image, io's Rgba8Image).
+#include <gtest/gtest.h>
+
 #include <cstdint>
+#include <cstdio>
 #include <string>
 
 #include "renderer/image.h"
@@ -42,4 +48,31 @@ inline BaselineResult compareWithBaseline(const Image& image, const std::string&
                              failureDir);
 }
 
+// Window screenshots (the viewer and reading layouts drawn through OSMesa): the renderer and Mesa's
+// llvmpipe are deterministic, so any real change shows far above it; it only absorbs last-bit rounding
+// between Mesa builds.
+inline BaselineTolerance screenshotTolerance() {
+  BaselineTolerance t;
+  t.channelTolerance = 2;
+  t.maxDifferingShare = 0.002;
+  t.minPsnrDb = 40.0;
+  return t;
+}
+
+// The comparison as a gtest assertion result; its one-line message is printed to the test log either
+// way (differing share and PSNR on success; the actual and diff PNGs on failure).
+template <class Picture>
+::testing::AssertionResult matchesBaseline(const Picture& picture, const std::string& baselinePath,
+                                           const BaselineTolerance& tolerance = {}) {
+  const BaselineResult r =
+      compareWithBaseline(picture.rgba.data(), picture.width, picture.height, baselinePath, tolerance);
+  std::printf("%s\n", r.message.c_str());
+  if (r.passed) return ::testing::AssertionSuccess() << r.message;
+  return ::testing::AssertionFailure() << r.message;
+}
+
 }  // namespace corridor::test
+
+// EXPECT_MATCHES_BASELINE(picture, baselinePath[, tolerance]): the one baseline check of every image test.
+#define EXPECT_MATCHES_BASELINE(picture, ...) \
+  EXPECT_TRUE(::corridor::test::matchesBaseline(picture, __VA_ARGS__))

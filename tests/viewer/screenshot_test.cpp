@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <cstdlib>
 #include <glm/geometric.hpp>
 #include <memory>
@@ -30,22 +31,9 @@ const ViewerScene& colonScene() {
   return scene;
 }
 
-// Same tolerance for every screenshot: the renderer and Mesa's llvmpipe are deterministic, so any
-// real change shows up far above it; it only absorbs last-bit rounding between Mesa builds.
-test::BaselineTolerance screenshotTolerance() {
-  test::BaselineTolerance t;
-  t.channelTolerance = 2;
-  t.maxDifferingShare = 0.002;
-  t.minPsnrDb = 40.0;
-  return t;
-}
-
 void expectMatchesBaseline(const Rgba8Image& image, const std::string& name) {
-  auto r =
-      test::compareWithBaseline(image.rgba.data(), image.width, image.height,
-                                std::string(CORRIDOR_VIEWER_BASELINES) + "/" + name, screenshotTolerance());
-  EXPECT_TRUE(r.passed) << r.message;
-  std::printf("%s\n", r.message.c_str());
+  EXPECT_MATCHES_BASELINE(image, std::string(CORRIDOR_VIEWER_BASELINES) + "/" + name,
+                          test::screenshotTolerance());
 }
 
 struct Shot {
@@ -365,10 +353,14 @@ TEST(ViewerScreenshot, CachedPanelMatchesThePanelDrawnDirectly) {
 namespace corridor::ui {
 namespace {
 
-// While a progressive still is being cast on the real clock, the window presents its tiles at most
-// once per stillTilePresentIntervalS (the first tiles 0.1 s after the last present) and nothing in
-// between, not even the label's tile count or the key that stopped the flight: each present's CPU is
-// taken from the tiles being cast. The complete still is presented at once.
+// While a progressive still is being cast, the window presents its tiles at most once per
+// stillTilePresentIntervalS (the first tiles 0.1 s after the last present) and nothing in between, not
+// even the label's tile count or the key that stopped the flight: each present's CPU is taken from the
+// tiles being cast. The complete still is presented at once. The viewer runs on an injected clock that
+// advances kClockStepS per UI frame while the loop sleeps 5 ms of real time between frames: the viewer
+// sees the still cast at least ten times slower than it is, so on any machine the cast spans several
+// present intervals and the test always checks them (a real-clock run skipped when the still took
+// under 0.2 s).
 TEST(ViewerStill, TilesArePresentedAtMostOncePerIntervalWhileTheStillIsCast) {
   const int w = 1024, h = 768;
   ViewerConfig config;
@@ -381,8 +373,13 @@ TEST(ViewerStill, TilesArePresentedAtMostOncePerIntervalWhileTheStillIsCast) {
   ViewerApp app(colonScene(), config);
   OffscreenContext context(w, h);
   FramePresenter presenter(OffscreenContext::procLookup());
+  constexpr double kClockStepS = 0.05;  // viewer seconds per UI frame (each at least 5 ms of real time)
+  int framesRun = 0;
+  auto now = [&] { return framesRun * kClockStepS; };
   const auto start = std::chrono::steady_clock::now();
-  auto now = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  auto realS = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   auto press = [&](int key) {
     InputEvent e;
     e.type = EventType::KeyDown;
@@ -416,6 +413,7 @@ TEST(ViewerStill, TilesArePresentedAtMostOncePerIntervalWhileTheStillIsCast) {
       lastPresentS = t;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ++framesRun;
   };
   while (now() < 0.3) step();  // the first picture (and part of a still)
   press(keys::Space);
@@ -425,10 +423,17 @@ TEST(ViewerStill, TilesArePresentedAtMostOncePerIntervalWhileTheStillIsCast) {
   tilePresentGapsS.clear();  // only this still's presents (the first picture's still came before)
   firstTileGap = true;
   firstTileGapS = -1;
-  while (app.report().stopToSharpS.empty() && now() < 60.0) step();
-  ASSERT_EQ(app.report().stopToSharpS.size(), 1u) << "the still did not complete";
+  while (app.report().stopToSharpS.empty() && realS() < 120.0) step();
+  ASSERT_EQ(app.report().stopToSharpS.size(), 1u) << "the still did not complete in 120 s";
   const double castS = app.report().stillRequestToSharpS.front();
-  if (castS < 0.2) GTEST_SKIP() << "the still took only " << castS << " s: no tiles to present";
+  // Four UI frames at least (20 ms of real time: 1024x768 cast on one thread in basic mode takes longer
+  // on any machine), so the first tiles are due before the still completes.
+  ASSERT_GE(castS, 4 * kClockStepS - 1e-9) << "the still took only " << castS / kClockStepS << " UI frames";
+  std::printf(
+      "still cast over %.2f s of the viewer's clock (whole run %.2f s real): first tiles %.2f s after a "
+      "present, "
+      "%zu tile presents after them\n",
+      castS, realS(), firstTileGapS, tilePresentGapsS.size());
   EXPECT_GE(firstTileGapS, 0.1 - 1e-9) << "the first tiles came " << firstTileGapS << " s after a present";
   for (double gap : tilePresentGapsS)
     EXPECT_GE(gap, 0.25 - 1e-9) << "tiles presented again after " << gap << " s";
