@@ -24,5 +24,10 @@ CLI::Validator finiteIn(double lo, double hi);
 CLI::Validator finiteCoordinate();
 // Worker thread count: 0 (all hardware threads) .. kMaxThreads.
 CLI::Validator threadCount();
+// A size "WxH" (parts 2) or "WxHxD" (parts 3): whole numbers in 1..maxEach joined by 'x', e.g.
+// "value 'nanx3' is not WxH: 2 whole numbers in 1..8192 joined by 'x'" (CLI11 puts the flag in front).
+CLI::Validator sizeFields(size_t parts, int maxEach);
+// A spacing "SXxSYxSZ" (parts 3): finite numbers in (0, maxEach] mm joined by 'x'.
+CLI::Validator spacingFields(size_t parts, double maxEach);
 
 }  // namespace corridor::app

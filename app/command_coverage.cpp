@@ -111,7 +111,8 @@ void addCoverageCommand(CLI::App& app) {
   cmd->add_flag("--both-directions", o->bothDirections,
                 "Fly to the end and back (seen_pct_forward is the first leg)");
   cmd->add_option("--fov", o->fovDeg, "Vertical field of view, degrees")->check(finiteIn(1.0, 179.0));
-  cmd->add_option("--size", o->size, "Frame size WxH (first hits are counted per pixel)");
+  cmd->add_option("--size", o->size, "Frame size WxH (first hits are counted per pixel)")
+      ->check(sizeFields(2, 2048));
   cmd->add_option("--frame-spacing", o->frameSpacingMm, "mm of travel between frames")
       ->check(finiteIn(0.1, 50.0));
   cmd->add_option("--max-angle", o->maxAngleDeg,

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "app/cli_validators.h"
 #include "app/commands.h"
 #include "app/scene.h"
 #include "io/path_file.h"
@@ -49,11 +50,12 @@ void addPhantomCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("phantom", "Write a built-in synthetic volume and its centerline");
   cmd->add_option("kind", o->kind, "Phantom kind")->required()->check(CLI::IsMember({"colon"}));
   cmd->add_option("-o,--output", o->output, "Output volume (.mha)")->required();
-  cmd->add_option("--dims", o->dims, "Size WxHxD (without --spacing the extent stays 175x105x200 mm)");
-  cmd->add_option(
-      "--spacing", o->spacing,
+  cmd->add_option("--dims", o->dims, "Size WxHxD (without --spacing the extent stays 175x105x200 mm)")
+      ->check(sizeFields(3, 1024));
+  const char* spacingHelp =
       "CT geometry: voxel spacing SXxSYxSZ mm (e.g. 0.65x0.65x1.0); the field of view is dims x spacing, "
-      "with an abdomen, the table and air around it");
+      "with an abdomen, the table and air around it";
+  cmd->add_option("--spacing", o->spacing, spacingHelp)->check(spacingFields(3, 100.0));
   cmd->add_flag("--no-gas-pocket", o->noGasPocket, "Leave out the second, separate gas segment");
   cmd->add_flag("--compress", o->compress,
                 "zlib-compress the .mha payload (about half the size here, read about 5x slower)");

@@ -57,7 +57,7 @@ struct ViewerCommandOptions {
 void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
   addSceneOptions(cmd, o.scene);
   addViewOptions(cmd, o.view);
-  cmd.add_option("--window", o.window, "Window size WxH in pixels");
+  cmd.add_option("--window", o.window, "Window size WxH in pixels")->check(sizeFields(2, 8192));
   cmd.add_option("--render-scale", o.renderScale,
                  "Still frame size as a fraction of the window (--size overrides)")
       ->check(finiteIn(0.05, 2.0));

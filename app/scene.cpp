@@ -26,7 +26,8 @@ void addSceneOptions(CLI::App& cmd, SceneOptions& o, bool volumeRequired) {
                  ->check(CLI::IsMember({"colon"}));
   vol->excludes(ph);
   if (volumeRequired) cmd.require_option(1, 0);
-  cmd.add_option("--dims", o.phantomDims, "Phantom size WxHxD (extent stays 175x105x200 mm)");
+  cmd.add_option("--dims", o.phantomDims, "Phantom size WxHxD (extent stays 175x105x200 mm)")
+      ->check(sizeFields(3, 1024));
   cmd.add_option("--seed", o.seed, "Phantom noise seed");
   cmd.add_option("--tf", o.tfPath, "Transfer function file: lines of 'HU opacity r g b'");
   cmd.add_option("--path", o.pathFile,
@@ -58,7 +59,7 @@ void addViewOptions(CLI::App& cmd, ViewOptions& v) {
       cmd.add_option("--parallel", v.parallelWidthMm, "Parallel projection with this view width in mm")
           ->check(finiteIn(1e-3, 1e5));
   fov->excludes(par);
-  cmd.add_option("--size", v.size, "Image size WxH");
+  cmd.add_option("--size", v.size, "Image size WxH")->check(sizeFields(2, 8192));
   cmd.add_option("--step", v.stepMm, "Ray step in mm (default: half the smallest voxel spacing)")
       ->check(finiteIn(0.0, 1e4));
   cmd.add_option("--shade", v.shade, "Gradient shading on|off")->check(CLI::IsMember({"on", "off"}));

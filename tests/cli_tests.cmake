@@ -40,7 +40,7 @@ add_test(NAME cli.flythrough COMMAND sh -c "\"$0\" \"$@\" && echo 'flythrough ex
   --phantom colon --dims 64x40x52 --frames 3 --size 48x48 -o ${CLI_OUT}/flythrough)
 set_tests_properties(cli.flythrough PROPERTIES LABELS "cli"
   PASS_REGULAR_EXPRESSION "frame_0000.png: [0-9.]+ ms[^\n]*${FLIGHT_ARC}.*frame_0002.png: .*flythrough exit 0")
-corridor_cli_test(cli.bad_size 2 "corridor: error: size '0x10': " render --phantom colon --dims 64x40x52 --size 0x10
+corridor_cli_test(cli.bad_size 2 "corridor: error: --size: value '0x10' is not WxH: " render --phantom colon --dims 64x40x52 --size 0x10
   -o ${CLI_OUT}/x.png)
 corridor_cli_test(cli.bad_tf 2 "corridor: error: [^\n]*missing_tf.txt: cannot open" render --phantom colon
   --dims 64x40x52 --tf ${CLI_OUT}/missing_tf.txt -o ${CLI_OUT}/x.png)

@@ -171,6 +171,16 @@ check --spacing "not a finite number" centerline "$dir/missing.mha" --spacing in
 check --seed "not a finite number" centerline "$dir/missing.mha" --seed nan,0,0 -o "$dir/p.txt"
 check --enlargements "not a finite number" report "${phantom[@]}" --enlargements 1,nan
 check --dims "voxels" render --phantom colon --dims 1024x1024x1024 "${view[@]}" -o "$dir/x.png"
+# Sizes and spacings name their flag (issue 26): NaN, zero, too few or too many fields, trailing 'x'.
+check "--size: value 'nanx3'" "is not WxH" render "${phantom[@]}" "${view[@]}" --size nanx3 -o "$dir/x.png"
+check "--size: value '0x3'" "is not WxH" render "${phantom[@]}" "${view[@]}" --size 0x3 -o "$dir/x.png"
+check "--size: value '16x16x16'" "is not WxH" render "${phantom[@]}" "${view[@]}" --size 16x16x16 -o "$dir/x.png"
+check "--size: value '10x'" "is not WxH" coverage "${phantom[@]}" --size 10x
+check "--window: value 'nanx3'" "is not WxH" screenshot "${phantom[@]}" --window nanx3 --grab "$dir/x.png"
+check "--dims: value '48x32'" "is not WxHxD" render --phantom colon --dims 48x32 "${view[@]}" -o "$dir/x.png"
+check "--dims: value 'nanx3x3'" "is not WxHxD" phantom colon --dims nanx3x3 -o "$dir/p.mha"
+check "--spacing: value 'nanx1x1'" "is not SXxSYxSZ" phantom colon --spacing nanx1x1 -o "$dir/p.mha"
+check "--spacing: value '1x1x0'" "is not SXxSYxSZ" phantom colon --spacing 1x1x0 -o "$dir/p.mha"
 
 # 2. DICOM pixel module checked before GDCM sees a slice.
 check s0.dcm "BitsAllocated 1 " render "$dir/dcm_bits1" "${view[@]}" -o "$dir/x.png"

@@ -19,7 +19,7 @@ if(TARGET corridor)
   add_test(NAME reading.cli_coverage_bad_size COMMAND sh -c "\"$0\" \"$@\" 2>&1; echo \"corridor exit $?\"" ${CORRIDOR_EXE}
     coverage --phantom colon --dims 64x40x52 --size 0x4)
   set_tests_properties(reading.cli_coverage_bad_size PROPERTIES LABELS "reading;cli"
-    PASS_REGULAR_EXPRESSION "^corridor: error: size '0x4': [^\n]*\ncorridor exit 2\n$")
+    PASS_REGULAR_EXPRESSION "^corridor: error: --size: value '0x4' is not WxH: [^\n]*\ncorridor exit 2\n$")
   # --segment N flies the N-th gas segment as `corridor segments` lists them (the phantom has two: the
   # colon and a separate pocket); a number it does not have is one error line and exit 2.
   corridor_cli_test(reading.cli_coverage_segment 0
