@@ -1,5 +1,6 @@
 # libFuzzer targets: the parsers the project writes itself (transfer function, path file, volume
-# headers), the whole volume loader on in-memory files of each format, and the command-line parser.
+# headers), the whole volume loader on in-memory files of each format, the command-line parser and the
+# reading-session reader.
 # Built with clang and -DCORRIDOR_FUZZ=ON; scripts/ci-fuzz.sh runs each for a bounded time.
 set(CORRIDOR_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined,float-cast-overflow -fno-omit-frame-pointer
   -fno-sanitize-recover=undefined,float-cast-overflow)
@@ -37,3 +38,10 @@ vtk_module_autoinit(TARGETS fuzz_load_volume MODULES ${VTK_LIBRARIES})
 corridor_fuzz_target(fuzz_command_line fuzz_command_line.cpp ${PROJECT_SOURCE_DIR}/app/cli_validators.cpp
   ${PROJECT_SOURCE_DIR}/app/command_line.cpp)
 target_link_libraries(fuzz_command_line PRIVATE corridor_app_core_internals corridor_app_core)
+
+# Reading sessions (JSON): the session reader and the small text reader and writer it uses instrumented.
+corridor_fuzz_target(fuzz_session_file fuzz_session_file.cpp ${PROJECT_SOURCE_DIR}/ui/reading/session_file.cpp
+  ${PROJECT_SOURCE_DIR}/io/text_file.cpp ${PROJECT_SOURCE_DIR}/io/durable_file.cpp
+  ${PROJECT_SOURCE_DIR}/renderer/transfer_function.cpp)
+target_link_libraries(fuzz_session_file PRIVATE corridor_reading_internals corridor_io_internals
+  corridor_renderer_internals nlohmann_json::nlohmann_json TBB::tbb)

@@ -4,18 +4,19 @@
 # landed rather than exploring anew), starting from the seed corpus in fuzz/corpus/. Fails on the first crash, leak, UB
 # report, timeout or allocation over the RSS limit; the crashing input is left in $BUILD/crashes/.
 # Targets: the transfer-function, path and volume-header parsers, the whole volume loader on
-# in-memory files of every format (DICOM through a temporary directory), and the command line.
+# in-memory files of every format (DICOM through a temporary directory), the command line, and reading
+# sessions (JSON).
 # The targets build in the sanitizer stage's directory (scripts/configure-asan.sh), so the libraries
 # they link (renderer, io, app core; ASan + UBSan instrumented) are the ones that stage already built.
 # Each fuzzer is one process on one core: JOBS of them run at once, each with its own time budget.
 # Usage: scripts/ci-fuzz.sh [seconds-per-target (default 25)]
-#   env: BUILD (default build-sanitize), JOBS (2), FUZZ_TARGETS (space-separated subset; default all five)
+#   env: BUILD (default build-sanitize), JOBS (2), FUZZ_TARGETS (space-separated subset; default all six)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 SECONDS_EACH=${1:-25}
 BUILD=${BUILD:-$ROOT/build-sanitize}
 JOBS=${JOBS:-2}
-read -r -a TARGETS <<< "${FUZZ_TARGETS:-fuzz_transfer_function fuzz_path_file fuzz_volume_header fuzz_load_volume fuzz_command_line}"
+read -r -a TARGETS <<< "${FUZZ_TARGETS:-fuzz_transfer_function fuzz_path_file fuzz_volume_header fuzz_load_volume fuzz_command_line fuzz_session_file}"
 start=$SECONDS
 "$ROOT/scripts/configure-asan.sh" "$BUILD"
 ninja -C "$BUILD" -j "$JOBS" "${TARGETS[@]}"
