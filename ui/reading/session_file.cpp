@@ -16,7 +16,7 @@
 #include <stdexcept>
 
 #include "io/lumen/colon_segments.h"
-#include "renderer/text_file.h"
+#include "io/text_file.h"
 
 namespace corridor::reading {
 namespace {
