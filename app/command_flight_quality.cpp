@@ -14,6 +14,7 @@
 #include "app/cli_validators.h"
 #include "app/commands.h"
 #include "app/scene.h"
+#include "io/median.h"
 #include "renderer/image_metrics.h"
 #include "renderer/refined_frame.h"
 #include "ui/flight_quality.h"
@@ -45,12 +46,6 @@ std::vector<double> parseNumbers(const std::string& text, const std::string& fla
 glm::dvec3 vec3Of(const nlohmann::json& j, const std::string& key) {
   const nlohmann::json& v = j.at(key);
   return {v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<double>()};
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "io/median.h"
 #include "renderer/image_metrics.h"
 #include "renderer/renderer.h"
 
@@ -29,9 +30,6 @@ ViewComparison compareMethods(Renderer& renderer, const Camera& camera, const Re
                               const std::vector<Method>& methods);
 
 double percentile(std::vector<double> values, double p);
-inline double median(const std::vector<double>& values) {
-  return percentile(values, 0.5);
-}
 
 // "Intel(R) Xeon(R) ..., 2 threads" from /proc/cpuinfo and the thread count used.
 std::string machineDescription(int threads);

@@ -30,7 +30,8 @@ set(CORRIDOR_VOLUME_LOADER_SOURCES ${CORRIDOR_VOLUME_LOADER_PATHS} CACHE INTERNA
 add_library(corridor_io STATIC path_file.cpp png_image.cpp ${CORRIDOR_VOLUME_LOADER_SOURCES})
 # Private: the readers' internals (volume_file.h, volume_readers.h, voxel_payload.h, hu_conversion.h,
 # vtk_volume_image.h, ...).
-corridor_headers(corridor_io PUBLIC io/dicom_series.h io/durable_file.h io/path_file.h io/png_image.h io/volume_io.h)
+corridor_headers(corridor_io PUBLIC io/dicom_series.h io/durable_file.h io/path_file.h io/png_image.h io/volume_io.h
+  io/median.h)
 target_link_libraries(corridor_io PUBLIC corridor_renderer corridor_volume_header
   PRIVATE ${VTK_LIBRARIES} ${GDCM_CORE_LIBRARIES} ZLIB::ZLIB PkgConfig::LIBDEFLATE TBB::tbb PkgConfig::STB corridor_warnings)
 target_include_directories(corridor_io SYSTEM PRIVATE ${GDCM_INCLUDE_DIR})
@@ -43,3 +44,6 @@ add_library(corridor_vtk_reference STATIC vtk_reference_caster.cpp)
 corridor_headers(corridor_vtk_reference PUBLIC io/vtk_reference_caster.h)  # and io/vtk_volume_image.h privately
 target_link_libraries(corridor_vtk_reference PUBLIC corridor_renderer PRIVATE ${VTK_LIBRARIES} corridor_warnings)
 vtk_module_autoinit(TARGETS corridor_vtk_reference MODULES ${VTK_LIBRARIES})
+
+# The median every report and benchmark shares (io/median.h).
+target_sources(corridor_io PRIVATE median.cpp)

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <sstream>
 
+#include "io/median.h"
+
 namespace corridor::ui {
 
 namespace {
@@ -47,13 +49,6 @@ std::string quoted(const std::string& text) {
 
 }  // namespace
 
-double medianOf(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
 double maxOf(const std::vector<double>& values) {
   return values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
 }
@@ -75,33 +70,32 @@ std::string ViewerReport::summary() const {
   out << "flying: " << flyingPicturesPerS() << " new pictures/s, UI " << flyingUiFps() << " fps ("
       << flyingFrameS.size() << " frames over " << flyingS << " s, slowest " << 1000.0 * maxOf(flyingFrameS)
       << " ms; " << (flyingS > 0 ? flyingPresents / flyingS : 0.0) << " presented/s), median preview scale "
-      << std::setprecision(2) << medianOf(flyingScales) << std::setprecision(1) << "\n";
-  out << "flying picture (medians): interval " << medianOf(flyingIntervalMs) << " ms = render "
-      << medianOf(flyingRenderMs) << " ms + worker idle " << medianOf(flyingWorkerIdleMs)
-      << " ms (+ UI pickup " << medianOf(flyingPickupMs) << " ms); request age at start "
-      << medianOf(flyingRequestWaitMs) << " ms; window draw + swap " << medianOf(flyingPresentMs)
-      << " ms (UI thread CPU " << medianOf(flyingPresentCpuMs) << " ms)\n";
-  out << "flying render (medians): worker thread CPU " << medianOf(flyingWorkerCpuMs) << " ms of "
-      << medianOf(flyingRenderMs) << " ms; " << medianOf(flyingSamplesPerRay) << " samples per ray\n";
+      << std::setprecision(2) << median(flyingScales) << std::setprecision(1) << "\n";
+  out << "flying picture (medians): interval " << median(flyingIntervalMs) << " ms = render "
+      << median(flyingRenderMs) << " ms + worker idle " << median(flyingWorkerIdleMs) << " ms (+ UI pickup "
+      << median(flyingPickupMs) << " ms); request age at start " << median(flyingRequestWaitMs)
+      << " ms; window draw + swap " << median(flyingPresentMs) << " ms (UI thread CPU "
+      << median(flyingPresentCpuMs) << " ms)\n";
+  out << "flying render (medians): worker thread CPU " << median(flyingWorkerCpuMs) << " ms of "
+      << median(flyingRenderMs) << " ms; " << median(flyingSamplesPerRay) << " samples per ray\n";
   if (!flyingPsnrDb.empty())
-    out << "flying quality: PSNR " << medianOf(flyingPsnrDb) << " dB median, "
+    out << "flying quality: PSNR " << median(flyingPsnrDb) << " dB median, "
         << *std::min_element(flyingPsnrDb.begin(), flyingPsnrDb.end()) << " dB min over "
         << flyingPsnrDb.size()
         << " pictures as shown, against the exact frame of the same pose at the view's size\n";
-  out << "still: camera stopped -> complete full-resolution frame on screen "
-      << 1000.0 * medianOf(stopToSharpS) << " ms median, " << 1000.0 * maxOf(stopToSharpS) << " ms max over "
-      << stopToSharpS.size() << " stops (" << stopsLeftUnsharp << " more left before sharp); "
+  out << "still: camera stopped -> complete full-resolution frame on screen " << 1000.0 * median(stopToSharpS)
+      << " ms median, " << 1000.0 * maxOf(stopToSharpS) << " ms max over " << stopToSharpS.size()
+      << " stops (" << stopsLeftUnsharp << " more left before sharp); "
       << (stillUpdateS > 0 ? stillPictures / stillUpdateS : 0.0) << " screen updates/s while it renders\n";
-  out << "still (medians): requested (Auto delay over) -> complete "
-      << 1000.0 * medianOf(stillRequestToSharpS) << " ms; stop -> first tiles on screen "
-      << 1000.0 * medianOf(stopToFirstTilesS) << " ms\n";
+  out << "still (medians): requested (Auto delay over) -> complete " << 1000.0 * median(stillRequestToSharpS)
+      << " ms; stop -> first tiles on screen " << 1000.0 * median(stopToFirstTilesS) << " ms\n";
   if (!stillRenderMs.empty())
-    out << "still cost (medians): render " << medianOf(stillRenderMs) << " ms (worker thread CPU "
-        << medianOf(stillWorkerCpuMs) << " ms), waited to start " << medianOf(stillStartWaitMs)
-        << " ms, to be taken " << medianOf(stillPickupMs) << " ms; CPU from request to sharp: render threads "
-        << medianOf(stillRenderThreadsCpuMs) << " ms (waited for a core " << medianOf(stillRenderWaitMs)
-        << " ms), llvmpipe " << medianOf(stillLlvmpipeCpuMs) << " ms, UI thread " << medianOf(stillUiCpuMs)
-        << " ms; " << medianOf(stillPresents) << " presents (UI thread CPU " << medianOf(stillPresentCpuMs)
+    out << "still cost (medians): render " << median(stillRenderMs) << " ms (worker thread CPU "
+        << median(stillWorkerCpuMs) << " ms), waited to start " << median(stillStartWaitMs)
+        << " ms, to be taken " << median(stillPickupMs) << " ms; CPU from request to sharp: render threads "
+        << median(stillRenderThreadsCpuMs) << " ms (waited for a core " << median(stillRenderWaitMs)
+        << " ms), llvmpipe " << median(stillLlvmpipeCpuMs) << " ms, UI thread " << median(stillUiCpuMs)
+        << " ms; " << median(stillPresents) << " presents (UI thread CPU " << median(stillPresentCpuMs)
         << " ms each)\n";
   for (const StillView& v : stillViews) {
     out << "still view: --camera " << v.position[0] << "," << v.position[1] << "," << v.position[2]
@@ -114,7 +108,7 @@ std::string ViewerReport::summary() const {
   out << "idle: " << (idleS > 0 ? idleFrames / idleS : 0.0) << " UI frames/s while nothing changed ("
       << idleFrames << " frames over " << idleS << " s)\n";
   for (const auto& [key, ms] : renderMs)
-    out << "render " << key << ": " << medianOf(ms) << " ms median over " << ms.size() << " frames\n";
+    out << "render " << key << ": " << median(ms) << " ms median over " << ms.size() << " frames\n";
   if (!loadingFrameS.empty())
     out << "UI fps while loading: " << fpsOf(loadingFrameS) << " (" << loadingFrameS.size()
         << " frames, slowest " << 1000.0 * maxOf(loadingFrameS) << " ms)\n";
@@ -131,27 +125,27 @@ std::string ViewerReport::json() const {
   std::ostringstream out;
   out << "{\n  \"flying\": {\"pictures_per_s\": " << number(flyingPicturesPerS())
       << ", \"ui_fps\": " << number(flyingUiFps())
-      << ", \"preview_scale_median\": " << (flyingScales.empty() ? "null" : number(medianOf(flyingScales)))
+      << ", \"preview_scale_median\": " << (flyingScales.empty() ? "null" : number(median(flyingScales)))
       << ", \"frames\": " << flyingFrameS.size()
       << ", \"presents_per_s\": " << number(sum(flyingFrameS) > 0 ? flyingPresents / sum(flyingFrameS) : 0.0)
       << ", \"rendered_per_s\": " << number(sum(flyingFrameS) > 0 ? flyingRendered / sum(flyingFrameS) : 0.0)
       << ", \"pictures\": " << flyingPictures << ", \"seconds\": " << number(sum(flyingFrameS))
-      << ", \"interval_ms_median\": " << number(medianOf(flyingIntervalMs))
-      << ", \"render_ms_median\": " << number(medianOf(flyingRenderMs))
-      << ", \"worker_idle_ms_median\": " << number(medianOf(flyingWorkerIdleMs))
-      << ", \"pickup_ms_median\": " << number(medianOf(flyingPickupMs))
-      << ", \"request_age_ms_median\": " << number(medianOf(flyingRequestWaitMs))
-      << ", \"present_ms_median\": " << number(medianOf(flyingPresentMs))
-      << ", \"present_cpu_ms_median\": " << number(medianOf(flyingPresentCpuMs))
-      << ", \"render_worker_cpu_ms_median\": " << number(medianOf(flyingWorkerCpuMs))
-      << ", \"samples_per_ray_median\": " << number(medianOf(flyingSamplesPerRay))
+      << ", \"interval_ms_median\": " << number(median(flyingIntervalMs))
+      << ", \"render_ms_median\": " << number(median(flyingRenderMs))
+      << ", \"worker_idle_ms_median\": " << number(median(flyingWorkerIdleMs))
+      << ", \"pickup_ms_median\": " << number(median(flyingPickupMs))
+      << ", \"request_age_ms_median\": " << number(median(flyingRequestWaitMs))
+      << ", \"present_ms_median\": " << number(median(flyingPresentMs))
+      << ", \"present_cpu_ms_median\": " << number(median(flyingPresentCpuMs))
+      << ", \"render_worker_cpu_ms_median\": " << number(median(flyingWorkerCpuMs))
+      << ", \"samples_per_ray_median\": " << number(median(flyingSamplesPerRay))
       << ", \"ui_frame_ms_max\": " << (flyingFrameS.empty() ? "null" : number(1000.0 * maxOf(flyingFrameS)))
-      << ", \"psnr_db_median\": " << (flyingPsnrDb.empty() ? "null" : number(medianOf(flyingPsnrDb)))
+      << ", \"psnr_db_median\": " << (flyingPsnrDb.empty() ? "null" : number(median(flyingPsnrDb)))
       << ", \"psnr_db_min\": "
       << (flyingPsnrDb.empty() ? "null" : number(*std::min_element(flyingPsnrDb.begin(), flyingPsnrDb.end())))
       << ", \"psnr_pictures_scored\": " << flyingPsnrDb.size() << "},\n";
   out << "  \"still\": {\"stop_to_sharp_ms_median\": "
-      << (stopToSharpS.empty() ? "null" : number(1000.0 * medianOf(stopToSharpS)))
+      << (stopToSharpS.empty() ? "null" : number(1000.0 * median(stopToSharpS)))
       << ", \"stop_to_sharp_ms_max\": "
       << (stopToSharpS.empty() ? "null" : number(1000.0 * maxOf(stopToSharpS)))
       << ", \"stops\": " << stopToSharpS.size() << ", \"stops_left_unsharp\": " << stopsLeftUnsharp
@@ -159,11 +153,11 @@ std::string ViewerReport::json() const {
       << ", \"ui_fps_while_exact_renders\": " << number(fpsOf(exactBusyFrameS)) << ", \"ui_frame_ms_max\": "
       << (exactBusyFrameS.empty() ? "null" : number(1000.0 * maxOf(exactBusyFrameS)))
       << ", \"request_to_sharp_ms_median\": "
-      << (stillRequestToSharpS.empty() ? "null" : number(1000.0 * medianOf(stillRequestToSharpS)))
+      << (stillRequestToSharpS.empty() ? "null" : number(1000.0 * median(stillRequestToSharpS)))
       << ", \"first_tiles_ms_median\": "
-      << (stopToFirstTilesS.empty() ? "null" : number(1000.0 * medianOf(stopToFirstTilesS)));
+      << (stopToFirstTilesS.empty() ? "null" : number(1000.0 * median(stopToFirstTilesS)));
   auto medianOrNull = [](const std::vector<double>& v) {
-    return v.empty() ? std::string("null") : number(medianOf(v));
+    return v.empty() ? std::string("null") : number(median(v));
   };
   out << ", \"render_ms_median\": " << medianOrNull(stillRenderMs)
       << ", \"worker_cpu_ms_median\": " << medianOrNull(stillWorkerCpuMs)
@@ -189,7 +183,7 @@ std::string ViewerReport::json() const {
   out << "  \"render_ms\": {";
   bool first = true;
   for (const auto& [key, ms] : renderMs) {
-    out << (first ? "\n" : ",\n") << "    " << quoted(key) << ": {\"median\": " << number(medianOf(ms))
+    out << (first ? "\n" : ",\n") << "    " << quoted(key) << ": {\"median\": " << number(median(ms))
         << ", \"frames\": " << ms.size() << "}";
     first = false;
   }

@@ -80,7 +80,6 @@ struct ViewerReport {
   std::string json() const;     // one JSON object (see docs/viewer.md)
 };
 
-double medianOf(std::vector<double> values);  // 0 for none
 double maxOf(const std::vector<double>& values);
 
 }  // namespace corridor::ui
