@@ -15,6 +15,7 @@ corridor_headers(corridor_ui_core PUBLIC ui/auto_mode.h ui/autopilot.h ui/fly_ca
   ui/viewer_scene.h ui/viewer_keys.h ui/flight_quality.h)
 target_link_libraries(corridor_ui_core PUBLIC corridor_renderer corridor_io corridor_scene Threads::Threads
   PRIVATE corridor_warnings)
+target_link_libraries(corridor_ui_core PRIVATE nlohmann_json::nlohmann_json)  # the report's JSON
 
 # Our own build of the ImGui OpenGL3 backend: the prebuilt one in libimgui.a finds GL through GLX
 # only. This copy reads its function pointers from gl_loader (filled from glfwGetProcAddress or

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <sstream>
 
@@ -11,6 +12,9 @@
 namespace corridor::ui {
 
 namespace {
+
+// Keys in the order the report has always listed them.
+using Json = nlohmann::ordered_json;
 
 double sum(const std::vector<double>& v) {
   return std::accumulate(v.begin(), v.end(), 0.0);
@@ -21,30 +25,64 @@ double fpsOf(const std::vector<double>& frames) {
   return s > 0 ? double(frames.size()) / s : 0.0;
 }
 
-std::string number(double v, int decimals = 3) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(decimals);
-  out << v;
-  return out.str();
+// A number for the report: null when not finite (writeJson decides its decimals).
+Json number(double v) {
+  return std::isfinite(v) ? Json(v) : Json(nullptr);
 }
 
-std::string optionalNumber(const std::optional<double>& v) {
-  return v ? number(*v) : "null";
+Json optionalNumber(const std::optional<double>& v) {
+  return v ? number(*v) : Json(nullptr);
 }
 
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
+// The median, or null when there is nothing to take it of.
+Json medianOrNull(const std::vector<double>& v, double factor = 1.0) {
+  return v.empty() ? Json(nullptr) : number(factor * median(v));
+}
+
+Json maxOrNull(const std::vector<double>& v, double factor = 1.0) {
+  return v.empty() ? Json(nullptr) : number(factor * maxOf(v));
+}
+
+// Decimals of the numbers under a key: camera positions (world mm) 4, directions 6, the rest 3.
+int decimalsUnder(const std::string& key) {
+  return key == "position" ? 4 : key == "forward" || key == "up" ? 6 : 3;
+}
+
+// Writes j in the report's layout: the members of the top-level object one per line, and so the entries
+// of any object whose values are all objects (render_ms); every other object and array on one line
+// with ", " between its items; fractional numbers with a fixed count of decimals (decimalsUnder).
+// Keys and strings are nlohmann's own text (invalid UTF-8 in a path replaced, not thrown).
+void writeJson(std::ostream& out, const Json& j, int indent, int decimals) {
+  if (j.is_object()) {
+    const bool perLine =
+        !j.empty() && std::all_of(j.begin(), j.end(), [](const Json& v) { return v.is_object(); });
+    const std::string pad(size_t(indent) + 2, ' ');
+    out << '{';
+    bool first = true;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (!first) out << ',';
+      if (perLine)
+        out << '\n' << pad;
+      else if (!first)
+        out << ' ';
+      out << Json(it.key()).dump(-1, ' ', false, Json::error_handler_t::replace) << ": ";
+      writeJson(out, it.value(), indent + 2, decimalsUnder(it.key()));
+      first = false;
     }
-    out += c;
+    if (perLine) out << '\n' << std::string(size_t(indent), ' ');
+    out << '}';
+  } else if (j.is_array()) {
+    out << '[';
+    for (size_t i = 0; i < j.size(); ++i) {
+      if (i) out << ", ";
+      writeJson(out, j[i], indent + 2, decimals);
+    }
+    out << ']';
+  } else if (j.is_number_float()) {
+    out << std::fixed << std::setprecision(decimals) << j.get<double>();
+  } else {
+    out << j.dump(-1, ' ', false, Json::error_handler_t::replace);
   }
-  return out + "\"";
 }
 
 }  // namespace
@@ -114,7 +152,9 @@ std::string ViewerReport::summary() const {
         << " frames, slowest " << 1000.0 * maxOf(loadingFrameS) << " ms)\n";
   for (const std::string& line : loaderLines) out << "loader: " << line << "\n";
   auto at = [](const std::optional<double>& t) {
-    return t ? number(*t, 2) + " s" : std::string("not reached");
+    std::ostringstream text;
+    text << std::fixed << std::setprecision(2) << t.value_or(0) << " s";
+    return t ? text.str() : std::string("not reached");
   };
   out << "open (UI clock): volume read " << at(readDoneAtS) << ", first image " << at(firstImageAtS)
       << ", autopilot flying " << at(autopilotAtS) << "\n";
@@ -122,78 +162,95 @@ std::string ViewerReport::summary() const {
 }
 
 std::string ViewerReport::json() const {
-  std::ostringstream out;
-  out << "{\n  \"flying\": {\"pictures_per_s\": " << number(flyingPicturesPerS())
-      << ", \"ui_fps\": " << number(flyingUiFps())
-      << ", \"preview_scale_median\": " << (flyingScales.empty() ? "null" : number(median(flyingScales)))
-      << ", \"frames\": " << flyingFrameS.size()
-      << ", \"presents_per_s\": " << number(sum(flyingFrameS) > 0 ? flyingPresents / sum(flyingFrameS) : 0.0)
-      << ", \"rendered_per_s\": " << number(sum(flyingFrameS) > 0 ? flyingRendered / sum(flyingFrameS) : 0.0)
-      << ", \"pictures\": " << flyingPictures << ", \"seconds\": " << number(sum(flyingFrameS))
-      << ", \"interval_ms_median\": " << number(median(flyingIntervalMs))
-      << ", \"render_ms_median\": " << number(median(flyingRenderMs))
-      << ", \"worker_idle_ms_median\": " << number(median(flyingWorkerIdleMs))
-      << ", \"pickup_ms_median\": " << number(median(flyingPickupMs))
-      << ", \"request_age_ms_median\": " << number(median(flyingRequestWaitMs))
-      << ", \"present_ms_median\": " << number(median(flyingPresentMs))
-      << ", \"present_cpu_ms_median\": " << number(median(flyingPresentCpuMs))
-      << ", \"render_worker_cpu_ms_median\": " << number(median(flyingWorkerCpuMs))
-      << ", \"samples_per_ray_median\": " << number(median(flyingSamplesPerRay))
-      << ", \"ui_frame_ms_max\": " << (flyingFrameS.empty() ? "null" : number(1000.0 * maxOf(flyingFrameS)))
-      << ", \"psnr_db_median\": " << (flyingPsnrDb.empty() ? "null" : number(median(flyingPsnrDb)))
-      << ", \"psnr_db_min\": "
-      << (flyingPsnrDb.empty() ? "null" : number(*std::min_element(flyingPsnrDb.begin(), flyingPsnrDb.end())))
-      << ", \"psnr_pictures_scored\": " << flyingPsnrDb.size() << "},\n";
-  out << "  \"still\": {\"stop_to_sharp_ms_median\": "
-      << (stopToSharpS.empty() ? "null" : number(1000.0 * median(stopToSharpS)))
-      << ", \"stop_to_sharp_ms_max\": "
-      << (stopToSharpS.empty() ? "null" : number(1000.0 * maxOf(stopToSharpS)))
-      << ", \"stops\": " << stopToSharpS.size() << ", \"stops_left_unsharp\": " << stopsLeftUnsharp
-      << ", \"pictures_per_s\": " << number(stillUpdateS > 0 ? stillPictures / stillUpdateS : 0.0)
-      << ", \"ui_fps_while_exact_renders\": " << number(fpsOf(exactBusyFrameS)) << ", \"ui_frame_ms_max\": "
-      << (exactBusyFrameS.empty() ? "null" : number(1000.0 * maxOf(exactBusyFrameS)))
-      << ", \"request_to_sharp_ms_median\": "
-      << (stillRequestToSharpS.empty() ? "null" : number(1000.0 * median(stillRequestToSharpS)))
-      << ", \"first_tiles_ms_median\": "
-      << (stopToFirstTilesS.empty() ? "null" : number(1000.0 * median(stopToFirstTilesS)));
-  auto medianOrNull = [](const std::vector<double>& v) {
-    return v.empty() ? std::string("null") : number(median(v));
-  };
-  out << ", \"render_ms_median\": " << medianOrNull(stillRenderMs)
-      << ", \"worker_cpu_ms_median\": " << medianOrNull(stillWorkerCpuMs)
-      << ", \"start_wait_ms_median\": " << medianOrNull(stillStartWaitMs)
-      << ", \"pickup_ms_median\": " << medianOrNull(stillPickupMs)
-      << ", \"render_threads_cpu_ms_median\": " << medianOrNull(stillRenderThreadsCpuMs)
-      << ", \"render_threads_wait_ms_median\": " << medianOrNull(stillRenderWaitMs)
-      << ", \"llvmpipe_cpu_ms_median\": " << medianOrNull(stillLlvmpipeCpuMs)
-      << ", \"ui_cpu_ms_median\": " << medianOrNull(stillUiCpuMs)
-      << ", \"presents_median\": " << medianOrNull(stillPresents)
-      << ", \"present_cpu_ms_median\": " << medianOrNull(stillPresentCpuMs) << ", \"views\": [";
-  for (size_t i = 0; i < stillViews.size(); ++i) {
-    const StillView& v = stillViews[i];
-    out << (i ? ", " : "") << "{\"position\": [" << number(v.position[0], 4) << ", "
-        << number(v.position[1], 4) << ", " << number(v.position[2], 4) << "], \"forward\": ["
-        << number(v.forward[0], 6) << ", " << number(v.forward[1], 6) << ", " << number(v.forward[2], 6)
-        << "], \"up\": [" << number(v.up[0], 6) << ", " << number(v.up[1], 6) << ", " << number(v.up[2], 6)
-        << "], \"fov_deg\": " << number(v.fovDeg) << "}";
+  const double flyingS = sum(flyingFrameS);
+  Json flying;
+  flying["pictures_per_s"] = number(flyingPicturesPerS());
+  flying["ui_fps"] = number(flyingUiFps());
+  flying["preview_scale_median"] = medianOrNull(flyingScales);
+  flying["frames"] = flyingFrameS.size();
+  flying["presents_per_s"] = number(flyingS > 0 ? flyingPresents / flyingS : 0.0);
+  flying["rendered_per_s"] = number(flyingS > 0 ? flyingRendered / flyingS : 0.0);
+  flying["pictures"] = flyingPictures;
+  flying["seconds"] = number(flyingS);
+  flying["interval_ms_median"] = number(median(flyingIntervalMs));
+  flying["render_ms_median"] = number(median(flyingRenderMs));
+  flying["worker_idle_ms_median"] = number(median(flyingWorkerIdleMs));
+  flying["pickup_ms_median"] = number(median(flyingPickupMs));
+  flying["request_age_ms_median"] = number(median(flyingRequestWaitMs));
+  flying["present_ms_median"] = number(median(flyingPresentMs));
+  flying["present_cpu_ms_median"] = number(median(flyingPresentCpuMs));
+  flying["render_worker_cpu_ms_median"] = number(median(flyingWorkerCpuMs));
+  flying["samples_per_ray_median"] = number(median(flyingSamplesPerRay));
+  flying["ui_frame_ms_max"] = maxOrNull(flyingFrameS, 1000.0);
+  flying["psnr_db_median"] = medianOrNull(flyingPsnrDb);
+  flying["psnr_db_min"] = flyingPsnrDb.empty()
+                              ? Json(nullptr)
+                              : number(*std::min_element(flyingPsnrDb.begin(), flyingPsnrDb.end()));
+  flying["psnr_pictures_scored"] = flyingPsnrDb.size();
+
+  Json still;
+  still["stop_to_sharp_ms_median"] = medianOrNull(stopToSharpS, 1000.0);
+  still["stop_to_sharp_ms_max"] = maxOrNull(stopToSharpS, 1000.0);
+  still["stops"] = stopToSharpS.size();
+  still["stops_left_unsharp"] = stopsLeftUnsharp;
+  still["pictures_per_s"] = number(stillUpdateS > 0 ? stillPictures / stillUpdateS : 0.0);
+  still["ui_fps_while_exact_renders"] = number(fpsOf(exactBusyFrameS));
+  still["ui_frame_ms_max"] = maxOrNull(exactBusyFrameS, 1000.0);
+  still["request_to_sharp_ms_median"] = medianOrNull(stillRequestToSharpS, 1000.0);
+  still["first_tiles_ms_median"] = medianOrNull(stopToFirstTilesS, 1000.0);
+  still["render_ms_median"] = medianOrNull(stillRenderMs);
+  still["worker_cpu_ms_median"] = medianOrNull(stillWorkerCpuMs);
+  still["start_wait_ms_median"] = medianOrNull(stillStartWaitMs);
+  still["pickup_ms_median"] = medianOrNull(stillPickupMs);
+  still["render_threads_cpu_ms_median"] = medianOrNull(stillRenderThreadsCpuMs);
+  still["render_threads_wait_ms_median"] = medianOrNull(stillRenderWaitMs);
+  still["llvmpipe_cpu_ms_median"] = medianOrNull(stillLlvmpipeCpuMs);
+  still["ui_cpu_ms_median"] = medianOrNull(stillUiCpuMs);
+  still["presents_median"] = medianOrNull(stillPresents);
+  still["present_cpu_ms_median"] = medianOrNull(stillPresentCpuMs);
+  Json views = Json::array();
+  for (const StillView& v : stillViews) {
+    auto vec = [](const double* xyz) {
+      return Json::array({number(xyz[0]), number(xyz[1]), number(xyz[2])});
+    };
+    Json view;
+    view["position"] = vec(v.position);
+    view["forward"] = vec(v.forward);
+    view["up"] = vec(v.up);
+    view["fov_deg"] = number(v.fovDeg);
+    views.push_back(std::move(view));
   }
-  out << "]},\n";
-  out << "  \"idle\": {\"ui_fps\": " << number(idleS > 0 ? idleFrames / idleS : 0.0)
-      << ", \"frames\": " << idleFrames << ", \"seconds\": " << number(idleS) << "},\n";
-  out << "  \"render_ms\": {";
-  bool first = true;
+  still["views"] = std::move(views);
+
+  Json idle;
+  idle["ui_fps"] = number(idleS > 0 ? idleFrames / idleS : 0.0);
+  idle["frames"] = idleFrames;
+  idle["seconds"] = number(idleS);
+
+  Json render = Json::object();
   for (const auto& [key, ms] : renderMs) {
-    out << (first ? "\n" : ",\n") << "    " << quoted(key) << ": {\"median\": " << number(median(ms))
-        << ", \"frames\": " << ms.size() << "}";
-    first = false;
+    Json entry;
+    entry["median"] = number(median(ms));
+    entry["frames"] = ms.size();
+    render[key] = std::move(entry);
   }
-  out << (first ? "},\n" : "\n  },\n");
-  out << "  \"open\": {\"read_s\": " << optionalNumber(readDoneAtS)
-      << ", \"first_image_s\": " << optionalNumber(firstImageAtS)
-      << ", \"autopilot_s\": " << optionalNumber(autopilotAtS)
-      << ", \"loading_ui_fps\": " << number(fpsOf(loadingFrameS)) << ", \"loader\": [";
-  for (size_t i = 0; i < loaderLines.size(); ++i) out << (i ? ", " : "") << quoted(loaderLines[i]);
-  out << "]}\n}\n";
+
+  Json open;
+  open["read_s"] = optionalNumber(readDoneAtS);
+  open["first_image_s"] = optionalNumber(firstImageAtS);
+  open["autopilot_s"] = optionalNumber(autopilotAtS);
+  open["loading_ui_fps"] = number(fpsOf(loadingFrameS));
+  open["loader"] = loaderLines;
+
+  Json report;
+  report["flying"] = std::move(flying);
+  report["still"] = std::move(still);
+  report["idle"] = std::move(idle);
+  report["render_ms"] = std::move(render);
+  report["open"] = std::move(open);
+  std::ostringstream out;
+  writeJson(out, report, 0, 3);
+  out << "\n";
   return out.str();
 }
 
