@@ -121,10 +121,7 @@ void addViewerOptions(CLI::App& cmd, ViewerCommandOptions& o, bool headless) {
 }
 
 ui::ViewMode parseViewMode(const std::string& text) {
-  if (text == "preview") return ui::ViewMode::Preview;
-  if (text == "exact") return ui::ViewMode::Exact;
-  if (text == "basic") return ui::ViewMode::Basic;
-  return ui::ViewMode::Auto;
+  return ui::viewModeNamed(text).value_or(ui::ViewMode::Auto);
 }
 
 // Loading progress on stderr when it is a terminal, one percentage per change, on the loading thread.

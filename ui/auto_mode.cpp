@@ -3,17 +3,21 @@
 namespace corridor::ui {
 
 const char* toString(ViewMode mode) {
-  switch (mode) {
-    case ViewMode::Auto:
-      return "Auto";
-    case ViewMode::Preview:
-      return "Preview";
-    case ViewMode::Exact:
-      return "Exact";
-    case ViewMode::Basic:
-      return "Basic";
-  }
+  for (const ViewModeName& m : kViewModes)
+    if (m.mode == mode) return m.label;
   return "?";
+}
+
+const char* wordOf(ViewMode mode) {
+  for (const ViewModeName& m : kViewModes)
+    if (m.mode == mode) return m.word;
+  return "?";
+}
+
+std::optional<ViewMode> viewModeNamed(const std::string& word) {
+  for (const ViewModeName& m : kViewModes)
+    if (word == m.word) return m.mode;
+  return std::nullopt;
 }
 
 RenderMode AutoModeSwitch::stillMode(ViewMode mode) {

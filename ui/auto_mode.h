@@ -1,12 +1,31 @@
 #pragma once
 // The viewer's render-mode choice and Auto mode's timing: preview while the camera moves, exact once
 // it has been still for a delay. Time comes from the caller (seconds on any clock), so tests inject it.
+#include <optional>
+#include <string>
+
 #include "renderer/render_settings.h"
 
 namespace corridor::ui {
 
 enum class ViewMode { Auto, Preview, Exact, Basic };
-const char* toString(ViewMode mode);
+
+// The one table of the viewer's render modes, in ViewMode's order (the panel's list is indexed by it):
+// the word the command line (--mode) and the session file (view.render_mode) use, and the name the
+// panel and the on-screen label show.
+struct ViewModeName {
+  ViewMode mode;
+  const char* word;   // "auto"
+  const char* label;  // "Auto"
+};
+inline constexpr ViewModeName kViewModes[] = {{ViewMode::Auto, "auto", "Auto"},
+                                              {ViewMode::Preview, "preview", "Preview"},
+                                              {ViewMode::Exact, "exact", "Exact"},
+                                              {ViewMode::Basic, "basic", "Basic"}};
+const char* toString(ViewMode mode);  // the label
+const char* wordOf(ViewMode mode);
+// The mode a word names; none for any other text.
+std::optional<ViewMode> viewModeNamed(const std::string& word);
 
 class AutoModeSwitch {
  public:

@@ -98,9 +98,8 @@ ReadingFrame ViewerApp::readingFrame(double nowS) const {
   f.windowH = windowH_;
   f.panelWidth = panelWidth();
   f.nowS = nowS;
-  const char* modes[] = {"auto", "preview", "exact", "basic"};
   const char* transfers[] = {"scene", "colon", "bronchus"};
-  f.panel.renderMode = modes[int(config_.mode)];
+  f.panel.renderMode = wordOf(config_.mode);
   f.panel.shading = config_.render.shading;
   f.panel.renderScale = config_.renderScale;
   f.panel.transfer = transfers[tfChoice_];
@@ -379,9 +378,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
       autopilot_.setPlaying(false);
     }
     if (std::optional<ViewerPanelSettings> restored = reading_->takeRestoredPanel()) {  // --session
-      const char* modes[] = {"auto", "preview", "exact", "basic"};
-      for (int m = 0; m < 4; ++m)
-        if (restored->renderMode == modes[m]) config_.mode = ViewMode(m);
+      if (std::optional<ViewMode> mode = viewModeNamed(restored->renderMode)) config_.mode = *mode;
       config_.render.shading = restored->shading;
       config_.renderScale = restored->renderScale;
       config_.renderWidth = config_.renderHeight = 0;

@@ -4,6 +4,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,6 @@ namespace corridor::ui {
 
 namespace {
 
-const char* kModeNames[] = {"Auto", "Preview", "Exact", "Basic"};
 const char* kTfNames[] = {"Scene", "Colonoscopy preset", "Bronchoscopy preset"};
 
 // The hover text of the control just drawn.
@@ -130,7 +130,10 @@ void ViewerApp::drawPanel() {
   ImGui::TextWrapped("On screen: %s", onScreenLabel().c_str());
   ImGui::PopStyleColor();
   int mode = int(config_.mode);
-  if (ImGui::Combo("Mode", &mode, kModeNames, 4)) config_.mode = ViewMode(mode);
+  const char* modeLabels[std::size(kViewModes)];
+  for (size_t i = 0; i < std::size(kViewModes); ++i) modeLabels[i] = kViewModes[i].label;
+  if (ImGui::Combo("Mode", &mode, modeLabels, int(std::size(modeLabels))))
+    config_.mode = kViewModes[mode].mode;
   tip("Auto: quick preview while moving, exact picture when still. Preview, Exact, Basic: always that "
       "renderer (Basic samples every step and defines the correct image)");
   int delayMs = int(std::lround(autoSwitch_.delayS * 1000));

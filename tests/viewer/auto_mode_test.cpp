@@ -50,5 +50,22 @@ TEST(AutoMode, NoDelayOnceNoMotionIsPossible) {
   EXPECT_EQ(s.modeFor(ViewMode::Auto, 1.5), RenderMode::Exact);
 }
 
+// The one table of mode names: in ViewMode's order (the panel's list is indexed by it), each word
+// naming its own mode and no other, the labels as the panel shows them.
+TEST(AutoMode, ModeTableNamesEveryModeOnceInOrder) {
+  int index = 0;
+  for (const ViewModeName& m : kViewModes) {
+    EXPECT_EQ(int(m.mode), index++);
+    EXPECT_EQ(viewModeNamed(m.word), m.mode) << m.word;
+    EXPECT_STREQ(wordOf(m.mode), m.word);
+    EXPECT_STREQ(toString(m.mode), m.label);
+  }
+  EXPECT_EQ(index, 4);
+  EXPECT_STREQ(wordOf(ViewMode::Basic), "basic");
+  EXPECT_STREQ(toString(ViewMode::Exact), "Exact");
+  EXPECT_FALSE(viewModeNamed("Exact"));  // the label is not a word
+  EXPECT_FALSE(viewModeNamed(""));
+}
+
 }  // namespace
 }  // namespace corridor::ui
