@@ -274,6 +274,12 @@ void ViewerApp::placeAtSceneStart() {
   autopilot_.setArcLength(autopilot_.path().nearestArcLength(camera_.pose().position));
 }
 
+void ViewerApp::rebuildAutopilot() {
+  const AutopilotSettings settings = autopilot_.settings;
+  autopilot_ = Autopilot(CenterlinePath(scene_.path, scene_.pathGaps));
+  autopilot_.settings = settings;
+}
+
 void ViewerApp::goHome() {
   jumpToArc(0.0);
 }
@@ -671,9 +677,7 @@ void ViewerApp::adoptPath(LoadedPath loaded) {
   bool untouched = camera_.pose().position == adoptedPose_.position &&
                    camera_.pose().forward == adoptedPose_.forward && camera_.pose().up == adoptedPose_.up;
   if (scene_.path.size() >= 2) scene_.startCamera = loaded.startCamera;
-  AutopilotSettings pilotSettings = autopilot_.settings;
-  autopilot_ = Autopilot(CenterlinePath(scene_.path, scene_.pathGaps));
-  autopilot_.settings = pilotSettings;
+  rebuildAutopilot();
   // Nobody flew yet: start where the path starts, as if it had been there from the beginning;
   // otherwise carry on from the nearest point of the path.
   if (untouched)
@@ -693,9 +697,7 @@ void ViewerApp::flyReadingPath(PathChange change) {
   scene_.path = std::move(change.path);
   scene_.pathGaps = change.gaps;
   scene_.wholeColonPath = !change.gaps.empty() || change.wholeColon;
-  AutopilotSettings pilotSettings = autopilot_.settings;
-  autopilot_ = Autopilot(CenterlinePath(scene_.path, scene_.pathGaps));
-  autopilot_.settings = pilotSettings;
+  rebuildAutopilot();
   if (change.fly && !autopilot_.path().empty()) {  // from the segment's start, flying
     const Pose start = autopilot_.poseAt(0, 1, camera_.pose().up);
     camera_.setPose(start.position, start.forward, start.up);
@@ -716,9 +718,7 @@ void ViewerApp::adoptScene(LoadedScene loaded, double nowS) {
   adoptWorker(std::move(loaded.worker));
   guardCells_.reset();
   guard_ = LumenGuard();
-  AutopilotSettings pilotSettings = autopilot_.settings;
-  autopilot_ = Autopilot(CenterlinePath(scene_.path, scene_.pathGaps));
-  autopilot_.settings = pilotSettings;
+  rebuildAutopilot();
   placeAtSceneStart();
   autopilot_.setPlaying(loadedSceneAutopilot_ && !autopilot_.path().empty() && !loaded.centerlinePending);
   adoptedPose_ = camera_.pose();

@@ -207,6 +207,9 @@ class ViewerApp {
   void adoptWorker(std::unique_ptr<RenderWorker> worker);
   // Camera and lens at scene_.startCamera, the autopilot at the nearest point of the path.
   void placeAtSceneStart();
+  // The autopilot on scene_'s path (and its gaps) from now on, with the same settings; not playing,
+  // at the path's start.
+  void rebuildAutopilot();
   // Puts frame on screen under the next serial.
   void show(FinishedFrame frame);
   void goHome();
