@@ -12,10 +12,12 @@ add_library(corridor_ui_core STATIC
   navigator.cpp scene_loader.cpp frame_budget.cpp viewer_report.cpp thread_cpu.cpp flight_quality.cpp)
 corridor_headers(corridor_ui_core PUBLIC ui/auto_mode.h ui/autopilot.h ui/fly_camera.h ui/frame_budget.h
   ui/input_events.h ui/lumen_guard.h ui/navigator.h ui/render_worker.h ui/scene_loader.h ui/thread_cpu.h ui/viewer_report.h
-  ui/viewer_scene.h ui/viewer_keys.h ui/flight_quality.h)
+  ui/viewer_scene.h ui/viewer_keys.h ui/flight_quality.h
+  ui/viewer_report_recorder.h ui/flight_rates.h)
 target_link_libraries(corridor_ui_core PUBLIC corridor_renderer corridor_io corridor_scene Threads::Threads
   PRIVATE corridor_warnings)
 target_link_libraries(corridor_ui_core PRIVATE nlohmann_json::nlohmann_json)  # the report's JSON
+target_sources(corridor_ui_core PRIVATE viewer_report_recorder.cpp flight_rates.cpp)
 
 # Our own build of the ImGui OpenGL3 backend: the prebuilt one in libimgui.a finds GL through GLX
 # only. This copy reads its function pointers from gl_loader (filled from glfwGetProcAddress or
@@ -33,6 +35,7 @@ target_link_libraries(corridor_imgui_gl PUBLIC PkgConfig::IMGUI ${CMAKE_DL_LIBS}
 
 add_library(corridor_ui STATIC viewer_app.cpp viewer_panel.cpp input_routing.cpp frame_presenter.cpp offscreen_session.cpp window_session.cpp
   viewer_run.cpp reading_view.cpp)
+target_sources(corridor_ui PRIVATE viewer_reading_link.cpp draw_data_hash.cpp)
 target_link_libraries(corridor_ui PUBLIC corridor_ui_core corridor_reading corridor_imgui_gl corridor_io
   PRIVATE corridor_shaders PkgConfig::GLFW3 PkgConfig::OSMESA corridor_warnings)
 # Private: the frame presenter and the offscreen and window sessions (the screenshot tests see them).

@@ -5,42 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <glm/geometric.hpp>
-#include <numeric>
-#include <sstream>
+
+#include "ui/draw_data_hash.h"
 
 namespace corridor::ui {
-
-uint64_t drawDataHash(const ImDrawData* data) {
-  // 64-bit multiply-xor over the vertices, indices and commands, eight bytes at a time.
-  uint64_t h = 0x9e3779b97f4a7c15ull;
-  auto mix = [&h](const void* bytes, size_t n) {
-    const auto* p = static_cast<const unsigned char*>(bytes);
-    size_t i = 0;
-    for (; i + 8 <= n; i += 8) {
-      uint64_t w;
-      std::memcpy(&w, p + i, 8);
-      h = (h ^ w) * 0x100000001b3ull;
-      h ^= h >> 29;
-    }
-    for (; i < n; ++i) h = (h ^ p[i]) * 0x100000001b3ull;
-    h ^= n;
-  };
-  if (!data) return 0;
-  for (int l = 0; l < data->CmdListsCount; ++l) {
-    const ImDrawList* list = data->CmdLists[l];
-    mix(list->VtxBuffer.Data, size_t(list->VtxBuffer.Size) * sizeof(ImDrawVert));
-    mix(list->IdxBuffer.Data, size_t(list->IdxBuffer.Size) * sizeof(ImDrawIdx));
-    for (const ImDrawCmd& cmd : list->CmdBuffer) {
-      mix(&cmd.ClipRect, sizeof cmd.ClipRect);
-      mix(&cmd.TextureId, sizeof cmd.TextureId);
-      const unsigned counts[3] = {cmd.VtxOffset, cmd.IdxOffset, cmd.ElemCount};
-      mix(counts, sizeof counts);
-    }
-  }
-  return h;
-}
 
 ViewerApp::ViewerApp(ViewerScene scene, ViewerConfig config)
     : scene_(std::move(scene)),
@@ -48,7 +16,7 @@ ViewerApp::ViewerApp(ViewerScene scene, ViewerConfig config)
       autopilot_(CenterlinePath(scene_.path, scene_.pathGaps)),
       flightSample_(config_.flightPictureSample) {
   if (scene_.volume) adoptWorker(std::make_unique<RenderWorker>(scene_.volume, scene_.tf));
-  if (scene_.volume) report_.readDoneAtS = 0.0;  // there before the window opened
+  if (scene_.volume) recorder_.noteVolumeRead(0.0);  // there before the window opened
   autoSwitch_.delayS = config_.autoDelayS;
   budget_.settings = config_.budget;
   placeAtSceneStart();
@@ -84,29 +52,6 @@ std::string ViewerApp::nextScreenshotPath() {
 
 float ViewerApp::panelWidth() const {
   return config_.showPanel ? std::min(270.0f, float(windowW_) * 0.6f) : 0.0f;
-}
-
-ReadingFrame ViewerApp::readingFrame(double nowS) const {
-  ReadingFrame f;
-  f.scene = &scene_;
-  f.shown = &shown_;
-  f.pose = camera_.pose();
-  f.lens = lens_;
-  f.guard = &guard_;
-  f.cells = guardCells_;
-  f.windowW = windowW_;
-  f.windowH = windowH_;
-  f.panelWidth = panelWidth();
-  f.nowS = nowS;
-  const char* transfers[] = {"scene", "colon", "bronchus"};
-  f.panel.renderMode = wordOf(config_.mode);
-  f.panel.shading = config_.render.shading;
-  f.panel.renderScale = config_.renderScale;
-  f.panel.transfer = transfers[tfChoice_];
-  f.panel.shiftHu = tfShiftHu_;
-  f.panel.showPanel = config_.showPanel;
-  f.panel.autopilotSpeedMmPerS = autopilot_.settings.speedMmPerS;
-  return f;
 }
 
 TransferFunction ViewerApp::currentTf() const {
@@ -188,14 +133,7 @@ void ViewerApp::notePresented(double nowS, int windowW, int windowH, double draw
   presentedUiHash_ = uiHash_;
   presentedW_ = windowW;
   presentedH_ = windowH;
-  if (lastFlying_) {
-    ++report_.flyingPresents;
-    if (drawMs >= 0) report_.flyingPresentMs.push_back(drawMs);
-    if (drawCpuMs >= 0) report_.flyingPresentCpuMs.push_back(drawCpuMs);
-  } else if (awaitingSharp_ && stillPhase_) {  // a present while the still is being cast
-    ++stillPresents_;
-    if (drawCpuMs >= 0) report_.stillPresentCpuMs.push_back(drawCpuMs);
-  }
+  recorder_.notePresented(lastFlying_, stillPhase_, drawMs, drawCpuMs);
 }
 
 void ViewerApp::shownPlacement(int& w, int& h) const {
@@ -253,7 +191,7 @@ void ViewerApp::adoptCleansing(LoadedCleansing loaded) {
   showingCleansed_ = true;
   workerSerial_ = worker_->latest().serial;
   lastLook_.reset();
-  awaitingSharp_ = false;
+  recorder_.forgetStop();
 }
 
 void ViewerApp::toggleCleansing() {
@@ -265,7 +203,7 @@ void ViewerApp::toggleCleansing() {
   showingCleansed_ = !showingCleansed_;
   workerSerial_ = worker_->latest().serial;
   lastLook_.reset();
-  awaitingSharp_ = false;
+  recorder_.forgetStop();
 }
 
 void ViewerApp::placeAtSceneStart() {
@@ -302,7 +240,17 @@ void ViewerApp::requestClose(bool canAsk) {
 }
 
 void ViewerApp::frame(double nowS, int windowW, int windowH) {
-  double dt = lastNowS_ < 0 ? 0.0 : std::max(0.0, nowS - lastNowS_);
+  const FrameTick tick = step(nowS, windowW, windowH);
+  buildUi(tick);
+  if (!worker_) return;  // the first scan is still loading: only the panel and the overlay
+  const FrameSent sent = submit(tick);
+  present(tick, sent);
+}
+
+ViewerApp::FrameTick ViewerApp::step(double nowS, int windowW, int windowH) {
+  FrameTick tick;
+  tick.nowS = nowS;
+  tick.dt = lastNowS_ < 0 ? 0.0 : std::max(0.0, nowS - lastNowS_);
   lastNowS_ = nowS;
   windowW_ = windowW;
   windowH_ = windowH;
@@ -310,7 +258,7 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
       reading_ ? reading_->viewArea(windowW, windowH, panelWidth()) : WindowRect{0, 0, windowW, windowH};
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2(float(windowW), float(windowH));
-  io.DeltaTime = dt > 0 ? float(dt) : 1.0f / 60.0f;
+  io.DeltaTime = tick.dt > 0 ? float(tick.dt) : 1.0f / 60.0f;
   // ImGui shows the effect of an event (hover, click) a frame or two later: keep drawing that long.
   if (input_.pending())
     framesAfterInput_ = 3;
@@ -320,10 +268,9 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
                           [this] { requestClose(false); }});
   bool wasLoading = loader_ != nullptr;
   pollLoader(nowS);
-  ImGui::NewFrame();
-  if (dt > 0) {  // UI frame rate, counted while loading too
-    if (wasLoading) report_.loadingFrameS.push_back(dt);
-    fpsAccumS_ += dt;
+  if (wasLoading) recorder_.noteLoadingFrame(tick.dt);
+  if (tick.dt > 0) {  // UI frame rate, counted while loading too
+    fpsAccumS_ += tick.dt;
     ++fpsFrames_;
     if (fpsAccumS_ >= 0.5) {
       fps_ = fpsFrames_ / fpsAccumS_;
@@ -331,86 +278,51 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
       fpsFrames_ = 0;
     }
   }
+  tick.inputThisFrame = framesAfterInput_ > 0;
+  tick.resized = windowW != presentedW_ || windowH != presentedH_;
+  if (worker_) moveCamera(tick);
+  return tick;
+}
 
-  // Presenting (the GL draw and the buffer swap) costs far more CPU than a frame's logic, so the window
-  // presents only what changed: a new picture or tiles (below), and ImGui's output (the panel, the
-  // label) when it differs from the one presented last, at once after input, else at most 4 Hz (the
-  // loading bar 10 Hz). Input alone does not present: a key the panel does not show changes nothing.
-  const bool inputThisFrame = framesAfterInput_ > 0;
-  const bool resized = windowW != presentedW_ || windowH != presentedH_;
-  // While a still is being cast (decided once this frame's request is made, castingStill), the panel's
-  // and label's changes (its tile count) wait for the tiles' next present rather than adding presents of
-  // their own, and so does input the panel did not take (the key that stopped the flight): its only
-  // visible effect is the label, which the tiles' present brings.
-  auto uiPresentDue = [&](bool castingStill) {
-    const double refreshS = loader_        ? 0.1
-                            : castingStill ? std::max(0.25, config_.stillTilePresentIntervalS)
-                                           : 0.25;
-    const bool refreshDue = lastPresentS_ < 0 || nowS - lastPresentS_ >= refreshS;
-    const bool inputShows =
-        inputThisFrame && (!castingStill || io.WantCaptureMouse || io.WantCaptureKeyboard);
-    return resized || lastPresentS_ < 0 || (uiHash_ != presentedUiHash_ && (inputShows || refreshDue));
-  };
-  auto noteUiOutput = [&] {
-    uiHash_ = drawDataHash(ImGui::GetDrawData());
-    presentDue_ = uiPresentDue(false);
-  };
-  if (!worker_) {  // the first scan is still loading: only the panel and the overlay
-    if (config_.showPanel) drawPanel();
-    drawModeOverlay(windowW, windowH);
-    ImGui::Render();
-    noteUiOutput();
-    return;
-  }
+void ViewerApp::moveCamera(FrameTick& tick) {
   if (auto cells = worker_->cells(); cells != guardCells_) {
     guardCells_ = cells;
     guard_ = LumenGuard(scene_.volume, cells, config_.wallClearanceMm);
   }
-  bool steering = navigator_.steering();
+  tick.steering = navigator_.steering();
   // The window loop sleeps while nothing changes, so the frame that applies a key press may come
   // seconds after the frame before it: motion takes at most kMaxMotionStepS of it, or a flight
   // would start with a jump of the whole sleep.
-  const double motionDt = std::min(dt, kMaxMotionStepS);
+  const double motionDt = std::min(tick.dt, kMaxMotionStepS);
   navigator_.update(motionDt, camera_, guard_);
-  if (autopilot_.playing() && !steering) {
+  if (autopilot_.playing() && !tick.steering) {
     // The user let go of the controls: the autopilot carries on from where they left the camera.
     if (steeredLastFrame_) autopilot_.resumeFrom(camera_.pose().position);
     camera_.setPose(autopilot_.update(motionDt, camera_.pose()));
   }
-  steeredLastFrame_ = steering;
-  if (reading_) {
-    if (std::optional<Camera> to = reading_->takeCameraMove()) {  // fly-to: a finding, a slice click
-      camera_.setPose(to->position, to->forward, to->up);
-      autopilot_.setPlaying(false);
-    }
-    if (std::optional<ViewerPanelSettings> restored = reading_->takeRestoredPanel()) {  // --session
-      if (std::optional<ViewMode> mode = viewModeNamed(restored->renderMode)) config_.mode = *mode;
-      config_.render.shading = restored->shading;
-      config_.renderScale = restored->renderScale;
-      config_.renderWidth = config_.renderHeight = 0;
-      tfChoice_ = restored->transfer == "colon" ? 1 : restored->transfer == "bronchus" ? 2 : 0;
-      tfShiftHu_ = float(restored->shiftHu);
-      config_.showPanel = restored->showPanel;
-      autopilot_.settings.speedMmPerS = restored->autopilotSpeedMmPerS;
-      if (restored->lens) {
-        lens_.projection = restored->lens->projection;
-        lens_.verticalFovDeg = restored->lens->verticalFovDeg;
-        lens_.viewWidthMm = restored->lens->viewWidthMm;
-      }
-      if (!restored->sceneTfPoints.empty()) {  // the scene's function as the reading had it (its --tf)
-        TransferFunction tf(restored->sceneTfPoints);
-        if (!(tf == scene_.tf)) scene_.tf = tf, scene_.tfNote = restored->sceneTfNote;
-      }
-    }
-    if (std::optional<PathChange> change = reading_->takePathChange()) flyReadingPath(std::move(*change));
+  steeredLastFrame_ = tick.steering;
+  if (!reading_) return;
+  if (std::optional<Camera> to = reading_->takeCameraMove()) {  // fly-to: a finding, a slice click
+    camera_.setPose(to->position, to->forward, to->up);
+    autopilot_.setPlaying(false);
   }
+  if (std::optional<ViewerPanelSettings> restored = reading_->takeRestoredPanel())  // --session
+    applyPanelSettings(*restored);
+  if (std::optional<PathChange> change = reading_->takePathChange()) flyReadingPath(std::move(*change));
+}
 
+void ViewerApp::buildUi(const FrameTick& tick) {
+  ImGui::NewFrame();
   if (config_.showPanel) drawPanel();
-  if (reading_) reading_->draw(readingFrame(nowS));
-  drawModeOverlay(windowW, windowH);
+  if (reading_ && worker_) reading_->draw(readingFrame(tick.nowS));
+  drawModeOverlay(windowW_, windowH_);
   ImGui::Render();
-  noteUiOutput();
+  uiHash_ = drawDataHash(ImGui::GetDrawData());
+  presentDue_ = uiPresentDue(tick, false);
+}
 
+ViewerApp::FrameSent ViewerApp::submit(const FrameTick& tick) {
+  const double nowS = tick.nowS;
   // Only a motion that goes on (the autopilot, a held key or button, queued input) waits out the
   // stillness delay; once nothing can move the camera without a new event, the still is cast at once.
   // The first picture of a scene still comes from a quick reduced frame.
@@ -422,61 +334,73 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   // delay; the look is the still frame's request with the mode ignored.
   FrameRequest look = stillRequest(viewArea_.width, viewArea_.height);
   look.settings.mode = RenderMode::Preview;
-  bool moved = !lastLook_ || !lastLook_->sameImageAs(look);
-  if (moved) {
-    // Moving again before the still of the last stop was complete on screen.
-    if (awaitingSharp_ && stillPhase_) ++report_.stopsLeftUnsharp;
+  FrameSent sent;
+  sent.moved = !lastLook_ || !lastLook_->sameImageAs(look);
+  if (sent.moved) {
+    recorder_.noteLookChanged(nowS, stillPhase_, !lastLook_, autopilot_.playing() && !tick.steering);
     autoSwitch_.noteChange(nowS);
-    if (lastLook_) awaitingSharp_ = true;
-    if (autopilot_.playing() && !steering && !report_.autopilotAtS) report_.autopilotAtS = nowS;
     lastLook_ = look;
   }
-  bool flying = !autoSwitch_.stillEnough(nowS);
+  sent.flying = !autoSwitch_.stillEnough(nowS);
   // A flight starts in this frame when the one before was still: its dt is the time the loop slept
   // before the input came (up to the whole still phase), not flying time.
   const bool flewBefore = lastFlying_;
-  lastFlying_ = flying;
-  if (!flying && !stillPhase_) {
+  lastFlying_ = sent.flying;
+  if (!sent.flying && !stillPhase_) {
     budget_.noteStopped();
-    lastFlyingPictureS_ = -1;
-    stillRequestedS_ = nowS;
-    firstTilesNoted_ = false;
-    stillCpuAtRequest_ = takeThreadCpuSnapshot();
+    recorder_.noteStillRequested(nowS);
     stillTilesPresented_ = false;
-    stillPresents_ = 0;
   }
-  stillPhase_ = !flying;
-  FrameRequest request = currentRequest(nowS, viewArea_.width, viewArea_.height);
-  noteFlightRates(request);
+  stillPhase_ = !sent.flying;
+  sent.request = currentRequest(nowS, viewArea_.width, viewArea_.height);
+  flightRates_.stamp(sent.request, steadyNowS());
   WorkerProgress before = worker_->progress();
-  worker_->submit(request);
+  worker_->submit(sent.request);
   if (config_.synchronous) worker_->waitIdle();
+  recorder_.noteUiFrame(tick.dt, sent.flying && flewBefore, before.busy && before.mode == RenderMode::Exact,
+                        settledLastFrame_);
 
-  if (dt > 0) {
-    if (flying && flewBefore) report_.flyingFrameS.push_back(dt);
-    if (before.busy && before.mode == RenderMode::Exact) report_.exactBusyFrameS.push_back(dt);
-    if (settledLastFrame_) {
-      ++report_.idleFrames;
-      report_.idleS += dt;
-    }
-  }
-
-  bool newTiles = worker_->collectTiles(tiles_);
+  sent.newTiles = worker_->collectTiles(tiles_);
   FinishedFrame latest = worker_->latest();
-  bool newFrame = latest.serial != workerSerial_;
-  if (newFrame) {
-    if (flying) report_.flyingRendered += int(latest.serial - workerSerial_);  // some may not be shown
+  sent.newFrame = latest.serial != workerSerial_;
+  if (sent.newFrame) {
+    if (sent.flying) recorder_.noteRendered(int(latest.serial - workerSerial_));  // some may not be shown
     workerSerial_ = latest.serial;
     show(std::move(latest));
-    notePictureShown(nowS, flying);
+    notePictureShown(nowS, sent.flying);
   }
+  return sent;
+}
+
+bool ViewerApp::uiPresentDue(const FrameTick& tick, bool castingStill) const {
+  // Presenting (the GL draw and the buffer swap) costs far more CPU than a frame's logic, so the window
+  // presents only what changed: a new picture or tiles (present()), and ImGui's output (the panel, the
+  // label) when it differs from the one presented last, at once after input, else at most 4 Hz (the
+  // loading bar 10 Hz). Input alone does not present: a key the panel does not show changes nothing.
+  // While a still is being cast (castingStill), the panel's and label's changes (its tile count) wait
+  // for the tiles' next present rather than adding presents of their own, and so does input the panel
+  // did not take (the key that stopped the flight): its only visible effect is the label, which the
+  // tiles' present brings.
+  const ImGuiIO& io = ImGui::GetIO();
+  const double refreshS = loader_        ? 0.1
+                          : castingStill ? std::max(0.25, config_.stillTilePresentIntervalS)
+                                         : 0.25;
+  const bool refreshDue = lastPresentS_ < 0 || tick.nowS - lastPresentS_ >= refreshS;
+  const bool inputShows =
+      tick.inputThisFrame && (!castingStill || io.WantCaptureMouse || io.WantCaptureKeyboard);
+  return tick.resized || lastPresentS_ < 0 || (uiHash_ != presentedUiHash_ && (inputShows || refreshDue));
+}
+
+void ViewerApp::present(const FrameTick& tick, const FrameSent& sent) {
+  const double nowS = tick.nowS;
+  const FrameRequest& request = sent.request;
   // The reading view redid the picture on screen (the translucency view after a pick or a toggle):
   // the same frame under a new serial, so the presenter uploads it.
   const bool restyled = reading_ && reading_->restyleShown(shown_);
   if (restyled) ++shown_.serial;
   // The tile sheet goes over the image while it belongs to the still frame of this view and that
   // frame is not on screen complete yet.
-  showTiles_ = !flying && tiles_.frameId != 0 && tiles_.request.sameImageAs(request) &&
+  showTiles_ = !sent.flying && tiles_.frameId != 0 && tiles_.request.sameImageAs(request) &&
                !(shown_.image && !shown_.request.moving && shown_.request.sameImageAs(request));
   // New tiles are presented at most once per stillTilePresentIntervalS: each present (10-16 ms of CPU at
   // 1024x1024 in llvmpipe) takes CPU from the tiles still being cast. A complete frame is presented at
@@ -486,29 +410,20 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
                                                     : std::min(0.1, config_.stillTilePresentIntervalS);
   // Tiles collected in an earlier frame but not presented yet (their interval had not passed) are due
   // too: waiting for yet newer tiles would leave them off screen until the still completes.
-  const bool tilesWaiting = newTiles || !tiles_.tiles.empty();
+  const bool tilesWaiting = sent.newTiles || !tiles_.tiles.empty();
   const bool tilesDue =
       tilesWaiting && showTiles_ && (lastPresentS_ < 0 || nowS - lastPresentS_ >= tileIntervalS);
   if (tilesDue) stillTilesPresented_ = true;
-  if (awaitingSharp_ && !flying) {
-    report_.stillUpdateS += dt;
-    if (newFrame || tilesDue) ++report_.stillPictures;
-    if (tilesDue && !firstTilesNoted_) {
-      report_.stopToFirstTilesS.push_back(nowS - autoSwitch_.lastChangeS());
-      firstTilesNoted_ = true;
-    }
-    if (newFrame && !shown_.request.moving && shown_.request.sameImageAs(request)) {
-      report_.stopToSharpS.push_back(nowS - autoSwitch_.lastChangeS());
-      report_.stillRequestToSharpS.push_back(nowS - stillRequestedS_);
-      noteStillCost();
-      awaitingSharp_ = false;
-    }
+  if (!sent.flying) {
+    const bool sharp = sent.newFrame && !shown_.request.moving && shown_.request.sameImageAs(request);
+    recorder_.noteStillProgress(nowS, tick.dt, autoSwitch_.lastChangeS(), sent.newFrame, tilesDue, sharp,
+                                shown_);
   }
   // The cached panel: while flying or a still is being cast (its tiles are presented at 10 Hz); its
   // content follows at 4 Hz, and at once on input or resize, when ImGui's output changed.
-  panelCacheable_ = config_.cachePanel && !reading_ && (flying || worker_->progress().busy);
-  if (!panelCacheable_ || resized || panelDrawnS_ < 0 ||
-      (uiHash_ != panelUiHash_ && (inputThisFrame || nowS - panelDrawnS_ >= 0.25))) {
+  panelCacheable_ = config_.cachePanel && !reading_ && (sent.flying || worker_->progress().busy);
+  if (!panelCacheable_ || tick.resized || panelDrawnS_ < 0 ||
+      (uiHash_ != panelUiHash_ && (tick.inputThisFrame || nowS - panelDrawnS_ >= 0.25))) {
     ++panelSerial_;
     panelDrawnS_ = nowS;
     panelUiHash_ = uiHash_;
@@ -516,104 +431,37 @@ void ViewerApp::frame(double nowS, int windowW, int windowH) {
   bool wasShowingTiles = showTilesBefore_;
   showTilesBefore_ = showTiles_;
   // A flight frame on screen while the camera is still: the still is being cast.
-  const bool castingStill = !flying && shown_.image && shown_.request.moving;
+  const bool castingStill = !sent.flying && shown_.image && shown_.request.moving;
   // Tiles going away show at once; the sheet coming up shows nothing until its tiles are due.
-  presentDue_ =
-      uiPresentDue(castingStill) || newFrame || restyled || tilesDue || (wasShowingTiles && !showTiles_);
-  settledLastFrame_ = !input_.pending() && !moved && settled(nowS) && !autopilot_.playing();
-}
-
-void ViewerApp::noteStillCost() {
-  report_.stillRenderMs.push_back(shown_.stats.ms);
-  report_.stillWorkerCpuMs.push_back(shown_.workerCpuMs);
-  report_.stillStartWaitMs.push_back(shown_.requestWaitMs);
-  report_.stillPickupMs.push_back(1000.0 * std::max(0.0, steadyNowS() - shown_.publishedAtS));
-  report_.stillPresents.push_back(stillPresents_);
-  const ThreadCpuSnapshot now = takeThreadCpuSnapshot();
-  if (stillCpuAtRequest_.valid && now.valid) {
-    const ThreadCpuDelta d = threadCpuBetween(stillCpuAtRequest_, now);
-    report_.stillRenderThreadsCpuMs.push_back(d.run(ThreadRole::Render) + d.run(ThreadRole::Other));
-    report_.stillRenderWaitMs.push_back(d.wait(ThreadRole::Render) + d.wait(ThreadRole::Other));
-    report_.stillLlvmpipeCpuMs.push_back(d.run(ThreadRole::Llvmpipe));
-    report_.stillUiCpuMs.push_back(d.run(ThreadRole::Ui));
-  }
-  const Camera& c = shown_.request.camera;
-  report_.stillViews.push_back(ViewerReport::StillView{{c.position.x, c.position.y, c.position.z},
-                                                       {c.forward.x, c.forward.y, c.forward.z},
-                                                       {c.up.x, c.up.y, c.up.z},
-                                                       c.verticalFovDeg});
-}
-
-void ViewerApp::noteFlightRates(FrameRequest& request) {
-  if (!request.moving) {
-    lastFlightCamera_.reset();
-    positionPerS_ = forwardPerS_ = upPerS_ = glm::dvec3(0.0);
-    return;
-  }
-  const double atS = steadyNowS();
-  const Camera& c = request.camera;
-  // Rates from UI frames at least 5 ms apart (closer ones would make a noisy quotient); else the last.
-  if (lastFlightCamera_ && atS - lastFlightCameraAtS_ >= 0.005) {
-    const double dt = atS - lastFlightCameraAtS_;
-    positionPerS_ = (c.position - lastFlightCamera_->position) / dt;
-    forwardPerS_ = (c.forward - lastFlightCamera_->forward) / dt;
-    upPerS_ = (c.up - lastFlightCamera_->up) / dt;
-  }
-  if (!lastFlightCamera_ || atS - lastFlightCameraAtS_ >= 0.005) {
-    lastFlightCamera_ = c;
-    lastFlightCameraAtS_ = atS;
-  }
-  request.positionPerS = positionPerS_;
-  request.forwardPerS = forwardPerS_;
-  request.upPerS = upPerS_;
-  request.cameraAtS = atS;
+  presentDue_ = uiPresentDue(tick, castingStill) || sent.newFrame || restyled || tilesDue ||
+                (wasShowingTiles && !showTiles_);
+  settledLastFrame_ = !input_.pending() && !sent.moved && settled(nowS) && !autopilot_.playing();
 }
 
 void ViewerApp::notePictureShown(double nowS, bool flying) {
-  if (awaitingFirstImage_) {
-    report_.firstImageAtS = report_.firstImageAtS.value_or(nowS);  // the first scan's
-    awaitingFirstImage_ = false;
-  }
+  recorder_.notePictureShown(nowS, shown_, flying);
   const FrameRequest& r = shown_.request;
   double ms = shown_.stats.ms;
-  report_
-      .renderMs[std::string(toString(r.settings.mode)) + " " + std::to_string(r.settings.width) + "x" +
-                std::to_string(r.settings.height)]
-      .push_back(ms);
   lastRender_[int(r.settings.mode) & 3] = LastRender{ms, r.settings.width, r.settings.height};
   frameMsHistory_.push_back(float(ms));
   if (frameMsHistory_.size() > 120) frameMsHistory_.pop_front();
-  if (r.moving) {
-    if (config_.movingScale <= 0) budget_.notePicture(r.scale, ms);
-    if (flying) {
-      ++report_.flyingPictures;
-      report_.flyingScales.push_back(r.scale);
-      report_.flyingRenderMs.push_back(ms);
-      report_.flyingWorkerCpuMs.push_back(shown_.workerCpuMs);
-      report_.flyingSamplesPerRay.push_back(shown_.stats.samplesPerRay());
-      report_.flyingWorkerIdleMs.push_back(shown_.idleBeforeMs);
-      report_.flyingRequestWaitMs.push_back(shown_.requestWaitMs);
-      report_.flyingPickupMs.push_back(1000.0 * std::max(0.0, steadyNowS() - shown_.publishedAtS));
-      if (lastFlyingPictureS_ >= 0) report_.flyingIntervalMs.push_back(1000.0 * (nowS - lastFlyingPictureS_));
-      lastFlyingPictureS_ = nowS;
-      if (config_.flightPictureSample > 0 && shown_.image) {
-        ShownFlightPicture picture;
-        if (flightSample_.keepsNext()) {  // a copy of the colours only: the worker reuses its images
-          auto copy = std::make_shared<Image>();
-          copy->width = shown_.image->width;
-          copy->height = shown_.image->height;
-          copy->rgba = shown_.image->rgba;
-          picture.image = std::move(copy);
-        }
-        picture.request = r;
-        const FrameRequest still = stillRequest(viewArea_.width, viewArea_.height);
-        picture.viewW = still.settings.width;
-        picture.viewH = still.settings.height;
-        picture.smooth = smoothUpsampling();
-        flightSample_.add(std::move(picture));
-      }
-    }
+  if (!r.moving) return;
+  if (config_.movingScale <= 0) budget_.notePicture(r.scale, ms);
+  if (!flying || config_.flightPictureSample <= 0 || !shown_.image) return;
+  ShownFlightPicture picture;
+  if (flightSample_.keepsNext()) {  // a copy of the colours only: the worker reuses its images
+    auto copy = std::make_shared<Image>();
+    copy->width = shown_.image->width;
+    copy->height = shown_.image->height;
+    copy->rgba = shown_.image->rgba;
+    picture.image = std::move(copy);
   }
+  picture.request = r;
+  const FrameRequest still = stillRequest(viewArea_.width, viewArea_.height);
+  picture.viewW = still.settings.width;
+  picture.viewH = still.settings.height;
+  picture.smooth = smoothUpsampling();
+  flightSample_.add(std::move(picture));
 }
 
 void ViewerApp::startLoading(SceneLoadRequest request) {
@@ -644,7 +492,7 @@ LoadProgressState ViewerApp::loadProgress() const {
 
 void ViewerApp::pollLoader(double nowS) {
   if (!loader_) return;
-  if (!report_.readDoneAtS && loader_->progress().stage != "reading") report_.readDoneAtS = nowS;
+  if (!report().readDoneAtS && loader_->progress().stage != "reading") recorder_.noteVolumeRead(nowS);
   if (loader_->sceneReady()) {
     std::unique_ptr<LoadedScene> scene = loader_->takeScene();
     loaderSceneAdopted_ = true;
@@ -726,13 +574,10 @@ void ViewerApp::adoptScene(LoadedScene loaded, double nowS) {
   show(FinishedFrame{});                     // a blank frame: the old scan's image must not linger
   workerSerial_ = worker_->latest().serial;  // the loader's warm-up frame is not for the screen
   lastLook_.reset();
-  awaitingSharp_ = false;
-  awaitingFirstImage_ = true;
   tfChoice_ = 0;
   tfShiftHu_ = 0;
   frameMsHistory_.clear();
-  report_.sceneReadyAtS.push_back(nowS);
-  report_.loaderLines.push_back(loaded.summary);
+  recorder_.noteSceneReady(nowS, loaded.summary);
   status_ = loaded.summary;
   for (const std::string& note : loaded.notes) status_ += "\nnote: " + note;
   if (config_.loadFinished) {

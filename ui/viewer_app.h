@@ -1,10 +1,11 @@
 #pragma once
 // The viewer without a window: the frame loop and its state (navigation and autopilot, Auto-mode
-// timing, the frame budget, the requests it hands the render worker, the report). Input routing is in
-// ui/input_routing, the ImGui panel in ui/viewer_panel.cpp, the report's numbers in ui/viewer_report. The
-// GLFW window and the OSMesa screenshots both drive this one class and then draw what it says
-// (frame_presenter), so they cannot drift apart. Time is passed in (seconds), so headless runs and tests are
-// deterministic.
+// timing, the frame budget, the requests it hands the render worker). Input routing is in
+// ui/input_routing, the ImGui panel in ui/viewer_panel.cpp, what the reading layout is handed and the
+// view settings a session keeps in ui/viewer_reading_link.cpp; the report (ui/viewer_report) is written
+// by ui/viewer_report_recorder. The GLFW window and the OSMesa screenshots both drive this one class and
+// then draw what it says (frame_presenter), so they cannot drift apart. Time is passed in (seconds), so
+// headless runs and tests are deterministic.
 #include <deque>
 #include <functional>
 #include <glm/vec3.hpp>
@@ -20,6 +21,7 @@
 #include "ui/auto_mode.h"
 #include "ui/autopilot.h"
 #include "ui/flight_quality.h"
+#include "ui/flight_rates.h"
 #include "ui/fly_camera.h"
 #include "ui/frame_budget.h"
 #include "ui/input_events.h"
@@ -29,16 +31,11 @@
 #include "ui/reading_view.h"
 #include "ui/render_worker.h"
 #include "ui/scene_loader.h"
-#include "ui/thread_cpu.h"
 #include "ui/viewer_report.h"
+#include "ui/viewer_report_recorder.h"
 #include "ui/viewer_scene.h"
 
-struct ImDrawData;
-
 namespace corridor::ui {
-
-// A hash of ImGui's output (vertices, indices, commands): equal hashes draw the same pixels.
-uint64_t drawDataHash(const ImDrawData* data);
 
 struct ViewerConfig {
   ViewMode mode = ViewMode::Auto;
@@ -96,8 +93,9 @@ class ViewerApp {
   // Queued and applied at the start of the next frame(); a button or key that changes twice is split
   // across frames so ImGui (which polls state) sees every click.
   void pushEvent(const InputEvent& event) { input_.push(event); }
-  // One UI frame at nowS: applies input, flies, builds the panel (ImGui::NewFrame .. ImGui::Render)
-  // and submits the frame request. windowW/H are the framebuffer size in pixels.
+  // One UI frame at nowS: steps (input, the loader, the camera's motion), builds the panel
+  // (ImGui::NewFrame .. ImGui::Render), submits the frame request and decides what to present.
+  // windowW/H are the framebuffer size in pixels.
   void frame(double nowS, int windowW, int windowH);
 
   // The finished render to show (image null before the first one).
@@ -172,8 +170,8 @@ class ViewerApp {
   ViewMode mode() const { return config_.mode; }
   const Autopilot& autopilot() const { return autopilot_; }
   const Navigator& navigator() const { return navigator_; }
-  const ViewerReport& report() const { return report_; }
-  ViewerReport& report() { return report_; }
+  const ViewerReport& report() const { return recorder_.report(); }
+  ViewerReport& report() { return recorder_.report(); }
   // The sample of flight pictures shown while flying (config.flightPictureSample).
   const FlightPictureSample& flightPictures() const { return flightSample_; }
   RenderWorker& worker() { return *worker_; }
@@ -185,6 +183,34 @@ class ViewerApp {
   FrameRequest stillRequest(int windowW, int windowH) const;
 
  private:
+  // A UI frame's time and what the input and the window did since the frame before.
+  struct FrameTick {
+    double nowS = 0, dt = 0;
+    bool inputThisFrame = false;  // input in this frame or the few after it (ImGui shows it late)
+    bool resized = false;         // since the last present
+    bool steering = false;        // the user steers (keys or mouse) at the frame's start
+  };
+  // What submit() asked of the render worker and got back.
+  struct FrameSent {
+    FrameRequest request;
+    bool moved = false;   // the image's look changed in this frame
+    bool flying = false;  // Auto's stillness delay is not over
+    bool newTiles = false, newFrame = false;
+  };
+  // The frame's four stages. step: the clock, input, the loader, the camera's motion (moveCamera);
+  // buildUi: the panel and the overlays; submit: Auto's phase, the request to the worker and the
+  // finished frame it returns; present: the tiles, the panel cache and whether the window draws.
+  FrameTick step(double nowS, int windowW, int windowH);
+  void moveCamera(FrameTick& tick);
+  void buildUi(const FrameTick& tick);
+  FrameSent submit(const FrameTick& tick);
+  void present(const FrameTick& tick, const FrameSent& sent);
+  // Whether ImGui's output is due on screen (castingStill: a still's tiles are being cast).
+  bool uiPresentDue(const FrameTick& tick, bool castingStill) const;
+  // The view settings as a reading session records them, and their restore (viewer_reading_link.cpp,
+  // with readingFrame).
+  ViewerPanelSettings panelSettings() const;
+  void applyPanelSettings(const ViewerPanelSettings& restored);
   void pollLoader(double nowS);
   void adoptScene(LoadedScene loaded, double nowS);
   void adoptPath(LoadedPath loaded);
@@ -201,9 +227,8 @@ class ViewerApp {
   void drawLoadState();
   void drawModeOverlay(int windowW, int windowH);
   std::string onScreenLabel() const;
+  // A new picture is on screen: the report, the panel's render times, the frame budget, the flight sample.
   void notePictureShown(double nowS, bool flying);
-  // The complete still is on screen: what it cost since its request, into the report.
-  void noteStillCost();
   void adoptWorker(std::unique_ptr<RenderWorker> worker);
   // Camera and lens at scene_.startCamera, the autopilot at the nearest point of the path.
   void placeAtSceneStart();
@@ -251,23 +276,13 @@ class ViewerApp {
   bool settledLastFrame_ = false;
   bool presentDue_ = true, showTilesBefore_ = false, lastFlying_ = false;
   double lastPresentS_ = -1;
-  double lastFlyingPictureS_ = -1;  // UI clock; -1 after a stop
-  double stillRequestedS_ = 0;      // UI clock: the delay ran out and the still was requested
-  bool firstTilesNoted_ = false;
-  ThreadCpuSnapshot stillCpuAtRequest_;  // the process' threads when the still was requested
-  int stillPresents_ = 0;                // presents since then
-  bool stillTilesPresented_ = false;     // some of its tiles were presented
+  bool stillTilesPresented_ = false;  // some of the still's tiles were presented
   bool panelCacheable_ = false;
   uint64_t panelSerial_ = 0;
   // drawDataHash of this frame's ImGui output, of the one last presented and of the cached panel's.
   uint64_t uiHash_ = 0, presentedUiHash_ = 0, panelUiHash_ = 0;
   double panelDrawnS_ = -1;  // UI clock: the panel serial last changed
-  // The camera of the last flight request and when (steadyNowS), for the next request's rates.
-  std::optional<Camera> lastFlightCamera_;
-  double lastFlightCameraAtS_ = 0;
-  glm::dvec3 positionPerS_{0.0}, forwardPerS_{0.0}, upPerS_{0.0};
-  // Sets request's camera rates (FrameRequest::positionPerS ..) from the last flight request's camera.
-  void noteFlightRates(FrameRequest& request);
+  FlightRates flightRates_;  // the camera's rates of change for the worker's flight prediction
   int presentedW_ = 0, presentedH_ = 0;
   struct LastRender {
     double ms = 0;
@@ -279,16 +294,14 @@ class ViewerApp {
   InputRouter input_;
   FinishedFrame shown_;  // its serial counts frames shown (across render workers), for the presenter
   uint64_t workerSerial_ = 0;
-  bool awaitingFirstImage_ = true;
   std::optional<FrameRequest> lastLook_;  // last request with its mode ignored: detects changes for Auto
-  ViewerReport report_;
+  ViewerReportRecorder recorder_;
   FlightPictureSample flightSample_;
 
   int tfChoice_ = 0;  // 0 scene, 1 colonoscopy, 2 bronchoscopy
   float tfShiftHu_ = 0;
   double lastNowS_ = -1;
   bool steeredLastFrame_ = false;
-  bool awaitingSharp_ = false;
   bool screenshotRequested_ = false, screenshotWithPanel_ = true;
   int screenshotCount_ = 0;
   std::string status_;

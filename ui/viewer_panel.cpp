@@ -158,7 +158,7 @@ void ViewerApp::drawPanel() {
   } else {
     ImGui::Text("Flying %.1f pictures/s  UI %.0f fps", budget_.picturesPerS(), fps_);
     ImGui::Text("Stop to sharp %.0f ms (last)",
-                report_.stopToSharpS.empty() ? 0.0 : 1000.0 * report_.stopToSharpS.back());
+                report().stopToSharpS.empty() ? 0.0 : 1000.0 * report().stopToSharpS.back());
   }
   tip("New pictures per second while moving, window redraws per second, and the time from the camera "
       "stopping to the sharp picture");

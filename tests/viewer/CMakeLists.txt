@@ -4,7 +4,7 @@
 
 add_executable(corridor_viewer_unit_tests navigation_test.cpp autopilot_test.cpp auto_mode_test.cpp
   event_script_test.cpp frame_budget_test.cpp render_worker_test.cpp thread_cpu_test.cpp viewer_report_test.cpp
-  flight_quality_test.cpp)
+  flight_quality_test.cpp viewer_report_recorder_test.cpp)
 target_link_libraries(corridor_viewer_unit_tests PRIVATE corridor_ui_core corridor_io GTest::gtest_main
   corridor_warnings)
 gtest_discover_tests(corridor_viewer_unit_tests PROPERTIES LABELS "viewer-unit" DISCOVERY_TIMEOUT 60)
