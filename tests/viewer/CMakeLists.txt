@@ -7,6 +7,7 @@ add_executable(corridor_viewer_unit_tests navigation_test.cpp autopilot_test.cpp
   flight_quality_test.cpp viewer_report_recorder_test.cpp)
 target_link_libraries(corridor_viewer_unit_tests PRIVATE corridor_ui_core corridor_io GTest::gtest_main
   corridor_warnings)
+target_link_libraries(corridor_viewer_unit_tests PRIVATE nlohmann_json::nlohmann_json)  # reads the report back
 gtest_discover_tests(corridor_viewer_unit_tests PROPERTIES LABELS "viewer-unit" DISCOVERY_TIMEOUT 60)
 
 add_executable(corridor_viewer_screenshot_tests screenshot_test.cpp)

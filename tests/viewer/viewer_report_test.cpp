@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace corridor::ui {
@@ -86,6 +87,22 @@ TEST(ViewerReport, StillCostsAreReportedAsMediansWithTheViews) {
   // No stills: the keys say null, not 0.
   const std::string empty = ViewerReport{}.json();
   EXPECT_NE(empty.find("\"render_ms_median\": null", empty.find("\"still\"")), std::string::npos) << empty;
+}
+
+// The JSON is a document a parser reads back: the loader's lines whatever they hold (quotes, a
+// backslash, a tab, a newline), the numbers, null where there is nothing to measure.
+TEST(ViewerReport, JsonReadsBackWithTheLoaderLinesAsWritten) {
+  ViewerReport report;
+  report.loaderLines = {"read \"scan\" from C:\\data\tin 1.5 s\nnext"};
+  report.renderMs["exact 64x48"] = {10, 30, 20};
+  report.readDoneAtS = 0.25;
+  const nlohmann::json j = nlohmann::json::parse(report.json());
+  EXPECT_EQ(j.at("open").at("loader").at(0).get<std::string>(), report.loaderLines[0]);
+  EXPECT_DOUBLE_EQ(j.at("render_ms").at("exact 64x48").at("median").get<double>(), 20.0);
+  EXPECT_EQ(j.at("render_ms").at("exact 64x48").at("frames").get<int>(), 3);
+  EXPECT_DOUBLE_EQ(j.at("open").at("read_s").get<double>(), 0.25);
+  EXPECT_TRUE(j.at("open").at("first_image_s").is_null());
+  EXPECT_TRUE(j.at("still").at("stop_to_sharp_ms_median").is_null());
 }
 
 }  // namespace
