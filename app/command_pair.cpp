@@ -19,6 +19,7 @@
 #include "app/commands.h"
 #include "io/durable_file.h"
 #include "io/lumen/path_correspondence.h"
+#include "io/median.h"
 #include "io/scene/flight_path.h"
 #include "io/scene/scene_source.h"
 
@@ -115,13 +116,6 @@ const ColonLandmark* findLandmark(const ColonPath& path, ColonLandmark::Kind kin
   for (const ColonLandmark& l : path.landmarks)
     if (l.kind == kind) return &l;
   return nullptr;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 // The error of a carried point against its truth in the target scan: in all, along the target
