@@ -17,5 +17,6 @@ void addCoverageCommand(CLI::App& app);
 void addInfoCommand(CLI::App& app);
 void addPairCommand(CLI::App& app);           // supine and prone scans in correspondence
 void addFlightQualityCommand(CLI::App& app);  // viewer builds: needs ui/flight_quality
+void addFindingsCommand(CLI::App& app);       // the findings report of a reading session
 
 }  // namespace corridor::app
