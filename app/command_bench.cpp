@@ -115,9 +115,9 @@ void addBenchCommand(CLI::App& app) {
   cmd->add_flag("--vtk", o->vtk, "Also time VTK's CPU ray caster on the same views (needs X: xvfb-run -a)");
   cmd->callback([o] {
     RenderSettings settings = settingsFromOptions(o->view);  // refuse absurd sizes before loading
-    Scene scene = loadScene(o->scene);
     // A scan without --path (and no --camera/--look) flies the path every flight takes.
-    if (!(o->view.camera.size() == 3 && o->view.look.size() == 3)) ensureFlightPath(scene);
+    const bool posed = o->view.camera.size() == 3 && o->view.look.size() == 3;
+    Scene scene = loadScene(o->scene, &o->view, /*flight=*/!posed);
     Renderer renderer;
     renderer.setVolume(scene.volume);
     renderer.setTransferFunction(scene.tf);
@@ -129,8 +129,8 @@ void addBenchCommand(CLI::App& app) {
 
     // Camera per frame: along the path, or straight ahead from --camera/--look.
     std::vector<Camera> cameras;
-    if (o->view.camera.size() == 3 && o->view.look.size() == 3) {
-      Camera start = cameraFromOptions(o->view, scene);
+    if (posed) {
+      const Camera start = scene.startCamera;
       for (int f = 0; f < o->frames; ++f) {
         cameras.push_back(start);
         cameras.back().position += glm::normalize(start.forward) * (o->advanceMm * f);

@@ -125,25 +125,26 @@ void addCoverageCommand(CLI::App& app) {
   cmd->callback([o] {
     const std::vector<int> wh = parseSize(o->size, 2, 2048);
     using Clock = std::chrono::steady_clock;
-    Scene scene = loadScene(o->scene);
-    // The path the viewer's autopilot flies: a segment's when asked, else the scene's (the phantom's
-    // own, a --path file), else the whole colon's (ensureFlightPath); then, for a scan, the trim the
-    // viewer applies once its cells are known (trimToSpaceCells).
-    FlightPath flown;
-    if (o->segmentGiven) {
-      flown.points = segmentPath(scene, o->segment);
-    } else {
-      ensureFlightPath(scene);
-      if (scene.flight) flown = *scene.flight;
-      flown.points = scene.path;
-      flown.gaps = scene.pathGaps;
-    }
+    // The path the viewer's autopilot flies, by the one opener: the scene's (the phantom's own, a --path
+    // file), else the whole colon's, each trimmed to space cells (trimScenePath), as the viewer opens it; or
+    // a gas segment's when asked, trimmed the same way for a scan.
+    const SceneRequest request = sceneRequest(o->scene, nullptr, /*flight=*/!o->segmentGiven);
+    Scene scene = loadScene(o->scene, nullptr, /*flight=*/!o->segmentGiven);
     auto t0 = Clock::now();
     Renderer renderer;
     renderer.setVolume(scene.volume);
     renderer.setTransferFunction(scene.tf);
     renderer.prepare(o->threads);
-    if (!scene.phantom) flown = trimToSpaceCells(std::move(flown), *scene.volume, renderer.cells());
+    if (o->segmentGiven) {
+      scene.path = segmentPath(scene, o->segment);
+      scene.pathGaps.clear();
+      scene.flight.reset();
+      if (!scene.phantom) trimScenePath(scene, request, renderer.cells());
+    }
+    FlightPath flown;
+    if (scene.flight) flown = *scene.flight;
+    flown.points = scene.path;
+    flown.gaps = scene.pathGaps;
     const std::vector<glm::dvec3>& path = flown.points;
     const CenterlinePath flightPath(path, flown.gaps);
     reading::CoverageSettings coverageSettings;
@@ -229,7 +230,7 @@ void addCoverageCommand(CLI::App& app) {
       }
       // The phantom's polyps: its own, or those of the truth written beside a phantom's file.
       std::vector<Polyp> truth = scene.polyps;
-      if (!scene.phantom) truth = polypsOfTruthBeside(o->scene.volumePath);
+      if (!scene.phantom) truth = polypsOfTruthBeside(o->scene.request.volumePath);
       if (scene.phantom || !truth.empty()) {
         nlohmann::json polyps = nlohmann::json::array();
         for (const Polyp& p : truth) {

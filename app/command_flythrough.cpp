@@ -62,8 +62,7 @@ void addFlythroughCommand(CLI::App& app) {
       ->check(CLI::IsMember({"basic", "exact", "preview"}));
   cmd->add_option("-o,--output", o->outDir, "Output folder");
   cmd->callback([o] {
-    Scene scene = loadScene(o->scene);
-    ensureFlightPath(scene);  // a scan without --path: the whole colon, rectum to cecum
+    Scene scene = loadScene(o->scene, nullptr, /*flight=*/true);  // a scan without --path: the whole colon
     if (scene.path.size() < 2) throw std::runtime_error("flythrough needs a path (--path FILE)");
     const std::vector<FlightFrame> frames = flight(flightPathOf(scene), o->frames, o->speedMmPerS, o->view);
     makeDirectories(o->outDir);

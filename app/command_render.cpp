@@ -34,12 +34,12 @@ void addRenderCommand(CLI::App& app) {
       ->check(CLI::Range(1, 100000));
   cmd->callback([o] {
     RenderSettings settings = settingsFromOptions(o->view);  // refuse absurd sizes before loading
-    Scene scene = loadScene(o->scene);
+    Scene scene = loadScene(o->scene, &o->view);
     Renderer renderer;
     renderer.setVolume(scene.volume);
     renderer.setTransferFunction(scene.tf);
     settings = boundFrameWork(settings, renderer, std::cerr);
-    Camera camera = cameraFromOptions(o->view, scene);
+    const Camera camera = scene.startCamera;  // --camera/--look, else the start rule
     settings.threads = o->threads;
     parseRenderMode(o->mode, settings.mode);
     Image image;

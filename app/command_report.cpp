@@ -45,7 +45,7 @@ void addReportCommand(CLI::App& app) {
     }
     for (double e : o->sweep.enlargements)
       if (!(e > 0 && e <= 100)) throw std::runtime_error("enlargement factors must lie in (0, 100]");
-    Scene scene = loadScene(o->scene);
+    Scene scene = loadScene(o->scene, nullptr, /*flight=*/true);
     if (scene.path.size() < 8)
       throw std::runtime_error("report needs a path of at least 8 waypoints (--path FILE)");
     std::filesystem::path dir(o->outDir);

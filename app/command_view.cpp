@@ -166,35 +166,12 @@ PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headle
   }
   p.run.grabPath = o.grabPath;
   p.run.grabWithPanel = !o.imageOnly;
-  // A scan file is read on the loader thread while the window already draws; the built-in phantom
-  // (and --list-series) go through loadScene as before.
-  const bool scanFile = o.scene.phantom.empty() && !o.scene.volumePath.empty() && !o.scene.listSeries;
-  ui::ViewerScene vs;
-  ui::SceneLoadRequest load;
-  load.lens = lensFromOptions(o.view);
-  if (scanFile) {
-    load.volumePath = o.scene.volumePath;
-    load.seriesUid = o.scene.seriesUid;
-    load.tfPath = o.scene.tfPath;
-    load.preset = cmd.count("--preset") ? o.scene.preset : "";
-    load.pathFile = o.scene.pathFile;
-    load.cleansing = !o.scene.noCleansing;
-    if (o.view.camera.size() == 3 && o.view.look.size() == 3) {
-      Scene noPath;
-      load.startCamera = cameraFromOptions(o.view, noPath);
-    }
-  } else {
-    Scene scene = loadScene(o.scene);
-    vs.startCamera = cameraFromOptions(o.view, scene);
-    vs.volume = scene.volume;
-    vs.path = scene.path;
-    vs.tf = scene.tf;
-    vs.tfNote = scene.tfReason;
-    vs.report.frameSource = "built-in phantom (LPS)";  // the built-in phantom is made in LPS
-    vs.name = scene.name;
-  }
+  // The scan file or the built-in phantom is opened on the loader thread by the one opener's stages
+  // while the window already draws (--list-series prints and stops here).
+  SceneRequest request = sceneRequest(o.scene, &o.view, /*flight=*/true);
+  const bool scanFile = !request.volumePath.empty();
   ui::ViewerConfig config;
-  config.loadDefaults.lens = load.lens;
+  config.loadDefaults.lens = request.lens;
   config.loadEcho = terminalLoadProgress();
   // Headless, a failed first load ends the command with the same line as its error, so it is not
   // printed twice.
@@ -228,13 +205,13 @@ PreparedViewer prepare(const ViewerCommandOptions& o, CLI::App& cmd, bool headle
   // phantom is the renderer's demo and opens fly-through only (docs/viewer.md, "Reading a scan").
   config.reading = o.reading || !o.sessionPath.empty() || (scanFile && !o.noReading);
   config.readingOptions.sessionPath = o.sessionPath;
-  config.readingOptions.transferFile = o.scene.tfPath;
+  config.readingOptions.transferFile = request.tfPath;
   // Screenshots leave no files behind unless asked to; they cannot answer the viewer's questions.
   if (o.autosave == "off" || (headless && o.autosave.empty())) config.readingOptions.autosavePath.clear();
   config.readingOptions.canAsk = !headless;
   if (o.report) config.flightPictureSample = 24;  // scored after the run (flying.psnr_db_median)
-  p.app = std::make_unique<ui::ViewerApp>(std::move(vs), config);
-  if (scanFile) p.app->startLoading(std::move(load));
+  p.app = std::make_unique<ui::ViewerApp>(ui::ViewerScene{}, config);
+  p.app->startLoading(std::move(request));
   return p;
 }
 

@@ -20,7 +20,7 @@ namespace corridor::app {
 
 void addSceneOptions(CLI::App& cmd, SceneOptions& o, bool volumeRequired) {
   auto* vol =
-      cmd.add_option("volume", o.volumePath,
+      cmd.add_option("volume", o.request.volumePath,
                      "DICOM series directory or volume file (.mha .mhd .vti .nrrd .nhdr .nii .nii.gz .dcm)");
   auto* ph = cmd.add_option("--phantom", o.phantom, "Built-in volume instead of a file")
                  ->check(CLI::IsMember({"colon"}));
@@ -28,15 +28,15 @@ void addSceneOptions(CLI::App& cmd, SceneOptions& o, bool volumeRequired) {
   if (volumeRequired) cmd.require_option(1, 0);
   cmd.add_option("--dims", o.phantomDims, "Phantom size WxHxD (extent stays 175x105x200 mm)");
   cmd.add_option("--seed", o.seed, "Phantom noise seed");
-  cmd.add_option("--tf", o.tfPath, "Transfer function file: lines of 'HU opacity r g b'");
-  cmd.add_option("--path", o.pathFile,
+  cmd.add_option("--tf", o.request.tfPath, "Transfer function file: lines of 'HU opacity r g b'");
+  cmd.add_option("--path", o.request.pathFile,
                  "Path file: lines of 'x y z' world mm (default: the phantom's centerline)");
-  cmd.add_option("--series", o.seriesUid,
+  cmd.add_option("--series", o.request.seriesUid,
                  "DICOM SeriesInstanceUID to load (default: the series with most slices)");
   cmd.add_flag("--list-series", o.listSeries, "List the DICOM series in the volume directory and exit");
   cmd.add_flag("--no-cleansing", o.noCleansing,
                "Render the unsubtracted scan (default: tagged fluid, when detected, is cleansed)");
-  cmd.add_option("--preset", o.preset,
+  cmd.add_option("--preset", o.request.preset,
                  "Built-in transfer function when no --tf: colon or bronchus (default: bronchus when the "
                  "lumen reaches the top of the scan, else colon)")
       ->check(CLI::IsMember({"colon", "bronchus"}));
@@ -141,97 +141,93 @@ std::string formatMm(const glm::dvec3& p) {
   return s.str();
 }
 
-Scene loadScene(const SceneOptions& o) {
-  SceneRequest request;
-  const bool phantom = !o.phantom.empty() || o.volumePath.empty();
-  if (phantom) {
+namespace {
+
+// --camera/--look (and --up) when both are given.
+std::optional<CameraPose> startPoseFromOptions(const ViewOptions& v) {
+  if (v.camera.size() != 3 || v.look.size() != 3) return std::nullopt;
+  for (const std::vector<double>* vec : {&v.camera, &v.look, &v.up})
+    for (double c : *vec)
+      if (!std::isfinite(c)) throw std::runtime_error("--camera, --look and --up need finite numbers");
+  const glm::dvec3 eye(v.camera[0], v.camera[1], v.camera[2]), look(v.look[0], v.look[1], v.look[2]);
+  if (glm::length(look - eye) == 0) throw std::runtime_error("--camera and --look must differ");
+  return CameraPose{eye, look - eye, upFromOptions(v).value_or(glm::dvec3(0, 0, 1))};
+}
+
+}  // namespace
+
+SceneRequest sceneRequest(const SceneOptions& o, const ViewOptions* view, bool flight) {
+  SceneRequest request = o.request;
+  if (!o.phantom.empty() || request.volumePath.empty()) {
     auto d = parsePhantomDims(o.phantomDims);
+    request.volumePath.clear();
+    request.seriesUid.clear();
     request.phantom.dims = glm::ivec3(d[0], d[1], d[2]);
     request.phantom.seed = o.seed;
-  } else {
-    if (o.listSeries) {
-      printDicomSeries(o.volumePath, std::cout);
-      throw CLI::Success();
-    }
-    request.volumePath = o.volumePath;
-    request.seriesUid = o.seriesUid;
+  } else if (o.listSeries) {
+    printDicomSeries(request.volumePath, std::cout);
+    throw CLI::Success();
   }
-  request.pathFile = o.pathFile;
-  request.tfPath = o.tfPath;
-  request.preset = o.preset;
   request.cleansing = !o.noCleansing;
+  request.findPath = flight;
+  if (view) {
+    request.startPose = startPoseFromOptions(*view);
+    request.up = upFromOptions(*view);
+    request.lens = lensFromOptions(*view);
+  }
+  return request;
+}
+
+Scene loadScene(const SceneOptions& o, const ViewOptions* view, bool flight) {
+  const SceneRequest request = sceneRequest(o, view, flight);
+  const bool phantom = request.volumePath.empty();
+  const std::string& file = request.volumePath;
   const bool terminal = !phantom && o.showProgress && isatty(fileno(stderr));
-  LoadProgress progress;
+  SceneProgress progress;
   if (terminal)
-    progress = [path = o.volumePath](double f) {
-      std::cerr << "\rloading " << path << ": " << int(f * 100) << "%" << std::flush;
+    progress.reading = [file](double f) {
+      std::cerr << "\rloading " << file << ": " << int(f * 100) << "%" << std::flush;
     };
-  OpenedScene opened = openScene(request, progress);
-  if (terminal) std::cerr << "\r\033[K";
-  Scene s;
-  s.volume = opened.renderedVolume();
-  s.cleansing = opened.cleansing;
-  if (opened.cleansedVolume) {
-    s.unsubtracted = opened.volume;
+  progress.begins = [&](const char* stage, const Scene& scene) {
+    if (std::string(stage) == "look" && terminal) std::cerr << "\r\033[K";
+    if (std::string(stage) == "path" && request.findPath && CenterlinePath(scene.path).empty())
+      std::cerr << "corridor: finding the path (no --path)\n";
+  };
+  Scene s = openScene(request, progress);
+  if (!phantom) {
+    const LoadReport& report = s.report;
+    for (const std::string& note : report.notes)
+      std::cerr << "corridor: note: " << file << ": " << note << "\n";
+    if (s.readS > 1.0 || report.format == "DICOM series")
+      std::cerr << "corridor: loaded " << file << " (" << report.format << ", " << s.volume->dims.x << "x"
+                << s.volume->dims.y << "x" << s.volume->dims.z << ", " << s.volume->spacing.x << "x"
+                << s.volume->spacing.y << "x" << s.volume->spacing.z << " mm) in " << s.readS << " s\n";
+  }
+  if (s.cleansed) {
     std::ostringstream took;
-    took << std::fixed << std::setprecision(1) << opened.cleansing.seconds;
-    std::cerr << "corridor: " << cleansingSummary(opened.cleansing) << " in " << took.str() << " s\n";
+    took << std::fixed << std::setprecision(1) << s.cleansing.seconds;
+    std::cerr << "corridor: " << cleansingSummary(s.cleansing) << " in " << took.str() << " s\n";
   } else if (!phantom && request.cleansing) {
-    std::cerr << "corridor: note: " << o.volumePath << ": " << cleansingSummary(opened.cleansing)
-              << " (cleansing off)\n";
+    std::cerr << "corridor: note: " << file << ": " << cleansingSummary(s.cleansing) << " (cleansing off)\n";
   }
-  s.path = std::move(opened.path);
-  s.tf = std::move(opened.transfer.tf);
-  s.tfReason = opened.transfer.reason;
-  s.tfUserChosen = opened.transfer.userChosen;
-  s.gas = opened.gas;
-  s.pathGaps = opened.pathGaps;
-  s.polyps = opened.polyps;
-  s.phantom = phantom;
-  s.format = opened.report.format;
-  s.patientFrame = opened.report.patientFrame;
-  if (phantom) {
-    s.name = "phantom colon " + o.phantomDims;
-    return s;
+  if (s.flight) {
+    std::cerr << "corridor: path: " << s.flight->rule << std::fixed << std::setprecision(0) << ", "
+              << flightPathOf(s).length() << " mm";
+    if (s.flight->colon) std::cerr << " (" << landmarkSummary(*s.flight) << ")";
+    std::cerr << "\n";
   }
-  s.name = o.volumePath;
-  const LoadReport& report = opened.report;
-  for (const std::string& note : report.notes)
-    std::cerr << "corridor: note: " << o.volumePath << ": " << note << "\n";
-  if (opened.readS > 1.0 || report.format == "DICOM series")
-    std::cerr << "corridor: loaded " << o.volumePath << " (" << report.format << ", " << s.volume->dims.x
-              << "x" << s.volume->dims.y << "x" << s.volume->dims.z << ", " << s.volume->spacing.x << "x"
-              << s.volume->spacing.y << "x" << s.volume->spacing.z << " mm) in " << opened.readS << " s\n";
-  if (!s.tfUserChosen) std::cerr << "corridor: note: " << o.volumePath << ": " << s.tfReason << "\n";
+  if (!phantom && !s.tfUserChosen) std::cerr << "corridor: note: " << file << ": " << s.tfNote << "\n";
+  for (const std::string& note : s.notes) std::cerr << "corridor: note: " << s.name << ": " << note << "\n";
   return s;
 }
 
-void adoptPath(Scene& scene, std::vector<glm::dvec3> path) {
-  scene.path = std::move(path);
-  if (scene.tfUserChosen) return;
-  TransferChoice choice = chooseTransferFunction("", "", *scene.volume, scene.path, scene.gas);
-  scene.tf = std::move(choice.tf);
-  scene.tfReason = choice.reason;
-}
-
-void ensureFlightPath(Scene& scene) {
-  if (scene.path.size() >= 2) return;
-  FlightPathOptions options;
-  options.frame = patientAxesOf(scene.patientFrame);
-  std::cerr << "corridor: finding the path (no --path)\n";
-  FlightPath found = findFlightPath(*scene.volume, scene.gas, options);
-  std::cerr << "corridor: path: " << found.rule << std::fixed << std::setprecision(0) << ", "
-            << CenterlinePath(found.points, found.gaps).length() << " mm";
-  if (found.colon) std::cerr << " (" << landmarkSummary(found) << ")";
-  std::cerr << "\n";
-  scene.pathGaps = found.gaps;
-  std::vector<glm::dvec3> points = found.points;
-  scene.flight = std::move(found);
-  adoptPath(scene, std::move(points));
-}
-
-CenterlinePath flightPathOf(const Scene& scene) {
-  return CenterlinePath(scene.path, scene.pathGaps);
+std::vector<Camera> flightCameras(const CenterlinePath& path, int frames, const ViewOptions& view,
+                                  double speedMmPerS) {
+  const Lens lens = lensFromOptions(view);
+  std::vector<Camera> cameras;
+  for (const FlightPose& f : flightPoses(path, frames, speedMmPerS, upFromOptions(view)))
+    cameras.emplace_back(f.pose, lens);
+  return cameras;
 }
 
 Camera cameraOnPath(const std::vector<glm::dvec3>& path, size_t i, glm::dvec3& up, const ViewOptions& view) {
@@ -271,37 +267,6 @@ std::vector<Camera> camerasAlongPath(const std::vector<glm::dvec3>& path, int fr
 std::optional<glm::dvec3> upFromOptions(const ViewOptions& v) {
   if (v.up.size() != 3) return std::nullopt;
   return glm::dvec3(v.up[0], v.up[1], v.up[2]);
-}
-
-Camera cameraFromOptions(const ViewOptions& v, const Scene& scene) {
-  if (v.camera.size() != 3 || v.look.size() != 3) {
-    if (!scene.volume) throw std::runtime_error("--camera and --look are needed (no scene to start in)");
-    SceneRequest request;
-    request.up = upFromOptions(v);
-    request.lens = lensFromOptions(v);
-    return startCamera(request, *scene.volume, scene.path, scene.gas);
-  }
-  const glm::dvec3 up = upFromOptions(v).value_or(glm::dvec3(0, 0, 1));
-  for (const std::vector<double>* vec : {&v.camera, &v.look, &v.up})
-    for (double c : *vec)
-      if (!std::isfinite(c)) throw std::runtime_error("--camera, --look and --up need finite numbers");
-  glm::dvec3 eye(v.camera[0], v.camera[1], v.camera[2]), look(v.look[0], v.look[1], v.look[2]);
-  if (glm::length(look - eye) == 0) throw std::runtime_error("--camera and --look must differ");
-  return Camera(CameraPose{eye, look - eye, up}, lensFromOptions(v));
-}
-
-std::vector<Camera> flightCameras(const std::vector<glm::dvec3>& path, int frames, const ViewOptions& view,
-                                  double speedMmPerS) {
-  return flightCameras(CenterlinePath(path), frames, view, speedMmPerS);
-}
-
-std::vector<Camera> flightCameras(const CenterlinePath& path, int frames, const ViewOptions& view,
-                                  double speedMmPerS) {
-  const Lens lens = lensFromOptions(view);
-  std::vector<Camera> cameras;
-  for (const FlightPose& f : flightPoses(path, frames, speedMmPerS, upFromOptions(view)))
-    cameras.emplace_back(f.pose, lens);
-  return cameras;
 }
 
 Lens lensFromOptions(const ViewOptions& view) {

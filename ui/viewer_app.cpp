@@ -236,20 +236,20 @@ void ViewerApp::handleViewerKey(int key) {
   }
 }
 
-void ViewerApp::adoptCleansing(LoadedCleansing loaded) {
-  cleansing_ = loaded.report;
+void ViewerApp::adoptCleansing(SceneHandover loaded) {
+  cleansing_ = loaded.scene.cleansing;
   cleansingLine_ = loaded.summary;
   char took[48];
-  std::snprintf(took, sizeof took, " in %.1f s", loaded.cleansingS);
-  status_ += "\n" + loaded.summary + (loaded.report.detected ? took : "");
-  if (config_.loadFinished) config_.loadFinished(loaded.summary + (loaded.report.detected ? took : ""));
-  if (!loaded.cleansed || !loaded.worker || !worker_) return;
+  std::snprintf(took, sizeof took, " in %.1f s", loaded.scene.cleansingS);
+  status_ += "\n" + loaded.summary + (cleansing_.detected ? took : "");
+  if (config_.loadFinished) config_.loadFinished(loaded.summary + (cleansing_.detected ? took : ""));
+  if (!loaded.scene.cleansed || !loaded.worker || !worker_) return;
   otherWorker_ = std::move(worker_);
   otherVolume_ = scene_.volume;
-  scene_.unsubtracted = scene_.volume;
-  scene_.cleansedMask = loaded.mask;
-  scene_.cleansed = loaded.cleansed;
-  scene_.volume = loaded.cleansed;
+  scene_.unsubtracted = loaded.scene.unsubtracted;
+  scene_.cleansedMask = loaded.scene.cleansedMask;
+  scene_.cleansed = loaded.scene.cleansed;
+  scene_.volume = loaded.scene.cleansed;
   adoptWorker(std::move(loaded.worker));
   showingCleansed_ = true;
   workerSerial_ = worker_->latest().serial;
@@ -613,17 +613,20 @@ void ViewerApp::notePictureShown(double nowS, bool flying) {
   }
 }
 
-void ViewerApp::startLoading(SceneLoadRequest request) {
+void ViewerApp::startLoading(SceneRequest request) {
   loader_.reset();  // cancels and joins a load in progress
   loaderSceneAdopted_ = false;
   loadError_.clear();
-  loadedSceneAutopilot_ = config_.autopilotPlaying || (request.pathFile.empty() && !request.startCamera);
+  // A path found for the scene is flown at once (not the phantom's own, a path file's, or with the user's
+  // camera).
+  loadedSceneAutopilot_ = config_.autopilotPlaying ||
+                          (!request.volumePath.empty() && request.pathFile.empty() && !request.startPose);
   std::snprintf(loadPathInput_, sizeof loadPathInput_, "%s", request.volumePath.c_str());
   loader_ = std::make_unique<SceneLoader>(std::move(request), config_.loadEcho);
 }
 
 void ViewerApp::requestLoad(const std::string& path) {
-  SceneLoadRequest request = config_.loadDefaults;
+  SceneRequest request = config_.loadDefaults;
   request.volumePath = path;
   request.lens = lens_.lens();
   startLoading(std::move(request));
@@ -643,13 +646,13 @@ void ViewerApp::pollLoader(double nowS) {
   if (!loader_) return;
   if (!report_.readDoneAtS && loader_->progress().stage != "reading") report_.readDoneAtS = nowS;
   if (loader_->sceneReady()) {
-    std::unique_ptr<LoadedScene> scene = loader_->takeScene();
+    std::unique_ptr<SceneHandover> scene = loader_->takeScene();
     loaderSceneAdopted_ = true;
     adoptScene(std::move(*scene), nowS);
   }
   if (loaderSceneAdopted_ && loader_->cleansingReady()) adoptCleansing(std::move(*loader_->takeCleansing()));
   if (!loader_->finished()) return;
-  std::unique_ptr<LoadedPath> path = loader_->takePath();
+  std::unique_ptr<SceneHandover> path = loader_->takePath();
   std::string error = loader_->error();
   loader_.reset();
   if (!error.empty() && !loaderSceneAdopted_) {
@@ -662,18 +665,28 @@ void ViewerApp::pollLoader(double nowS) {
   if (path) adoptPath(std::move(*path));
 }
 
-void ViewerApp::adoptPath(LoadedPath loaded) {
-  scene_.path = loaded.path;
-  scene_.pathGaps = loaded.gaps;
-  scene_.wholeColonPath = loaded.wholeColon;
-  if (!loaded.preset.empty()) {
-    TransferFunction tf = TransferFunction::presetNamed(loaded.preset);
-    if (!(tf == scene_.tf)) scene_.tf = tf;  // the worker reclassifies with the next frame
-    scene_.tfNote = loaded.tfNote;
+void ViewerApp::adoptPath(SceneHandover loaded) {
+  const Scene& found = loaded.scene;
+  if (!(found.tf == scene_.tf)) scene_.tf = found.tf;  // the worker reclassifies with the next frame
+  scene_.tfNote = found.tfNote;
+  scene_.preset = found.preset;
+  scene_.notes = found.notes;
+  if (!loaded.summary.empty()) status_ += "\n" + loaded.summary;
+  for (const std::string& note : loaded.notes) status_ += "\nnote: " + note;
+  if (config_.loadFinished) {
+    if (!loaded.summary.empty())
+      config_.loadFinished(scene_.name + ": " + loaded.summary + "; " + scene_.tfNote);
+    for (const std::string& note : loaded.notes) config_.loadFinished("note: " + note);
   }
+  // The phantom's own path or a path file's that the trim kept: nothing to move.
+  if (found.path == scene_.path && found.pathGaps == scene_.pathGaps) return;
+  scene_.path = found.path;
+  scene_.pathGaps = found.pathGaps;
+  scene_.wholeColonPath = found.wholeColonPath;
+  scene_.flight = found.flight;
   bool untouched = camera_.pose().position == adoptedPose_.position &&
                    camera_.pose().forward == adoptedPose_.forward && camera_.pose().up == adoptedPose_.up;
-  if (scene_.path.size() >= 2) scene_.startCamera = loaded.startCamera;
+  if (scene_.path.size() >= 2) scene_.startCamera = found.startCamera;
   AutopilotSettings pilotSettings = autopilot_.settings;
   autopilot_ = Autopilot(CenterlinePath(scene_.path, scene_.pathGaps));
   autopilot_.settings = pilotSettings;
@@ -684,12 +697,6 @@ void ViewerApp::adoptPath(LoadedPath loaded) {
   else
     autopilot_.resumeFrom(camera_.pose().position);
   autopilot_.setPlaying(loadedSceneAutopilot_ && !autopilot_.path().empty());
-  status_ += "\n" + loaded.summary;
-  for (const std::string& note : loaded.notes) status_ += "\nnote: " + note;
-  if (config_.loadFinished) {
-    config_.loadFinished(scene_.name + ": " + loaded.summary + "; " + scene_.tfNote);
-    for (const std::string& note : loaded.notes) config_.loadFinished("note: " + note);
-  }
 }
 
 void ViewerApp::flyReadingPath(PathChange change) {
@@ -708,7 +715,7 @@ void ViewerApp::flyReadingPath(PathChange change) {
   }
 }
 
-void ViewerApp::adoptScene(LoadedScene loaded, double nowS) {
+void ViewerApp::adoptScene(SceneHandover loaded, double nowS) {
   worker_.reset();  // stops the old render thread before its volume goes
   otherWorker_.reset();
   otherVolume_.reset();
@@ -723,7 +730,7 @@ void ViewerApp::adoptScene(LoadedScene loaded, double nowS) {
   autopilot_ = Autopilot(CenterlinePath(scene_.path, scene_.pathGaps));
   autopilot_.settings = pilotSettings;
   placeAtSceneStart();
-  autopilot_.setPlaying(loadedSceneAutopilot_ && !autopilot_.path().empty() && !loaded.centerlinePending);
+  autopilot_.setPlaying(loadedSceneAutopilot_ && !autopilot_.path().empty() && !loaded.pathPending);
   adoptedPose_ = camera_.pose();
   navigator_.releaseAll();
   show(FinishedFrame{});                     // a blank frame: the old scan's image must not linger

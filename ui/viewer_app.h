@@ -76,7 +76,7 @@ struct ViewerConfig {
   double wallClearanceMm = LumenGuard::kDefaultClearanceMm;  // lumen guard, world mm
   // Loads started from the panel or by dropping a file: this request with the new path (lens,
   // clearance; preset and path file left to the automatic choice unless set here).
-  SceneLoadRequest loadDefaults;
+  SceneRequest loadDefaults;
   std::function<void(const LoadProgressState&)> loadEcho;     // e.g. terminal progress; loading thread
   std::function<void(const std::string& line)> loadFinished;  // summary or error line; UI thread
   // The reading layout (ui/reading_view.h): slices beside the 3-D view, picking, findings, coverage.
@@ -160,7 +160,7 @@ class ViewerApp {
   // Opens another scan off the UI thread (progress in the panel and the overlay). The current scene
   // stays on screen and flyable until the new one is ready; when loading fails, its one-line error
   // goes to the panel and the current scene stays. A load already running is cancelled first.
-  void startLoading(SceneLoadRequest request);
+  void startLoading(SceneRequest request);
   void requestLoad(const std::string& path);  // config.loadDefaults with this path
   bool loading() const { return loader_ != nullptr; }
   LoadProgressState loadProgress() const;
@@ -186,10 +186,10 @@ class ViewerApp {
 
  private:
   void pollLoader(double nowS);
-  void adoptScene(LoadedScene loaded, double nowS);
-  void adoptPath(LoadedPath loaded);
+  void adoptScene(SceneHandover loaded, double nowS);
+  void adoptPath(SceneHandover loaded);
   // Electronic cleansing from the loader: with tagging, the cleansed volume is shown from now on.
-  void adoptCleansing(LoadedCleansing loaded);
+  void adoptCleansing(SceneHandover loaded);
   // U and the panel's switch: the cleansed volume or the unsubtracted scan (when there is tagging).
   void toggleCleansing();
   // A centerline from the reading tools (a gas segment): the autopilot's path from now on.

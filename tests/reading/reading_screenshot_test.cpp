@@ -103,7 +103,7 @@ TEST(ReadingViewer, ScansOpenedFromThePanelGetTheirOwnFrameAndShowTheSameLetters
     for (int turned = 0; turned < 2; ++turned) {
       ViewerConfig config = readingConfig();
       config.readingOptions.listSegments = false;
-      config.loadDefaults.startCamera = scan == 0 ? lps : ras;
+      config.loadDefaults.startPose = (scan == 0 ? lps : ras).pose();
       config.loadDefaults.pathFile.clear();
       auto app = std::make_unique<ViewerApp>(ViewerScene{}, config);
       if (turned)
@@ -683,7 +683,7 @@ TEST(ReadingViewer, SessionSegmentIsRestoredOnAScanLoadedInTheBackground) {
   ViewerConfig config = readingConfig();
   config.readingOptions.sessionPath = sessionPath;
   auto app = std::make_unique<ViewerApp>(ViewerScene{}, config);
-  SceneLoadRequest request;
+  SceneRequest request;
   request.volumePath = scan;
   app->startLoading(request);
   RunOptions r = window();
@@ -956,7 +956,7 @@ TEST(ReadingViewer, SessionSegmentSurvivesTheCleansedVolumeArriving) {
   ViewerConfig config = readingConfig();
   config.readingOptions.sessionPath = sessionPath;
   auto app = std::make_unique<ViewerApp>(ViewerScene{}, config);
-  SceneLoadRequest request;
+  SceneRequest request;
   request.volumePath = scan;
   app->startLoading(request);
   RunOptions r = window();

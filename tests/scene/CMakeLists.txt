@@ -1,6 +1,6 @@
-# The scene module (io/scene): the follower every flight uses and the one scene rule (preset and why,
+# The scene module (io/scene): the follower every flight uses and the one scene opener (its stages, preset and why,
 # start camera). No window: these run in the no-viewer (sanitizer) build too.
-add_executable(corridor_scene_tests centerline_follower_test.cpp scene_rule_test.cpp)
+add_executable(corridor_scene_tests centerline_follower_test.cpp scene_opener_test.cpp)
 target_link_libraries(corridor_scene_tests PRIVATE corridor_scene GTest::gtest_main corridor_warnings)
 gtest_discover_tests(corridor_scene_tests PROPERTIES LABELS "scene-unit" DISCOVERY_TIMEOUT 60)
 

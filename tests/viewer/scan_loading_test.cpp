@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "air_box.h"
+#include "io/scene/centerline_follower.h"
 #include "io/scene/phantom_colon.h"
 #include "io/scene/scan_start.h"
 #include "io/scene/scene_source.h"
@@ -166,20 +167,20 @@ TEST(ViewerLoad, ACameraNearerTheWallThanTheClearanceStillCannotEnterIt) {
   EXPECT_EQ(guard.move(from, glm::dvec3(30, 12, 12)), glm::dvec3(30, 12, 12));  // back out is fine
 }
 
-// Opening fast: the loader hands the scene over once the volume renders, with the camera in the
-// colon's gas (its largest gas region's centre) and no path yet; the centerline follows.
+// Opening fast: the loader hands the scene over after the opener's camera stage, with the camera in
+// the colon's gas (its largest gas region's centre) and no path yet; the path stage's scene follows.
 TEST(ViewerLoad, TheSceneComesBeforeItsCenterline) {
   fs::path file = tempDir() / "small-colon.mha";
   saveVolumeMha(file.string(), *makeSmallColonScene().volume);
-  SceneLoadRequest request;
+  SceneRequest request;
   request.volumePath = file.string();
   SceneLoader loader(request);
   while (!loader.sceneReady() && !loader.finished())
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   ASSERT_TRUE(loader.error().empty()) << loader.error();
-  std::unique_ptr<LoadedScene> scene = loader.takeScene();
+  std::unique_ptr<SceneHandover> scene = loader.takeScene();
   ASSERT_TRUE(scene);
-  EXPECT_TRUE(scene->centerlinePending);
+  EXPECT_TRUE(scene->pathPending);
   EXPECT_TRUE(scene->scene.path.empty());
   ASSERT_TRUE(scene->worker);
   const Volume& v = *scene->scene.volume;
@@ -190,40 +191,43 @@ TEST(ViewerLoad, TheSceneComesBeforeItsCenterline) {
   EXPECT_NE(scene->scene.tfNote.find("colonoscopy"), std::string::npos) << scene->scene.tfNote;
 
   while (!loader.finished()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  std::unique_ptr<LoadedPath> path = loader.takePath();
+  std::unique_ptr<SceneHandover> path = loader.takePath();
   ASSERT_TRUE(path);
-  EXPECT_GE(path->path.size(), 50u);
-  EXPECT_EQ(path->preset, "colon");
+  EXPECT_GE(path->scene.path.size(), 50u);
+  EXPECT_EQ(path->scene.preset, "colon");
+  EXPECT_TRUE(path->scene.notes.empty());  // the preset did not change
+  EXPECT_EQ(path->scene.startCamera.pose(), startPoseOnPath(path->scene.path));
 }
 
-// One rule: the viewer's loader and the commands' openScene give the same transfer function, reason
-// and start camera for the same scan (the small colon written to disk), before and after its centerline.
-TEST(ViewerLoad, TheLoaderAndTheCommandsApplyOneSceneRule) {
-  fs::path file = tempDir() / "one-rule.mha";
-  saveVolumeMha(file.string(), *makeSmallColonScene().volume);
-  SceneLoadRequest request;
-  request.volumePath = file.string();
-  request.lens.verticalFovDeg = 60.0;
+// The built-in phantom takes the scan's road: the same loader and stages, its own centerline at once
+// (no path stage pending), the camera at its start.
+TEST(ViewerLoad, ThePhantomOpensThroughTheLoaderLikeAScan) {
+  SceneRequest request;
+  request.phantom.dims = {64, 40, 52};
   SceneLoader loader(request);
   while (!loader.finished()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   ASSERT_TRUE(loader.error().empty()) << loader.error();
-  std::unique_ptr<LoadedScene> scene = loader.takeScene();
-  std::unique_ptr<LoadedPath> path = loader.takePath();
-  ASSERT_TRUE(scene && path);
+  std::unique_ptr<SceneHandover> scene = loader.takeScene();
+  ASSERT_TRUE(scene && scene->worker);
+  EXPECT_TRUE(scene->scene.phantom);
+  EXPECT_FALSE(scene->pathPending);
+  ASSERT_GE(scene->scene.path.size(), 50u);
+  EXPECT_EQ(scene->scene.startCamera.pose(), startPoseOnPath(scene->scene.path));
+  EXPECT_EQ(scene->scene.preset, "colon");
+  std::unique_ptr<SceneHandover> path = loader.takePath();
+  ASSERT_TRUE(path);
+  EXPECT_EQ(path->scene.path, scene->scene.path);  // the trim keeps the phantom's centerline
+  EXPECT_TRUE(path->summary.empty());
 
-  SceneRequest commands;
-  commands.volumePath = file.string();
-  commands.lens.verticalFovDeg = 60.0;
-  const OpenedScene opened = openScene(commands);  // what render, bench, flythrough, report use
-  EXPECT_EQ(scene->scene.tfNote, opened.transfer.reason);
-  EXPECT_EQ(scene->scene.tf, opened.transfer.tf);
-  EXPECT_EQ(scene->scene.startCamera, opened.start);
-  // With the centerline in, both apply the rule to the path.
-  ASSERT_GE(path->path.size(), 2u);
-  const TransferChoice onPath = chooseTransferFunction("", "", *opened.volume, path->path, opened.gas);
-  EXPECT_EQ(path->preset, onPath.preset);
-  EXPECT_EQ(path->tfNote, onPath.reason);
-  EXPECT_EQ(path->startCamera, startCamera(commands, *opened.volume, path->path, opened.gas));
+  ViewerApp app(ViewerScene{}, headlessConfig());
+  buildFonts();
+  app.startLoading(request);
+  frameUntilLoaded(app);
+  ASSERT_TRUE(app.lastLoadError().empty()) << app.lastLoadError();
+  ASSERT_TRUE(app.scene().volume);
+  EXPECT_EQ(app.scene().name, "phantom colon 64x40x52");
+  EXPECT_EQ(app.pose().position, scene->scene.startCamera.position);
+  EXPECT_FALSE(app.autopilot().playing());  // the phantom's own path is not flown unasked
 }
 
 TEST(ViewerLoad, ScanStartIsTheDeepestPointOfTheLargestEnclosedGasRegion) {
@@ -256,7 +260,7 @@ TEST(ViewerLoad, ChestCtOpensFliesInAirAndRenders) {
   config.showPanel = true;
   config.movingScale = 1.0;  // flight frames at the full 48x48 (not the frame budget's wall-clock choice)
   ViewerApp app(ViewerScene{}, config);
-  SceneLoadRequest request;
+  SceneRequest request;
   request.volumePath = kChestCt;
   app.startLoading(request);
   buildFonts();
@@ -361,16 +365,16 @@ TEST(ViewerLoad, TaggedFluidIsCleansedAfterTheSceneAndUShowsTheUnsubtractedScan)
 TEST(ViewerLoad, AScanWithoutTaggingOpensAsRead) {
   const fs::path file = tempDir() / "untagged-colon.mha";
   saveVolumeMha(file.string(), *makeSmallColonScene().volume);
-  SceneLoadRequest request;
+  SceneRequest request;
   request.volumePath = file.string();
   SceneLoader loader(request);
   while (!loader.finished()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   ASSERT_TRUE(loader.error().empty()) << loader.error();
   ASSERT_TRUE(loader.cleansingReady());
-  std::unique_ptr<LoadedCleansing> cleansing = loader.takeCleansing();
+  std::unique_ptr<SceneHandover> cleansing = loader.takeCleansing();
   ASSERT_TRUE(cleansing);
-  EXPECT_FALSE(cleansing->report.detected);
-  EXPECT_FALSE(cleansing->cleansed);
+  EXPECT_FALSE(cleansing->scene.cleansing.detected);
+  EXPECT_FALSE(cleansing->scene.cleansed);
   EXPECT_FALSE(cleansing->worker);
   EXPECT_EQ(cleansing->summary.rfind("no tagged fluid: ", 0), 0u) << cleansing->summary;
 }
