@@ -137,11 +137,17 @@ void addBenchCommand(CLI::App& app) {
       }
     } else {
       if (o->stride > 0) {
-        // Every waypoint, then every stride-th of them: a fly-through at stride waypoints per frame.
-        const std::vector<Camera> all =
-            camerasAlongPath(scene.path, std::max(2, int(scene.path.size()) - 6), o->view);
-        for (size_t i = 0; i < all.size() && int(cameras.size()) < o->frames; i += size_t(o->stride))
-          cameras.push_back(all[i]);
+        // The follower's settled view at every stride-th waypoint from the path's start: a fly-through
+        // at stride waypoints per frame, stopping 12 mm before the end so the last view looks down the lumen.
+        const CenterlinePath path = flightPathOf(scene);
+        std::vector<double> arcs;
+        double arc = 0;
+        for (size_t i = 0; i < scene.path.size() && int(arcs.size()) < o->frames; ++i) {
+          if (i > 0) arc += glm::length(scene.path[i] - scene.path[i - 1]);
+          if (arc > path.length() - kViewEndMarginMm) break;
+          if (i % size_t(o->stride) == 0) arcs.push_back(arc);
+        }
+        if (!path.empty()) cameras = settledCameras(path, arcs, o->view);
       } else {
         cameras = flightCameras(flightPathOf(scene), o->frames, o->view);  // the viewer's autopilot flight
       }

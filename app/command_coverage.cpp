@@ -127,8 +127,7 @@ void addCoverageCommand(CLI::App& app) {
     using Clock = std::chrono::steady_clock;
     // The path the viewer's autopilot flies, by the one opener: the scene's (the phantom's own, a --path
     // file), else the whole colon's, each trimmed to space cells (trimScenePath), as the viewer opens it; or
-    // a gas segment's when asked, trimmed the same way for a scan.
-    const SceneRequest request = sceneRequest(o->scene, nullptr, /*flight=*/!o->segmentGiven);
+    // a gas segment's when asked, untrimmed, as the viewer's segment list flies it.
     Scene scene = loadScene(o->scene, nullptr, /*flight=*/!o->segmentGiven);
     auto t0 = Clock::now();
     Renderer renderer;
@@ -139,7 +138,6 @@ void addCoverageCommand(CLI::App& app) {
       scene.path = segmentPath(scene, o->segment);
       scene.pathGaps.clear();
       scene.flight.reset();
-      if (!scene.phantom) trimScenePath(scene, request, renderer.cells());
     }
     FlightPath flown;
     if (scene.flight) flown = *scene.flight;

@@ -28,17 +28,13 @@ std::vector<Variant> corridorVariants() {
   return v;
 }
 
-// Views spread along the path, looking ahead.
-std::vector<Camera> viewsAlongPath(const std::vector<glm::dvec3>& path, int count) {
-  std::vector<Camera> views;
-  glm::dvec3 up(0, 0, 1);
-  ViewOptions perspective;
-  size_t last = path.size() - 7;
-  for (int v = 0; v < count; ++v) {
-    size_t i = size_t(double(v + 0.5) * double(last) / double(count));
-    views.push_back(cameraOnPath(path, i, up, perspective));
-  }
-  return views;
+// The follower's settled views at the centres of `count` equal arcs of the path, which stop
+// kViewEndMarginMm before its end.
+std::vector<Camera> viewsAlongPath(const CenterlinePath& path, int count) {
+  const double span = std::max(0.0, path.length() - kViewEndMarginMm);
+  std::vector<double> arcs;
+  for (int v = 0; v < count; ++v) arcs.push_back((double(v) + 0.5) * span / double(count));
+  return settledCameras(path, arcs, ViewOptions{});
 }
 
 // Methods measured against basic at one image size: exact, oracle, then every corridor variant.
@@ -172,7 +168,7 @@ ReportResults runReportSweep(Renderer& renderer, const Scene& scene, const Repor
   results.methods = {"basic", "exact", "oracle"};
   for (const Variant& v : variants) results.methods.push_back(v.name);
 
-  const std::vector<Camera> views = viewsAlongPath(scene.path, o.views);
+  const std::vector<Camera> views = viewsAlongPath(flightPathOf(scene), o.views);
   if (!o.stepOnly)
     for (const std::string projection : {"perspective", "parallel"})
       results.projections.push_back(

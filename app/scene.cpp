@@ -230,37 +230,12 @@ std::vector<Camera> flightCameras(const CenterlinePath& path, int frames, const 
   return cameras;
 }
 
-Camera cameraOnPath(const std::vector<glm::dvec3>& path, size_t i, glm::dvec3& up, const ViewOptions& view) {
-  i = std::min(i, path.size() - 1);
-  // Look about 10 mm ahead along the path, so bends turn the view smoothly.
-  size_t j = i;
-  double ahead = 0;
-  while (j + 1 < path.size() && ahead < 10.0) {
-    ahead += glm::length(path[j + 1] - path[j]);
-    ++j;
-  }
-  // Repeated waypoints give no direction: look further back until two points differ.
-  glm::dvec3 fwd = path[j] - path[i];
-  for (size_t k = i; glm::length(fwd) == 0 && k > 0; --k) fwd = path[i] - path[k - 1];
-  if (glm::length(fwd) == 0)
-    throw std::runtime_error("path: all waypoints are at the same point (no view direction)");
-  fwd = glm::normalize(fwd);
-  glm::dvec3 u = up - glm::dot(up, fwd) * fwd;
-  if (glm::length(u) < 1e-6) u = std::abs(fwd.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
-  up = glm::normalize(u);
-  return Camera(Camera::lookAt(path[i], path[i] + fwd, up).pose(), lensFromOptions(view));
-}
-
-std::vector<Camera> camerasAlongPath(const std::vector<glm::dvec3>& path, int frames,
-                                     const ViewOptions& view) {
+std::vector<Camera> settledCameras(const CenterlinePath& path, const std::vector<double>& arcsMm,
+                                   const ViewOptions& view) {
+  const Lens lens = lensFromOptions(view);
   std::vector<Camera> cameras;
-  if (path.size() < 2) return cameras;
-  glm::dvec3 up = view.up.size() == 3 ? glm::dvec3(view.up[0], view.up[1], view.up[2]) : glm::dvec3(0, 0, 1);
-  const size_t last = path.size() > 8 ? path.size() - 7 : path.size() - 1;
-  for (int f = 0; f < frames; ++f) {
-    size_t i = frames > 1 ? size_t(std::llround(double(f) * double(last) / double(frames - 1))) : 0;
-    cameras.push_back(cameraOnPath(path, i, up, view));
-  }
+  for (const CameraPose& pose : settledPosesAt(path, arcsMm, upFromOptions(view)))
+    cameras.emplace_back(pose, lens);
   return cameras;
 }
 

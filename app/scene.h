@@ -91,12 +91,9 @@ RenderSettings boundFrameWork(RenderSettings settings, const Renderer& renderer,
 // poses at equal time steps from the path's start to its end), through the options' lens and --up.
 std::vector<Camera> flightCameras(const CenterlinePath& path, int frames, const ViewOptions& view,
                                   double speedMmPerS = FollowerSettings{}.speedMmPerS);
-// Camera at path point i, looking ahead along the path; `up` is carried from frame to frame.
-Camera cameraOnPath(const std::vector<glm::dvec3>& path, size_t i, glm::dvec3& up, const ViewOptions& view);
-// `frames` cameras spread evenly along the path, stopping about 12 mm before its end so the last view
-// still looks down the lumen; the up vector is carried from frame to frame (from --up, else +z).
-std::vector<Camera> camerasAlongPath(const std::vector<glm::dvec3>& path, int frames,
-                                     const ViewOptions& view);
+// The follower's settled views (settledPosesAt) at these arc lengths, through the options' lens and --up.
+std::vector<Camera> settledCameras(const CenterlinePath& path, const std::vector<double>& arcsMm,
+                                   const ViewOptions& view);
 // --up, when given.
 std::optional<glm::dvec3> upFromOptions(const ViewOptions& view);
 // The projection and its field of view (or parallel width) from the options.

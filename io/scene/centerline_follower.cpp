@@ -171,6 +171,20 @@ CameraPose startPoseOnPath(const std::vector<glm::dvec3>& path, std::optional<gl
   return follower.poseAt(0.0, +1, up.value_or(defaultUpForPath(follower.path())));
 }
 
+std::vector<CameraPose> settledPosesAt(const CenterlinePath& path, const std::vector<double>& arcsMm,
+                                       std::optional<glm::dvec3> up) {
+  const CenterlineFollower follower{path};
+  if (follower.path().empty())
+    throw std::runtime_error("path: it needs two distinct waypoints (zero length)");
+  glm::dvec3 hint = up.value_or(defaultUpForPath(follower.path()));
+  std::vector<CameraPose> out;
+  for (double s : arcsMm) {
+    out.push_back(follower.poseAt(s, +1, hint));
+    hint = out.back().up;
+  }
+  return out;
+}
+
 std::vector<FlightPose> flightPoses(const std::vector<glm::dvec3>& path, int frames, double speedMmPerS,
                                     std::optional<glm::dvec3> up, double updateHz) {
   return flightPoses(CenterlinePath(path), frames, speedMmPerS, up, updateHz);

@@ -98,6 +98,16 @@ glm::dvec3 defaultUpForPath(const CenterlinePath& path);
 // the path, with `up` (default: defaultUpForPath). Throws std::runtime_error for a path of zero length.
 CameraPose startPoseOnPath(const std::vector<glm::dvec3>& path, std::optional<glm::dvec3> up = std::nullopt);
 
+// The follower's settled poses (poseAt, facing forward) at the given arc lengths along `path`, each
+// pose's up the hint of the next (the first's: `up`, default defaultUpForPath): views spread along the
+// path without flying between them (`report`'s views, `bench --stride`). Throws std::runtime_error for a
+// path of zero length.
+// Views spread along a path (settledPosesAt) stop this far (mm) before its end, so the last one still
+// looks down the lumen rather than into the end wall.
+inline constexpr double kViewEndMarginMm = 12.0;
+std::vector<CameraPose> settledPosesAt(const CenterlinePath& path, const std::vector<double>& arcsMm,
+                                       std::optional<glm::dvec3> up = std::nullopt);
+
 struct FlightPose {
   CameraPose pose;
   double arcMm = 0;     // arc length along the path, mm

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <glm/geometric.hpp>
+#include <stdexcept>
 
 namespace corridor {
 namespace {
@@ -132,6 +134,26 @@ TEST(CenterlineFollower, AGapIsJumpedNotFlownAndSaysHowLongItWas) {
   for (const FlightPose& f : flight) reported += f.jumpedMm;
   EXPECT_DOUBLE_EQ(reported, 30.0);
   EXPECT_NEAR(flight.back().arcMm, path.length(), 1e-6);
+}
+
+// Views spread along a path (report's, bench --stride's) are the follower's settled poses, the up
+// carried from one view to the next.
+TEST(CenterlineFollower, SettledViewsAreTheFollowersPosesWithTheUpCarried) {
+  const CenterlinePath path(lPath());
+  const CenterlineFollower follower{path};
+  const std::vector<CameraPose> views = settledPosesAt(path, {0.0, 50.0, 100.0, 150.0});
+  ASSERT_EQ(views.size(), 4u);
+  EXPECT_EQ(views[0], startPoseOnPath(lPath()));
+  glm::dvec3 up = defaultUpForPath(path);
+  for (size_t k = 0; k < views.size(); ++k) {
+    EXPECT_EQ(views[k], follower.poseAt(std::array{0.0, 50.0, 100.0, 150.0}[k], +1, up));
+    up = views[k].up;
+  }
+  // At 50 mm on the first leg, the view looks ahead along +x; on the second leg along +y.
+  EXPECT_NEAR(views[1].forward.x, 1.0, 1e-9);
+  EXPECT_NEAR(views[3].forward.y, 1.0, 1e-9);
+  EXPECT_NEAR(views[3].up.z, 1.0, 1e-9);
+  EXPECT_THROW(settledPosesAt(CenterlinePath({glm::dvec3(1), glm::dvec3(1)}), {0.0}), std::runtime_error);
 }
 
 }  // namespace
