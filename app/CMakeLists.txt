@@ -9,7 +9,8 @@ add_library(corridor_app_core STATIC cli_validators.cpp command_line.cpp scene.c
   command_render.cpp command_bench.cpp command_phantom.cpp command_flythrough.cpp command_centerline.cpp
   command_segments.cpp method_comparison.cpp command_report.cpp report_sweep.cpp report_writers.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/report_plots_template.cpp)
-corridor_headers(corridor_app_core PUBLIC app/cli_validators.h app/command_line.h app/commands.h app/scene.h)
+corridor_headers(corridor_app_core PUBLIC app/cli_validators.h app/command_line.h app/commands.h app/scene.h app/view_options.h)
+target_sources(corridor_app_core PRIVATE view_options.cpp)
 target_link_libraries(corridor_app_core PUBLIC corridor_renderer corridor_io corridor_scene corridor_vtk_reference CLI11::CLI11
   nlohmann_json::nlohmann_json PRIVATE corridor_warnings)
 

@@ -1,7 +1,7 @@
 #pragma once
 // The command line of a scene: the flags every subcommand that renders shares, turned into the one
-// SceneRequest and opened by the one opener (io/scene/scene_source.h); the camera and render options
-// shared by render, bench and view.
+// SceneRequest and opened by the one opener (io/scene/scene_source.h). The camera and render flags
+// are in app/view_options.h.
 #include <CLI/CLI.hpp>
 #include <glm/vec3.hpp>
 #include <memory>
@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "app/view_options.h"
 #include "io/lumen/electronic_cleansing.h"
 #include "io/scene/centerline_follower.h"
 #include "io/scene/flight_path.h"
@@ -37,23 +38,7 @@ struct SceneOptions {
   bool noCleansing = false;  // --no-cleansing: render the unsubtracted scan even when it has tagging
 };
 
-struct ViewOptions {
-  std::vector<double> camera, look, up;
-  double fovDeg = kFlightFovDeg;  // the flights' default (io/scene/centerline_follower.h)
-  double parallelWidthMm = 0.0;   // > 0 selects parallel projection
-  std::string size = "256x256";
-  double stepMm = 0.0;
-  std::string shade = "on";
-  std::string bricks;        // "on" | "off"; empty: RenderSettings::brickedSamples' default
-  std::string kernelChoice;  // "on" | "off"; empty: RenderSettings::kernelChoice's default
-  int tileSize = 64;
-  double opacityCutoff = 0.98;
-  int blockCells = CorridorSettings{}.blockCells;       // preview: edge of the projected block, in cells
-  double guardVoxels = CorridorSettings{}.guardVoxels;  // preview: footprint rays start this much earlier
-};
-
 void addSceneOptions(CLI::App& cmd, SceneOptions& options, bool volumeRequired = false);
-void addViewOptions(CLI::App& cmd, ViewOptions& options);
 // The request of the flags: the phantom's size and seed, cleansing, and from `view` (when given) the
 // user's camera (--camera/--look), --up and the lens. With listSeries set, prints the DICOM series and
 // throws CLI::Success. flight: the scene is flown (findPath: a scan without --path gets the path every
@@ -71,33 +56,9 @@ void printDicomSeries(const std::string& directory, std::ostream& out);
 // Loads one volume file or DICOM directory (seriesUid empty: the largest series), printing the
 // loader's notes as `corridor: note: <path>: ...` lines on stderr. For commands that need no scene.
 Volume loadVolumeWithNotes(const std::string& path, const std::string& seriesUid);
-// "x,y,z" in mm with one decimal, for command output.
-std::string formatMm(const glm::dvec3& p);
-// Work bounds of one frame: a ray through the whole volume takes at most kMaxSamplesPerRay samples,
-// a frame at most kMaxFrameSamples (about a minute on two cores without early termination).
-inline constexpr double kMaxSamplesPerRay = kMaxRaySamples;
-inline constexpr double kMaxFrameSamples = 68719476736.0;  // 2^36
 // Largest built-in phantom (--dims), voxels.
 inline constexpr int64_t kMaxPhantomVoxels = int64_t(1) << 27;
 
-// Parses "WxH" or "WxHxD"; throws std::runtime_error on malformed or out-of-range sizes.
-std::vector<int> parseSize(const std::string& text, size_t parts, int maxEach);
 // --dims of the phantom: WxHxD, each 1..1024, at most kMaxPhantomVoxels in all.
 std::vector<int> parsePhantomDims(const std::string& text);
-// The settings with the step coarsened (and a note on `notes`) when the renderer's step for them
-// would take more samples than the work bounds above; unchanged otherwise.
-RenderSettings boundFrameWork(RenderSettings settings, const Renderer& renderer, std::ostream& notes);
-// The flight every command shares (flightPoses: the viewer's autopilot at speedMmPerS, `frames`
-// poses at equal time steps from the path's start to its end), through the options' lens and --up.
-std::vector<Camera> flightCameras(const CenterlinePath& path, int frames, const ViewOptions& view,
-                                  double speedMmPerS = FollowerSettings{}.speedMmPerS);
-// The follower's settled views (settledPosesAt) at these arc lengths, through the options' lens and --up.
-std::vector<Camera> settledCameras(const CenterlinePath& path, const std::vector<double>& arcsMm,
-                                   const ViewOptions& view);
-// --up, when given.
-std::optional<glm::dvec3> upFromOptions(const ViewOptions& view);
-// The projection and its field of view (or parallel width) from the options.
-Lens lensFromOptions(const ViewOptions& view);
-RenderSettings settingsFromOptions(const ViewOptions& view);
-
 }  // namespace corridor::app
