@@ -34,7 +34,7 @@ json vec(const glm::dvec3& p) {
 // One scan of the pair: the opened scene and its whole-colon path, or why there is none.
 struct PairScan {
   std::string label, path;
-  OpenedScene scene;
+  Scene scene;
   std::optional<ColonPath> colon;
   std::string noPath;  // why there is no whole-colon path (empty when there is one)
 };
@@ -46,15 +46,16 @@ PairScan openPairScan(const std::string& label, const std::string& path, bool cl
   SceneRequest request;
   request.volumePath = path;
   request.cleansing = cleansing;
+  request.findPath = false;  // the whole-colon path is found below, untrimmed, and may be missing
   s.scene = openScene(request);
   for (const std::string& note : s.scene.report.notes)
     std::cerr << "corridor: note: " << path << ": " << note << "\n";
-  if (s.scene.cleansedVolume)
+  if (s.scene.cleansed)
     std::cerr << "corridor: " << label << ": " << cleansingSummary(s.scene.cleansing) << "\n";
   try {
     FlightPathOptions options;
     options.frame = patientAxesOf(s.scene.report.patientFrame);
-    FlightPath flight = findFlightPath(*s.scene.renderedVolume(), s.scene.gas, options);
+    FlightPath flight = findFlightPath(*s.scene.volume, s.scene.gas, options);
     if (flight.colon)
       s.colon = std::move(flight.colon);
     else
@@ -179,7 +180,7 @@ json pathJson(const PairScan& s) {
                {"segments", s.colon->segments.size()},
                {"gaps", gaps},
                {"landmarks", marks}};
-  if (s.scene.cleansedVolume) j["cleansed_ml"] = s.scene.cleansing.cleansedMl;
+  if (s.scene.cleansed) j["cleansed_ml"] = s.scene.cleansing.cleansedMl;
   return j;
 }
 
