@@ -25,7 +25,8 @@ cd "$BUILD"
 start=$SECONDS
 # The three colon-path cases on whole phantoms (31 s of one core under ASan) and the supine-prone pair of
 # whole phantoms run in the Release ctest stage;
-# the colon path's other cases run here.
+# the colon path's other cases run here. The segment naming of the phantom's polyps (the same
+# whole-phantom path search) runs in the Release stage only, too.
 ctest -L 'io|renderer|scene-unit|reading-unit' --output-on-failure -j "$JOBS" --timeout 600 \
-  -E '^ColonPath\.(PhantomRunsRectumToCecumAndLeavesTheGasPocketOut|ACollapsedSectionSplitsTheColonAndTheGapIsJumped|CleansedTaggedPhantomIsJoinedAcrossItsCollapsedSection)$|^SupineProne\.'
+  -E '^ColonPath\.(PhantomRunsRectumToCecumAndLeavesTheGasPocketOut|ACollapsedSectionSplitsTheColonAndTheGapIsJumped|CleansedTaggedPhantomIsJoinedAcrossItsCollapsedSection)$|^SupineProne\.|^ColonSegments\.EachPhantomPolypIsNamedAsItsConstructionSays$'
 echo "sanitizer tests: $((SECONDS - start)) s"

@@ -131,3 +131,8 @@ corridor_cli_test(cli.pair_no_path 2 "corridor: error: [^\n]*no whole-colon path
   pair ${CLI_OUT}/pair_blank.nhdr ${CLI_OUT}/pair_blank.nhdr)
 corridor_cli_test(cli.pair_missing 2 "corridor: error: [^\n]*no-such.mha: no such file"
   pair ${CLI_OUT}/no-such.mha ${CLI_OUT}/pair_blank.nhdr)
+# bench --simd: the packets on one named instruction set, said in the header; an unknown one is refused.
+corridor_cli_test(cli.bench_simd 0 "packets SSE4, 4 lanes.*exact .* 0\n" bench --phantom colon --dims 64x40x52
+  --frames 2 --size 64x64 --simd sse4)
+corridor_cli_test(cli.bench_simd_unknown 2 "corridor: error: --simd nope: not an instruction set"
+  bench --phantom colon --dims 64x40x52 --frames 2 --size 64x64 --simd nope)
