@@ -121,9 +121,9 @@ void addBenchCommand(CLI::App& app) {
     RenderSettings settings = settingsFromOptions(o->view);  // refuse absurd sizes before loading
     if (!kernels::selectPacketTarget(o->simd.c_str()))
       throw std::runtime_error("--simd " + o->simd + ": not an instruction set this build and CPU run");
-    Scene scene = loadScene(o->scene);
     // A scan without --path (and no --camera/--look) flies the path every flight takes.
-    if (!(o->view.camera.size() == 3 && o->view.look.size() == 3)) ensureFlightPath(scene);
+    const bool posed = o->view.camera.size() == 3 && o->view.look.size() == 3;
+    Scene scene = loadScene(o->scene, &o->view, /*flight=*/!posed);
     Renderer renderer;
     renderer.setVolume(scene.volume);
     renderer.setTransferFunction(scene.tf);
@@ -135,19 +135,25 @@ void addBenchCommand(CLI::App& app) {
 
     // Camera per frame: along the path, or straight ahead from --camera/--look.
     std::vector<Camera> cameras;
-    if (o->view.camera.size() == 3 && o->view.look.size() == 3) {
-      Camera start = cameraFromOptions(o->view, scene);
+    if (posed) {
+      const Camera start = scene.startCamera;
       for (int f = 0; f < o->frames; ++f) {
         cameras.push_back(start);
         cameras.back().position += glm::normalize(start.forward) * (o->advanceMm * f);
       }
     } else {
       if (o->stride > 0) {
-        // Every waypoint, then every stride-th of them: a fly-through at stride waypoints per frame.
-        const std::vector<Camera> all =
-            camerasAlongPath(scene.path, std::max(2, int(scene.path.size()) - 6), o->view);
-        for (size_t i = 0; i < all.size() && int(cameras.size()) < o->frames; i += size_t(o->stride))
-          cameras.push_back(all[i]);
+        // The follower's settled view at every stride-th waypoint from the path's start: a fly-through
+        // at stride waypoints per frame, stopping 12 mm before the end so the last view looks down the lumen.
+        const CenterlinePath path = flightPathOf(scene);
+        std::vector<double> arcs;
+        double arc = 0;
+        for (size_t i = 0; i < scene.path.size() && int(arcs.size()) < o->frames; ++i) {
+          if (i > 0) arc += glm::length(scene.path[i] - scene.path[i - 1]);
+          if (arc > path.length() - kViewEndMarginMm) break;
+          if (i % size_t(o->stride) == 0) arcs.push_back(arc);
+        }
+        if (!path.empty()) cameras = settledCameras(path, arcs, o->view);
       } else {
         cameras = flightCameras(flightPathOf(scene), o->frames, o->view);  // the viewer's autopilot flight
       }

@@ -49,10 +49,12 @@ void addFindingsCommand(CLI::App& app) {
     if (!phantom) request.volumePath = session.scanPath;
     request.seriesUid = session.seriesUid;
     if (phantom && session.identity.known()) request.phantom.dims = session.identity.dims;
-    OpenedScene opened = openScene(request);
+    request.findPath = false;  // the report finds its own whole-colon path (reportScanOf)
+    Scene opened = openScene(request);
     // The session's findings are world mm of one scan: another scan's session is refused.
-    const reading::ScanIdentity rendered = reading::scanIdentityOf(*opened.renderedVolume());
-    const reading::ScanIdentity read = reading::scanIdentityOf(*opened.volume);
+    const reading::ScanIdentity rendered = reading::scanIdentityOf(*opened.volume);
+    const reading::ScanIdentity read =
+        reading::scanIdentityOf(opened.unsubtracted ? *opened.unsubtracted : *opened.volume);
     std::string mismatch = reading::scanMismatch(session.identity, read);
     if (!mismatch.empty() && reading::scanMismatch(session.identity, rendered).empty()) mismatch.clear();
     if (mismatch.empty() && !session.seriesUid.empty() && !opened.report.seriesUid.empty() &&
@@ -63,8 +65,7 @@ void addFindingsCommand(CLI::App& app) {
       throw std::runtime_error("session file '" + o->session + "': " + mismatch + "; no report written");
     const std::string name = phantom ? "built-in phantom (" + opened.name + ")" : session.scanPath;
     std::cerr << "corridor: finding the whole-colon path\n";
-    const reading::ReportScan scan =
-        reading::reportScanOf(opened.renderedVolume(), opened.transfer.tf, opened.report, name);
+    const reading::ReportScan scan = reading::reportScanOf(opened.volume, opened.tf, opened.report, name);
     if (scan.colon)
       std::cerr << "corridor: colon path " << std::fixed << std::setprecision(0) << scan.colon->lengthMm
                 << " mm, " << scan.colon->landmarks.size() << " landmarks\n";

@@ -97,7 +97,7 @@ TEST(ReadingViewer, ScansOpenedFromThePanelGetTheirOwnFrameAndShowTheSameLetters
     for (int turned = 0; turned < 2; ++turned) {
       ViewerConfig config = readingConfig();
       config.readingOptions.listSegments = false;
-      config.loadDefaults.startCamera = scan == 0 ? lps : ras;
+      config.loadDefaults.startPose = (scan == 0 ? lps : ras).pose();
       config.loadDefaults.pathFile.clear();
       auto app = std::make_unique<ViewerApp>(ViewerScene{}, config);
       if (turned)
@@ -681,7 +681,7 @@ TEST(ReadingViewer, SessionSegmentIsRestoredOnAScanLoadedInTheBackground) {
   ViewerConfig config = readingConfig();
   config.readingOptions.sessionPath = sessionPath;
   auto app = std::make_unique<ViewerApp>(ViewerScene{}, config);
-  SceneLoadRequest request;
+  SceneRequest request;
   request.volumePath = scan;
   app->startLoading(request);
   RunOptions r = window();
@@ -954,7 +954,7 @@ TEST(ReadingViewer, SessionSegmentSurvivesTheCleansedVolumeArriving) {
   ViewerConfig config = readingConfig();
   config.readingOptions.sessionPath = sessionPath;
   auto app = std::make_unique<ViewerApp>(ViewerScene{}, config);
-  SceneLoadRequest request;
+  SceneRequest request;
   request.volumePath = scan;
   app->startLoading(request);
   RunOptions r = window();
@@ -990,7 +990,7 @@ TEST(ReadingViewer, AReopenedSessionIsWhereItWasAndItsCameraStaysPut) {
   std::filesystem::create_directories(dir);
   const std::string scan = (dir / "colon.mha").string(), sessionPath = (dir / "s.json").string();
   saveVolumeMha(scan, *colonScene().volume);
-  SceneLoadRequest request;
+  SceneRequest request;
   request.volumePath = scan;
   ViewerConfig config = readingConfig();
   reading::ReadingSession saved;
