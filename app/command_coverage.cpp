@@ -6,7 +6,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -20,6 +19,7 @@
 #include "io/durable_file.h"
 #include "io/lumen/gas_segments.h"
 #include "io/lumen/lumen_centerline.h"
+#include "io/scene/phantom_truth.h"
 #include "renderer/renderer.h"
 #include "ui/reading/coverage_flight.h"
 #include "ui/reading/wall_coverage.h"
@@ -55,14 +55,7 @@ std::vector<glm::dvec3> segmentPath(const Scene& scene, int number) {
 // The polyps of NAME.truth.json beside VOLUME (`corridor phantom colon --tagged-fluid` writes it);
 // none when there is no such file or it holds no polyps.
 std::vector<Polyp> polypsOfTruthBeside(const std::string& volumePath) {
-  std::string stem = volumePath;
-  for (const char* ext : {".nii.gz", ".mha", ".mhd", ".nrrd", ".nhdr", ".nii", ".vti"})
-    if (stem.size() > std::strlen(ext) &&
-        stem.compare(stem.size() - std::strlen(ext), std::string::npos, ext) == 0) {
-      stem.resize(stem.size() - std::strlen(ext));
-      break;
-    }
-  std::ifstream in(stem + ".truth.json");
+  std::ifstream in(truthPathBeside(volumePath));
   std::vector<Polyp> out;
   if (!in) return out;
   try {
@@ -76,7 +69,7 @@ std::vector<Polyp> polypsOfTruthBeside(const std::string& volumePath) {
       out.push_back(polyp);
     }
   } catch (const nlohmann::json::exception& e) {
-    std::cerr << "corridor: note: " << stem << ".truth.json: not read (" << e.what() << ")\n";
+    std::cerr << "corridor: note: " << truthPathBeside(volumePath) << ": not read (" << e.what() << ")\n";
     out.clear();
   }
   return out;

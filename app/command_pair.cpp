@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <fstream>
 #include <glm/geometric.hpp>
 #include <iomanip>
@@ -21,6 +20,7 @@
 #include "io/lumen/path_correspondence.h"
 #include "io/median.h"
 #include "io/scene/flight_path.h"
+#include "io/scene/phantom_truth.h"
 #include "io/scene/scene_source.h"
 
 namespace corridor::app {
@@ -75,14 +75,7 @@ PairScan openPairScan(const std::string& label, const std::string& path, bool cl
 // NAME.truth.json beside a volume file (`corridor phantom colon --tagged-fluid` writes it); null when
 // absent or unreadable (said in a note).
 std::optional<json> truthBeside(const std::string& volumePath) {
-  std::string stem = volumePath;
-  for (const char* ext : {".nii.gz", ".mha", ".mhd", ".nrrd", ".nhdr", ".nii", ".vti"})
-    if (stem.size() > std::strlen(ext) &&
-        stem.compare(stem.size() - std::strlen(ext), std::string::npos, ext) == 0) {
-      stem.resize(stem.size() - std::strlen(ext));
-      break;
-    }
-  std::ifstream in(stem + ".truth.json");
+  std::ifstream in(truthPathBeside(volumePath));
   if (!in) return std::nullopt;
   try {
     json j = json::parse(in);
@@ -90,7 +83,7 @@ std::optional<json> truthBeside(const std::string& volumePath) {
     j.at("landmarks");
     return j;
   } catch (const json::exception& e) {
-    std::cerr << "corridor: note: " << stem << ".truth.json: not read (" << e.what() << ")\n";
+    std::cerr << "corridor: note: " << truthPathBeside(volumePath) << ": not read (" << e.what() << ")\n";
     return std::nullopt;
   }
 }

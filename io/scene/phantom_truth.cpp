@@ -26,6 +26,16 @@ json spanJson(const PathSpan& s, const std::vector<glm::dvec3>& centerline) {
 
 }  // namespace
 
+std::string truthPathBeside(const std::string& volumePath) {
+  std::string stem = volumePath;
+  for (const std::string ext : {".nii.gz", ".mha", ".mhd", ".nrrd", ".nhdr", ".nii", ".vti"})
+    if (stem.size() > ext.size() && stem.compare(stem.size() - ext.size(), std::string::npos, ext) == 0) {
+      stem.resize(stem.size() - ext.size());
+      break;
+    }
+  return stem + ".truth.json";
+}
+
 std::string phantomTruthJson(const ColonPhantom& ph) {
   json j;
   // Arc length along this scan's published centerline (prone: of the moved centerline).
