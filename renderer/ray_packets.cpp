@@ -219,7 +219,7 @@ HWY_INLINE void FourWordPairsAt(const void* base, VI byteOffsets, const int32_t 
   HWY_ALIGN int32_t offset[kMaxPacketLanes];
   hn::Store(byteOffsets, di, offset);
   const char* bytes = static_cast<const char*>(base);
-  for (int half = 0; half < 2; ++half) {
+  for (size_t half = 0; half < 2; ++half) {
     const int32_t first = o[2 * half], second = o[2 * half + 1];
     auto blockOf = [&](int ray) HWY_ATTR {
       const hn::Full128<int32_t> d4;
@@ -557,7 +557,7 @@ void Integrate(const Grid& g, const Ray* rays, const int64_t* k0, int n, const S
         const int32_t pairOffsets[4] = {offsets[0], offsets[2], offsets[4], offsets[6]};
         VI low[4], high[4];
         FourWordPairsAt(g.gradients->pool(), gBase, pairOffsets, low, high);
-        for (int i = 0; i < 4; ++i) {
+        for (size_t i = 0; i < 4; ++i) {
           q[2 * i] = low[i];
           q[2 * i + 1] = hn::Or(hn::And(hn::ShiftRight<24>(low[i]), byteMask), hn::ShiftLeft<8>(high[i]));
         }
