@@ -41,7 +41,8 @@ target_link_libraries(fuzz_command_line PRIVATE corridor_app_core_internals corr
 
 # Reading sessions (JSON): the session reader and the small text reader and writer it uses instrumented.
 corridor_fuzz_target(fuzz_session_file fuzz_session_file.cpp ${PROJECT_SOURCE_DIR}/ui/reading/session_file.cpp
+  ${PROJECT_SOURCE_DIR}/ui/reading/reading_session.cpp ${PROJECT_SOURCE_DIR}/io/lumen/colon_segments.cpp
   ${PROJECT_SOURCE_DIR}/io/text_file.cpp ${PROJECT_SOURCE_DIR}/io/durable_file.cpp
   ${PROJECT_SOURCE_DIR}/renderer/transfer_function.cpp)
 target_link_libraries(fuzz_session_file PRIVATE corridor_reading_internals corridor_io_internals
-  corridor_renderer_internals nlohmann_json::nlohmann_json TBB::tbb)
+  corridor_lumen_internals corridor_renderer_internals nlohmann_json::nlohmann_json TBB::tbb)
